@@ -1,0 +1,94 @@
+#pragma once
+// A Node owns one DomainParticipant and creates typed publishers and
+// subscribers on it. Everything DDS-specific in the stack goes through here.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace daf::runtime {
+
+template <class T> class Publisher;
+template <class T> class Subscriber;
+
+constexpr int kMaxDomainId = 232;  // the RTPS port formula's limit
+
+struct NodeOptions {
+  std::string name = "daf";
+  int domain_id = 0;
+  std::string topic_prefix;        // prepended to every relative topic name
+  std::string transport = "loopback";  // loopback | lan
+  std::string qos_file;            // empty: default_qos_file()
+
+  // Defaults overridden by DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT and
+  // DAF_QOS_FILE; a bad value is a ConfigError naming the variable.
+  static NodeOptions from_environment(const std::string& name);
+  void validate() const;
+};
+
+// DAF_QOS_FILE if set, else config/qos/daf_qos.xml of the source tree.
+std::string default_qos_file();
+
+// Loads a QoS profile file once per process (Fast DDS keeps profiles globally).
+void load_qos_file(const std::string& file);
+
+class Node {
+ public:
+  explicit Node(NodeOptions options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  // profile: stream | latched | command | sensor (config/qos/daf_qos.xml).
+  template <class T>
+  std::unique_ptr<Publisher<T>> make_publisher(const std::string& topic, const std::string& profile);
+  template <class T>
+  std::unique_ptr<Subscriber<T>> make_subscriber(const std::string& topic, const std::string& profile);
+
+  // "frames" -> prefix + "frames"; a leading '/' makes a name absolute (no prefix).
+  std::string resolve(const std::string& topic) const;
+
+  const NodeOptions& options() const { return options_; }
+  eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
+  eprosima::fastdds::dds::Publisher& dds_publisher() { return *publisher_; }
+  eprosima::fastdds::dds::Subscriber& dds_subscriber() { return *subscriber_; }
+
+  // Topics are shared by the endpoints of one participant; counted so the last
+  // endpoint deletes it.
+  eprosima::fastdds::dds::Topic* acquire_topic(const std::string& resolved_name,
+                                               eprosima::fastdds::dds::TypeSupport type);
+  void release_topic(eprosima::fastdds::dds::Topic* topic);
+
+ private:
+  NodeOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mutex_;
+  std::map<std::string, std::pair<eprosima::fastdds::dds::Topic*, int>> topics_;
+};
+
+}  // namespace daf::runtime
+
+#include "daf/runtime/publisher.hpp"
+#include "daf/runtime/subscriber.hpp"
+
+namespace daf::runtime {
+
+template <class T>
+std::unique_ptr<Publisher<T>> Node::make_publisher(const std::string& topic, const std::string& profile) {
+  return std::make_unique<Publisher<T>>(*this, topic, profile);
+}
+
+template <class T>
+std::unique_ptr<Subscriber<T>> Node::make_subscriber(const std::string& topic, const std::string& profile) {
+  return std::make_unique<Subscriber<T>>(*this, topic, profile);
+}
+
+}  // namespace daf::runtime

@@ -1,0 +1,136 @@
+#include "daf/runtime/node.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <set>
+
+#include "daf/runtime/errors.hpp"
+
+namespace daf::runtime {
+
+using eprosima::fastdds::dds::DomainParticipantFactory;
+using eprosima::fastdds::dds::DomainParticipantQos;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+const char* env(const char* name) {
+  const char* v = std::getenv(name);
+  return (v && *v) ? v : nullptr;
+}
+
+int parse_domain(const std::string& text, const std::string& where) {
+  std::size_t used = 0;
+  int value = -1;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || value < 0 || value > kMaxDomainId)
+    throw ConfigError(where + ": domain id '" + text + "' is not an integer in 0.." + std::to_string(kMaxDomainId));
+  return value;
+}
+
+}  // namespace
+
+NodeOptions NodeOptions::from_environment(const std::string& name) {
+  NodeOptions o;
+  o.name = name;
+  if (const char* d = env("DAF_DOMAIN_ID")) o.domain_id = parse_domain(d, "DAF_DOMAIN_ID");
+  if (const char* p = env("DAF_TOPIC_PREFIX")) o.topic_prefix = p;
+  if (const char* t = env("DAF_TRANSPORT")) o.transport = t;
+  if (const char* q = env("DAF_QOS_FILE")) o.qos_file = q;
+  o.validate();
+  return o;
+}
+
+void NodeOptions::validate() const {
+  if (domain_id < 0 || domain_id > kMaxDomainId)
+    throw ConfigError("domain id " + std::to_string(domain_id) + " is out of range 0.." +
+                      std::to_string(kMaxDomainId));
+  if (transport != "loopback" && transport != "lan")
+    throw ConfigError("transport '" + transport + "' is not one of loopback, lan");
+}
+
+std::string default_qos_file() {
+  if (const char* q = env("DAF_QOS_FILE")) return q;
+  return DAF_DEFAULT_QOS_FILE;
+}
+
+void load_qos_file(const std::string& file) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (loaded.count(file)) return;
+  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+    throw ConfigError(file + ": cannot load the QoS profile file (missing or not valid Fast DDS XML)");
+  loaded.insert(file);
+}
+
+Node::Node(NodeOptions options) : options_(std::move(options)) {
+  options_.validate();
+  load_qos_file(options_.qos_file.empty() ? default_qos_file() : options_.qos_file);
+  auto* factory = DomainParticipantFactory::get_instance();
+  const std::string profile = "daf_" + options_.transport;
+  DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw ConfigError("QoS file has no participant profile '" + profile + "'");
+  qos.name(options_.name);
+  participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(options_.domain_id), qos);
+  if (!participant_)
+    throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(options_.domain_id));
+  publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) {
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create a DDS publisher or subscriber");
+  }
+}
+
+Node::~Node() {
+  // Endpoints must be gone by now; delete_contained_entities catches stragglers.
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::string Node::resolve(const std::string& topic) const {
+  if (topic.empty()) throw ConfigError("empty topic name");
+  if (topic.front() == '/') return topic.substr(1);
+  return options_.topic_prefix + topic;
+}
+
+eprosima::fastdds::dds::Topic* Node::acquire_topic(const std::string& resolved_name,
+                                                   eprosima::fastdds::dds::TypeSupport type) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  auto it = topics_.find(resolved_name);
+  if (it != topics_.end()) {
+    if (it->second.first->get_type_name() != type.get_type_name())
+      throw DdsError("topic '" + resolved_name + "' already has type " + it->second.first->get_type_name() +
+                     ", not " + type.get_type_name());
+    ++it->second.second;
+    return it->second.first;
+  }
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK && !participant_->find_type(type.get_type_name()))
+    throw DdsError("cannot register type " + type.get_type_name());
+  auto* topic = participant_->create_topic(resolved_name, type.get_type_name(), eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  if (!topic) throw DdsError("cannot create topic '" + resolved_name + "' of type " + type.get_type_name());
+  topics_[resolved_name] = {topic, 1};
+  return topic;
+}
+
+void Node::release_topic(eprosima::fastdds::dds::Topic* topic) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  for (auto it = topics_.begin(); it != topics_.end(); ++it) {
+    if (it->second.first != topic) continue;
+    if (--it->second.second == 0) {
+      participant_->delete_topic(topic);
+      topics_.erase(it);
+    }
+    return;
+  }
+}
+
+}  // namespace daf::runtime

@@ -1,0 +1,280 @@
+// Supervisor behaviour with small /bin/sh scripts as components. The
+// supervisor runs in the test process with its output sent to a file; scripts
+// signal it through $PPID, so no test depends on sleeps racing each other.
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "launch_file.hpp"
+#include "supervisor.hpp"
+
+namespace daf::launch {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+class SupervisorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::path(::testing::TempDir()) / "daf_supervisor_XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+    spec_.file = (dir_ / "test.yaml").string();
+    spec_.stop_timeout_s = 5.0;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  fs::path path(const std::string& name) const { return dir_ / name; }
+
+  // Adds a component running `body` as a /bin/sh script.
+  ComponentSpec& add(const std::string& name, const std::string& body) {
+    const fs::path script = path(name + ".sh");
+    std::ofstream(script) << "#!/bin/sh\n" << body << "\n";
+    fs::permissions(script, fs::perms::owner_all);
+    ComponentSpec c;
+    c.name = name;
+    c.executable = script.string();
+    spec_.components.push_back(c);
+    return spec_.components.back();
+  }
+
+  // Runs the supervisor to the end; returns its exit code, fills out_ and seconds_.
+  int run() {
+    const std::string log = path("out.log").string();
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    EXPECT_GE(fd, 0);
+    SupervisorOptions options;
+    options.shm_clean_command = "";
+    options.output_fd = fd;
+    const auto start = std::chrono::steady_clock::now();
+    const int code = Supervisor(spec_, options).run();
+    seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    close(fd);
+    out_ = read(log);
+    return code;
+  }
+
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+  static int count_lines(const std::string& text) {
+    return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  }
+
+  // Members of a process group still alive (zombies do not count: an orphan
+  // is reaped by whoever adopted it, whenever that gets to it).
+  static int live_members(pid_t pgid) {
+    int live = 0;
+    std::error_code ec;
+    for (fs::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string stat = read(it->path() / "stat");
+      const auto paren = stat.rfind(')');
+      if (paren == std::string::npos) continue;
+      std::istringstream fields(stat.substr(paren + 1));
+      char state = 0;
+      long ppid = 0, pgrp = 0;
+      if (fields >> state >> ppid >> pgrp && pgrp == pgid && state != 'Z' && state != 'X') ++live;
+    }
+    return live;
+  }
+
+  // A process we supervised is reaped, and nothing of its group lives on.
+  static void expect_gone(pid_t pid) {
+    errno = 0;
+    EXPECT_EQ(kill(pid, 0), -1) << "pid " << pid << " still exists";
+    EXPECT_EQ(errno, ESRCH);
+    // SIGKILL is delivered asynchronously: allow a moment for the group to die.
+    int live = 0;
+    for (int i = 0; i < 200 && (live = live_members(pid)) > 0; ++i) usleep(10000);
+    EXPECT_EQ(live, 0) << "group " << pid << " still has live members";
+  }
+
+  pid_t read_pid(const std::string& name) const {
+    return static_cast<pid_t>(std::stol(read(path(name))));
+  }
+
+  // Waits for the sibling to have written its pid file, so it is surely running.
+  std::string wait_for(const std::string& name) const {
+    return "while [ ! -s " + path(name).string() + " ]; do sleep 0.01; done";
+  }
+
+  fs::path dir_;
+  LaunchSpec spec_;
+  std::string out_;
+  double seconds_ = 0;
+};
+
+TEST_F(SupervisorTest, PrefixesEveryLineAndSetsEnvironment) {
+  spec_.domain_id = 17;
+  spec_.topic_prefix = "demo/";
+  spec_.transport = "lan";
+  ComponentSpec& c = add("talker",
+                         "echo hello\n"
+                         "echo oops >&2\n"
+                         "printf 'par'; sleep 0.05; printf 'tial\\n'\n"
+                         "echo \"env $DAF_DOMAIN_ID $DAF_TOPIC_PREFIX $DAF_TRANSPORT $DAF_COMPONENT_NAME $FOO\"\n"
+                         "echo \"args $*\"\n"
+                         "printf 'no newline'");
+  c.env = {{"FOO", "bar"}};
+  c.params = {{"a", "1"}};
+  c.remap = {{"frames", "/cam"}};
+  c.args = {"-v"};
+  EXPECT_EQ(run(), 0);
+  EXPECT_THAT(out_, HasSubstr("[talker] hello\n"));
+  EXPECT_THAT(out_, HasSubstr("[talker] oops\n"));
+  EXPECT_THAT(out_, HasSubstr("[talker] partial\n"));
+  EXPECT_THAT(out_, HasSubstr("[talker] env 17 demo/ lan talker bar\n"));
+  EXPECT_THAT(out_, HasSubstr("[talker] args --name talker --set a=1 --remap frames=/cam -v\n"));
+  EXPECT_THAT(out_, HasSubstr("[talker] no newline\n[launch] talker exited with code 0\n"));
+  // Every line carries a prefix.
+  std::istringstream lines(out_);
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_TRUE(line.rfind("[talker] ", 0) == 0 || line.rfind("[launch] ", 0) == 0) << line;
+}
+
+TEST_F(SupervisorTest, RestartsOnFailureWithBackoffThenGivesUp) {
+  ComponentSpec& c = add("flaky", "echo run >> " + path("runs").string() + "\nexit 3");
+  c.restart = RestartPolicy::OnFailure;
+  c.max_restarts = 2;
+  c.backoff_s = 0.05;
+  EXPECT_EQ(run(), 1);
+  EXPECT_EQ(count_lines(read(path("runs"))), 3);
+  EXPECT_THAT(out_, HasSubstr("[launch] flaky exited with code 3; restarting in 0.05 s (1/2)\n"));
+  EXPECT_THAT(out_, HasSubstr("[launch] flaky exited with code 3; restarting in 0.1 s (2/2)\n"));
+  EXPECT_THAT(out_, HasSubstr("[launch] flaky exited with code 3; no restarts left; it is required, stopping"));
+  EXPECT_GE(seconds_, 0.15);
+}
+
+TEST_F(SupervisorTest, SuccessIsNotRestarted) {
+  const std::string runs = path("runs").string();
+  ComponentSpec& c = add("once", "echo run >> " + runs + "\n[ $(wc -l < " + runs + ") -ge 2 ] && exit 0\nexit 5");
+  c.restart = RestartPolicy::OnFailure;
+  c.backoff_s = 0.01;
+  EXPECT_EQ(run(), 0);
+  EXPECT_EQ(count_lines(read(path("runs"))), 2);
+  EXPECT_THAT(out_, HasSubstr("once exited with code 5; restarting in 0.01 s (1/3)"));
+  EXPECT_THAT(out_, HasSubstr("[launch] once exited with code 0\n"));
+}
+
+TEST_F(SupervisorTest, NeverPolicyWithoutRequiredGoesOn) {
+  add("optional", "exit 2").required = false;
+  add("worker", "sleep 0.2; echo finished");
+  EXPECT_EQ(run(), 0);
+  EXPECT_THAT(out_, HasSubstr("[launch] optional exited with code 2; not required, continuing\n"));
+  EXPECT_THAT(out_, HasSubstr("[worker] finished\n"));
+}
+
+TEST_F(SupervisorTest, RequiredFailureStopsSiblings) {
+  add("sibling", "echo $$ > " + path("sibling.pid").string() + "\nsleep 30");
+  add("broken", wait_for("sibling.pid") + "\nexit 4");
+  EXPECT_EQ(run(), 1);
+  EXPECT_LT(seconds_, 4.0);
+  EXPECT_THAT(out_, HasSubstr("[launch] broken exited with code 4; it is required, stopping the launch\n"));
+  EXPECT_THAT(out_, HasSubstr("[launch] sibling was killed by signal 15"));
+  expect_gone(read_pid("sibling.pid"));
+}
+
+TEST_F(SupervisorTest, ExecFailureCountsAsFailure) {
+  const fs::path bad = path("bad.sh");
+  add("bad", "");
+  std::ofstream(bad) << "#!/nonexistent/interpreter\n";
+  EXPECT_EQ(run(), 1);
+  EXPECT_THAT(out_, HasSubstr("[bad] cannot execute " + bad.string()));
+  EXPECT_THAT(out_, HasSubstr("[launch] bad exited with code 127; it is required"));
+}
+
+TEST_F(SupervisorTest, ShutdownOnExitPropagatesExitCode) {
+  add("sibling", "echo $$ > " + path("sibling.pid").string() + "\nsleep 30");
+  add("main", wait_for("sibling.pid") + "\nexit 7").shutdown_on_exit = true;
+  EXPECT_EQ(run(), 7);
+  EXPECT_LT(seconds_, 4.0);
+  EXPECT_THAT(out_, HasSubstr("[launch] main exited with code 7; stopping the launch (shutdown_on_exit)\n"));
+  expect_gone(read_pid("sibling.pid"));
+}
+
+TEST_F(SupervisorTest, ShutdownOnExitBySignalGives128PlusSignal) {
+  add("main", "kill -USR1 $$").shutdown_on_exit = true;
+  EXPECT_EQ(run(), 128 + SIGUSR1);
+}
+
+TEST_F(SupervisorTest, ShutdownOnExitWithSuccessStopsOthersWithZero) {
+  add("sibling", "echo $$ > " + path("sibling.pid").string() + "\nsleep 30");
+  add("main", wait_for("sibling.pid")).shutdown_on_exit = true;
+  EXPECT_EQ(run(), 0);
+  expect_gone(read_pid("sibling.pid"));
+}
+
+TEST_F(SupervisorTest, SigtermStopsChildrenWithinTimeout) {
+  add("sibling", "echo $$ > " + path("sibling.pid").string() + "\nsleep 30");
+  add("trigger", wait_for("sibling.pid") + "\nkill -TERM $PPID\nsleep 30");
+  EXPECT_EQ(run(), 0);
+  EXPECT_LT(seconds_, spec_.stop_timeout_s);
+  EXPECT_THAT(out_, HasSubstr("[launch] received SIGTERM; stopping\n"));
+  expect_gone(read_pid("sibling.pid"));
+  // The test process got its signal handling back.
+  sigset_t mask;
+  pthread_sigmask(SIG_SETMASK, nullptr, &mask);
+  EXPECT_FALSE(sigismember(&mask, SIGTERM));
+  EXPECT_FALSE(sigismember(&mask, SIGCHLD));
+}
+
+TEST_F(SupervisorTest, ChildIgnoringSigtermIsKilledAfterTimeout) {
+  spec_.stop_timeout_s = 0.3;
+  add("stubborn", "trap '' TERM\necho $$ > " + path("stubborn.pid").string() +
+                      "\nkill -INT $PPID\nwhile :; do sleep 0.05; done");
+  EXPECT_EQ(run(), 1);  // not a clean stop
+  EXPECT_GE(seconds_, 0.3);
+  EXPECT_LT(seconds_, 3.0);
+  EXPECT_THAT(out_, HasSubstr("[launch] received SIGINT; stopping\n"));
+  EXPECT_THAT(out_, HasSubstr("[launch] stubborn did not stop within 0.3 s; sending SIGKILL\n"));
+  EXPECT_THAT(out_, HasSubstr("[launch] stubborn was killed by signal 9"));
+  expect_gone(read_pid("stubborn.pid"));
+}
+
+TEST_F(SupervisorTest, SecondSigintKillsAtOnce) {
+  spec_.stop_timeout_s = 20;
+  // The forwarded SIGTERM triggers the second SIGINT: no timing involved.
+  add("stubborn", "trap 'kill -INT $PPID' TERM\nkill -INT $PPID\nwhile :; do sleep 1 & wait $!; done");
+  EXPECT_EQ(run(), 1);
+  EXPECT_LT(seconds_, 5.0);
+  EXPECT_THAT(out_, HasSubstr("[launch] received SIGINT again; killing everything now\n"));
+  EXPECT_THAT(out_, Not(HasSubstr("did not stop within")));
+}
+
+TEST_F(SupervisorTest, AllEndingNormallyExitsZero) {
+  add("a", "echo one");
+  add("b", "echo two").restart = RestartPolicy::OnFailure;
+  EXPECT_EQ(run(), 0);
+  EXPECT_THAT(out_, HasSubstr("[a] one\n"));
+  EXPECT_THAT(out_, HasSubstr("[b] two\n"));
+  EXPECT_THAT(out_, HasSubstr("[launch] all components have ended; exit code 0\n"));
+}
+
+TEST_F(SupervisorTest, LeftoverProcessesOfAnExitedChildAreKilled) {
+  add("parent", "sleep 30 &\necho $$ > " + path("parent.pid").string());
+  add("waiter", wait_for("parent.pid") + "\nsleep 0.1");
+  EXPECT_EQ(run(), 0);
+  expect_gone(read_pid("parent.pid"));  // the backgrounded sleep went with it
+}
+
+}  // namespace
+}  // namespace daf::launch

@@ -1,0 +1,241 @@
+#include "launch_file.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "daf/runtime/config.hpp"
+#include "daf/runtime/errors.hpp"
+
+namespace daf::launch {
+
+namespace fs = std::filesystem;
+using runtime::Config;
+using runtime::ConfigError;
+
+namespace {
+
+bool is_executable_file(const fs::path& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(p.c_str(), X_OK) == 0;
+}
+
+fs::path absolute_normal(const fs::path& p) { return fs::absolute(p).lexically_normal(); }
+
+std::vector<std::string> path_dirs() {
+  const char* env = std::getenv("PATH");
+  std::stringstream ss(env ? env : "/usr/local/bin:/usr/bin:/bin");
+  std::vector<std::string> dirs;
+  // An empty PATH entry means the current directory, as for execvp.
+  for (std::string dir; std::getline(ss, dir, ':');) dirs.push_back(dir.empty() ? "." : dir);
+  return dirs;
+}
+
+bool valid_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') return false;
+  return true;
+}
+
+bool valid_env_name(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (const char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  return true;
+}
+
+// A path is relative to the launch file's directory; a bare name is searched.
+std::string resolve_executable(const Config& c, const std::string& exe, const fs::path& base,
+                               const std::vector<std::string>& search_dirs) {
+  if (exe.empty()) c.fail("executable", "must not be empty");
+  if (exe.find('/') != std::string::npos) {
+    const fs::path p = absolute_normal(fs::path(exe).is_absolute() ? fs::path(exe) : base / exe);
+    if (!fs::exists(p)) c.fail("executable", "'" + p.string() + "' does not exist");
+    if (!is_executable_file(p)) c.fail("executable", "'" + p.string() + "' is not an executable file");
+    return p.string();
+  }
+  for (const auto& dirs : {search_dirs, path_dirs()})
+    for (const auto& dir : dirs)
+      if (is_executable_file(fs::path(dir) / exe)) return absolute_normal(fs::path(dir) / exe).string();
+  std::string where;
+  for (const auto& dir : search_dirs) where += (where.empty() ? "" : ", ") + dir;
+  c.fail("executable", "'" + exe + "' not found in " + (where.empty() ? "" : where + " or ") + "PATH");
+}
+
+// Would this text, unquoted, read back as something other than a string?
+bool plain_reads_typed(const std::string& text) {
+  try {
+    const YAML::Node n = YAML::Load(text);
+    if (!n || n.IsNull()) return true;
+    if (!n.IsScalar()) return false;  // the emitter quotes these itself
+    bool b = false;
+    double d = 0;
+    return YAML::convert<bool>::decode(n, b) || YAML::convert<double>::decode(n, d);
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+// Flow text that reads back as the same value, keeping quoted numbers strings.
+void emit_flow(YAML::Emitter& out, const YAML::Node& n) {
+  if (n.IsSequence()) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const auto& e : n) emit_flow(out, e);
+    out << YAML::EndSeq;
+  } else if (n.IsMap()) {
+    out << YAML::Flow << YAML::BeginMap;
+    for (const auto& kv : n) {
+      out << YAML::Key;
+      emit_flow(out, kv.first);
+      out << YAML::Value;
+      emit_flow(out, kv.second);
+    }
+    out << YAML::EndMap;
+  } else if (n.IsScalar()) {
+    if (n.Tag() == "!" && plain_reads_typed(n.Scalar()))
+      out << YAML::DoubleQuoted << n.Scalar();
+    else
+      out << n.Scalar();
+  } else {
+    out << YAML::Null;
+  }
+}
+
+std::string flow_text(const YAML::Node& n) {
+  YAML::Emitter out;
+  emit_flow(out, n);
+  return out.c_str();
+}
+
+// Nested maps become dotted keys, so {qos: {depth: 4}} is --set qos.depth=4.
+void flatten(const YAML::Node& node, const std::string& prefix, KeyValues& out) {
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.as<std::string>();
+    if (kv.second.IsMap() && kv.second.size() > 0)
+      flatten(kv.second, key + ".", out);
+    else
+      out.emplace_back(key, flow_text(kv.second));
+  }
+}
+
+Config map_or_empty(const Config& c, const std::string& key) {
+  const Config m = c.child_or_empty(key);
+  if (!m.is_map()) c.fail(key, "expected a map");
+  return m;
+}
+
+KeyValues string_map(const Config& c, const std::string& key) {
+  const Config m = map_or_empty(c, key);
+  KeyValues out;
+  for (const auto& k : m.keys()) out.emplace_back(k, m.get<std::string>(k));
+  return out;
+}
+
+RestartPolicy parse_restart(const Config& c) {
+  const auto s = c.get_or<std::string>("restart", "never");
+  if (s == "never") return RestartPolicy::Never;
+  if (s == "on-failure") return RestartPolicy::OnFailure;
+  c.fail("restart", "expected one of never, on-failure, got '" + s + "'");
+}
+
+double non_negative(const Config& c, const std::string& key, double fallback) {
+  const double v = c.get_or<double>(key, fallback);
+  if (!std::isfinite(v) || v < 0) c.fail(key, "expected a non-negative number of seconds");
+  return v;
+}
+
+ComponentSpec parse_component(const Config& c, const fs::path& base, const std::vector<std::string>& search_dirs) {
+  c.require_only({"name", "executable", "config", "params", "remap", "args", "env", "restart", "max_restarts",
+                  "backoff", "required", "shutdown_on_exit", "host"});
+  ComponentSpec s;
+  s.name = c.get<std::string>("name");
+  if (!valid_name(s.name)) c.fail("name", "'" + s.name + "' must match [A-Za-z0-9_-]+");
+  s.executable = resolve_executable(c, c.get<std::string>("executable"), base, search_dirs);
+  if (c.has("config")) {
+    const fs::path p = absolute_normal(base / c.get<std::string>("config"));
+    if (!fs::is_regular_file(p)) c.fail("config", "file '" + p.string() + "' does not exist");
+    s.config_file = p.string();
+  }
+  flatten(map_or_empty(c, "params").node(), "", s.params);
+  s.remap = string_map(c, "remap");
+  s.env = string_map(c, "env");
+  for (const auto& [k, v] : s.env)
+    if (!valid_env_name(k)) c.fail("env." + k, "not a valid environment variable name");
+  s.args = c.get_or<std::vector<std::string>>("args", {});
+  s.restart = parse_restart(c);
+  s.max_restarts = c.get_or<int>("max_restarts", s.max_restarts);
+  if (s.max_restarts < 0) c.fail("max_restarts", "expected a non-negative integer");
+  s.backoff_s = non_negative(c, "backoff", s.backoff_s);
+  s.required = c.get_or<bool>("required", s.required);
+  s.shutdown_on_exit = c.get_or<bool>("shutdown_on_exit", s.shutdown_on_exit);
+  s.host = c.get_or<std::string>("host", "");
+  return s;
+}
+
+// The file wins over DAF_DOMAIN_ID, which wins over 0.
+int parse_domain_id(const Config& root) {
+  if (root.has("domain_id")) {
+    const int id = root.get<int>("domain_id");
+    if (id < 0 || id > kMaxDomainId)
+      root.fail("domain_id", "expected an integer 0.." + std::to_string(kMaxDomainId) + ", got '" +
+                                 std::to_string(id) + "'");
+    return id;
+  }
+  const char* env = std::getenv("DAF_DOMAIN_ID");
+  if (!env || !*env) return 0;
+  char* end = nullptr;
+  const long id = std::strtol(env, &end, 10);
+  if (*end != '\0' || id < 0 || id > kMaxDomainId)
+    root.fail("domain_id (from DAF_DOMAIN_ID)",
+              "expected an integer 0.." + std::to_string(kMaxDomainId) + ", got '" + env + "'");
+  return static_cast<int>(id);
+}
+
+}  // namespace
+
+LaunchSpec load_launch_file(const std::string& file, const std::vector<std::string>& search_dirs) {
+  const Config root = Config::load_file(file);
+  root.require_only({"domain_id", "topic_prefix", "transport", "stop_timeout", "components"});
+  LaunchSpec spec;
+  spec.file = file;
+  spec.domain_id = parse_domain_id(root);
+  spec.topic_prefix = root.get_or<std::string>("topic_prefix", "");
+  spec.transport = root.get_or<std::string>("transport", spec.transport);
+  if (spec.transport != "loopback" && spec.transport != "lan")
+    root.fail("transport", "expected one of loopback, lan, got '" + spec.transport + "'");
+  spec.stop_timeout_s = non_negative(root, "stop_timeout", spec.stop_timeout_s);
+
+  const Config list = root.child("components");
+  if (!list.is_sequence()) root.fail("components", "expected a list of components");
+  const auto elements = list.elements();
+  if (elements.empty()) root.fail("components", "expected at least one component");
+
+  const fs::path base = absolute_normal(file).parent_path();
+  std::map<std::string, std::size_t> seen;  // name -> index, for the duplicate message
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    ComponentSpec c = parse_component(elements[i], base, search_dirs);
+    const auto [it, fresh] = seen.emplace(c.name, i);
+    if (!fresh)
+      elements[i].fail("name", "duplicate name '" + c.name + "' (also components[" + std::to_string(it->second) + "])");
+    spec.components.push_back(std::move(c));
+  }
+  return spec;
+}
+
+std::vector<std::string> command_line(const ComponentSpec& c) {
+  std::vector<std::string> argv{c.executable, "--name", c.name};
+  if (!c.config_file.empty()) argv.insert(argv.end(), {"--config", c.config_file});
+  for (const auto& [k, v] : c.params) argv.insert(argv.end(), {"--set", k + "=" + v});
+  for (const auto& [role, topic] : c.remap) argv.insert(argv.end(), {"--remap", role + "=" + topic});
+  argv.insert(argv.end(), c.args.begin(), c.args.end());
+  return argv;
+}
+
+}  // namespace daf::launch

@@ -1,0 +1,49 @@
+#pragma once
+// The launch file: which components `dafctl launch` starts, with what
+// configuration, and how it supervises them. Loading validates everything up
+// front (names, paths, policies) so a bad file fails before any process starts.
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace daf::launch {
+
+enum class RestartPolicy { Never, OnFailure };
+
+using KeyValues = std::vector<std::pair<std::string, std::string>>;
+
+struct ComponentSpec {
+  std::string name;
+  std::string executable;   // resolved absolute path
+  std::string config_file;  // absolute, or empty
+  std::string host;         // kept for a later distributed launch; unused now
+  KeyValues params;         // flattened dotted keys -> YAML flow text
+  KeyValues remap;          // role -> topic
+  KeyValues env;            // extra environment
+  std::vector<std::string> args;
+  RestartPolicy restart = RestartPolicy::Never;
+  int max_restarts = 3;
+  double backoff_s = 0.5;
+  bool required = true;
+  bool shutdown_on_exit = false;
+};
+
+struct LaunchSpec {
+  std::string file;  // as given, for messages
+  int domain_id = 0;
+  std::string topic_prefix;
+  std::string transport = "loopback";
+  double stop_timeout_s = 5.0;
+  std::vector<ComponentSpec> components;
+};
+
+inline constexpr int kMaxDomainId = 232;
+
+// Loads and validates `file`. Bare executable names are looked up in
+// `search_dirs`, then PATH. Throws daf::runtime::ConfigError naming file and key.
+LaunchSpec load_launch_file(const std::string& file, const std::vector<std::string>& search_dirs);
+
+// argv of a component: exe --name N [--config F] [--set k=v]... [--remap r=t]... args...
+std::vector<std::string> command_line(const ComponentSpec& component);
+
+}  // namespace daf::launch
