@@ -53,11 +53,13 @@ class ProbeSource : public Component {
     const auto period = rate > 0 ? std::chrono::nanoseconds(static_cast<long>(1e9 / rate)) : std::chrono::nanoseconds(0);
     auto next = std::chrono::steady_clock::now();
     const unsigned total = std::max({n_frames, n_poses, n_audio});
-    // Interleave the kinds so every stream is in flight at once.
-    for (unsigned i = 0; i < total && !shutdown_requested(); ++i) {
-      if (i < n_audio) send(*audio_, daf::probe::make_audio(i, audio_frames));
-      if (i < n_frames) send(*frames_, daf::probe::make_frame(i, w, h));
-      if (i < n_poses) send(*poses_, daf::probe::make_pose(i));
+    // Spread every kind evenly over the run so all streams are in flight at
+    // once and finish together; rate_hz paces the most numerous kind.
+    unsigned sent_frames = 0, sent_poses = 0, sent_audio = 0;
+    for (unsigned i = 1; i <= total && !shutdown_requested(); ++i) {
+      for (; sent_audio < std::uint64_t{n_audio} * i / total; ++sent_audio) send(*audio_, daf::probe::make_audio(sent_audio, audio_frames));
+      for (; sent_frames < std::uint64_t{n_frames} * i / total; ++sent_frames) send(*frames_, daf::probe::make_frame(sent_frames, w, h));
+      for (; sent_poses < std::uint64_t{n_poses} * i / total; ++sent_poses) send(*poses_, daf::probe::make_pose(sent_poses));
       if (period.count() > 0) {
         next += period;
         std::this_thread::sleep_until(next);

@@ -4,10 +4,11 @@ add_library(daf_runtime
   src/node.cpp
   src/endpoint.cpp
   src/message_validation.cpp
-  src/component.cpp)
+  src/component.cpp
+  src/message_json.cpp)
 target_include_directories(daf_runtime PUBLIC include)
 target_link_libraries(daf_runtime
-  PUBLIC daf_msgs fastrtps yaml-cpp spdlog::spdlog Threads::Threads
+  PUBLIC daf_msgs fastrtps yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CLI11::CLI11 daf_warnings)
 target_compile_definitions(daf_runtime PRIVATE
   DAF_DEFAULT_QOS_FILE="${DAF_SOURCE_DIR}/config/qos/daf_qos.xml")

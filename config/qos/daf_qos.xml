@@ -91,6 +91,11 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>
+        <!-- Fast heartbeats while samples are unacknowledged: the Publisher's
+             flow control waits for acknowledgments, which answer heartbeats. -->
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="stream_reader">
       <topic>
@@ -140,6 +145,11 @@
         </reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <times>
+        <!-- Fast heartbeats while samples are unacknowledged: the Publisher's
+             flow control waits for acknowledgments, which answer heartbeats. -->
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="command_reader">
       <topic>

@@ -278,6 +278,8 @@ TEST_F(LaunchFileTest, OtherBadValues) {
   EXPECT_THAT(error("components: [{name: a, executable: sh, required: maybe}]"),
               HasSubstr(f() + ": components[0].required: expected a boolean"));
   EXPECT_THAT(error("components: [a, b]"), HasSubstr(f() + ": components[0]: expected a map"));
+  EXPECT_THAT(error("components: [{name: a, executable: sh, params: {qos: {? [1] : x}}}]"),
+              HasSubstr(f() + ": components[0].params.qos.?: keys must be plain scalars"));
 }
 
 TEST_F(LaunchFileTest, ErrorsAreOneLine) {

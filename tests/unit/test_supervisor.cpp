@@ -55,18 +55,25 @@ class SupervisorTest : public ::testing::Test {
 
   // Runs the supervisor to the end; returns its exit code, fills out_ and seconds_.
   int run() {
+    const auto fds_before = open_fds();
     const std::string log = path("out.log").string();
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     EXPECT_GE(fd, 0);
-    SupervisorOptions options;
-    options.shm_clean_command = "";
+    SupervisorOptions options = options_;
     options.output_fd = fd;
     const auto start = std::chrono::steady_clock::now();
     const int code = Supervisor(spec_, options).run();
     seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     close(fd);
     out_ = read(log);
+    EXPECT_EQ(open_fds(), fds_before) << "the supervisor leaked file descriptors";
     return code;
+  }
+
+  static std::size_t open_fds() {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
+    return n;
   }
 
   static std::string read(const fs::path& p) {
@@ -119,6 +126,11 @@ class SupervisorTest : public ::testing::Test {
 
   fs::path dir_;
   LaunchSpec spec_;
+  SupervisorOptions options_ = [] {
+    SupervisorOptions o;
+    o.shm_clean_command = "";  // never touch the machine's real shared memory
+    return o;
+  }();
   std::string out_;
   double seconds_ = 0;
 };
@@ -274,6 +286,32 @@ TEST_F(SupervisorTest, LeftoverProcessesOfAnExitedChildAreKilled) {
   add("waiter", wait_for("parent.pid") + "\nsleep 0.1");
   EXPECT_EQ(run(), 0);
   expect_gone(read_pid("parent.pid"));  // the backgrounded sleep went with it
+}
+
+TEST_F(SupervisorTest, ColorsPrefixesOnRequest) {
+  options_.color = true;
+  add("talker", "echo hello");
+  EXPECT_EQ(run(), 0);
+  EXPECT_THAT(out_, HasSubstr("[talker]\033[0m hello\n"));
+  EXPECT_THAT(out_, HasSubstr("[launch]\033[0m talker exited with code 0\n"));
+}
+
+TEST_F(SupervisorTest, RunsCleanCommandAfterChildrenEnded) {
+  const fs::path cleaner = path("cleaner");
+  std::ofstream(cleaner) << "#!/bin/sh\n[ -e " << path("child.done").string() << " ] && echo \"$1\" > "
+                         << path("cleaned").string() << "\necho noise\n";
+  fs::permissions(cleaner, fs::perms::owner_all);
+  options_.shm_clean_command = cleaner.string() + " shm-arg";
+  add("child", "sleep 0.1; touch " + path("child.done").string());
+  EXPECT_EQ(run(), 0);
+  EXPECT_EQ(read(path("cleaned")), "shm-arg\n");
+  EXPECT_THAT(out_, Not(HasSubstr("noise")));  // its output is dropped
+}
+
+TEST_F(SupervisorTest, MissingCleanProgramIsSkipped) {
+  options_.shm_clean_command = "daf_no_such_cleaner shm clean";
+  add("child", "exit 0");
+  EXPECT_EQ(run(), 0);
 }
 
 }  // namespace

@@ -1,6 +1,11 @@
-# The launcher library (no DDS) and the dafctl command-line tool.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/supervisor.cpp)
+# The launcher library (no DDS), the topic tools, and the dafctl executable.
 add_library(daf_launch launch_file.cpp supervisor.cpp)
 target_include_directories(daf_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_launch PUBLIC daf_runtime PRIVATE daf_warnings)
-endif()
+
+add_library(daf_topic_tools topic_tools.cpp)
+target_include_directories(daf_topic_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_topic_tools PUBLIC daf_runtime PRIVATE daf_warnings)
+
+add_executable(dafctl main.cpp)
+target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_runtime CLI11::CLI11 daf_warnings)

@@ -115,11 +115,12 @@ std::string flow_text(const YAML::Node& n) {
 }
 
 // Nested maps become dotted keys, so {qos: {depth: 4}} is --set qos.depth=4.
-void flatten(const YAML::Node& node, const std::string& prefix, KeyValues& out) {
+void flatten(const Config& params, const YAML::Node& node, const std::string& prefix, KeyValues& out) {
   for (const auto& kv : node) {
-    const std::string key = prefix + kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) params.fail(prefix + "?", "keys must be plain scalars");
+    const std::string key = prefix + kv.first.Scalar();
     if (kv.second.IsMap() && kv.second.size() > 0)
-      flatten(kv.second, key + ".", out);
+      flatten(params, kv.second, key + ".", out);
     else
       out.emplace_back(key, flow_text(kv.second));
   }
@@ -163,7 +164,8 @@ ComponentSpec parse_component(const Config& c, const fs::path& base, const std::
     if (!fs::is_regular_file(p)) c.fail("config", "file '" + p.string() + "' does not exist");
     s.config_file = p.string();
   }
-  flatten(map_or_empty(c, "params").node(), "", s.params);
+  const Config params = map_or_empty(c, "params");
+  flatten(params, params.node(), "", s.params);
   s.remap = string_map(c, "remap");
   s.env = string_map(c, "env");
   for (const auto& [k, v] : s.env)

@@ -46,7 +46,11 @@ class SignalGuard {
     ignore.sa_handler = SIG_IGN;
     deflt.sa_handler = SIG_DFL;
     sigaction(SIGPIPE, &ignore, &old_pipe_);  // a closed output must not kill us
-    sigaction(SIGCHLD, &deflt, &old_chld_);   // SIG_IGN would auto-reap and hide exit codes
+    // An ignored signal is discarded, not queued: SIG_IGN (e.g. inherited by a
+    // background job) would hide a stop request, and for SIGCHLD auto-reap children.
+    sigaction(SIGCHLD, &deflt, &old_chld_);
+    sigaction(SIGINT, &deflt, &old_int_);
+    sigaction(SIGTERM, &deflt, &old_term_);
     fd_ = signalfd(-1, &set_, SFD_CLOEXEC | SFD_NONBLOCK);
     if (fd_ < 0) {
       const int e = errno;
@@ -79,11 +83,13 @@ class SignalGuard {
   void restore() {
     sigaction(SIGPIPE, &old_pipe_, nullptr);
     sigaction(SIGCHLD, &old_chld_, nullptr);
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
     pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
   }
   sigset_t set_{};
   sigset_t old_mask_{};
-  struct sigaction old_pipe_ {}, old_chld_ {};
+  struct sigaction old_pipe_ {}, old_chld_ {}, old_int_ {}, old_term_ {};
   int fd_ = -1;
 };
 

@@ -70,7 +70,8 @@ void load_qos_file(const std::string& file) {
   loaded.insert(file);
 }
 
-Node::Node(NodeOptions options) : options_(std::move(options)) {
+Node::Node(NodeOptions options, eprosima::fastdds::dds::DomainParticipantListener* listener)
+    : options_(std::move(options)) {
   options_.validate();
   load_qos_file(options_.qos_file.empty() ? default_qos_file() : options_.qos_file);
   auto* factory = DomainParticipantFactory::get_instance();
@@ -79,7 +80,8 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw ConfigError("QoS file has no participant profile '" + profile + "'");
   qos.name(options_.name);
-  participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(options_.domain_id), qos);
+  participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(options_.domain_id), qos,
+                                            listener, eprosima::fastdds::dds::StatusMask::none());
   if (!participant_)
     throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(options_.domain_id));
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);

@@ -40,7 +40,8 @@ void load_qos_file(const std::string& file);
 
 class Node {
  public:
-  explicit Node(NodeOptions options);
+  // `listener` (optional, not owned) sees discovery events, for tools.
+  explicit Node(NodeOptions options, eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;

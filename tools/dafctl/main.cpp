@@ -1,0 +1,116 @@
+// dafctl: the one command-line tool of the stack (see docs/dafctl.md).
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <climits>
+#include <iostream>
+
+#include "daf/runtime/errors.hpp"
+#include "daf/runtime/node.hpp"
+#include "launch_file.hpp"
+#include "supervisor.hpp"
+#include "topic_tools.hpp"
+
+namespace {
+
+using namespace daf;
+
+// Directory of this executable: component binaries are built beside it.
+std::string own_directory() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) return ".";
+  std::string path(buf, static_cast<std::size_t>(n));
+  return path.substr(0, path.find_last_of('/'));
+}
+
+struct Globals {
+  std::string domain, prefix, transport;
+  // Command-line values win over the environment, as for every component.
+  runtime::NodeOptions node_options() const {
+    if (!domain.empty()) setenv("DAF_DOMAIN_ID", domain.c_str(), 1);
+    if (!prefix.empty()) setenv("DAF_TOPIC_PREFIX", prefix.c_str(), 1);
+    if (!transport.empty()) setenv("DAF_TRANSPORT", transport.c_str(), 1);
+    return runtime::NodeOptions::from_environment("dafctl");
+  }
+};
+
+void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
+  auto* cmd = app.add_subcommand("launch", "Start and supervise the components of a launch file");
+  static std::string file;
+  static bool no_shm_clean = false;
+  cmd->add_option("file", file, "launch file (YAML, see config/launch/)")->required();
+  cmd->add_flag("--no-shm-clean", no_shm_clean, "do not run 'fastdds shm clean' after the stack stops");
+  cmd->footer(
+      "Each component runs as its own process with its parameters and remaps; its output is\n"
+      "prefixed with its name. SIGINT/SIGTERM stop the stack. The exit code is non-zero when a\n"
+      "required component fails for good. --domain/--prefix/--transport override the file.");
+  cmd->callback([&g, &action] {
+    action = [&g] {
+      auto spec = launch::load_launch_file(file, {own_directory()});
+      if (!g.domain.empty()) spec.domain_id = g.node_options().domain_id;
+      if (!g.prefix.empty()) spec.topic_prefix = g.prefix;
+      if (!g.transport.empty()) spec.transport = g.transport;
+      launch::SupervisorOptions options;
+      if (no_shm_clean) options.shm_clean_command.clear();
+      options.color = isatty(STDOUT_FILENO);
+      return launch::Supervisor(std::move(spec), options).run();
+    };
+  });
+}
+
+void add_topic(CLI::App& app, Globals& g, std::function<int()>& action) {
+  auto* topic = app.add_subcommand("topic", "Look at live topics");
+  topic->require_subcommand(1);
+
+  static double wait_s = 2.0;
+  auto* list = topic->add_subcommand("list", "List the topics seen on the domain: name, type, writers, readers");
+  list->add_option("--wait", wait_s, "seconds of discovery before printing")->capture_default_str();
+  list->callback([&] { action = [&] { return dafctl::topic_list(g.node_options(), wait_s, std::cout); }; });
+
+  static std::string echo_name;
+  static dafctl::EchoOptions echo;
+  auto* e = topic->add_subcommand("echo", "Print the messages of a topic (YAML, or JSON lines with --json)");
+  e->add_option("name", echo_name, "topic name, prefix included (as topic list shows it)")->required();
+  e->add_flag("--json", echo.json, "one JSON object per line");
+  e->add_flag("--full", echo.full, "print every array element instead of a summary");
+  e->add_option("--count", echo.count, "exit after this many messages");
+  e->add_option("--timeout", echo.timeout_s, "exit after this many seconds");
+  e->callback([&] { action = [&] { return dafctl::topic_echo(g.node_options(), echo_name, echo, std::cout); }; });
+
+  static std::string hz_name;
+  static double window_s = 1.0, hz_timeout = 0;
+  auto* hz = topic->add_subcommand("hz", "Print the message rate of a topic");
+  hz->add_option("name", hz_name, "topic name, prefix included")->required();
+  hz->add_option("--window", window_s, "seconds per report")->capture_default_str();
+  hz->add_option("--timeout", hz_timeout, "exit after this many seconds");
+  hz->callback([&] { action = [&] { return dafctl::topic_hz(g.node_options(), hz_name, window_s, hz_timeout, std::cout); }; });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dafctl: run and inspect the DAF stack (Disentangled Acoustic Fields, ROS-free, on Fast DDS)"};
+  app.require_subcommand(1);
+  Globals g;
+  app.add_option("--domain", g.domain, "DDS domain id 0..232 (default $DAF_DOMAIN_ID or 0)");
+  app.add_option("--prefix", g.prefix, "topic prefix (default $DAF_TOPIC_PREFIX)");
+  app.add_option("--transport", g.transport, "loopback | lan (default $DAF_TRANSPORT or loopback)");
+  std::function<int()> action;
+  add_launch(app, g, action);
+  add_topic(app, g, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action ? action() : 0;
+  } catch (const runtime::ConfigError& e) {
+    std::cerr << "dafctl: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dafctl: " << e.what() << "\n";
+    return 1;
+  }
+}
