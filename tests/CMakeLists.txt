@@ -7,6 +7,23 @@ function(daf_unit_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 endfunction()
 
+set(DAF_TEST_LIBS daf_runtime)
+daf_unit_test(test_config unit/test_config.cpp)
+daf_unit_test(test_pubsub unit/test_pubsub.cpp)
+target_include_directories(test_pubsub PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+daf_unit_test(test_message_validation unit/test_message_validation.cpp)
+
 set(DAF_TEST_LIBS daf_launch)
 daf_unit_test(test_launch_file unit/test_launch_file.cpp)
 daf_unit_test(test_supervisor unit/test_supervisor.cpp)
+
+add_library(daf_test_support support/process.cpp)
+target_include_directories(daf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_test_support PUBLIC daf_runtime GTest::gtest PRIVATE daf_warnings)
+
+# Multi-process tests: they start the built component processes.
+add_executable(test_launch_pipeline integration/test_launch_pipeline.cpp)
+target_link_libraries(test_launch_pipeline PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
+target_compile_definitions(test_launch_pipeline PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(test_launch_pipeline dafctl daf_probe_source daf_probe_relay daf_probe_sink)
+gtest_discover_tests(test_launch_pipeline PROPERTIES LABELS integration TIMEOUT 400 DISCOVERY_TIMEOUT 30)

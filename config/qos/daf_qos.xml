@@ -8,8 +8,10 @@
                  daf_lan      (UDP on every interface + shared memory)
   Endpoints (use the name without _writer/_reader in code):
     stream   sensor streams (frames, poses, maps): reliable, volatile,
-             KEEP_ALL with a bounded history, so a slow reader applies
-             back-pressure instead of losing data
+             KEEP_ALL; the writer keeps at most 16 samples unacknowledged
+             (the Publisher waits for acknowledgments, see publisher.hpp) and
+             a reader buffers up to 64 untaken samples, so a slow reader
+             applies back-pressure instead of losing data
     latched  state a late joiner must get (episode start, audio, health):
              reliable, transient-local, last sample kept
     command  commands and events (actions, episode status): reliable,
@@ -101,7 +103,7 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>16</max_samples>
+          <max_samples>64</max_samples>
           <allocated_samples>4</allocated_samples>
         </resourceLimitsQos>
       </topic>

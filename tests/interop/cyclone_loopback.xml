@@ -1,0 +1,34 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Cyclone DDS 0.10 configuration of the interop peer (tests/interop), the
+  counterpart of the daf_loopback participant profile of config/qos/daf_qos.xml:
+  UDP on 127.0.0.1 only, no multicast (lo has none), unicast discovery.
+
+  Ports are the RTPS defaults on both sides, so they meet without configuration:
+    discovery (metatraffic) unicast  7400 + 250*domain + 10 + 2*index
+    user data unicast                7400 + 250*domain + 11 + 2*index
+  Cyclone takes the first free participant index (ParticipantIndex auto) and
+  sends SPDP to the discovery port of every index 0..MaxAutoParticipantIndex of
+  the peer; Fast DDS sends to indexes 0..39 (maxInitialPeersRange 40) and moves
+  its own index on (+2 per try) when the port is taken, so both find each other.
+
+  Set with CYCLONEDDS_URI=file://<this file>. For discovery traces append e.g.
+    ,<Tracing><Category>discovery</Category><OutputFile>cdds.log</OutputFile></Tracing>
+-->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <NetworkInterface address="127.0.0.1" />
+      </Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>39</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="127.0.0.1" />
+      </Peers>
+    </Discovery>
+  </Domain>
+</CycloneDDS>

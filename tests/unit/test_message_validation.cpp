@@ -1,0 +1,117 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "daf/runtime/message_json.hpp"
+#include "daf/runtime/message_validation.hpp"
+
+namespace {
+
+using daf::runtime::validate_message;
+
+daf_msgs::RgbdFrame frame(unsigned w, unsigned h) {
+  daf_msgs::RgbdFrame f;
+  f.width(w);
+  f.height(h);
+  f.intrinsics().fx(100);
+  f.intrinsics().fy(100);
+  f.camera_pose().qw(1);
+  f.rgb().resize(3 * w * h);
+  f.depth().assign(w * h, 1.5f);
+  return f;
+}
+
+TEST(Validation, RgbdFrameSizesMustAgreeWithBuffers) {
+  auto f = frame(4, 3);
+  EXPECT_EQ(validate_message(f), "");
+  f.depth().pop_back();
+  EXPECT_EQ(validate_message(f), "depth has 11 elements, expected 12");
+  f = frame(4, 3);
+  f.rgb().resize(5);
+  EXPECT_EQ(validate_message(f), "rgb has 5 elements, expected 36");
+  f = frame(4, 3);
+  f.category().resize(2);
+  EXPECT_EQ(validate_message(f), "category has 2 elements, expected 12");
+  f = frame(4, 3);
+  f.depth()[3] = -1.0f;
+  EXPECT_EQ(validate_message(f), "depth contains NaN, infinite or negative values");
+  f.depth()[3] = std::nanf("");
+  EXPECT_EQ(validate_message(f), "depth contains NaN, infinite or negative values");
+  f = frame(0, 3);
+  EXPECT_EQ(validate_message(f), "image size 0 x 3 is out of range");
+  f = frame(4, 3);
+  f.camera_pose().qw(2);
+  EXPECT_EQ(validate_message(f), "camera_pose quaternion is not unit length");
+}
+
+TEST(Validation, AudioChannelsAndSamples) {
+  daf_msgs::BinauralAudio a;
+  a.sample_rate(44100);
+  a.channels(2);
+  a.samples().assign(10, 0.1f);
+  EXPECT_EQ(validate_message(a), "");
+  a.samples().push_back(0.f);
+  EXPECT_EQ(validate_message(a), "samples has 11 values, not a multiple of 2 channels");
+  a.samples().pop_back();
+  a.samples()[0] = INFINITY;
+  EXPECT_EQ(validate_message(a), "samples contain NaN or infinity");
+  a.channels(0);
+  EXPECT_EQ(validate_message(a), "channels 0 is out of range (1..16)");
+  a.channels(2);
+  a.sample_rate(0);
+  EXPECT_EQ(validate_message(a), "sample_rate 0 is out of range (1..384000)");
+}
+
+TEST(Validation, GridsAndEnums) {
+  daf_msgs::OccupancyGrid g;
+  g.info().resolution(0.1);
+  g.info().width(3);
+  g.info().height(2);
+  g.cells().assign(6, 255);
+  g.confidence().assign(6, 0.f);
+  EXPECT_EQ(validate_message(g), "");
+  g.cells()[2] = 7;
+  EXPECT_EQ(validate_message(g), "cells hold a value other than 0, 100 or 255");
+  g.cells().resize(5);
+  EXPECT_EQ(validate_message(g), "cells has 5 elements, expected 6");
+  g.info().resolution(-1);
+  EXPECT_EQ(validate_message(g), "info.resolution must be a positive number");
+  g.info().resolution(0.1);
+  g.info().width(100000);
+  EXPECT_EQ(validate_message(g), "info grid 100000 x 2 exceeds 4096");
+
+  daf_msgs::AgentAction act;
+  act.action(daf_msgs::FOUND);
+  EXPECT_EQ(validate_message(act), "");
+  act.action(static_cast<daf_msgs::ActionType>(9));
+  EXPECT_EQ(validate_message(act), "action 9 is not a known action");
+
+  daf_msgs::SoundInference s;
+  EXPECT_EQ(validate_message(s), "");
+  s.category_prob()[3] = 1.5f;
+  EXPECT_EQ(validate_message(s), "category_prob holds a value outside [0, 1]");
+  s.category_prob()[3] = 0.5f;
+  s.latent_mean().resize(8);
+  EXPECT_EQ(validate_message(s), "latent_std has 0 elements, expected 8");
+}
+
+TEST(MessageJson, SummarisesLongArraysAndNamesEnums) {
+  auto f = frame(4, 3);
+  f.header().seq(7);
+  const auto j = daf::runtime::to_json(f);
+  EXPECT_EQ(j["header"]["seq"], 7);
+  EXPECT_EQ(j["depth"]["size"], 12);
+  EXPECT_EQ(j["depth"]["head"].size(), 8u);
+  EXPECT_FLOAT_EQ(j["depth"]["max"].get<float>(), 1.5f);
+  const auto full = daf::runtime::to_json(f, {true, 8});
+  EXPECT_EQ(full["depth"].size(), 12u);
+  daf_msgs::AgentAction a;
+  a.action(daf_msgs::TURN_LEFT);
+  a.step(3);
+  EXPECT_EQ(daf::runtime::to_json(a)["action"], "turn_left");
+  const auto yaml = daf::runtime::to_yaml(daf::runtime::to_json(a));
+  EXPECT_NE(yaml.find("action: turn_left"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("step: 3"), std::string::npos) << yaml;
+}
+
+}  // namespace

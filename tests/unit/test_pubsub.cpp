@@ -1,0 +1,164 @@
+// The runtime's Publisher/Subscriber between two Nodes of this process
+// (separate DomainParticipants: the same discovery and transports as between
+// processes, shared memory included).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "daf/runtime/errors.hpp"
+#include "daf/runtime/node.hpp"
+#include "support/test_domain.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using daf::runtime::Node;
+using daf::runtime::NodeOptions;
+
+daf_msgs::Pose2D pose(std::uint32_t seq, double x) {
+  daf_msgs::Pose2D p;
+  p.header().seq(seq);
+  p.x(x);
+  p.y(-x);
+  p.yaw(0.5);
+  return p;
+}
+
+TEST(PubSub, TypedRoundTripInOrder) {
+  const auto o = daf::test::isolated_options();
+  Node a(o), b(o);
+  auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "stream");
+  auto sub = b.make_subscriber<daf_msgs::Pose2D>("poses", "stream");
+  ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(sub->wait_for_publishers(1, 10s));
+  // The stream profile applies back-pressure (the reader keeps 16 untaken
+  // samples), so publish from another thread while this one takes.
+  std::atomic<int> failed{0};
+  std::thread writer([&] {
+    for (std::uint32_t i = 0; i < 200; ++i) failed += pub->publish(pose(i, i * 0.5)) ? 0 : 1;
+  });
+  for (std::uint32_t i = 0; i < 200; ++i) {
+    auto m = sub->take(5s);
+    ASSERT_TRUE(m.has_value()) << "message " << i << " missing";
+    EXPECT_EQ(m->header().seq(), i);
+    EXPECT_DOUBLE_EQ(m->x(), i * 0.5);
+    EXPECT_DOUBLE_EQ(m->y(), -(i * 0.5));
+  }
+  writer.join();
+  EXPECT_EQ(failed, 0);
+  EXPECT_FALSE(sub->take(50ms).has_value());
+  EXPECT_EQ(sub->topic_name(), o.topic_prefix + "poses");
+}
+
+TEST(PubSub, CallbackRunsOnItsOwnThreadForEveryMessage) {
+  const auto o = daf::test::isolated_options();
+  Node a(o), b(o);
+  auto pub = a.make_publisher<daf_msgs::BinauralAudio>("audio", "stream");
+  auto sub = b.make_subscriber<daf_msgs::BinauralAudio>("audio", "stream");
+  std::mutex m;
+  std::vector<std::uint32_t> seen;
+  sub->on_message([&](const daf_msgs::BinauralAudio& a2) {
+    std::lock_guard<std::mutex> lock(m);
+    seen.push_back(a2.header().seq());
+  });
+  ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
+  daf_msgs::BinauralAudio clip;
+  clip.sample_rate(44100);
+  clip.channels(2);
+  clip.samples().assign(2 * 44100, 0.25f);  // 353 KB: fragmented over the transports
+  for (std::uint32_t i = 0; i < 20; ++i) {
+    clip.header().seq(i);
+    ASSERT_TRUE(pub->publish(clip));
+  }
+  ASSERT_TRUE(daf::runtime::wait_until([&] { std::lock_guard<std::mutex> l(m); return seen.size() == 20; }, 10s));
+  for (std::uint32_t i = 0; i < 20; ++i) EXPECT_EQ(seen[i], i);
+}
+
+TEST(PubSub, LatchedStateReachesALateJoiner) {
+  const auto o = daf::test::isolated_options();
+  Node a(o);
+  auto pub = a.make_publisher<daf_msgs::Pose2D>("state", "latched");
+  ASSERT_TRUE(pub->publish(pose(1, 1.0)));
+  ASSERT_TRUE(pub->publish(pose(2, 2.0)));  // only the last is kept
+  Node b(o);
+  auto sub = b.make_subscriber<daf_msgs::Pose2D>("state", "latched");
+  auto m = sub->take(10s);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->header().seq(), 2u);
+  EXPECT_FALSE(sub->take(200ms).has_value());
+}
+
+TEST(PubSub, InvalidMessagesAreDroppedAndReported) {
+  const auto o = daf::test::isolated_options();
+  Node a(o), b(o);
+  auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "stream");
+  auto sub = b.make_subscriber<daf_msgs::Pose2D>("poses", "stream");
+  std::vector<std::string> reasons;
+  sub->on_invalid([&](const std::string& r) { reasons.push_back(r); });
+  ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(pub->publish(pose(0, std::nan(""))));
+  ASSERT_TRUE(pub->publish(pose(1, 1.0)));
+  auto m = sub->take(5s);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->header().seq(), 1u);
+  ASSERT_EQ(reasons.size(), 1u);
+  EXPECT_EQ(reasons[0], "x is not finite");
+  EXPECT_EQ(sub->rejected(), 1u);
+}
+
+TEST(PubSub, PrefixesAndDomainsIsolateStacks) {
+  auto o = daf::test::isolated_options();
+  auto other_prefix = o;
+  other_prefix.topic_prefix += "other/";
+  auto other_domain = o;
+  other_domain.domain_id = o.domain_id % 232 + 1;
+  Node a(o), b(other_prefix), c(other_domain);
+  auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "stream");
+  auto sub_b = b.make_subscriber<daf_msgs::Pose2D>("poses", "stream");
+  auto sub_c = c.make_subscriber<daf_msgs::Pose2D>("poses", "stream");
+  auto abs = b.make_subscriber<daf_msgs::Pose2D>("/" + o.topic_prefix + "poses", "stream");  // absolute name
+  ASSERT_TRUE(abs->wait_for_publishers(1, 10s));
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(pub->matched(), 1);
+  ASSERT_TRUE(pub->publish(pose(5, 5.0)));
+  EXPECT_TRUE(abs->take(5s).has_value());
+  EXPECT_FALSE(sub_b->take(300ms).has_value());
+  EXPECT_FALSE(sub_c->take(10ms).has_value());
+}
+
+TEST(PubSub, TopicTypeClashIsAnError) {
+  const auto o = daf::test::isolated_options();
+  Node a(o);
+  auto p = a.make_publisher<daf_msgs::Pose2D>("x", "stream");
+  EXPECT_THROW(a.make_publisher<daf_msgs::BinauralAudio>("x", "stream"), daf::runtime::DdsError);
+}
+
+TEST(NodeOptions, DomainAndTransportAreChecked) {
+  setenv("DAF_DOMAIN_ID", "233", 1);
+  try {
+    NodeOptions::from_environment("n");
+    FAIL() << "no error for domain 233";
+  } catch (const daf::runtime::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "DAF_DOMAIN_ID: domain id '233' is not an integer in 0..232");
+  }
+  setenv("DAF_DOMAIN_ID", "12abc", 1);
+  EXPECT_THROW(NodeOptions::from_environment("n"), daf::runtime::ConfigError);
+  setenv("DAF_DOMAIN_ID", "12", 1);
+  setenv("DAF_TRANSPORT", "carrier-pigeon", 1);
+  EXPECT_THROW(NodeOptions::from_environment("n"), daf::runtime::ConfigError);
+  unsetenv("DAF_TRANSPORT");
+  EXPECT_EQ(NodeOptions::from_environment("n").domain_id, 12);
+}
+
+TEST(NodeOptions, UnknownQosProfileAndBadQosFileAreErrors) {
+  auto o = daf::test::isolated_options();
+  Node a(o);
+  EXPECT_THROW(a.make_publisher<daf_msgs::Pose2D>("p", "nonexistent"), daf::runtime::ConfigError);
+  const std::string bad = ::testing::TempDir() + "/bad_qos.xml";
+  std::ofstream(bad) << "<dds><profiles><participant";
+  o.qos_file = bad;
+  EXPECT_THROW(Node b(o), daf::runtime::ConfigError);
+}
+
+}  // namespace

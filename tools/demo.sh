@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The main job of ./daf demo: start the demo stack with dafctl launch, watch
+# the frame topic with dafctl topic hz while it runs, then print the report.
+set -euo pipefail
+BUILD=$1
+BIN=$BUILD/bin
+export DAF_DOMAIN_ID=${DAF_DOMAIN_ID:-42}
+mkdir -p results/demo
+rm -f results/demo/probe_report.json
+
+echo "== dafctl launch config/launch/demo.yaml (domain $DAF_DOMAIN_ID) =="
+"$BIN/dafctl" launch config/launch/demo.yaml > results/demo/launch.log 2>&1 &
+launch=$!
+sleep 1
+echo "== dafctl topic hz demo/relayed/frames (while the stack runs) =="
+"$BIN/dafctl" topic hz demo/relayed/frames --timeout 4 || true
+echo "== dafctl topic list =="
+"$BIN/dafctl" topic list --wait 1.5 | sort || true
+status=0
+wait $launch || status=$?
+echo "== launch log (results/demo/launch.log), last lines =="
+tail -n 6 results/demo/launch.log | cut -c1-160
+echo "== what arrived (results/demo/probe_report.json) =="
+python3 - <<'PY'
+import json
+r = json.load(open("results/demo/probe_report.json"))
+print(f"{'stream':8} {'received':>9} {'expected':>9} {'intact':>7} {'rate Hz':>8} {'latency median us':>18} {'MB':>8}")
+for k in ("frames", "poses", "audio"):
+    s = r[k]
+    print(f"{k:8} {s['received']:9d} {s['expected']:9d} {str(s['in_order_and_intact']):>7} {s['rate_hz']:8.1f} "
+          f"{s['latency_us']['median']:18.0f} {s['bytes']/1e6:8.1f}")
+print("verdict:", "every message arrived complete, in order and intact" if r["ok"] else "FAILED")
+PY
+exit $status
