@@ -27,3 +27,15 @@ target_link_libraries(test_launch_pipeline PRIVATE daf_test_support GTest::gtest
 target_compile_definitions(test_launch_pipeline PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(test_launch_pipeline dafctl daf_probe_source daf_probe_relay daf_probe_sink)
 gtest_discover_tests(test_launch_pipeline PROPERTIES LABELS integration TIMEOUT 400 DISCOVERY_TIMEOUT 30)
+
+add_executable(test_component integration/test_component.cpp)
+target_link_libraries(test_component PRIVATE daf_test_support GTest::gtest_main daf_warnings)
+target_compile_definitions(test_component PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(test_component daf_probe_sink)
+gtest_discover_tests(test_component PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+
+# Benchmarks (./daf bench), not part of ctest.
+add_executable(bench_transport bench/bench_transport.cpp)
+target_link_libraries(bench_transport PRIVATE daf_runtime benchmark::benchmark daf_warnings)
+
+add_subdirectory(interop)

@@ -19,7 +19,7 @@ class ProbeRelay : public Component {
   };
 
   void on_start() override {
-    config().require_only({"profile", "subscribers", "wait_timeout", "health_period"});
+    allow_config_keys({"profile", "subscribers", "wait_timeout"});
     const auto profile = config().get_or<std::string>("profile", "stream");
     // Outputs first, and inputs only once downstream is there: a volatile
     // stream would otherwise be forwarded into the void.

@@ -42,7 +42,7 @@ class ProbeSink : public Component {
 
  private:
   void on_start() override {
-    config().require_only({"frames", "poses", "audio", "report", "timeout", "profile", "health_period"});
+    allow_config_keys({"frames", "poses", "audio", "report", "timeout", "profile"});
     const auto profile = config().get_or<std::string>("profile", "stream");
     frames_.expected = config().get_or<unsigned>("frames", 10);
     poses_.expected = config().get_or<unsigned>("poses", 100);

@@ -14,8 +14,8 @@ class ProbeSource : public Component {
 
  private:
   void on_start() override {
-    config().require_only({"frames", "frame_width", "frame_height", "poses", "audio", "audio_frames", "rate_hz",
-                           "subscribers", "wait_timeout", "profile", "health_period"});
+    allow_config_keys({"frames", "frame_width", "frame_height", "poses", "audio", "audio_frames", "rate_hz",
+                           "subscribers", "wait_timeout", "profile"});
     const auto profile = config().get_or<std::string>("profile", "stream");
     frames_ = output<daf_msgs::RgbdFrame>("frames", profile);
     poses_ = output<daf_msgs::Pose2D>("poses", profile);

@@ -96,7 +96,7 @@
       <times>
         <!-- Fast heartbeats while samples are unacknowledged: the Publisher's
              flow control waits for acknowledgments, which answer heartbeats. -->
-        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
     <data_reader profile_name="stream_reader">
@@ -112,6 +112,11 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+          <times>
+        <!-- Answer heartbeats at once (default 5 ms): the Publisher's flow
+             control waits for these acknowledgments. -->
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <data_writer profile_name="latched_writer">
@@ -150,7 +155,7 @@
       <times>
         <!-- Fast heartbeats while samples are unacknowledged: the Publisher's
              flow control waits for acknowledgments, which answer heartbeats. -->
-        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
     <data_reader profile_name="command_reader">
@@ -162,6 +167,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+          <times>
+        <!-- Answer heartbeats at once (default 5 ms): the Publisher's flow
+             control waits for these acknowledgments. -->
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <data_writer profile_name="sensor_writer">

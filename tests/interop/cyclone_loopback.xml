@@ -8,9 +8,11 @@
     discovery (metatraffic) unicast  7400 + 250*domain + 10 + 2*index
     user data unicast                7400 + 250*domain + 11 + 2*index
   Cyclone takes the first free participant index (ParticipantIndex auto) and
-  sends SPDP to the discovery port of every index 0..MaxAutoParticipantIndex of
-  the peer; Fast DDS sends to indexes 0..39 (maxInitialPeersRange 40) and moves
-  its own index on (+2 per try) when the port is taken, so both find each other.
+  sends SPDP to the discovery ports of indexes 0..MaxAutoParticipantIndex-1 of
+  the peer (0.10 behaviour, seen in its config trace: 40 ports for 40); Fast
+  DDS sends to indexes 0..39 (maxInitialPeersRange 40) and moves its own port
+  on by 2 (one index) while a port is taken, so both find each other as long
+  as a domain has fewer than 40 participants on this host.
 
   Set with CYCLONEDDS_URI=file://<this file>. For discovery traces append e.g.
     ,<Tracing><Category>discovery</Category><OutputFile>cdds.log</OutputFile></Tracing>
@@ -25,7 +27,7 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>39</MaxAutoParticipantIndex>
+      <MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>
       <Peers>
         <Peer address="127.0.0.1" />
       </Peers>

@@ -76,8 +76,7 @@ void Component::parse_command_line(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     throw ConfigError(name_ + ": command line: " + e.what());
   }
-  config_ = config_file.empty() ? Config() : Config::load_file(config_file);
-  if (config_file.empty()) config_ = Config(YAML::Node(YAML::NodeType::Map), "--set");
+  config_ = config_file.empty() ? Config(YAML::Node(YAML::NodeType::Map), "--set") : Config::load_file(config_file);
   for (const auto& s : sets) {
     const auto [key, value] = split_setting(s, "--set");
     config_.set_path(key, value);
@@ -87,6 +86,12 @@ void Component::parse_command_line(int argc, char** argv) {
   if (!prefix.empty()) setenv("DAF_TOPIC_PREFIX", prefix.c_str(), 1);
   if (!transport.empty()) setenv("DAF_TRANSPORT", transport.c_str(), 1);
   node_options_ = NodeOptions::from_environment(name_);
+}
+
+void Component::allow_config_keys(std::initializer_list<const char*> keys) const {
+  std::vector<std::string> allowed(keys.begin(), keys.end());
+  allowed.emplace_back("health_period");
+  config_.require_only(allowed);
 }
 
 std::string Component::topic_for(const std::string& role) {

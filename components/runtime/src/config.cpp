@@ -88,14 +88,16 @@ std::vector<std::string> Config::keys() const {
 }
 
 void Config::require_only(std::initializer_list<const char*> allowed) const {
+  require_only(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void Config::require_only(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) throw ConfigError(where() + ": expected a map");
   for (const auto& key : keys()) {
-    const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
-    if (!known) {
-      std::string list;
-      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-      fail(key, "unknown key (expected one of: " + list + ")");
-    }
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(key, "unknown key (expected one of: " + list + ")");
   }
 }
 

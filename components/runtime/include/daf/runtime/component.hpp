@@ -49,6 +49,9 @@ class Component {
   virtual void on_tick() {}
   virtual void on_stop() {}
   void set_tick_period(std::chrono::milliseconds period) { tick_period_ = period; }
+  // Rejects config keys other than `keys` and the keys every component has
+  // (health_period), so a mistyped key is an error naming it.
+  void allow_config_keys(std::initializer_list<const char*> keys) const;
 
   // Topic of a role: its --remap, else the role name itself.
   std::string topic_for(const std::string& role);

@@ -38,6 +38,7 @@ class Config {
 
   // Rejects keys not in `allowed`, so a mistyped key is an error, not a silent default.
   void require_only(std::initializer_list<const char*> allowed) const;
+  void require_only(const std::vector<std::string>& allowed) const;
 
   // Sets "a.b.c" to a YAML scalar parsed from `value` (for --set key=value).
   void set_path(const std::string& dotted_key, const std::string& value);

@@ -1,0 +1,321 @@
+// One-way latency and throughput between two processes for 1 KB, 64 KB and
+// 1 MB messages: through our Publisher/Subscriber, and on raw Fast DDS with
+// the same QoS profiles, in one run (./daf bench). The echo peer is this
+// binary re-executed as a child; it stamps the one-way latency (CLOCK_MONOTONIC
+// is system-wide) into its reply.
+#include <benchmark/benchmark.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <thread>
+
+#include "daf/runtime/component.hpp"
+#include "daf/runtime/node.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace daf::runtime;
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+constexpr std::size_t kSizes[] = {1024, 64 * 1024, 1024 * 1024};
+
+// ---- raw Fast DDS endpoints, same participant setup and XML profiles ----
+// The participant comes from a Node (a DomainParticipant with one publisher and
+// one subscriber, nothing else); the writer and reader are plain Fast DDS, so
+// the difference measured is what Publisher<T> and Subscriber<T> add.
+struct RawEnd {
+  Node node;
+  explicit RawEnd(const NodeOptions& o) : node(o) {}
+  template <class T>
+  dds::Topic* topic(const std::string& name) {
+    return node.acquire_topic(node.resolve(name), dds::TypeSupport(new typename MessageTraits<T>::TypeSupport()));
+  }
+  dds::DataWriter* writer(dds::Topic* t) {
+    dds::DataWriterQos q;
+    if (node.dds_publisher().get_datawriter_qos_from_profile("stream_writer", q) != ReturnCode_t::RETCODE_OK) std::abort();
+    return node.dds_publisher().create_datawriter(t, q);
+  }
+  dds::DataReader* reader(dds::Topic* t) {
+    dds::DataReaderQos q;
+    if (node.dds_subscriber().get_datareader_qos_from_profile("stream_reader", q) != ReturnCode_t::RETCODE_OK) std::abort();
+    return node.dds_subscriber().create_datareader(t, q);
+  }
+};
+
+// A volatile KEEP_ALL writer of Fast DDS 2.9 does not free acknowledged
+// samples on its own: once max_samples (16) were written, write() blocks until
+// max_blocking_time. Raw users need the same remedy the Publisher applies
+// (wait for acknowledgments before the history is full), so raw does it too.
+bool raw_write(dds::DataWriter* w, daf_msgs::Blob& m, int& written) {
+  if (written >= 16) {
+    w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+    written = 0;
+  }
+  ++written;
+  return w->write(&m);
+}
+
+void stamp_pong(daf_msgs::Blob& pong, const daf_msgs::Blob& ping) {
+  pong.header().seq(ping.header().seq());
+  pong.header().stamp_ns(monotonic_ns() - ping.header().stamp_ns());  // one-way latency
+}
+
+// ---- the echo child ----
+// Blocks SIGTERM before any DDS thread exists and returns once it arrives, so
+// the child's entities are deleted and its shared memory is released.
+sigset_t block_term() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
+}
+void wait_term(const sigset_t& set) {
+  int sig = 0;
+  sigwait(&set, &sig);
+}
+
+int echo_layer(const NodeOptions& o) {
+  const auto term = block_term();
+  Node node(o);
+  auto pong = node.make_publisher<daf_msgs::Blob>("pong_layer", "stream");
+  auto ping = node.make_subscriber<daf_msgs::Blob>("ping_layer", "stream");
+  auto pong_plain = node.make_publisher<daf_msgs::Blob>("pong_plain", "stream");
+  auto ping_plain = node.make_subscriber<daf_msgs::PlainBlob>("ping_plain", "stream");
+  daf_msgs::Blob reply;
+  ping->on_message([&](const daf_msgs::Blob& m) {
+    stamp_pong(reply, m);
+    (void)pong->publish(reply);
+  });
+  ping_plain->on_message([&](const daf_msgs::PlainBlob& m) {
+    daf_msgs::Blob r;
+    r.header().seq(m.seq());
+    r.header().stamp_ns(monotonic_ns() - m.stamp_ns());
+    (void)pong_plain->publish(r);
+  });
+  wait_term(term);
+  ping->on_message(nullptr);
+  ping_plain->on_message(nullptr);
+  return 0;
+}
+
+// Raw Fast DDS echo: a reader thread that waits, takes and replies.
+int echo_raw(const NodeOptions& o) {
+  const auto term = block_term();
+  RawEnd end(o);
+  auto* pong = end.writer(end.topic<daf_msgs::Blob>("pong_raw"));
+  auto* ping = end.reader(end.topic<daf_msgs::Blob>("ping_raw"));
+  std::atomic<bool> stop{false};
+  std::thread loop([&] {
+    daf_msgs::Blob sample, reply;
+    dds::SampleInfo info;
+    int written = 0;
+    while (!stop) {
+      if (ping->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        stamp_pong(reply, sample);
+        raw_write(pong, reply, written);
+        continue;
+      }
+      ping->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100000000));
+    }
+  });
+  wait_term(term);
+  stop = true;
+  loop.join();
+  return 0;
+}
+
+// ---- the measuring side ----
+NodeOptions g_options;
+
+struct Stats {
+  std::vector<double> one_way_us;
+  void add(std::int64_t ns) { one_way_us.push_back(ns * 1e-3); }
+  void report(benchmark::State& state) {
+    std::sort(one_way_us.begin(), one_way_us.end());
+    auto q = [&](double p) { return one_way_us.empty() ? 0 : one_way_us[static_cast<std::size_t>(p * (one_way_us.size() - 1))]; };
+    state.counters["median_us"] = q(0.5);
+    state.counters["p90_us"] = q(0.9);
+    state.counters["p99_us"] = q(0.99);
+  }
+};
+
+// One side of a benchmark: send a ping of `size` bytes, receive the pong.
+struct LayerSide {
+  Node node{g_options};
+  std::unique_ptr<Publisher<daf_msgs::Blob>> ping = node.make_publisher<daf_msgs::Blob>("ping_layer", "stream");
+  std::unique_ptr<Subscriber<daf_msgs::Blob>> pong = node.make_subscriber<daf_msgs::Blob>("pong_layer", "stream");
+  bool ready() { return ping->wait_for_subscribers(1, 20s) && pong->wait_for_publishers(1, 20s); }
+  bool send(daf_msgs::Blob& m) { return ping->publish(m); }
+  std::optional<daf_msgs::Blob> receive() { return pong->take(5s); }
+};
+
+struct RawSide {
+  RawEnd end{g_options};
+  dds::DataWriter* ping = end.writer(end.topic<daf_msgs::Blob>("ping_raw"));
+  dds::DataReader* pong = end.reader(end.topic<daf_msgs::Blob>("pong_raw"));
+  int written = 0;
+  bool ready() {
+    return wait_until([&] {
+      dds::PublicationMatchedStatus a;
+      dds::SubscriptionMatchedStatus b;
+      ping->get_publication_matched_status(a);
+      pong->get_subscription_matched_status(b);
+      return a.current_count > 0 && b.current_count > 0;
+    }, 20s);
+  }
+  bool send(daf_msgs::Blob& m) {
+    return raw_write(ping, m, written);
+  }
+  std::optional<daf_msgs::Blob> receive() {
+    daf_msgs::Blob m;
+    dds::SampleInfo info;
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (pong->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK && info.valid_data) return m;
+      pong->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100000000));
+    }
+    return std::nullopt;
+  }
+};
+
+template <class Side>
+Side& side() {
+  static Side s;
+  static const bool ok = s.ready();
+  if (!ok) std::abort();
+  return s;
+}
+
+daf_msgs::Blob payload(std::size_t size) {
+  daf_msgs::Blob m;
+  m.data().resize(size);
+  for (std::size_t i = 0; i < size; ++i) m.data()[i] = static_cast<std::uint8_t>(i * 13);
+  return m;
+}
+
+template <class Side>
+void BM_Latency(benchmark::State& state) {
+  auto& s = side<Side>();
+  auto msg = payload(static_cast<std::size_t>(state.range(0)));
+  Stats stats;
+  std::uint32_t seq = 0;
+  for (auto _ : state) {
+    msg.header().seq(++seq);
+    msg.header().stamp_ns(monotonic_ns());
+    if (!s.send(msg)) state.SkipWithError("publish failed");
+    auto pong = s.receive();
+    while (pong && pong->header().seq() != seq) pong = s.receive();
+    if (!pong) {
+      state.SkipWithError("no reply");
+      break;
+    }
+    stats.add(pong->header().stamp_ns());
+    state.SetIterationTime(pong->header().stamp_ns() * 1e-9);
+  }
+  stats.report(state);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
+}
+
+// Back-to-back messages with at most kInFlight unanswered, identical for both sides.
+constexpr std::uint32_t kInFlight = 32;
+template <class Side>
+void BM_Throughput(benchmark::State& state) {
+  auto& s = side<Side>();
+  auto msg = payload(static_cast<std::size_t>(state.range(0)));
+  const std::uint32_t batch = state.range(0) >= 1 << 20 ? 100 : 1000;
+  std::uint32_t seq = 0;
+  for (auto _ : state) {
+    std::uint32_t answered = seq;
+    const std::uint32_t end = seq + batch;
+    while (answered < end) {
+      while (seq < end && seq - answered < kInFlight) {
+        msg.header().seq(++seq);
+        msg.header().stamp_ns(monotonic_ns());
+        if (!s.send(msg)) state.SkipWithError("publish failed");
+      }
+      auto pong = s.receive();
+      if (!pong) {
+        state.SkipWithError("no reply");
+        return;
+      }
+      answered = pong->header().seq();
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * batch);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * batch * state.range(0));
+}
+
+// A fixed-size (plain) 1 MB type: Fast DDS data-sharing applies.
+void BM_LatencyPlainDataSharing(benchmark::State& state) {
+  static Node node(g_options);
+  static auto ping = node.make_publisher<daf_msgs::PlainBlob>("ping_plain", "stream");
+  static auto pong = node.make_subscriber<daf_msgs::Blob>("pong_plain", "stream");
+  if (!ping->wait_for_subscribers(1, 20s) || !pong->wait_for_publishers(1, 20s)) std::abort();
+  auto msg = std::make_unique<daf_msgs::PlainBlob>();
+  msg->size(1 << 20);
+  for (std::size_t i = 0; i < msg->data().size(); ++i) msg->data()[i] = static_cast<std::uint8_t>(i * 13);
+  Stats stats;
+  std::uint32_t seq = 0;
+  for (auto _ : state) {
+    msg->seq(++seq);
+    msg->stamp_ns(monotonic_ns());
+    if (!ping->publish(*msg)) state.SkipWithError("publish failed");
+    auto r = pong->take(5s);
+    while (r && r->header().seq() != seq) r = pong->take(5s);
+    if (!r) {
+      state.SkipWithError("no reply");
+      break;
+    }
+    stats.add(r->header().stamp_ns());
+    state.SetIterationTime(r->header().stamp_ns() * 1e-9);
+  }
+  stats.report(state);
+}
+
+pid_t spawn_echo(const char* self, const char* mode) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(self, self, mode, static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+BENCHMARK_TEMPLATE(BM_Latency, LayerSide)->Name("latency/layer")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->UseManualTime()->Iterations(2000)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK_TEMPLATE(BM_Latency, RawSide)->Name("latency/raw_fastdds")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->UseManualTime()->Iterations(2000)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_LatencyPlainDataSharing)->Name("latency/layer_plain_datasharing/1048576")->UseManualTime()->Iterations(1000)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK_TEMPLATE(BM_Throughput, LayerSide)->Name("throughput/layer")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK_TEMPLATE(BM_Throughput, RawSide)->Name("throughput/raw_fastdds")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+
+int main(int argc, char** argv) {
+  if (!std::getenv("DAF_DOMAIN_ID")) setenv("DAF_DOMAIN_ID", std::to_string(200 + getpid() % 30).c_str(), 1);
+  if (!std::getenv("DAF_TOPIC_PREFIX")) setenv("DAF_TOPIC_PREFIX", ("bench" + std::to_string(getpid()) + "/").c_str(), 1);
+  g_options = NodeOptions::from_environment("bench");
+  if (argc > 1 && std::strcmp(argv[1], "--echo-layer") == 0) return echo_layer(g_options);
+  if (argc > 1 && std::strcmp(argv[1], "--echo-raw") == 0) return echo_raw(g_options);
+  const pid_t a = spawn_echo(argv[0], "--echo-layer");
+  const pid_t b = spawn_echo(argv[0], "--echo-raw");
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  for (const pid_t p : {a, b}) {
+    kill(p, SIGTERM);
+    waitpid(p, nullptr, 0);
+  }
+  return 0;
+}
