@@ -15,7 +15,7 @@ class ProbeSource : public Component {
  private:
   void on_start() override {
     allow_config_keys({"frames", "frame_width", "frame_height", "poses", "audio", "audio_frames", "rate_hz",
-                           "subscribers", "wait_timeout", "profile"});
+                           "subscribers", "wait_timeout", "start_delay", "profile"});
     const auto profile = config().get_or<std::string>("profile", "stream");
     frames_ = output<daf_msgs::RgbdFrame>("frames", profile);
     poses_ = output<daf_msgs::Pose2D>("poses", profile);
@@ -50,6 +50,10 @@ class ProbeSource : public Component {
       request_shutdown(1);
       return;
     }
+    // A writer sees a reader before the reader sees the writer; a reader of
+    // another vendor may ignore what arrives in between (Cyclone does), so
+    // give discovery this long to settle on both sides.
+    std::this_thread::sleep_for(std::chrono::duration<double>(config().get_or<double>("start_delay", 0.0)));
     const auto period = rate > 0 ? std::chrono::nanoseconds(static_cast<long>(1e9 / rate)) : std::chrono::nanoseconds(0);
     auto next = std::chrono::steady_clock::now();
     const unsigned total = std::max({n_frames, n_poses, n_audio});

@@ -9,4 +9,5 @@ rate_hz: 300         # messages per second of the most numerous kind; the others
                      # evenly over the same run (here frames at 30 Hz); 0 = as fast as possible
 subscribers: 1       # wait for this many subscribers per topic before publishing
 wait_timeout: 30     # seconds
+start_delay: 0      # seconds after the subscribers matched, for discovery to settle on their side
 profile: stream

@@ -20,6 +20,9 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <library_settings>
+      <intraprocess_delivery>OFF</intraprocess_delivery>
+    </library_settings>
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>daf_shm</transport_id>

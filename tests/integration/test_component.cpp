@@ -64,7 +64,7 @@ TEST(Component, ReportsBadMessagesOnHealthAndStopsCleanlyOnSigterm) {
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
   const auto leaked = daf::test::leaked_shm_files(start);
-  EXPECT_TRUE(leaked.empty()) << "the stopped component left " << leaked.front();
+  for (const auto& f : leaked) ADD_FAILURE() << "the stopped component left /dev/shm/" << f;
   health.reset();
   poses.reset();
 }

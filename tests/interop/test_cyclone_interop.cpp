@@ -264,7 +264,7 @@ TEST_F(CycloneInterop, FastDdsToCyclone) {
                         {std::string(DAF_BIN_DIR) + "/daf_probe_source", "--name", "interop_source",
                          "--set", "frames=0", "--set", "poses=0", "--set", "audio=" + std::to_string(kMessages),
                          "--set", "audio_frames=" + std::to_string(kFrames), "--set", "rate_hz=0",
-                         "--set", "wait_timeout=" + std::to_string(kPeerTimeoutS), "--remap", "audio=interop/audio"},
+                         "--set", "wait_timeout=" + std::to_string(kPeerTimeoutS), "--set", "start_delay=1.0", "--remap", "audio=interop/audio"},
                         daf_env_);
 
   const auto peer_exit = peer.wait(kWaitTimeout);

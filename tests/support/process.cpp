@@ -64,12 +64,12 @@ ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s
 
 namespace {
 
-std::vector<int> pids() {
+std::vector<int> pids(bool include_self) {
   std::vector<int> out;
   DIR* d = opendir("/proc");
   while (dirent* e = readdir(d)) {
     const int pid = std::atoi(e->d_name);
-    if (pid > 0 && pid != getpid()) out.push_back(pid);
+    if (pid > 0 && (include_self || pid != getpid())) out.push_back(pid);
   }
   closedir(d);
   return out;
@@ -86,7 +86,7 @@ std::string read_all(const std::string& file) {
 
 std::vector<int> processes_with_env(const std::string& needle) {
   std::vector<int> out;
-  for (const int pid : pids()) {
+  for (const int pid : pids(false)) {
     const std::string env = read_all("/proc/" + std::to_string(pid) + "/environ");
     std::stringstream ss(env);
     for (std::string var; std::getline(ss, var, '\0');)
@@ -102,7 +102,7 @@ namespace {
 
 std::vector<std::string> unmapped_shm_files(double since) {
   std::set<std::string> mapped;
-  for (const int pid : pids()) {
+  for (const int pid : pids(true)) {  // this process's own files count as in use
     std::stringstream maps(read_all("/proc/" + std::to_string(pid) + "/maps"));
     for (std::string line; std::getline(maps, line);) {
       const auto at = line.find("/dev/shm/");

@@ -35,12 +35,17 @@ TEST(PubSub, TypedRoundTripInOrder) {
   // The stream profile applies back-pressure (the reader keeps 16 untaken
   // samples), so publish from another thread while this one takes.
   std::atomic<int> failed{0};
+  std::atomic<bool> stop{false};
   std::thread writer([&] {
-    for (std::uint32_t i = 0; i < 200; ++i) failed += pub->publish(pose(i, i * 0.5)) ? 0 : 1;
+    for (std::uint32_t i = 0; i < 200 && !stop; ++i) failed += pub->publish(pose(i, i * 0.5)) ? 0 : 1;
   });
   for (std::uint32_t i = 0; i < 200; ++i) {
     auto m = sub->take(5s);
-    ASSERT_TRUE(m.has_value()) << "message " << i << " missing";
+    if (!m) {
+      ADD_FAILURE() << "message " << i << " missing";
+      stop = true;
+      break;
+    }
     EXPECT_EQ(m->header().seq(), i);
     EXPECT_DOUBLE_EQ(m->x(), i * 0.5);
     EXPECT_DOUBLE_EQ(m->y(), -(i * 0.5));
