@@ -5,8 +5,6 @@
 // listener thread, so a slow callback cannot stall other readers).
 // Every sample is checked by validate_message(); a bad one is dropped and
 // reported to the invalid-message handler, never handed on.
-#include <fastdds/dds/core/condition/GuardCondition.hpp>
-#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -96,35 +94,25 @@ class Subscriber : public Endpoint {
     return false;
   }
 
+  // Waits on the reader itself (no WaitSet: one wake-up less per message);
+  // the bounded wait lets stop_dispatch() end the loop within 50 ms.
   void dispatch_loop() {
-    eprosima::fastdds::dds::WaitSet waitset;
-    auto& status = reader_->get_statuscondition();
-    status.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
-    waitset.attach_condition(status);
-    waitset.attach_condition(stop_);
-    eprosima::fastdds::dds::ConditionSeq active;
     while (running_) {
       while (running_ && take_valid()) callback_(*sample_);
-      if (!running_) break;
-      waitset.wait(active, eprosima::fastrtps::Duration_t(1, 0));
+      if (running_) reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 50000000));
     }
-    waitset.detach_condition(stop_);
-    waitset.detach_condition(status);
   }
 
   void stop_dispatch() {
     if (!dispatcher_.joinable()) return;
     running_ = false;
-    stop_.set_trigger_value(true);
     dispatcher_.join();
-    stop_.set_trigger_value(false);
   }
 
   eprosima::fastdds::dds::DataReader* reader_;
   std::unique_ptr<T> sample_;  // on the heap: some messages are megabytes
   Callback callback_;
   InvalidHandler invalid_;
-  eprosima::fastdds::dds::GuardCondition stop_;
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> rejected_{0};
   std::thread dispatcher_;
