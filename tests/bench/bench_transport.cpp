@@ -105,8 +105,8 @@ int echo_layer(const NodeOptions& o) {
     (void)pong_plain->publish(r);
   });
   wait_term(term);
-  ping->on_message(nullptr);
-  ping_plain->on_message(nullptr);
+  ping->on_message({});  // stop the callbacks before the publishers they use go
+  ping_plain->on_message({});
   return 0;
 }
 
@@ -191,13 +191,22 @@ struct RawSide {
   }
 };
 
+// The sides live until main() ends them, before static destruction, so no
+// DDS entity outlives what Fast DDS tears down at exit.
+std::unique_ptr<LayerSide> g_layer;
+std::unique_ptr<RawSide> g_raw;
+
 template <class Side>
-Side& side() {
-  static Side s;
-  static const bool ok = s.ready();
-  if (!ok) std::abort();
-  return s;
+Side& make_side(std::unique_ptr<Side>& slot) {
+  if (!slot) {
+    slot = std::make_unique<Side>();
+    if (!slot->ready()) std::abort();
+  }
+  return *slot;
 }
+template <class Side> Side& side();
+template <> LayerSide& side<LayerSide>() { return make_side(g_layer); }
+template <> RawSide& side<RawSide>() { return make_side(g_raw); }
 
 daf_msgs::Blob payload(std::size_t size) {
   daf_msgs::Blob m;
@@ -259,10 +268,17 @@ void BM_Throughput(benchmark::State& state) {
 }
 
 // A fixed-size (plain) 1 MB type: Fast DDS data-sharing applies.
+struct PlainSide {
+  Node node{g_options};
+  std::unique_ptr<Publisher<daf_msgs::PlainBlob>> ping = node.make_publisher<daf_msgs::PlainBlob>("ping_plain", "stream");
+  std::unique_ptr<Subscriber<daf_msgs::Blob>> pong = node.make_subscriber<daf_msgs::Blob>("pong_plain", "stream");
+};
+std::unique_ptr<PlainSide> g_plain;
+
 void BM_LatencyPlainDataSharing(benchmark::State& state) {
-  static Node node(g_options);
-  static auto ping = node.make_publisher<daf_msgs::PlainBlob>("ping_plain", "stream");
-  static auto pong = node.make_subscriber<daf_msgs::Blob>("pong_plain", "stream");
+  if (!g_plain) g_plain = std::make_unique<PlainSide>();
+  auto& ping = g_plain->ping;
+  auto& pong = g_plain->pong;
   if (!ping->wait_for_subscribers(1, 20s) || !pong->wait_for_publishers(1, 20s)) std::abort();
   auto msg = std::make_unique<daf_msgs::PlainBlob>();
   msg->size(1 << 20);
@@ -313,6 +329,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  g_layer.reset();
+  g_raw.reset();
+  g_plain.reset();
   for (const pid_t p : {a, b}) {
     kill(p, SIGTERM);
     waitpid(p, nullptr, 0);

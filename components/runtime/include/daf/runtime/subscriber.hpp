@@ -59,10 +59,12 @@ class Subscriber : public Endpoint {
     }
   }
 
-  // Runs `callback` for every valid message on this subscriber's own thread.
+  // Runs `callback` for every valid message on this subscriber's own thread;
+  // an empty callback stops the thread.
   void on_message(Callback callback) {
     stop_dispatch();
     callback_ = std::move(callback);
+    if (!callback_) return;
     running_ = true;
     dispatcher_ = std::thread([this] { dispatch_loop(); });
   }
