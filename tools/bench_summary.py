@@ -13,6 +13,10 @@ def medians(path):
         if b.get("aggregate_name") != "median":
             continue
         kind, variant, size = b["run_name"].split("/")[:3]
+        if variant == "paired":
+            out[("paired", "layer", size)] = (b["layer_median_us"], None, None)
+            out[("paired", "raw_fastdds", size)] = (b["raw_median_us"], None, None)
+            continue
         value = b["median_us"] if kind == "latency" else b["items_per_second"]
         out[(kind, variant, size)] = (value, b.get("p99_us"), b.get("bytes_per_second"))
     return data["context"], out
@@ -22,7 +26,8 @@ def main():
     context, m = medians(sys.argv[1])
     print(f"machine: {context['num_cpus']} CPUs at {context['mhz_per_cpu']} MHz, {context['date']}")
     print(f"{'measure':10} {'size':>8} {'layer':>10} {'raw':>10} {'layer/raw':>10}")
-    for kind, unit in (("latency", "us"), ("throughput", "msg/s")):
+    for kind, unit in (("paired", "us, one-way median, alternating"), ("latency", "us, one-way median"),
+                       ("throughput", "msg/s")):
         for size in ("1024", "65536", "1048576"):
             layer, raw = m.get((kind, "layer", size)), m.get((kind, "raw_fastdds", size))
             if not layer or not raw:

@@ -238,6 +238,52 @@ void BM_Latency(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
 }
 
+// One ping-pong through the layer and one through raw Fast DDS per iteration,
+// alternating, so both see the same machine state: the ratio of their
+// medians is the layer's cost, free of the drift between separate runs.
+template <class Side>
+std::int64_t ping_pong(Side& s, daf_msgs::Blob& msg, std::uint32_t seq) {
+  msg.header().seq(seq);
+  msg.header().stamp_ns(monotonic_ns());
+  if (!s.send(msg)) return -1;
+  auto pong = s.receive();
+  while (pong && pong->header().seq() != seq) pong = s.receive();
+  return pong ? pong->header().stamp_ns() : -1;
+}
+
+void BM_LatencyPaired(benchmark::State& state) {
+  auto& layer = side<LayerSide>();
+  auto& raw = side<RawSide>();
+  auto msg = payload(static_cast<std::size_t>(state.range(0)));
+  Stats l, r;
+  static std::uint32_t seq = 1u << 30;  // apart from the other latency runs' numbers
+  bool layer_first = true;  // alternates, so neither always goes first
+  for (auto _ : state) {
+    std::int64_t a = 0, b = 0;
+    if (layer_first) {
+      a = ping_pong(layer, msg, ++seq);
+      b = ping_pong(raw, msg, ++seq);
+    } else {
+      b = ping_pong(raw, msg, ++seq);
+      a = ping_pong(layer, msg, ++seq);
+    }
+    layer_first = !layer_first;
+    if (a < 0 || b < 0) {
+      state.SkipWithError("no reply");
+      break;
+    }
+    l.add(a);
+    r.add(b);
+    state.SetIterationTime((a + b) * 1e-9);
+  }
+  std::sort(l.one_way_us.begin(), l.one_way_us.end());
+  std::sort(r.one_way_us.begin(), r.one_way_us.end());
+  const double lm = l.one_way_us[l.one_way_us.size() / 2], rm = r.one_way_us[r.one_way_us.size() / 2];
+  state.counters["layer_median_us"] = lm;
+  state.counters["raw_median_us"] = rm;
+  state.counters["layer_over_raw"] = lm / rm;
+}
+
 // Back-to-back messages with at most kInFlight unanswered, identical for both sides.
 constexpr std::uint32_t kInFlight = 32;
 template <class Side>
@@ -314,6 +360,7 @@ pid_t spawn_echo(const char* self, const char* mode) {
 
 BENCHMARK_TEMPLATE(BM_Latency, LayerSide)->Name("latency/layer")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->UseManualTime()->Iterations(2000)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK_TEMPLATE(BM_Latency, RawSide)->Name("latency/raw_fastdds")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->UseManualTime()->Iterations(2000)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_LatencyPaired)->Name("latency/paired")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->UseManualTime()->Iterations(3000)->Repetitions(3)->ReportAggregatesOnly(true);
 BENCHMARK(BM_LatencyPlainDataSharing)->Name("latency/layer_plain_datasharing/1048576")->UseManualTime()->Iterations(1000)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK_TEMPLATE(BM_Throughput, LayerSide)->Name("throughput/layer")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK_TEMPLATE(BM_Throughput, RawSide)->Name("throughput/raw_fastdds")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
