@@ -28,6 +28,12 @@ target_compile_definitions(test_launch_pipeline PRIVATE DAF_BIN_DIR="${CMAKE_BIN
 add_dependencies(test_launch_pipeline dafctl daf_probe_source daf_probe_relay daf_probe_sink)
 gtest_discover_tests(test_launch_pipeline PROPERTIES LABELS integration TIMEOUT 400 DISCOVERY_TIMEOUT 30)
 
+add_executable(test_topic_tools integration/test_topic_tools.cpp)
+target_link_libraries(test_topic_tools PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
+target_compile_definitions(test_topic_tools PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(test_topic_tools dafctl daf_probe_source)
+gtest_discover_tests(test_topic_tools PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+
 add_executable(test_component integration/test_component.cpp)
 target_link_libraries(test_component PRIVATE daf_test_support GTest::gtest_main daf_warnings)
 target_compile_definitions(test_component PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

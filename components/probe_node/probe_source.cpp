@@ -57,9 +57,9 @@ class ProbeSource : public Component {
     const auto period = rate > 0 ? std::chrono::nanoseconds(static_cast<long>(1e9 / rate)) : std::chrono::nanoseconds(0);
     auto next = std::chrono::steady_clock::now();
     const unsigned total = std::max({n_frames, n_poses, n_audio});
+    unsigned sent_frames = 0, sent_poses = 0, sent_audio = 0;
     // Spread every kind evenly over the run so all streams are in flight at
     // once and finish together; rate_hz paces the most numerous kind.
-    unsigned sent_frames = 0, sent_poses = 0, sent_audio = 0;
     for (unsigned i = 1; i <= total && !shutdown_requested(); ++i) {
       for (; sent_audio < std::uint64_t{n_audio} * i / total; ++sent_audio) send(*audio_, daf::probe::make_audio(sent_audio, audio_frames));
       for (; sent_frames < std::uint64_t{n_frames} * i / total; ++sent_frames) send(*frames_, daf::probe::make_frame(sent_frames, w, h));
@@ -72,7 +72,7 @@ class ProbeSource : public Component {
     frames_->wait_for_acknowledgments(std::chrono::seconds(30));
     poses_->wait_for_acknowledgments(std::chrono::seconds(30));
     audio_->wait_for_acknowledgments(std::chrono::seconds(30));
-    spdlog::info("published {} frames ({}x{}), {} poses, {} audio clips", n_frames, w, h, n_poses, n_audio);
+    spdlog::info("published {} frames ({}x{}), {} poses, {} audio clips", sent_frames, w, h, sent_poses, sent_audio);
   }
 
   template <class Pub, class Msg>

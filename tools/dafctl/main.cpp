@@ -92,6 +92,15 @@ void add_topic(CLI::App& app, Globals& g, std::function<int()>& action) {
 int main(int argc, char** argv) {
   CLI::App app{"dafctl: run and inspect the DAF stack (Disentangled Acoustic Fields, ROS-free, on Fast DDS)"};
   app.require_subcommand(1);
+  app.fallthrough();  // global options may also follow the subcommand
+  app.footer(
+      "Environment: DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT, DAF_QOS_FILE (QoS profile XML,\n"
+      "default config/qos/daf_qos.xml). Examples:\n"
+      "  dafctl launch config/launch/demo.yaml\n"
+      "  dafctl --domain 42 topic list\n"
+      "  dafctl topic echo demo/relayed/poses --json --count 3\n"
+      "  dafctl topic hz demo/relayed/frames\n"
+      "See docs/dafctl.md.");
   Globals g;
   app.add_option("--domain", g.domain, "DDS domain id 0..232 (default $DAF_DOMAIN_ID or 0)");
   app.add_option("--prefix", g.prefix, "topic prefix (default $DAF_TOPIC_PREFIX)");
