@@ -45,5 +45,6 @@ enable_testing()
 
 add_subdirectory(idl)
 add_subdirectory(components)
+add_subdirectory(sim_bridge)
 add_subdirectory(tools)
 add_subdirectory(tests)

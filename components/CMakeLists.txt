@@ -1,2 +1,3 @@
 add_subdirectory(runtime)
+add_subdirectory(audio)
 add_subdirectory(probe_node)

@@ -13,6 +13,12 @@ daf_unit_test(test_pubsub unit/test_pubsub.cpp)
 target_include_directories(test_pubsub PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 daf_unit_test(test_message_validation unit/test_message_validation.cpp)
 
+set(DAF_TEST_LIBS daf_audio)
+daf_unit_test(test_wav unit/test_wav.cpp)
+
+set(DAF_TEST_LIBS daf_sim)
+daf_unit_test(test_room_acoustics unit/test_room_acoustics.cpp)
+
 set(DAF_TEST_LIBS daf_launch)
 daf_unit_test(test_launch_file unit/test_launch_file.cpp)
 daf_unit_test(test_supervisor unit/test_supervisor.cpp)

@@ -1,0 +1,30 @@
+#pragma once
+// WAV files: 16-bit PCM and 32-bit float, any channel count, interleaved.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace daf::audio {
+
+class AudioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Audio {
+  int sample_rate = 44100;
+  int channels = 1;
+  std::vector<float> samples;  // interleaved by frame
+  std::size_t frames() const { return channels > 0 ? samples.size() / static_cast<std::size_t>(channels) : 0; }
+};
+
+enum class WavFormat { Pcm16, Float32 };
+
+// Reads PCM 16-bit or IEEE float 32-bit (plain or WAVE_FORMAT_EXTENSIBLE).
+Audio read_wav(const std::string& path);
+// Writes atomically (a temporary file renamed into place): an error never
+// leaves a partial file behind. PCM16 clips to [-1, 1].
+void write_wav(const std::string& path, const Audio& audio, WavFormat format = WavFormat::Float32);
+
+}  // namespace daf::audio

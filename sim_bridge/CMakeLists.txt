@@ -1,0 +1,11 @@
+# The embedded simulator's libraries (no DDS). Room acoustics so far; scenes,
+# objects, impact synthesis and binaural rendering follow (issue 3).
+add_library(daf_sim
+  src/octave_bands.cpp
+  src/materials.cpp
+  src/shoebox_room.cpp
+  src/image_source.cpp
+  src/room_impulse_response.cpp
+  src/rt60.cpp)
+target_include_directories(daf_sim PUBLIC include)
+target_link_libraries(daf_sim PUBLIC Eigen3::Eigen PRIVATE fftw3 daf_warnings)
