@@ -6,6 +6,8 @@ add_library(daf_sim
   src/shoebox_room.cpp
   src/image_source.cpp
   src/room_impulse_response.cpp
-  src/rt60.cpp)
+  src/rt60.cpp
+  src/hrtf.cpp
+  src/binaural_rir.cpp)
 target_include_directories(daf_sim PUBLIC include)
-target_link_libraries(daf_sim PUBLIC Eigen3::Eigen PRIVATE fftw3 daf_warnings)
+target_link_libraries(daf_sim PUBLIC Eigen3::Eigen PRIVATE fftw3 mysofa daf_warnings)
