@@ -52,3 +52,9 @@ add_executable(bench_transport bench/bench_transport.cpp)
 target_link_libraries(bench_transport PRIVATE daf_runtime benchmark::benchmark daf_warnings)
 
 add_subdirectory(interop)
+
+# Independent references computed with Debian's scipy (/usr/bin/python3).
+add_test(NAME reference.rt60_of_dafctl_rir_with_scipy
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_rt60_scipy.py
+          $<TARGET_FILE:dafctl> ${CMAKE_CURRENT_BINARY_DIR}/reference_rt60)
+set_tests_properties(reference.rt60_of_dafctl_rir_with_scipy PROPERTIES LABELS unit TIMEOUT 300)

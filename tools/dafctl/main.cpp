@@ -9,6 +9,7 @@
 #include "daf/runtime/node.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
+#include "sim_commands.hpp"
 #include "topic_tools.hpp"
 
 namespace {
@@ -100,6 +101,8 @@ int main(int argc, char** argv) {
       "  dafctl --domain 42 topic list\n"
       "  dafctl topic echo demo/relayed/poses --json --count 3\n"
       "  dafctl topic hz demo/relayed/frames\n"
+      "  dafctl sim rir --room 6,5,3 --materials ParquetOnConcrete,PlasterSmooth,AcousticCeilingTiles \\\n"
+      "      --source 1,1,1.2 --listener 4,3,1.6,90 --binaural --out rir.wav\n"
       "See docs/dafctl.md.");
   Globals g;
   app.add_option("--domain", g.domain, "DDS domain id 0..232 (default $DAF_DOMAIN_ID or 0)");
@@ -108,6 +111,7 @@ int main(int argc, char** argv) {
   std::function<int()> action;
   add_launch(app, g, action);
   add_topic(app, g, action);
+  dafctl::add_sim_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,134 @@
+#include "sim_commands.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "daf/audio/wav.hpp"
+#include "daf/runtime/errors.hpp"
+#include "daf/sim/binaural_rir.hpp"
+#include "daf/sim/rt60.hpp"
+
+namespace daf::dafctl {
+namespace {
+
+using runtime::ConfigError;
+
+// "a,b,c" -> numbers; `count` of them (or count_alt when given).
+std::vector<double> numbers(const std::string& text, const char* flag, std::size_t count, std::size_t count_alt = 0) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  for (std::string part; std::getline(ss, part, ',');) {
+    std::size_t used = 0;
+    double v = NAN;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || part.empty() || !std::isfinite(v))
+      throw ConfigError(std::string(flag) + " " + text + ": '" + part + "' is not a finite number");
+    out.push_back(v);
+  }
+  if (out.size() != count && (count_alt == 0 || out.size() != count_alt))
+    throw ConfigError(std::string(flag) + " " + text + ": expected " + std::to_string(count) +
+                      (count_alt ? " or " + std::to_string(count_alt) : "") + " comma-separated numbers");
+  return out;
+}
+
+std::vector<std::string> words(const std::string& text, const char* flag, std::size_t count) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string part; std::getline(ss, part, ',');) out.push_back(part);
+  if (out.size() != count)
+    throw ConfigError(std::string(flag) + " " + text + ": expected " + std::to_string(count) + " comma-separated names");
+  return out;
+}
+
+struct RirArgs {
+  std::string room, absorption, materials, source, listener, out, sofa = sim::kDefaultSofaFile;
+  bool binaural = false;
+  int order = 3;
+  unsigned long long seed = 1;
+  double duration = 0;
+};
+
+int run_rir(const RirArgs& a) {
+  const auto size = numbers(a.room, "--room", 3);
+  const Eigen::Vector3d dims(size[0], size[1], size[2]);
+  if (a.absorption.empty() == a.materials.empty())
+    throw ConfigError("give exactly one of --absorption A and --materials FLOOR,WALLS,CEILING");
+  sim::ShoeboxRoom room;
+  if (!a.absorption.empty()) {
+    const double alpha = numbers(a.absorption, "--absorption", 1)[0];
+    if (alpha < 0 || alpha > 1) throw ConfigError("--absorption " + a.absorption + ": must be in [0, 1]");
+    room = sim::ShoeboxRoom::uniform_absorption(dims, alpha);
+  } else {
+    const auto m = words(a.materials, "--materials", 3);
+    room = sim::ShoeboxRoom::from_materials(dims, m[0], m[1], m[2]);
+  }
+  const auto s = numbers(a.source, "--source", 3);
+  const auto l = numbers(a.listener, "--listener", 3, 4);
+  const double yaw = l.size() == 4 ? l[3] * M_PI / 180 : 0.0;
+  if (a.order < 0 || a.order > 60) throw ConfigError("--order " + std::to_string(a.order) + ": must be in 0..60");
+  sim::RirOptions o;
+  o.order = a.order;
+  o.seed = a.seed;
+  o.duration_s = a.duration;
+  const Eigen::Vector3d src(s[0], s[1], s[2]), lis(l[0], l[1], l[2]);
+  audio::Audio out;
+  out.sample_rate = static_cast<int>(o.sample_rate);
+  if (a.binaural) {
+    const sim::Hrtf hrtf(a.sofa, o.sample_rate);
+    const auto h = sim::binaural_room_impulse_response(room, src, lis, yaw, hrtf, o);
+    out.channels = 2;
+    out.samples.resize(2 * h.left.size());
+    for (std::size_t i = 0; i < h.left.size(); ++i) {
+      out.samples[2 * i] = static_cast<float>(h.left[i]);
+      out.samples[2 * i + 1] = static_cast<float>(h.right[i]);
+    }
+  } else {
+    const auto h = sim::room_impulse_response(room, src, lis, o);
+    out.channels = 1;
+    out.samples.assign(h.begin(), h.end());
+  }
+  audio::write_wav(a.out, out);
+  const auto t60 = sim::eyring_rt60(room);
+  std::cout << a.out << ": " << out.frames() << " samples x " << out.channels << " channel"
+            << (out.channels > 1 ? "s" : "") << " at " << out.sample_rate << " Hz; Eyring T60 500 Hz " << t60[2]
+            << " s, 1 kHz " << t60[3] << " s, 2 kHz " << t60[4] << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_sim_commands(CLI::App& app, std::function<int()>& action) {
+  auto* sim = app.add_subcommand("sim", "The embedded simulator's offline commands");
+  sim->require_subcommand(1);
+  static RirArgs a;
+  auto* rir = sim->add_subcommand("rir", "Write the impulse response of a shoebox room (mono omni, or binaural)");
+  rir->add_option("--room", a.room, "L,W,H in metres")->required();
+  rir->add_option("--absorption", a.absorption, "one absorption coefficient for every surface and band");
+  rir->add_option("--materials", a.materials, "FLOOR,WALLS,CEILING materials (e.g. ParquetOnConcrete,PlasterSmooth,AcousticCeilingTiles)");
+  rir->add_option("--source", a.source, "X,Y,Z in metres")->required();
+  rir->add_option("--listener", a.listener, "X,Y,Z[,YAW_DEG]: position and head yaw (counter-clockwise from +x)")->required();
+  rir->add_flag("--binaural", a.binaural, "two channels through the measured HRTF (MIT KEMAR)");
+  rir->add_option("--sofa", a.sofa, "SOFA HRTF file for --binaural")->capture_default_str();
+  rir->add_option("--order", a.order, "image-source reflection order")->capture_default_str();
+  rir->add_option("--seed", a.seed, "seed of the late tail's noise")->capture_default_str();
+  rir->add_option("--duration", a.duration, "seconds (0: 1.2 x the longest T60, at most 3 s)");
+  rir->add_option("--out", a.out, "output WAV (float32)")->required();
+  rir->callback([&action] {
+    action = [] {
+      try {
+        return run_rir(a);
+      } catch (const sim::AcousticsError& e) {
+        throw ConfigError(e.what());
+      } catch (const audio::AudioError& e) {
+        throw ConfigError(e.what());
+      }
+    };
+  });
+}
+
+}  // namespace daf::dafctl
