@@ -8,6 +8,9 @@ add_library(daf_sim
   src/room_impulse_response.cpp
   src/rt60.cpp
   src/hrtf.cpp
-  src/binaural_rir.cpp)
+  src/binaural_rir.cpp
+  src/mode_table.cpp
+  src/impact_synthesis.cpp)
 target_include_directories(daf_sim PUBLIC include)
-target_link_libraries(daf_sim PUBLIC Eigen3::Eigen PRIVATE fftw3 mysofa daf_warnings)
+target_link_libraries(daf_sim PUBLIC Eigen3::Eigen PRIVATE fftw3 mysofa nlohmann_json::nlohmann_json daf_warnings)
+target_compile_definitions(daf_sim PRIVATE DAF_MODE_TABLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pyimpact_modes")

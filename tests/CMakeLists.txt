@@ -19,6 +19,8 @@ daf_unit_test(test_wav unit/test_wav.cpp)
 set(DAF_TEST_LIBS daf_sim)
 daf_unit_test(test_room_acoustics unit/test_room_acoustics.cpp)
 daf_unit_test(test_binaural unit/test_binaural.cpp)
+daf_unit_test(test_impact_synthesis unit/test_impact_synthesis.cpp)
+target_link_libraries(test_impact_synthesis PRIVATE fftw3)
 
 set(DAF_TEST_LIBS daf_launch)
 daf_unit_test(test_launch_file unit/test_launch_file.cpp)
