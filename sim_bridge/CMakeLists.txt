@@ -10,7 +10,12 @@ add_library(daf_sim
   src/hrtf.cpp
   src/binaural_rir.cpp
   src/mode_table.cpp
-  src/impact_synthesis.cpp)
+  src/impact_synthesis.cpp
+  src/scene.cpp
+  src/object_catalog.cpp
+  src/fall.cpp
+  src/convolution.cpp
+  src/trial.cpp)
 target_include_directories(daf_sim PUBLIC include)
-target_link_libraries(daf_sim PUBLIC Eigen3::Eigen PRIVATE fftw3 mysofa nlohmann_json::nlohmann_json daf_warnings)
+target_link_libraries(daf_sim PUBLIC Eigen3::Eigen daf_geometry nlohmann_json::nlohmann_json PRIVATE daf_config fftw3 mysofa nlohmann_json::nlohmann_json daf_warnings)
 target_compile_definitions(daf_sim PRIVATE DAF_MODE_TABLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pyimpact_modes")

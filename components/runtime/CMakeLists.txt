@@ -1,6 +1,11 @@
+# YAML configuration with errors that name file and key: no DDS, so the
+# simulator and other libraries use it too.
+add_library(daf_config src/config.cpp)
+target_include_directories(daf_config PUBLIC include)
+target_link_libraries(daf_config PUBLIC yaml-cpp PRIVATE daf_warnings)
+
 # The thin typed layer over Fast DDS that every process uses.
 add_library(daf_runtime
-  src/config.cpp
   src/node.cpp
   src/endpoint.cpp
   src/message_validation.cpp
@@ -8,7 +13,7 @@ add_library(daf_runtime
   src/message_json.cpp)
 target_include_directories(daf_runtime PUBLIC include)
 target_link_libraries(daf_runtime
-  PUBLIC daf_msgs fastrtps yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC daf_config daf_msgs fastrtps yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CLI11::CLI11 daf_warnings)
 target_compile_definitions(daf_runtime PRIVATE
   DAF_DEFAULT_QOS_FILE="${DAF_SOURCE_DIR}/config/qos/daf_qos.xml")

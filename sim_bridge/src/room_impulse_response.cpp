@@ -1,21 +1,17 @@
 #include "daf/sim/room_impulse_response.hpp"
 
+#include "daf/sim/convolution.hpp"
+
 #include <fftw3.h>
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <random>
 
 namespace daf::sim {
 namespace {
 
 constexpr int kSincHalfWidth = 40;  // 81 taps
-
-std::mutex& fftw_planner_mutex() {  // FFTW's planner is not thread-safe
-  static std::mutex m;
-  return m;
-}
 
 std::size_t next_pow2(std::size_t n) {
   std::size_t p = 1;

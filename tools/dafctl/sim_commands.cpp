@@ -8,6 +8,10 @@
 #include "daf/runtime/errors.hpp"
 #include "daf/sim/binaural_rir.hpp"
 #include "daf/sim/rt60.hpp"
+#include "daf/sim/scene.hpp"
+#include "daf/sim/trial.hpp"
+
+#include <fstream>
 
 namespace daf::dafctl {
 namespace {
@@ -100,6 +104,61 @@ int run_rir(const RirArgs& a) {
   return 0;
 }
 
+struct ImpactArgs {
+  std::string family, out, meta, config_dir = DAF_SIM_CONFIG_DIR, sofa = sim::kDefaultSofaFile;
+  unsigned long long seed = 1;
+  int room = -1;
+};
+
+// Writes `text` to `path` atomically, like write_wav.
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw ConfigError(path + ": cannot write (directory missing or not writable)");
+    f << text;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw ConfigError(path + ": cannot move the finished file into place");
+}
+
+int run_impact(const ImpactArgs& a) {
+  if (a.family != "kitchen" && a.family != "study")
+    throw ConfigError("--family " + a.family + ": expected kitchen or study");
+  const auto family = sim::RoomFamily::load(a.config_dir + "/" + a.family + ".yaml");
+  const auto catalog = sim::ObjectCatalog::load(a.config_dir + "/objects.yaml");
+  const int index = a.room >= 0 ? a.room : static_cast<int>(a.seed % static_cast<unsigned long long>(family.instances));
+  if (index >= family.instances)
+    throw ConfigError("--room " + std::to_string(a.room) + ": the " + a.family + " family has rooms 0.." +
+                      std::to_string(family.instances - 1));
+  const auto scene = sim::make_scene(family, index);
+  const auto trial = sim::sample_trial(scene, catalog, a.seed);
+  const sim::Hrtf hrtf(a.sofa);
+  const auto sound = sim::render_trial_sound(trial, scene, catalog, hrtf);
+  const auto meta = sim::trial_metadata(trial, scene, catalog, sound);
+  audio::Audio wav{sound.sample_rate, 2, sound.interleaved};
+  audio::write_wav(a.out, wav);
+  if (!a.meta.empty()) write_text(a.meta, meta.dump(2) + "\n");
+  std::cout << a.out << ": " << meta["category_name"].get<std::string>() << " (" << trial.target.material << ", "
+            << trial.target.size << " m, " << trial.target.mass << " kg) in " << scene.id << ", "
+            << trial.fall.impacts.size() << " impacts, " << meta["duration_s"].get<double>() << " s; egocentric ("
+            << meta["egocentric_position"][0].get<double>() << ", " << meta["egocentric_position"][1].get<double>() << ") m\n";
+  return 0;
+}
+
+// Library errors of these commands are bad input: exit code 2 with their message.
+template <class F>
+std::function<int()> as_command(F f) {
+  return [f] {
+    try {
+      return f();
+    } catch (const sim::AcousticsError& e) {
+      throw ConfigError(e.what());
+    } catch (const audio::AudioError& e) {
+      throw ConfigError(e.what());
+    }
+  };
+}
+
 }  // namespace
 
 void add_sim_commands(CLI::App& app, std::function<int()>& action) {
@@ -118,17 +177,18 @@ void add_sim_commands(CLI::App& app, std::function<int()>& action) {
   rir->add_option("--seed", a.seed, "seed of the late tail's noise")->capture_default_str();
   rir->add_option("--duration", a.duration, "seconds (0: 1.2 x the longest T60, at most 3 s)");
   rir->add_option("--out", a.out, "output WAV (float32)")->required();
-  rir->callback([&action] {
-    action = [] {
-      try {
-        return run_rir(a);
-      } catch (const sim::AcousticsError& e) {
-        throw ConfigError(e.what());
-      } catch (const audio::AudioError& e) {
-        throw ConfigError(e.what());
-      }
-    };
-  });
+  rir->callback([&action] { action = as_command([] { return run_rir(a); }); });
+
+  static ImpactArgs b;
+  auto* impact = sim->add_subcommand("impact", "Write one trial's fallen-object sound at the agent, and its metadata");
+  impact->add_option("--family", b.family, "kitchen | study")->required();
+  impact->add_option("--seed", b.seed, "trial seed (also picks the room unless --room)")->required();
+  impact->add_option("--room", b.room, "room instance of the family (default: seed mod instances)");
+  impact->add_option("--out", b.out, "output WAV (2 channels, float32, 44.1 kHz)")->required();
+  impact->add_option("--meta", b.meta, "output JSON: category, material, size, positions, agent pose, room, impacts");
+  impact->add_option("--config-dir", b.config_dir, "directory of kitchen.yaml, study.yaml, objects.yaml")->capture_default_str();
+  impact->add_option("--sofa", b.sofa, "SOFA HRTF file")->capture_default_str();
+  impact->callback([&action] { action = as_command([] { return run_impact(b); }); });
 }
 
 }  // namespace daf::dafctl

@@ -1,0 +1,63 @@
+#pragma once
+// The fallen-object categories, their audio materials and the floors they
+// strike (config/sim/objects.yaml).
+#include <Eigen/Core>
+
+#include <array>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace daf::sim {
+
+constexpr int kNumCategories = 30;
+constexpr int kNumMaterials = 10;
+// REFERENCE section 1 order: the index of SoundInference.material_prob.
+extern const std::array<const char*, kNumMaterials> kMaterialNames;
+int material_index(const std::string& name);  // -1 when unknown
+
+struct MaterialProps {
+  double density = 1000, restitution = 0.5, resonance = 0.5, amp = 0.3;
+};
+
+struct Category {
+  std::string name;
+  double size_min = 0, size_max = 0;
+  Eigen::Vector3d dims{1, 1, 1};
+  double fill = 1;
+  std::vector<std::string> materials;
+};
+
+struct FloorProps {
+  std::string modes;
+  int bucket = 3;
+  double hardness = 1;
+};
+
+struct ObjectInstance {
+  int category = 0;
+  std::string material;
+  double size = 0;                 // largest dimension, m
+  Eigen::Vector3d extent{0, 0, 0}; // bounding box, m
+  double mass = 0;                 // kg
+  int size_bucket = 0;             // of the mode tables
+};
+
+struct ObjectCatalog {
+  std::vector<Category> categories;
+  std::map<std::string, MaterialProps> materials;
+  std::map<std::string, FloorProps> floors;
+
+  // Throws runtime::ConfigError naming the file and key.
+  static ObjectCatalog load(const std::string& yaml_file);
+  const MaterialProps& material(const std::string& name) const;
+  const FloorProps& floor(const std::string& acoustic_material) const;
+  ObjectInstance sample(int category, std::mt19937_64& rng) const;
+};
+
+// Mode-table size bucket of an object's largest dimension (PyImpact's
+// buckets 0..5): < 5 cm, < 10 cm, < 20 cm, < 30 cm, < 50 cm, larger.
+int size_bucket(double size_m);
+
+}  // namespace daf::sim

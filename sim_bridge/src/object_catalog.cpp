@@ -1,0 +1,93 @@
+#include "daf/sim/object_catalog.hpp"
+
+#include "daf/runtime/config.hpp"
+#include "daf/sim/materials.hpp"
+
+namespace daf::sim {
+
+using runtime::Config;
+using runtime::ConfigError;
+
+const std::array<const char*, kNumMaterials> kMaterialNames = {
+    "metal", "plastic_hard", "ceramic", "cardboard", "glass", "wood_hard", "stone", "plastic_soft_foam",
+    "wood_medium", "wood_soft"};
+
+int material_index(const std::string& name) {
+  for (int i = 0; i < kNumMaterials; ++i)
+    if (name == kMaterialNames[static_cast<std::size_t>(i)]) return i;
+  return -1;
+}
+
+int size_bucket(double s) {
+  const double edges[] = {0.05, 0.10, 0.20, 0.30, 0.50};
+  int b = 0;
+  while (b < 5 && s >= edges[b]) ++b;
+  return b;
+}
+
+ObjectCatalog ObjectCatalog::load(const std::string& yaml_file) {
+  const auto c = Config::load_file(yaml_file);
+  c.require_only({"categories", "materials", "floors"});
+  ObjectCatalog cat;
+  const auto mats = c.child("materials");
+  for (const auto& name : mats.keys()) {
+    if (material_index(name) < 0) mats.fail(name, "not one of the 10 audio materials");
+    const auto m = mats.child(name);
+    m.require_only({"density", "restitution", "resonance", "amp"});
+    cat.materials[name] = {m.get<double>("density"), m.get<double>("restitution"), m.get<double>("resonance"),
+                           m.get<double>("amp")};
+  }
+  for (const auto& item : c.child("categories").elements()) {
+    item.require_only({"name", "size", "dims", "fill", "materials"});
+    Category k;
+    k.name = item.get<std::string>("name");
+    const auto size = item.get<std::vector<double>>("size");
+    if (size.size() != 2 || !(size[0] > 0) || size[1] < size[0]) item.fail("size", "expected [min, max] metres");
+    k.size_min = size[0];
+    k.size_max = size[1];
+    const auto dims = item.get<std::vector<double>>("dims");
+    if (dims.size() != 3) item.fail("dims", "expected 3 ratios");
+    k.dims = {dims[0], dims[1], dims[2]};
+    k.fill = item.get<double>("fill");
+    k.materials = item.get<std::vector<std::string>>("materials");
+    for (const auto& m : k.materials)
+      if (!cat.materials.count(m)) item.fail("materials", "material '" + m + "' is not in materials");
+    cat.categories.push_back(k);
+  }
+  if (cat.categories.size() != kNumCategories)
+    c.fail("categories", "expected " + std::to_string(kNumCategories) + " categories, got " +
+                             std::to_string(cat.categories.size()));
+  const auto floors = c.child("floors");
+  for (const auto& name : floors.keys()) {
+    const auto f = floors.child(name);
+    f.require_only({"modes", "bucket", "hardness"});
+    cat.floors[name] = {f.get<std::string>("modes"), f.get<int>("bucket"), f.get<double>("hardness")};
+  }
+  return cat;
+}
+
+const MaterialProps& ObjectCatalog::material(const std::string& name) const {
+  const auto it = materials.find(name);
+  if (it == materials.end()) throw ConfigError("objects: unknown material '" + name + "'");
+  return it->second;
+}
+
+const FloorProps& ObjectCatalog::floor(const std::string& acoustic_material) const {
+  const auto it = floors.find(acoustic_material);
+  if (it == floors.end()) throw ConfigError("objects: floors: no entry for floor material '" + acoustic_material + "'");
+  return it->second;
+}
+
+ObjectInstance ObjectCatalog::sample(int category, std::mt19937_64& rng) const {
+  const auto& k = categories.at(static_cast<std::size_t>(category));
+  ObjectInstance o;
+  o.category = category;
+  o.material = k.materials[std::uniform_int_distribution<std::size_t>(0, k.materials.size() - 1)(rng)];
+  o.size = std::uniform_real_distribution<double>(k.size_min, k.size_max)(rng);
+  o.extent = k.dims * o.size;
+  o.mass = material(o.material).density * o.extent.prod() * k.fill;
+  o.size_bucket = size_bucket(o.size);
+  return o;
+}
+
+}  // namespace daf::sim
