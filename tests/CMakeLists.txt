@@ -63,3 +63,6 @@ add_test(NAME reference.rt60_of_dafctl_rir_with_scipy
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_rt60_scipy.py
           $<TARGET_FILE:dafctl> ${CMAKE_CURRENT_BINARY_DIR}/reference_rt60)
 set_tests_properties(reference.rt60_of_dafctl_rir_with_scipy PROPERTIES LABELS unit TIMEOUT 300)
+add_executable(bench_sim bench/bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE daf_sim benchmark::benchmark daf_warnings)
+target_compile_definitions(bench_sim PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")

@@ -2,6 +2,9 @@
 
 #include <fftw3.h>
 
+#include <algorithm>
+#include <cstring>
+
 namespace daf::sim {
 
 std::mutex& fftw_planner_mutex() {
@@ -9,38 +12,47 @@ std::mutex& fftw_planner_mutex() {
   return m;
 }
 
-std::vector<double> fft_convolve(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.empty() || b.empty()) return {};
-  const std::size_t n = a.size() + b.size() - 1;
+std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
+                                                   const std::vector<const std::vector<double>*>& responses) {
+  std::size_t longest = 0;
+  for (const auto* r : responses) longest = std::max(longest, r->size());
+  std::vector<std::vector<double>> out;
+  if (source.empty() || longest == 0) return std::vector<std::vector<double>>(responses.size());
   std::size_t nfft = 1;
-  while (nfft < n) nfft <<= 1;
-  std::vector<double> x(nfft, 0.0), y(nfft, 0.0);
-  std::copy(a.begin(), a.end(), x.begin());
-  std::copy(b.begin(), b.end(), y.begin());
-  std::vector<fftw_complex> fx(nfft / 2 + 1), fy(nfft / 2 + 1);
-  fftw_plan px, py, inv;
+  while (nfft < source.size() + longest - 1) nfft <<= 1;
+  std::vector<double> x(nfft, 0.0);
+  std::vector<fftw_complex> fs(nfft / 2 + 1), fr(nfft / 2 + 1);
+  fftw_plan forward, inverse;
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    px = fftw_plan_dft_r2c_1d(static_cast<int>(nfft), x.data(), fx.data(), FFTW_ESTIMATE);
-    py = fftw_plan_dft_r2c_1d(static_cast<int>(nfft), y.data(), fy.data(), FFTW_ESTIMATE);
-    inv = fftw_plan_dft_c2r_1d(static_cast<int>(nfft), fx.data(), x.data(), FFTW_ESTIMATE);
+    forward = fftw_plan_dft_r2c_1d(static_cast<int>(nfft), x.data(), fr.data(), FFTW_ESTIMATE);
+    inverse = fftw_plan_dft_c2r_1d(static_cast<int>(nfft), fr.data(), x.data(), FFTW_ESTIMATE);
   }
-  fftw_execute(px);
-  fftw_execute(py);
-  for (std::size_t i = 0; i < fx.size(); ++i) {
-    const double re = fx[i][0] * fy[i][0] - fx[i][1] * fy[i][1], im = fx[i][0] * fy[i][1] + fx[i][1] * fy[i][0];
-    fx[i][0] = re / static_cast<double>(nfft);
-    fx[i][1] = im / static_cast<double>(nfft);
+  std::copy(source.begin(), source.end(), x.begin());
+  fftw_execute(forward);
+  std::memcpy(fs.data(), fr.data(), fr.size() * sizeof(fftw_complex));
+  for (const auto* r : responses) {
+    std::fill(x.begin(), x.end(), 0.0);
+    std::copy(r->begin(), r->end(), x.begin());
+    fftw_execute(forward);
+    for (std::size_t i = 0; i < fr.size(); ++i) {
+      const double re = fs[i][0] * fr[i][0] - fs[i][1] * fr[i][1], im = fs[i][0] * fr[i][1] + fs[i][1] * fr[i][0];
+      fr[i][0] = re / static_cast<double>(nfft);
+      fr[i][1] = im / static_cast<double>(nfft);
+    }
+    fftw_execute(inverse);
+    out.emplace_back(x.begin(), x.begin() + static_cast<long>(source.size() + r->size() - 1));
   }
-  fftw_execute(inv);
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftw_destroy_plan(px);
-    fftw_destroy_plan(py);
-    fftw_destroy_plan(inv);
+    fftw_destroy_plan(forward);
+    fftw_destroy_plan(inverse);
   }
-  x.resize(n);
-  return x;
+  return out;
+}
+
+std::vector<double> fft_convolve(const std::vector<double>& a, const std::vector<double>& b) {
+  return fft_convolve_many(a, {&b}).front();
 }
 
 }  // namespace daf::sim

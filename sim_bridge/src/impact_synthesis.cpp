@@ -39,7 +39,18 @@ ImpactSound synthesize_impact(const ModeTable& object, const ModeTable& surface,
     if (m.frequency_hz >= nyquist) continue;  // above what the sample rate carries
     const double amp = std::pow(10.0, m.power_db / 20), w = 2 * M_PI * m.frequency_hz / o.sample_rate;
     const double decay = -60.0 / (m.decay_s * o.resonance) / 20 * std::log(10.0) / o.sample_rate;  // ln-amplitude per sample
-    for (std::size_t i = 0; i < n; ++i) modal[i] += amp * std::cos(w * static_cast<double>(i)) * std::exp(decay * static_cast<double>(i));
+    // amp e^(decay n) cos(w n) as the real part of a phasor turned by
+    // e^(decay + i w) each sample: one complex product instead of cos and exp.
+    const double step_re = std::exp(decay) * std::cos(w), step_im = std::exp(decay) * std::sin(w);
+    double re = amp, im = 0;
+    const double floor_level = amp * 1e-5;  // -100 dB: the rest adds nothing audible
+    for (std::size_t i = 0; i < n; ++i) {
+      modal[i] += re;
+      const double next_re = re * step_re - im * step_im;
+      im = re * step_im + im * step_re;
+      re = next_re;
+      if ((i & 1023) == 0 && std::abs(re) + std::abs(im) < floor_level) break;
+    }
   }
   // Contact force: a half sine of min(1 ms per kg, 2 ms).
   const double contact_s = std::min(0.001 * o.mass_kg, 0.002);

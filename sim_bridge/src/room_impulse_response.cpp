@@ -75,12 +75,15 @@ void add_late_tail(std::vector<double>& band_signal, int band, const ShoeboxRoom
   std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(band) + 1);
   std::normal_distribution<double> noise(0.0, 1.0);
   const auto first = static_cast<std::size_t>(std::ceil(tail_start_s * fs));
-  for (std::size_t n = first; n < band_signal.size(); ++n)
-    band_signal[n] += noise(rng) * level * std::exp(decay * static_cast<double>(n) / fs);
+  double envelope = level * std::exp(decay * static_cast<double>(first) / fs);
+  const double step = std::exp(decay / fs);
+  for (std::size_t n = first; n < band_signal.size(); ++n, envelope *= step) band_signal[n] += noise(rng) * envelope;
 }
 
 std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate) {
   const std::size_t n = bands.front().size();
+  // The band weights are zero-phase: the margin keeps their ringing from
+  // wrapping around the end onto the start.
   const std::size_t nfft = next_pow2(n + 2 * kSincHalfWidth + 1024);
   std::vector<double> time(nfft, 0.0);
   std::vector<fftw_complex> spectrum(nfft / 2 + 1), sum(nfft / 2 + 1);

@@ -99,7 +99,9 @@ TrialSound render_trial_sound(const Trial& trial, const Scene& scene, const Obje
   RirOptions ro = c.rir;
   ro.seed = trial.seed;
   const auto rir = binaural_room_impulse_response(scene.room, src, lis, trial.agent.yaw, hrtf, ro);
-  auto left = fft_convolve(source, rir.left), right = fft_convolve(source, rir.right);
+  auto ears = fft_convolve_many(source, {&rir.left, &rir.right});
+  auto& left = ears[0];
+  auto& right = ears[1];
   // The recording: trimmed at the start, and stopping when the sound stops.
   const auto trim = static_cast<std::size_t>(std::lround(c.trim_start_s * fs));
   double peak = 0;

@@ -11,4 +11,8 @@ std::mutex& fftw_planner_mutex();
 
 std::vector<double> fft_convolve(const std::vector<double>& a, const std::vector<double>& b);
 
+// `source` convolved with several responses, its transform computed once.
+std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
+                                                   const std::vector<const std::vector<double>*>& responses);
+
 }  // namespace daf::sim
