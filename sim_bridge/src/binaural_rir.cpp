@@ -51,11 +51,10 @@ BinauralRir binaural_room_impulse_response(const ShoeboxRoom& room, const Eigen:
       add_kernel(right[b], kr, path.gain[b]);
     }
   }
-  if (options.late_tail)
-    for (int b = 0; b < kNumBands; ++b) {
-      add_late_tail(left[b], b, room, options, early.tail_start_s, 2 * options.seed);
-      add_late_tail(right[b], b, room, options, early.tail_start_s, 2 * options.seed + 1);
-    }
+  if (options.late_tail) {
+    add_late_tail(left, room, options, early.tail_start_s, 2 * options.seed);
+    add_late_tail(right, room, options, early.tail_start_s, 2 * options.seed + 1);
+  }
   return {combine_bands(left, options.sample_rate), combine_bands(right, options.sample_rate)};
 }
 

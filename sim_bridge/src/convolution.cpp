@@ -20,33 +20,36 @@ std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& so
   if (source.empty() || longest == 0) return std::vector<std::vector<double>>(responses.size());
   std::size_t nfft = 1;
   while (nfft < source.size() + longest - 1) nfft <<= 1;
-  std::vector<double> x(nfft, 0.0);
-  std::vector<fftw_complex> fs(nfft / 2 + 1), fr(nfft / 2 + 1);
-  fftw_plan forward, inverse;
+  // Single precision: the sound is written as float32 anyway, and the
+  // transforms take half the time of double ones.
+  std::vector<float> x(nfft, 0.0f);
+  std::vector<fftwf_complex> fs(nfft / 2 + 1), fr(nfft / 2 + 1);
+  fftwf_plan forward, inverse;
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    forward = fftw_plan_dft_r2c_1d(static_cast<int>(nfft), x.data(), fr.data(), FFTW_ESTIMATE);
-    inverse = fftw_plan_dft_c2r_1d(static_cast<int>(nfft), fr.data(), x.data(), FFTW_ESTIMATE);
+    forward = fftwf_plan_dft_r2c_1d(static_cast<int>(nfft), x.data(), fr.data(), FFTW_ESTIMATE);
+    inverse = fftwf_plan_dft_c2r_1d(static_cast<int>(nfft), fr.data(), x.data(), FFTW_ESTIMATE);
   }
   std::copy(source.begin(), source.end(), x.begin());
-  fftw_execute(forward);
-  std::memcpy(fs.data(), fr.data(), fr.size() * sizeof(fftw_complex));
+  fftwf_execute(forward);
+  std::memcpy(fs.data(), fr.data(), fr.size() * sizeof(fftwf_complex));
+  const float scale = 1.0f / static_cast<float>(nfft);
   for (const auto* r : responses) {
-    std::fill(x.begin(), x.end(), 0.0);
+    std::fill(x.begin(), x.end(), 0.0f);
     std::copy(r->begin(), r->end(), x.begin());
-    fftw_execute(forward);
+    fftwf_execute(forward);
     for (std::size_t i = 0; i < fr.size(); ++i) {
-      const double re = fs[i][0] * fr[i][0] - fs[i][1] * fr[i][1], im = fs[i][0] * fr[i][1] + fs[i][1] * fr[i][0];
-      fr[i][0] = re / static_cast<double>(nfft);
-      fr[i][1] = im / static_cast<double>(nfft);
+      const float re = fs[i][0] * fr[i][0] - fs[i][1] * fr[i][1], im = fs[i][0] * fr[i][1] + fs[i][1] * fr[i][0];
+      fr[i][0] = re * scale;
+      fr[i][1] = im * scale;
     }
-    fftw_execute(inverse);
+    fftwf_execute(inverse);
     out.emplace_back(x.begin(), x.begin() + static_cast<long>(source.size() + r->size() - 1));
   }
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftw_destroy_plan(forward);
-    fftw_destroy_plan(inverse);
+    fftwf_destroy_plan(forward);
+    fftwf_destroy_plan(inverse);
   }
   return out;
 }

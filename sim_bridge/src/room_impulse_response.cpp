@@ -66,52 +66,63 @@ EarlyPaths early_paths(const ShoeboxRoom& room, const Eigen::Vector3d& source, c
   return out;
 }
 
-void add_late_tail(std::vector<double>& band_signal, int band, const ShoeboxRoom& room, const RirOptions& options,
+void add_late_tail(std::vector<std::vector<double>>& bands, const ShoeboxRoom& room, const RirOptions& options,
                    double tail_start_s, std::uint64_t seed) {
   const double fs = options.sample_rate, c = options.speed_of_sound;
-  const double t60 = eyring_rt60(room, options.air_absorption, c)[band];
+  const auto t60 = eyring_rt60(room, options.air_absorption, c);
   const double level = std::sqrt(4 * M_PI * c / (room.volume() * fs));  // per-sample rms at t = 0
-  const double decay = -3 * std::log(10.0) / t60;                          // amplitude: -60 dB at T60
-  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(band) + 1);
-  std::normal_distribution<double> noise(0.0, 1.0);
   const auto first = static_cast<std::size_t>(std::ceil(tail_start_s * fs));
-  double envelope = level * std::exp(decay * static_cast<double>(first) / fs);
-  const double step = std::exp(decay / fs);
-  for (std::size_t n = first; n < band_signal.size(); ++n, envelope *= step) band_signal[n] += noise(rng) * envelope;
+  BandValues envelope{}, step{};
+  for (int b = 0; b < kNumBands; ++b) {
+    const double decay = -3 * std::log(10.0) / t60[b];  // amplitude: -60 dB at T60
+    envelope[b] = level * std::exp(decay * static_cast<double>(first) / fs);
+    step[b] = std::exp(decay / fs);
+  }
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 1);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const std::size_t n = bands.front().size();
+  for (std::size_t i = first; i < n; ++i) {
+    const double x = noise(rng);
+    for (int b = 0; b < kNumBands; ++b) {
+      bands[b][i] += x * envelope[b];
+      envelope[b] *= step[b];
+    }
+  }
 }
 
 std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate) {
   const std::size_t n = bands.front().size();
   // The band weights are zero-phase: the margin keeps their ringing from
-  // wrapping around the end onto the start.
+  // wrapping around the end onto the start. Single precision: the decays of
+  // interest end 60 dB down, far above float's rounding.
   const std::size_t nfft = next_pow2(n + 2 * kSincHalfWidth + 1024);
-  std::vector<double> time(nfft, 0.0);
-  std::vector<fftw_complex> spectrum(nfft / 2 + 1), sum(nfft / 2 + 1);
+  std::vector<float> time(nfft, 0.0f);
+  std::vector<fftwf_complex> spectrum(nfft / 2 + 1), sum(nfft / 2 + 1);
   for (auto& s : sum) s[0] = s[1] = 0;
-  fftw_plan forward, inverse;
+  fftwf_plan forward, inverse;
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    forward = fftw_plan_dft_r2c_1d(static_cast<int>(nfft), time.data(), spectrum.data(), FFTW_ESTIMATE);
-    inverse = fftw_plan_dft_c2r_1d(static_cast<int>(nfft), sum.data(), time.data(), FFTW_ESTIMATE);
+    forward = fftwf_plan_dft_r2c_1d(static_cast<int>(nfft), time.data(), spectrum.data(), FFTW_ESTIMATE);
+    inverse = fftwf_plan_dft_c2r_1d(static_cast<int>(nfft), sum.data(), time.data(), FFTW_ESTIMATE);
   }
   for (int b = 0; b < kNumBands; ++b) {
-    std::fill(time.begin(), time.end(), 0.0);
+    std::fill(time.begin(), time.end(), 0.0f);
     std::copy(bands[b].begin(), bands[b].end(), time.begin());
-    fftw_execute(forward);
+    fftwf_execute(forward);
     const auto w = band_weights(b, nfft, sample_rate);
     for (std::size_t i = 0; i < w.size(); ++i) {
-      sum[i][0] += w[i] * spectrum[i][0];
-      sum[i][1] += w[i] * spectrum[i][1];
+      sum[i][0] += static_cast<float>(w[i]) * spectrum[i][0];
+      sum[i][1] += static_cast<float>(w[i]) * spectrum[i][1];
     }
   }
-  fftw_execute(inverse);  // c2r overwrites its input: done with `sum`
+  fftwf_execute(inverse);  // c2r overwrites its input: done with `sum`
   {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftw_destroy_plan(forward);
-    fftw_destroy_plan(inverse);
+    fftwf_destroy_plan(forward);
+    fftwf_destroy_plan(inverse);
   }
-  std::vector<double> out(time.begin(), time.begin() + static_cast<long>(n));
-  for (auto& v : out) v /= static_cast<double>(nfft);
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(time[i]) / static_cast<double>(nfft);
   return out;
 }
 
@@ -120,10 +131,9 @@ std::vector<double> room_impulse_response(const ShoeboxRoom& room, const Eigen::
   const auto early = early_paths(room, source, listener, options);
   const std::size_t n = rir_length(room, options);
   std::vector<std::vector<double>> bands(kNumBands, std::vector<double>(n, 0.0));
-  for (int b = 0; b < kNumBands; ++b) {
+  for (int b = 0; b < kNumBands; ++b)
     for (const auto& p : early.paths) add_fractional_impulse(bands[b], p.delay_s * options.sample_rate, p.gain[b]);
-    if (options.late_tail) add_late_tail(bands[b], b, room, options, early.tail_start_s, options.seed);
-  }
+  if (options.late_tail) add_late_tail(bands, room, options, early.tail_start_s, options.seed);
   return combine_bands(bands, options.sample_rate);
 }
 

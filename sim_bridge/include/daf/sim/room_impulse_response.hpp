@@ -47,8 +47,10 @@ EarlyPaths early_paths(const ShoeboxRoom& room, const Eigen::Vector3d& source, c
 // Adds a Hann-windowed sinc (81 taps) of `amplitude` centred at `delay` samples.
 void add_fractional_impulse(std::vector<double>& signal, double delay, double amplitude);
 
-// Per-band late tail from tail_start_s on, deterministic for `seed`.
-void add_late_tail(std::vector<double>& band_signal, int band, const ShoeboxRoom& room, const RirOptions& options,
+// The late tail from tail_start_s on, added to every band signal: one
+// Gaussian noise with each band's own envelope (the band split keeps each
+// band's part of it), deterministic for `seed`.
+void add_late_tail(std::vector<std::vector<double>>& bands, const ShoeboxRoom& room, const RirOptions& options,
                    double tail_start_s, std::uint64_t seed);
 
 // Sums band signals through the complementary crossovers.
