@@ -46,6 +46,12 @@ target_compile_definitions(test_topic_tools PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_
 add_dependencies(test_topic_tools dafctl daf_probe_source)
 gtest_discover_tests(test_topic_tools PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
 
+add_executable(test_sim_commands integration/test_sim_commands.cpp)
+target_link_libraries(test_sim_commands PRIVATE daf_test_support daf_audio GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
+target_compile_definitions(test_sim_commands PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(test_sim_commands dafctl)
+gtest_discover_tests(test_sim_commands PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+
 add_executable(test_component integration/test_component.cpp)
 target_link_libraries(test_component PRIVATE daf_test_support GTest::gtest_main daf_warnings)
 target_compile_definitions(test_component PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
