@@ -52,6 +52,12 @@ target_compile_definitions(test_sim_commands PRIVATE DAF_BIN_DIR="${CMAKE_BINARY
 add_dependencies(test_sim_commands dafctl)
 gtest_discover_tests(test_sim_commands PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
 
+add_executable(test_dataset integration/test_dataset.cpp)
+target_link_libraries(test_dataset PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
+target_compile_definitions(test_dataset PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
+add_dependencies(test_dataset dafctl)
+gtest_discover_tests(test_dataset PROPERTIES LABELS integration TIMEOUT 300 DISCOVERY_TIMEOUT 30)
+
 add_executable(test_component integration/test_component.cpp)
 target_link_libraries(test_component PRIVATE daf_test_support GTest::gtest_main daf_warnings)
 target_compile_definitions(test_component PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

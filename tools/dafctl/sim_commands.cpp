@@ -8,7 +8,11 @@
 #include "daf/runtime/errors.hpp"
 #include "daf/sim/binaural_rir.hpp"
 #include "daf/sim/rt60.hpp"
+#include "daf/sim/dataset.hpp"
 #include "daf/sim/scene.hpp"
+#include "progress_bar.hpp"
+
+#include <thread>
 #include "daf/sim/trial.hpp"
 
 #include <fstream>
@@ -145,6 +149,43 @@ int run_impact(const ImpactArgs& a) {
   return 0;
 }
 
+struct DatasetArgs {
+  std::string config, out, split, sim_config_dir = DAF_SIM_CONFIG_DIR;
+  std::size_t count = 0;
+  unsigned long long seed = 0;
+  bool seed_given = false;
+  int jobs = 0;
+};
+
+int run_dataset(const DatasetArgs& a) {
+  auto cfg = sim::DatasetConfig::load(a.config, a.sim_config_dir);
+  if (a.count > 0) cfg.count = a.count;
+  if (a.seed_given) cfg.seed = a.seed;
+  cfg.split = a.split;
+  if (!a.split.empty() && a.split != "train" && a.split != "val" && a.split != "test")
+    throw ConfigError("--split " + a.split + ": expected train, val or test");
+  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  sim::DatasetProgress progress;
+  std::unique_ptr<ProgressBar> bar;
+  std::mutex bar_mutex;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto made = sim::generate_dataset(cfg, a.out, jobs, progress, [&] {
+    std::lock_guard<std::mutex> lock(bar_mutex);
+    if (!bar) bar = std::make_unique<ProgressBar>("dataset", progress.total, progress.already);
+    bar->update(progress.done, progress.already + progress.done == progress.total);
+  });
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The manifest says how the data was made.
+  const nlohmann::json manifest = {{"config", a.config}, {"families", cfg.families}, {"rooms", cfg.all_rooms ? "all" : "split"},
+                                   {"count", cfg.count}, {"seed", cfg.seed}, {"split", cfg.split.empty() ? "mixed 6:1:1" : cfg.split},
+                                   {"sim_config_dir", cfg.sim_config_dir}, {"generated_this_run", made},
+                                   {"seconds_this_run", secs}, {"jobs", jobs}};
+  write_text(a.out + "/manifest.json", manifest.dump(2) + "\n");
+  std::cout << a.out << ": " << progress.already + made << " instances (" << made << " made in " << secs << " s with "
+            << jobs << " threads, " << progress.already << " already there)\n";
+  return 0;
+}
+
 // Library errors of these commands are bad input: exit code 2 with their message.
 template <class F>
 std::function<int()> as_command(F f) {
@@ -189,6 +230,18 @@ void add_sim_commands(CLI::App& app, std::function<int()>& action) {
   impact->add_option("--config-dir", b.config_dir, "directory of kitchen.yaml, study.yaml, objects.yaml")->capture_default_str();
   impact->add_option("--sofa", b.sofa, "SOFA HRTF file")->capture_default_str();
   impact->callback([&action] { action = as_command([] { return run_impact(b); }); });
+
+  static DatasetArgs d;
+  auto* ds = app.add_subcommand("dataset", "Generate a dataset of trial sounds (parallel, resumable)");
+  ds->add_option("--config", d.config, "dataset config (e.g. config/dataset/default.yaml)")->required();
+  ds->add_option("--out", d.out, "output directory: index.jsonl, audio/*.wav, manifest.json")->required();
+  ds->add_option("--count", d.count, "instances (default: the config's)");
+  ds->add_option("--seed", d.seed, "dataset seed (default: the config's)")->each([](const std::string&) { d.seed_given = true; });
+  ds->add_option("--split", d.split, "draw every instance from this split's rooms: train | val | test");
+  ds->add_option("--jobs", d.jobs, "threads (default: all cores)");
+  ds->add_option("--sim-config-dir", d.sim_config_dir, "directory of the room families and objects")->capture_default_str();
+  ds->footer("Rerunning with the same --out makes only what is missing; an interrupted run loses nothing it wrote.");
+  ds->callback([&action] { action = as_command([] { return run_dataset(d); }); });
 }
 
 }  // namespace daf::dafctl
