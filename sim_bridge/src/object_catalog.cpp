@@ -1,5 +1,7 @@
 #include "daf/sim/object_catalog.hpp"
 
+#include <cmath>
+
 #include "daf/runtime/config.hpp"
 #include "daf/sim/materials.hpp"
 
@@ -16,6 +18,15 @@ int material_index(const std::string& name) {
   for (int i = 0; i < kNumMaterials; ++i)
     if (name == kMaterialNames[static_cast<std::size_t>(i)]) return i;
   return -1;
+}
+
+double shape_volume(Shape shape, const Eigen::Vector3d& e) {
+  switch (shape) {
+    case Shape::Box: return e.prod();
+    case Shape::Cylinder: return M_PI / 4 * e.y() * e.z() * e.x();  // elliptic section y x z, length x
+    case Shape::Sphere: return M_PI / 6 * e.prod();
+  }
+  return e.prod();
 }
 
 int size_bucket(double s) {
@@ -38,9 +49,14 @@ ObjectCatalog ObjectCatalog::load(const std::string& yaml_file) {
                            m.get<double>("amp")};
   }
   for (const auto& item : c.child("categories").elements()) {
-    item.require_only({"name", "size", "dims", "fill", "materials"});
+    item.require_only({"name", "shape", "size", "dims", "fill", "materials"});
     Category k;
     k.name = item.get<std::string>("name");
+    const auto shape = item.get<std::string>("shape");
+    if (shape == "box") k.shape = Shape::Box;
+    else if (shape == "cylinder") k.shape = Shape::Cylinder;
+    else if (shape == "sphere") k.shape = Shape::Sphere;
+    else item.fail("shape", "expected box, cylinder or sphere, got '" + shape + "'");
     const auto size = item.get<std::vector<double>>("size");
     if (size.size() != 2 || !(size[0] > 0) || size[1] < size[0]) item.fail("size", "expected [min, max] metres");
     k.size_min = size[0];
@@ -85,7 +101,8 @@ ObjectInstance ObjectCatalog::sample(int category, std::mt19937_64& rng) const {
   o.material = k.materials[std::uniform_int_distribution<std::size_t>(0, k.materials.size() - 1)(rng)];
   o.size = std::uniform_real_distribution<double>(k.size_min, k.size_max)(rng);
   o.extent = k.dims * o.size;
-  o.mass = material(o.material).density * o.extent.prod() * k.fill;
+  o.shape = k.shape;
+  o.mass = material(o.material).density * shape_volume(k.shape, o.extent) * k.fill;
   o.size_bucket = size_bucket(o.size);
   return o;
 }

@@ -98,9 +98,11 @@ TEST(Objects, ThirtyCategoriesWithMassFromDensity) {
   std::mt19937_64 rng(3);
   const auto can = c.sample(22, rng);  // soda can: metal
   EXPECT_EQ(can.material, "metal");
-  EXPECT_NEAR(can.mass, 8450 * can.extent.prod() * 0.03, 1e-12);
+  EXPECT_EQ(can.shape, Shape::Cylinder);
+  EXPECT_NEAR(can.mass, 8450 * M_PI / 4 * can.extent.prod() * 0.04, 1e-12);
   const auto ball = c.sample(12, rng);
-  EXPECT_NEAR(ball.mass, 0.046, 0.01);  // a real golf ball: 45.9 g
+  EXPECT_EQ(ball.shape, Shape::Sphere);
+  EXPECT_NEAR(ball.mass, 0.0459, 0.003);  // a real golf ball: 45.9 g
   EXPECT_EQ(size_bucket(0.04), 0);
   EXPECT_EQ(size_bucket(0.12), 2);
   EXPECT_EQ(size_bucket(0.6), 5);

@@ -21,8 +21,11 @@ struct MaterialProps {
   double density = 1000, restitution = 0.5, resonance = 0.5, amp = 0.3;
 };
 
+enum class Shape { Box, Cylinder, Sphere };
+
 struct Category {
   std::string name;
+  Shape shape = Shape::Box;
   double size_min = 0, size_max = 0;
   Eigen::Vector3d dims{1, 1, 1};
   double fill = 1;
@@ -35,8 +38,12 @@ struct FloorProps {
   double hardness = 1;
 };
 
+// Volume of a shape that fills a bounding box of `extent`.
+double shape_volume(Shape shape, const Eigen::Vector3d& extent);
+
 struct ObjectInstance {
   int category = 0;
+  Shape shape = Shape::Box;
   std::string material;
   double size = 0;                 // largest dimension, m
   Eigen::Vector3d extent{0, 0, 0}; // bounding box, m
