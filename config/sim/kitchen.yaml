@@ -3,7 +3,7 @@
 family: kitchen
 instances: 32
 splits: {train: [0, 24], val: [24, 28], test: [28, 32]}   # instance index ranges [from, to)
-size: {length: [4.0, 10.0], width: [4.0, 8.0], height: [2.5, 3.2]}
+size: {length: [4.0, 10.5], width: [4.0, 8.5], height: [2.5, 3.2]}   # floor sizes stratified over these ranges
 materials:   # acoustic surfaces (Resonance Audio names) and the floor's own impact modes
   floor: [PolishedConcreteOrTile, LinoleumOnConcrete, ParquetOnConcrete]
   walls: [PlasterSmooth, PlasterRough, ConcreteBlockPainted]

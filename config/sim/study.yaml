@@ -2,7 +2,7 @@
 family: study
 instances: 32
 splits: {train: [0, 24], val: [24, 28], test: [28, 32]}
-size: {length: [4.0, 10.0], width: [4.0, 8.0], height: [2.5, 3.2]}
+size: {length: [4.0, 10.5], width: [4.0, 8.5], height: [2.5, 3.2]}   # floor sizes stratified over these ranges
 materials:
   floor: [ParquetOnConcrete, Carpet, LinoleumOnConcrete]
   walls: [PlasterSmooth, PlasterRough, WoodPanel]

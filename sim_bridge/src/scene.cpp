@@ -1,5 +1,7 @@
 #include "daf/sim/scene.hpp"
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 
 #include "daf/runtime/config.hpp"
@@ -155,9 +157,20 @@ Scene make_scene(const RoomFamily& family, int index) {
   s.family = family.name;
   s.index = index;
   s.id = family.name + "_" + (index < 10 ? "0" : "") + std::to_string(index);
-  const Eigen::Vector3d size(uniform(rng, family.size_min.x(), family.size_max.x()),
-                             uniform(rng, family.size_min.y(), family.size_max.y()),
-                             uniform(rng, family.size_min.z(), family.size_max.z()));
+  // Floor sizes are stratified over the family's range: instance i gets size
+  // rank r(i) (a permutation seeded by the family), and its length and width
+  // fall in stratum r of their ranges, so the rooms span the whole range
+  // from the smallest to the largest.
+  std::vector<int> rank(static_cast<std::size_t>(family.instances));
+  std::iota(rank.begin(), rank.end(), 0);
+  std::mt19937_64 family_rng(stable_seed(family.name + "/sizes", 0));
+  std::shuffle(rank.begin(), rank.end(), family_rng);
+  const double stratum = (rank[static_cast<std::size_t>(index)] + 0.0) / family.instances, width = 1.0 / family.instances;
+  auto in_stratum = [&](int axis) {
+    const double q = stratum + uniform(rng, 0, width);
+    return family.size_min[axis] + q * (family.size_max[axis] - family.size_min[axis]);
+  };
+  const Eigen::Vector3d size(in_stratum(0), in_stratum(1), uniform(rng, family.size_min.z(), family.size_max.z()));
   s.floor_material = pick(rng, family.floors);
   s.wall_material = pick(rng, family.walls);
   s.ceiling_material = pick(rng, family.ceilings);
