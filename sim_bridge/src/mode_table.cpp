@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 
 #include "daf/sim/materials.hpp"
 
@@ -44,6 +46,16 @@ ModeTable load_mode_table(const std::string& material, int size_bucket, const st
   ModeTable t{material, best, {}};
   for (std::size_t i = 0; i < cf.size(); ++i) t.modes.push_back({cf[i].get<double>(), op[i].get<double>(), rt[i].get<double>()});
   return t;
+}
+
+const ModeTable& cached_mode_table(const std::string& material, int size_bucket) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, int>, ModeTable> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto key = std::make_pair(material, size_bucket);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, load_mode_table(material, size_bucket)).first;
+  return it->second;  // std::map nodes never move
 }
 
 }  // namespace daf::sim

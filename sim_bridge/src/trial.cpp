@@ -71,8 +71,8 @@ TrialSound render_trial_sound(const Trial& trial, const Scene& scene, const Obje
   const double fs = c.rir.sample_rate;
   const auto& mat = catalog.material(trial.target.material);
   const auto& floor = catalog.floor(scene.floor_material);
-  const auto object_modes = load_mode_table(trial.target.material, trial.target.size_bucket);
-  const auto floor_modes = load_mode_table(floor.modes, floor.bucket);
+  const auto& object_modes = cached_mode_table(trial.target.material, trial.target.size_bucket);
+  const auto& floor_modes = cached_mode_table(floor.modes, floor.bucket);
   std::mt19937_64 rng(trial.seed ^ 0xA5A5A5A5A5A5A5A5ull);
   ImpactOptions io;
   io.sample_rate = fs;

@@ -28,6 +28,10 @@ std::string default_mode_table_dir();
 // material or the file when nothing can be read.
 ModeTable load_mode_table(const std::string& material, int size_bucket, const std::string& dir = default_mode_table_dir());
 
+// The same, read once per process and kept (thread-safe): for hot paths
+// such as dataset generation, which would otherwise parse the file per trial.
+const ModeTable& cached_mode_table(const std::string& material, int size_bucket);
+
 // Size buckets available for a material, ascending.
 std::vector<int> available_size_buckets(const std::string& material, const std::string& dir = default_mode_table_dir());
 
