@@ -15,6 +15,7 @@ daf_unit_test(test_message_validation unit/test_message_validation.cpp)
 
 set(DAF_TEST_LIBS daf_audio)
 daf_unit_test(test_wav unit/test_wav.cpp)
+daf_unit_test(test_npy unit/test_npy.cpp)
 
 set(DAF_TEST_LIBS daf_sim)
 daf_unit_test(test_room_acoustics unit/test_room_acoustics.cpp)
@@ -78,3 +79,9 @@ set_tests_properties(reference.rt60_of_dafctl_rir_with_scipy PROPERTIES LABELS u
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE daf_sim benchmark::benchmark daf_warnings)
 target_compile_definitions(bench_sim PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
+add_test(NAME reference.features_of_dafctl_with_scipy
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_features_scipy.py
+          $<TARGET_FILE:dafctl> ${CMAKE_CURRENT_BINARY_DIR}/reference_features)
+set_tests_properties(reference.features_of_dafctl_with_scipy PROPERTIES LABELS unit TIMEOUT 300)
+add_executable(bench_features bench/bench_features.cpp)
+target_link_libraries(bench_features PRIVATE daf_audio benchmark::benchmark daf_warnings)

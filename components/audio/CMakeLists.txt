@@ -1,4 +1,7 @@
-# Signal processing without DDS: WAV I/O (STFT, Welch PSD and .npy come with the DAF issue).
-add_library(daf_audio src/wav.cpp)
+# Signal processing without DDS: WAV and .npy I/O, the STFT and Welch PSD
+# features (equal to scipy's).
+add_library(daf_audio src/wav.cpp src/npy.cpp src/spectral.cpp src/features.cpp)
 target_include_directories(daf_audio PUBLIC include)
-target_link_libraries(daf_audio PRIVATE daf_warnings)
+target_link_libraries(daf_audio PUBLIC Threads::Threads PRIVATE fftw3 daf_warnings)
+# The feature loops are the DAF's hot path: let the compiler vectorise them fully.
+set_source_files_properties(src/spectral.cpp PROPERTIES COMPILE_OPTIONS "-O3")

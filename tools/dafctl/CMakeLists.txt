@@ -12,5 +12,9 @@ target_include_directories(daf_sim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_sim_commands PUBLIC CLI11::CLI11 PRIVATE daf_sim daf_audio daf_runtime daf_warnings)
 target_compile_definitions(daf_sim_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
+add_library(daf_audio_commands audio_commands.cpp)
+target_include_directories(daf_audio_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_audio_commands PUBLIC CLI11::CLI11 PRIVATE daf_audio daf_runtime daf_warnings)
+
 add_executable(dafctl main.cpp)
-target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_runtime CLI11::CLI11 daf_warnings)
+target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_runtime CLI11::CLI11 daf_warnings)

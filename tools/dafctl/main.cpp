@@ -9,6 +9,7 @@
 #include "daf/runtime/node.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
+#include "audio_commands.hpp"
 #include "sim_commands.hpp"
 #include "topic_tools.hpp"
 
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
   add_launch(app, g, action);
   add_topic(app, g, action);
   dafctl::add_sim_commands(app, action);
+  dafctl::add_audio_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

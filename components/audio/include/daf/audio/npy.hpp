@@ -1,0 +1,21 @@
+#pragma once
+// NumPy .npy files (format 1.0, little-endian float32, C order).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "daf/audio/wav.hpp"
+
+namespace daf::audio {
+
+struct NpyArray {
+  std::vector<std::size_t> shape;
+  std::vector<float> data;  // C order
+};
+
+// Writes atomically (temporary file, then rename).
+void write_npy(const std::string& path, const NpyArray& array);
+// Reads '<f4' arrays in C order; AudioError naming the file otherwise.
+NpyArray read_npy(const std::string& path);
+
+}  // namespace daf::audio

@@ -1,0 +1,30 @@
+#pragma once
+// The DAF's sound features, equal to scipy's (REFERENCE section 6):
+//   stft_magnitude: |scipy.signal.stft(x, fs, nperseg=512, noverlap=384)|:
+//     periodic Hann, nperseg/2 zeros at both ends, zero padding to whole hops,
+//     rfft(w * frame) / sum(w); 257 bins x frames.
+//   welch_psd: scipy.signal.welch(x, fs) defaults: periodic Hann 256, overlap
+//     128, constant detrend per segment, density scaling |X|^2 / (fs sum w^2),
+//     every bin but DC and Nyquist doubled, mean over segments; 129 bins.
+// One channel at a time; FFTW double precision with plans made once.
+#include <vector>
+
+namespace daf::audio {
+
+struct Spectrogram {
+  std::size_t bins = 0, frames = 0;
+  std::vector<float> values;  // bins x frames, C order (as scipy's array)
+};
+
+Spectrogram stft_magnitude(const float* x, std::size_t n, std::size_t nperseg = 512, std::size_t hop = 128);
+std::vector<float> welch_psd(const float* x, std::size_t n, double fs, std::size_t nperseg = 256, std::size_t hop = 128);
+
+// The same into caller-owned memory, reading every `stride`-th sample (an
+// interleaved channel), so repeated calls allocate nothing.
+std::size_t stft_frames(std::size_t n, std::size_t nperseg = 512, std::size_t hop = 128);
+void stft_magnitude_into(const float* x, std::size_t n, std::size_t stride, float* out /* bins x frames */,
+                         std::size_t nperseg = 512, std::size_t hop = 128);
+void welch_psd_into(const float* x, std::size_t n, std::size_t stride, double fs, float* out /* bins */,
+                    std::size_t nperseg = 256, std::size_t hop = 128);
+
+}  // namespace daf::audio

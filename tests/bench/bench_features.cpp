@@ -1,0 +1,34 @@
+// The DAF's features of a 2-channel 2 s clip: |STFT| and Welch PSD of both
+// channels per call, on one thread and on two (./daf bench compares with
+// scipy timed on the same clip).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "daf/audio/features.hpp"
+
+namespace {
+
+daf::audio::Audio clip() {
+  daf::audio::Audio a;
+  a.channels = 2;
+  a.samples.resize(2 * 88200);
+  std::mt19937 rng(1);
+  std::normal_distribution<float> n(0.f, 0.3f);
+  for (auto& s : a.samples) s = n(rng);
+  return a;
+}
+
+void BM_Features(benchmark::State& state) {
+  const auto a = clip();
+  daf::audio::Features f;  // reused, as a training loop or a node would
+  for (auto _ : state) {
+    daf::audio::compute_features(a, f, static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(f.psd.data.data());
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_Features)->Name("features/stft_and_welch_2ch_2s/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
