@@ -11,12 +11,27 @@
 namespace daf::audio {
 namespace {
 
-// A real-to-complex plan per size, made once (FFTW's planner is not
-// thread-safe; executing a plan on other aligned arrays is).
+// FFTW's planner is not thread-safe: every plan of this file is made under this one lock.
+std::mutex& planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// The process's plans, destroyed at exit (so leak checkers stay quiet).
+struct PlanCache {
+  std::map<std::size_t, fftw_plan> plans;
+  ~PlanCache() {
+    for (auto& [n, p] : plans) fftw_destroy_plan(p);
+  }
+};
+
+
+// A real-to-complex plan per size, made once (executing a plan on other
+// aligned arrays is thread-safe).
 fftw_plan plan_for(std::size_t n) {
-  static std::mutex mutex;
-  static std::map<std::size_t, fftw_plan> plans;
-  std::lock_guard<std::mutex> lock(mutex);
+  static PlanCache cache;
+  std::lock_guard<std::mutex> lock(planner_mutex());
+  auto& plans = cache.plans;
   auto it = plans.find(n);
   if (it != plans.end()) return it->second;
   double* in = fftw_alloc_real(n);
@@ -33,9 +48,9 @@ fftw_plan plan_for(std::size_t n) {
 constexpr std::size_t kBatch = 32;
 std::size_t batch_row(std::size_t n) { return n / 2 + 1; }
 fftw_plan batch_plan_for(std::size_t n) {
-  static std::mutex mutex;
-  static std::map<std::size_t, fftw_plan> plans;
-  std::lock_guard<std::mutex> lock(mutex);
+  static PlanCache cache;
+  std::lock_guard<std::mutex> lock(planner_mutex());
+  auto& plans = cache.plans;
   auto it = plans.find(n);
   if (it != plans.end()) return it->second;
   const int size = static_cast<int>(n), bins = static_cast<int>(batch_row(n));
