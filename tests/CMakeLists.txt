@@ -34,36 +34,22 @@ add_library(daf_test_support support/process.cpp)
 target_include_directories(daf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_test_support PUBLIC daf_runtime GTest::gtest PRIVATE daf_warnings)
 
-# Multi-process tests: they start the built component processes.
-add_executable(test_launch_pipeline integration/test_launch_pipeline.cpp)
-target_link_libraries(test_launch_pipeline PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
-target_compile_definitions(test_launch_pipeline PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(test_launch_pipeline dafctl daf_probe_source daf_probe_relay daf_probe_sink)
-gtest_discover_tests(test_launch_pipeline PROPERTIES LABELS integration TIMEOUT 400 DISCOVERY_TIMEOUT 30)
+# Multi-process tests: they start the built processes (DEPENDS), found in
+# DAF_BIN_DIR; each test case may take up to TIMEOUT seconds.
+function(daf_integration_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "DEPENDS;LIBS" ${ARGN})
+  add_executable(${name} integration/${name}.cpp)
+  target_link_libraries(${name} PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
+  add_dependencies(${name} ${T_DEPENDS})
+  gtest_discover_tests(${name} PROPERTIES LABELS integration TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 30)
+endfunction()
 
-add_executable(test_topic_tools integration/test_topic_tools.cpp)
-target_link_libraries(test_topic_tools PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
-target_compile_definitions(test_topic_tools PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(test_topic_tools dafctl daf_probe_source)
-gtest_discover_tests(test_topic_tools PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
-
-add_executable(test_sim_commands integration/test_sim_commands.cpp)
-target_link_libraries(test_sim_commands PRIVATE daf_test_support daf_audio GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
-target_compile_definitions(test_sim_commands PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(test_sim_commands dafctl)
-gtest_discover_tests(test_sim_commands PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
-
-add_executable(test_dataset integration/test_dataset.cpp)
-target_link_libraries(test_dataset PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings)
-target_compile_definitions(test_dataset PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
-add_dependencies(test_dataset dafctl)
-gtest_discover_tests(test_dataset PROPERTIES LABELS integration TIMEOUT 300 DISCOVERY_TIMEOUT 30)
-
-add_executable(test_component integration/test_component.cpp)
-target_link_libraries(test_component PRIVATE daf_test_support GTest::gtest_main daf_warnings)
-target_compile_definitions(test_component PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(test_component daf_probe_sink)
-gtest_discover_tests(test_component PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+daf_integration_test(test_launch_pipeline TIMEOUT 400 DEPENDS dafctl daf_probe_source daf_probe_relay daf_probe_sink)
+daf_integration_test(test_topic_tools TIMEOUT 120 DEPENDS dafctl daf_probe_source)
+daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
+daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
+daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
 
 # Benchmarks (./daf bench), not part of ctest.
 add_executable(bench_transport bench/bench_transport.cpp)

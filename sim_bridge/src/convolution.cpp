@@ -54,8 +54,4 @@ std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& so
   return out;
 }
 
-std::vector<double> fft_convolve(const std::vector<double>& a, const std::vector<double>& b) {
-  return fft_convolve_many(a, {&b}).front();
-}
-
 }  // namespace daf::sim

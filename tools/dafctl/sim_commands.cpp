@@ -4,6 +4,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "daf/audio/atomic_file.hpp"
 #include "daf/audio/wav.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/sim/binaural_rir.hpp"
@@ -114,16 +115,7 @@ struct ImpactArgs {
   int room = -1;
 };
 
-// Writes `text` to `path` atomically, like write_wav.
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw ConfigError(path + ": cannot write (directory missing or not writable)");
-    f << text;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw ConfigError(path + ": cannot move the finished file into place");
-}
+void write_text(const std::string& path, const std::string& text) { audio::write_file_atomically(path, text); }
 
 int run_impact(const ImpactArgs& a) {
   if (a.family != "kitchen" && a.family != "study")

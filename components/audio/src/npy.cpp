@@ -1,8 +1,7 @@
 #include "daf/audio/npy.hpp"
 
-#include <unistd.h>
+#include "daf/audio/atomic_file.hpp"
 
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -31,16 +30,7 @@ void write_npy(const std::string& path, const NpyArray& a) {
   out.append(reinterpret_cast<const char*>(&len), 2);
   out += header;
   out.append(reinterpret_cast<const char*>(a.data.data()), a.data.size() * sizeof(float));
-  const std::string tmp = path + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw AudioError(path + ": cannot write (directory missing or not writable)");
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw AudioError(path + ": cannot move the finished file into place");
-  }
+  write_file_atomically(path, out);
 }
 
 NpyArray read_npy(const std::string& path) {

@@ -172,19 +172,4 @@ void welch_psd_into(const float* x, std::size_t n, std::size_t stride, double fs
   }
 }
 
-Spectrogram stft_magnitude(const float* x, std::size_t n, std::size_t nperseg, std::size_t hop) {
-  Spectrogram s;
-  s.bins = nperseg / 2 + 1;
-  s.frames = stft_frames(n, nperseg, hop);
-  s.values.resize(s.bins * s.frames);
-  stft_magnitude_into(x, n, 1, s.values.data(), nperseg, hop);
-  return s;
-}
-
-std::vector<float> welch_psd(const float* x, std::size_t n, double fs, std::size_t nperseg, std::size_t hop) {
-  std::vector<float> psd(nperseg / 2 + 1);
-  welch_psd_into(x, n, 1, fs, psd.data(), nperseg, hop);
-  return psd;
-}
-
 }  // namespace daf::audio

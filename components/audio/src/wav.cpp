@@ -1,10 +1,9 @@
 #include "daf/audio/wav.hpp"
 
-#include <unistd.h>
+#include "daf/audio/atomic_file.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 
@@ -98,20 +97,7 @@ void write_wav(const std::string& path, const Audio& audio, WavFormat format) {
     else
       put<float>(out, s);
   }
-  const std::string tmp = path + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw AudioError(path + ": cannot write (directory missing or not writable)");
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw AudioError(path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw AudioError(path + ": cannot move the finished file into place");
-  }
+  write_file_atomically(path, out);
 }
 
 }  // namespace daf::audio

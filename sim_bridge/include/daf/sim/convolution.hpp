@@ -9,9 +9,7 @@ namespace daf::sim {
 // the simulator holds this lock (execution does not need it).
 std::mutex& fftw_planner_mutex();
 
-std::vector<double> fft_convolve(const std::vector<double>& a, const std::vector<double>& b);
-
-// `source` convolved with several responses, its transform computed once.
+// `source` convolved with each of `responses`, its transform computed once.
 std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
                                                    const std::vector<const std::vector<double>*>& responses);
 

@@ -11,15 +11,7 @@
 
 namespace daf::audio {
 
-struct Spectrogram {
-  std::size_t bins = 0, frames = 0;
-  std::vector<float> values;  // bins x frames, C order (as scipy's array)
-};
-
-Spectrogram stft_magnitude(const float* x, std::size_t n, std::size_t nperseg = 512, std::size_t hop = 128);
-std::vector<float> welch_psd(const float* x, std::size_t n, double fs, std::size_t nperseg = 256, std::size_t hop = 128);
-
-// The same into caller-owned memory, reading every `stride`-th sample (an
+// Both write into caller-owned memory and read every `stride`-th sample (an
 // interleaved channel), so repeated calls allocate nothing.
 std::size_t stft_frames(std::size_t n, std::size_t nperseg = 512, std::size_t hop = 128);
 void stft_magnitude_into(const float* x, std::size_t n, std::size_t stride, float* out /* bins x frames */,
