@@ -5,12 +5,11 @@
 #include <algorithm>
 #include <cstring>
 
+#include "daf/audio/spectral.hpp"
+
 namespace daf::sim {
 
-std::mutex& fftw_planner_mutex() {
-  static std::mutex m;
-  return m;
-}
+std::mutex& fftw_planner_mutex() { return audio::fftw_planner_mutex(); }
 
 std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
                                                    const std::vector<const std::vector<double>*>& responses) {

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "daf/audio/atomic_file.hpp"
 #include "daf/audio/wav.hpp"
 #include "daf/runtime/config.hpp"
 #include "daf/sim/trial.hpp"
@@ -97,6 +98,11 @@ std::size_t generate_dataset(const DatasetConfig& config, const std::string& out
   if (!config.split.empty())
     for (const auto& f : families) f.split_instances(config.split);  // unknown split: ConfigError now
   const auto catalog = ObjectCatalog::load(config.sim_config_dir + "/objects.yaml");
+  // What made this directory, for the manifests of models trained on it.
+  const nlohmann::json description = {{"families", config.families}, {"rooms", config.all_rooms ? "all" : "split"},
+                                      {"count", config.count}, {"seed", config.seed}, {"split", config.split},
+                                      {"config", config.source}};
+  audio::write_file_atomically(out_dir + "/dataset.json", description.dump(2) + "\n");
   const std::string index_file = out_dir + "/index.jsonl";
   const auto done = read_done(index_file);
   std::vector<std::size_t> todo;

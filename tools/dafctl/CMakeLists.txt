@@ -16,5 +16,9 @@ add_library(daf_audio_commands audio_commands.cpp)
 target_include_directories(daf_audio_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_audio_commands PUBLIC CLI11::CLI11 PRIVATE daf_audio daf_runtime daf_warnings)
 
+add_library(daf_model_commands model_commands.cpp)
+target_include_directories(daf_model_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_model_commands PUBLIC CLI11::CLI11 PRIVATE daf_model daf_runtime daf_warnings)
+
 add_executable(dafctl main.cpp)
-target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_runtime CLI11::CLI11 daf_warnings)
+target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_runtime CLI11::CLI11 daf_warnings)

@@ -10,6 +10,7 @@
 #include "launch_file.hpp"
 #include "supervisor.hpp"
 #include "audio_commands.hpp"
+#include "model_commands.hpp"
 #include "sim_commands.hpp"
 #include "topic_tools.hpp"
 
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
   add_topic(app, g, action);
   dafctl::add_sim_commands(app, action);
   dafctl::add_audio_commands(app, action);
+  dafctl::add_model_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

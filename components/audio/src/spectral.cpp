@@ -9,13 +9,13 @@
 #include <mutex>
 
 namespace daf::audio {
-namespace {
 
-// FFTW's planner is not thread-safe: every plan of this file is made under this one lock.
-std::mutex& planner_mutex() {
+std::mutex& fftw_planner_mutex() {
   static std::mutex m;
   return m;
 }
+
+namespace {
 
 // The process's plans, destroyed at exit (so leak checkers stay quiet).
 struct PlanCache {
@@ -30,7 +30,7 @@ struct PlanCache {
 // aligned arrays is thread-safe).
 fftw_plan plan_for(std::size_t n) {
   static PlanCache cache;
-  std::lock_guard<std::mutex> lock(planner_mutex());
+  std::lock_guard<std::mutex> lock(fftw_planner_mutex());
   auto& plans = cache.plans;
   auto it = plans.find(n);
   if (it != plans.end()) return it->second;
@@ -49,7 +49,7 @@ constexpr std::size_t kBatch = 32;
 std::size_t batch_row(std::size_t n) { return n / 2 + 1; }
 fftw_plan batch_plan_for(std::size_t n) {
   static PlanCache cache;
-  std::lock_guard<std::mutex> lock(planner_mutex());
+  std::lock_guard<std::mutex> lock(fftw_planner_mutex());
   auto& plans = cache.plans;
   auto it = plans.find(n);
   if (it != plans.end()) return it->second;

@@ -5,8 +5,8 @@
 
 namespace daf::sim {
 
-// FFTW's planner is not thread-safe: every plan creation and destruction in
-// the simulator holds this lock (execution does not need it).
+// The process's one FFTW planner lock (daf::audio::fftw_planner_mutex):
+// plan creation and destruction hold it, execution does not need it.
 std::mutex& fftw_planner_mutex();
 
 // `source` convolved with each of `responses`, its transform computed once.

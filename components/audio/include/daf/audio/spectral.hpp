@@ -7,9 +7,14 @@
 //     128, constant detrend per segment, density scaling |X|^2 / (fs sum w^2),
 //     every bin but DC and Nyquist doubled, mean over segments; 129 bins.
 // One channel at a time; FFTW double precision with plans made once.
+#include <mutex>
 #include <vector>
 
 namespace daf::audio {
+
+// FFTW's planner is not thread-safe: every plan creation and destruction in
+// the process (features, simulator, DAF) holds this one lock.
+std::mutex& fftw_planner_mutex();
 
 // Both write into caller-owned memory and read every `stride`-th sample (an
 // interleaved channel), so repeated calls allocate nothing.

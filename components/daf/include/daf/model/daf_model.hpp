@@ -1,0 +1,116 @@
+#pragma once
+// The disentangled acoustic field (paper section III) in LibTorch:
+//   encoder E: (log-STFT, interaural xcorr) -> egocentric position (x, y),
+//              10 material logits, 30 category logits, latent mean, log-variance;
+//   generator G: a neural field (Fourier-embedded position, material and
+//              category probabilities, z) -> the normalised log-PSD of both
+//              ears (2 x 129), or a pooled log-STFT in the ablation.
+// Without a generator the same encoder is the modular predictor baseline.
+#include <torch/torch.h>
+
+#include <nlohmann/json.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "daf/model/sound_input.hpp"
+
+namespace daf::model {
+
+constexpr int kMaterials = 10;
+constexpr int kCategories = 30;
+
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ModelConfig {
+  InputSpec input;
+  int latent_dim = 8;
+  std::vector<int> encoder_channels{16, 32, 64, 64};
+  int encoder_hidden = 256;
+  double dropout = 0.2;
+  bool generator = true;        // false: the modular predictor (encoder only)
+  std::string target = "psd";   // psd | stft (the paper's output-representation ablation)
+  int generator_width = 64;
+  int generator_blocks = 3;
+  int fourier_frequencies = 10;
+  int target_size() const { return target == "psd" ? 258 : 2 * (input.bands / 2) * (input.frames / 2); }
+};
+
+nlohmann::json to_json(const ModelConfig& c);
+ModelConfig model_config_from_json(const nlohmann::json& j);  // throws ModelError on a missing or bad key
+
+struct EncoderOutput {
+  torch::Tensor position, material, category, mu, logvar;
+};
+
+class EncoderImpl : public torch::nn::Module {
+ public:
+  explicit EncoderImpl(const ModelConfig& c);
+  // spec: B x 2 x bands x frames, xcorr: B x (2 max_lag + 1).
+  EncoderOutput forward(const torch::Tensor& spec, const torch::Tensor& xcorr);
+
+ private:
+  torch::nn::BatchNorm2d input_norm{nullptr};
+  torch::nn::Sequential convs{nullptr};
+  torch::nn::Linear hidden{nullptr}, position{nullptr}, material{nullptr}, category{nullptr}, mu{nullptr}, logvar{nullptr};
+  torch::nn::Dropout dropout{nullptr};
+};
+TORCH_MODULE(Encoder);
+
+class GeneratorImpl : public torch::nn::Module {
+ public:
+  explicit GeneratorImpl(const ModelConfig& c);
+  // position: B x 2 (egocentric, m); material, category: B x 10, B x 30 probabilities; z: B x latent.
+  torch::Tensor forward(const torch::Tensor& position, const torch::Tensor& material, const torch::Tensor& category,
+                        const torch::Tensor& z);
+  // The pieces, for evaluating many positions with one code (the loss map):
+  // first layer = position_features(p) + code_features(m, c, z).
+  torch::Tensor position_features(const torch::Tensor& position);
+  torch::Tensor code_features(const torch::Tensor& material, const torch::Tensor& category, const torch::Tensor& z);
+  torch::Tensor trunk(torch::Tensor first_layer);  // -> B x width, before the output layer
+  torch::nn::Linear output{nullptr};
+
+ private:
+  torch::Tensor embed(const torch::Tensor& position) const;
+  torch::Tensor frequencies;
+  torch::nn::Linear from_position{nullptr}, from_code{nullptr};
+  std::vector<std::pair<torch::nn::Linear, torch::nn::Linear>> blocks;
+};
+TORCH_MODULE(Generator);
+
+// The reconstruction target's normalisation, fixed from the training split.
+struct TargetNorm {
+  double psd_p99 = 1.0;                  // the authors' log(psd / p99 + 1e-2) - 0.5 log(1e-2)
+  double stft_mean = 0, stft_std = 1;    // the STFT ablation's standardisation
+};
+
+// A model directory: model.pt (the weights) and manifest.json (config,
+// normalisation, provenance, metrics).
+struct DafModel {
+  ModelConfig config;
+  TargetNorm norm;
+  Encoder encoder{nullptr};
+  Generator generator{nullptr};  // null for the modular predictor
+  nlohmann::json manifest;
+
+  explicit DafModel(const ModelConfig& c);
+  void eval();
+  // Normalised target of raw PSDs (N x 258) or specs (N x 2 x bands x frames).
+  torch::Tensor psd_target(const torch::Tensor& psd) const;
+  torch::Tensor stft_target(const torch::Tensor& spec) const;
+
+  // Writes model.pt and manifest.json (with `manifest` merged in) atomically.
+  void save(const std::string& dir) const;
+  // Throws ModelError naming the file and what is wrong: missing, corrupt,
+  // truncated, or weights that do not match the manifest's architecture.
+  static DafModel load(const std::string& dir);
+};
+
+// LibTorch starts with one thread: every entry point sets the count explicitly.
+void set_torch_threads(int threads);
+
+}  // namespace daf::model

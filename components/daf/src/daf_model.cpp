@@ -1,0 +1,261 @@
+#include "daf/model/daf_model.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "daf/audio/atomic_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace daf::model {
+
+void set_torch_threads(int threads) {
+  torch::set_num_threads(std::max(1, threads));
+}
+
+// ---- config ----
+
+nlohmann::json to_json(const ModelConfig& c) {
+  const auto& in = c.input;
+  return {{"input", {{"bands", in.bands}, {"frames", in.frames}, {"frame_pool", in.frame_pool}, {"onset_db", in.onset_db},
+                     {"xcorr_window", in.xcorr_window}, {"max_lag", in.max_lag}, {"log_floor", in.log_floor}}},
+          {"latent_dim", c.latent_dim}, {"encoder_channels", c.encoder_channels}, {"encoder_hidden", c.encoder_hidden},
+          {"dropout", c.dropout}, {"generator", c.generator}, {"target", c.target},
+          {"generator_width", c.generator_width}, {"generator_blocks", c.generator_blocks},
+          {"fourier_frequencies", c.fourier_frequencies}};
+}
+
+ModelConfig model_config_from_json(const nlohmann::json& j) {
+  try {
+    ModelConfig c;
+    const auto& in = j.at("input");
+    c.input.bands = in.at("bands");
+    c.input.frames = in.at("frames");
+    c.input.frame_pool = in.at("frame_pool");
+    c.input.onset_db = in.at("onset_db");
+    c.input.xcorr_window = in.at("xcorr_window");
+    c.input.max_lag = in.at("max_lag");
+    c.input.log_floor = in.at("log_floor");
+    c.latent_dim = j.at("latent_dim");
+    c.encoder_channels = j.at("encoder_channels").get<std::vector<int>>();
+    c.encoder_hidden = j.at("encoder_hidden");
+    c.dropout = j.at("dropout");
+    c.generator = j.at("generator");
+    c.target = j.at("target");
+    c.generator_width = j.at("generator_width");
+    c.generator_blocks = j.at("generator_blocks");
+    c.fourier_frequencies = j.at("fourier_frequencies");
+    const int pools = 1 << c.encoder_channels.size();
+    if (c.input.bands <= 0 || 256 % c.input.bands || c.input.bands % pools || c.input.frames % pools)
+      throw ModelError("input bands must divide 256, and bands and frames must be multiples of 2^(conv layers)");
+    if (c.target != "psd" && c.target != "stft") throw ModelError("target must be psd or stft, got " + c.target);
+    if (c.latent_dim < 1 || c.generator_width < 1 || c.encoder_channels.empty())
+      throw ModelError("latent_dim, generator_width and encoder_channels must be positive");
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw ModelError(std::string("model config: ") + e.what());
+  }
+}
+
+// ---- encoder ----
+
+EncoderImpl::EncoderImpl(const ModelConfig& c) {
+  input_norm = register_module("input_norm", torch::nn::BatchNorm2d(2));
+  convs = torch::nn::Sequential();
+  int prev = 2;
+  for (int ch : c.encoder_channels) {
+    convs->push_back(torch::nn::Conv2d(torch::nn::Conv2dOptions(prev, ch, 3).padding(1).bias(false)));
+    convs->push_back(torch::nn::BatchNorm2d(ch));
+    convs->push_back(torch::nn::LeakyReLU(torch::nn::LeakyReLUOptions().negative_slope(0.1)));
+    convs->push_back(torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions(2)));
+    prev = ch;
+  }
+  register_module("convs", convs);
+  const int pools = 1 << c.encoder_channels.size();
+  const int flat = prev * (c.input.bands / pools) * (c.input.frames / pools) + c.input.xcorr_size();
+  hidden = register_module("hidden", torch::nn::Linear(flat, c.encoder_hidden));
+  dropout = register_module("dropout", torch::nn::Dropout(c.dropout));
+  position = register_module("position", torch::nn::Linear(c.encoder_hidden, 2));
+  material = register_module("material", torch::nn::Linear(c.encoder_hidden, kMaterials));
+  category = register_module("category", torch::nn::Linear(c.encoder_hidden, kCategories));
+  mu = register_module("mu", torch::nn::Linear(c.encoder_hidden, c.latent_dim));
+  logvar = register_module("logvar", torch::nn::Linear(c.encoder_hidden, c.latent_dim));
+}
+
+EncoderOutput EncoderImpl::forward(const torch::Tensor& spec, const torch::Tensor& xcorr) {
+  auto h = convs->forward(input_norm->forward(spec)).flatten(1);
+  h = torch::leaky_relu(hidden->forward(torch::cat({h, xcorr}, 1)), 0.1);
+  h = dropout->forward(h);
+  return {position->forward(h), material->forward(h), category->forward(h), mu->forward(h), logvar->forward(h)};
+}
+
+// ---- generator ----
+
+GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
+  // Wavelengths from 16 m (the largest room diagonal) down to 0.25 m, geometric.
+  const int f = c.fourier_frequencies;
+  std::vector<float> w(static_cast<std::size_t>(f));
+  for (int k = 0; k < f; ++k) {
+    const double wavelength = 16.0 * std::pow(0.25 / 16.0, f > 1 ? static_cast<double>(k) / (f - 1) : 0.0);
+    w[static_cast<std::size_t>(k)] = static_cast<float>(2 * M_PI / wavelength);
+  }
+  frequencies = register_buffer("frequencies", torch::tensor(w));
+  const int width = c.generator_width;
+  from_position = register_module("from_position", torch::nn::Linear(2 + 4 * f, width));
+  from_code = register_module("from_code",
+                              torch::nn::Linear(torch::nn::LinearOptions(kMaterials + kCategories + c.latent_dim, width).bias(false)));
+  for (int b = 0; b < c.generator_blocks; ++b) {
+    auto l1 = register_module("block" + std::to_string(b) + "_a", torch::nn::Linear(width, width));
+    auto l2 = register_module("block" + std::to_string(b) + "_b", torch::nn::Linear(width, width));
+    blocks.emplace_back(l1, l2);
+  }
+  output = register_module("output", torch::nn::Linear(width, c.target_size()));
+}
+
+torch::Tensor GeneratorImpl::embed(const torch::Tensor& p) const {
+  auto phase = p.unsqueeze(2) * frequencies.view({1, 1, -1});  // B x 2 x F
+  return torch::cat({p / 5.0, torch::sin(phase).flatten(1), torch::cos(phase).flatten(1)}, 1);
+}
+
+torch::Tensor GeneratorImpl::position_features(const torch::Tensor& p) { return from_position->forward(embed(p)); }
+
+torch::Tensor GeneratorImpl::code_features(const torch::Tensor& m, const torch::Tensor& c, const torch::Tensor& z) {
+  return from_code->forward(torch::cat({m, c, z}, 1));
+}
+
+torch::Tensor GeneratorImpl::trunk(torch::Tensor h) {
+  h = torch::leaky_relu(h, 0.1);
+  for (auto& [a, b] : blocks) h = h + torch::leaky_relu(b->forward(torch::leaky_relu(a->forward(h), 0.1)), 0.1);
+  return h;
+}
+
+torch::Tensor GeneratorImpl::forward(const torch::Tensor& p, const torch::Tensor& m, const torch::Tensor& c,
+                                     const torch::Tensor& z) {
+  return output->forward(trunk(position_features(p) + code_features(m, c, z)));
+}
+
+// ---- the model and its files ----
+
+DafModel::DafModel(const ModelConfig& c) : config(c), encoder(c) {
+  if (c.generator) generator = Generator(c);
+}
+
+void DafModel::eval() {
+  encoder->eval();
+  if (generator) generator->eval();
+}
+
+torch::Tensor DafModel::psd_target(const torch::Tensor& psd) const {
+  return torch::log(psd / norm.psd_p99 + 1e-2) - 0.5 * std::log(1e-2);
+}
+
+torch::Tensor DafModel::stft_target(const torch::Tensor& spec) const {
+  return (torch::avg_pool2d(spec, 2).flatten(1) - norm.stft_mean) / norm.stft_std;
+}
+
+namespace {
+
+std::vector<std::pair<std::string, torch::Tensor>> named_state(const DafModel& m) {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  auto add = [&out](const std::string& prefix, const torch::nn::Module& mod) {
+    for (const auto& p : mod.named_parameters(true)) out.emplace_back(prefix + p.key(), p.value());
+    for (const auto& b : mod.named_buffers(true)) out.emplace_back(prefix + b.key(), b.value());
+  };
+  add("encoder.", *m.encoder);
+  if (m.generator) add("generator.", *m.generator);
+  return out;
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError(path + ": cannot read");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : bytes) h = (h ^ ch) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+void DafModel::save(const std::string& dir) const {
+  fs::create_directories(dir);
+  torch::serialize::OutputArchive archive;
+  for (const auto& [name, t] : named_state(*this)) archive.write(name, t);
+  std::ostringstream os;
+  archive.save_to(os);
+  const std::string bytes = os.str();
+  audio::write_file_atomically(dir + "/model.pt", bytes);
+  nlohmann::json m = manifest;
+  m["model"] = to_json(config);
+  m["normalisation"] = {{"psd_p99", norm.psd_p99}, {"stft_mean", norm.stft_mean}, {"stft_std", norm.stft_std}};
+  m["weights"] = {{"file", "model.pt"}, {"bytes", bytes.size()}, {"fnv1a64", fnv1a64(bytes)}};
+  audio::write_file_atomically(dir + "/manifest.json", m.dump(2) + "\n");
+}
+
+DafModel DafModel::load(const std::string& dir) {
+  const std::string manifest_file = dir + "/manifest.json", weights_file = dir + "/model.pt";
+  nlohmann::json m;
+  try {
+    m = nlohmann::json::parse(read_bytes(manifest_file));
+  } catch (const nlohmann::json::exception& e) {
+    throw ModelError(manifest_file + ": not valid JSON (" + e.what() + ")");
+  }
+  ModelConfig config;
+  try {
+    config = model_config_from_json(m.at("model"));
+  } catch (const std::exception& e) {
+    throw ModelError(manifest_file + ": " + e.what());
+  }
+  DafModel model(config);
+  model.manifest = m;
+  try {
+    const auto& n = m.at("normalisation");
+    model.norm = {n.at("psd_p99"), n.at("stft_mean"), n.at("stft_std")};
+  } catch (const nlohmann::json::exception& e) {
+    throw ModelError(manifest_file + ": normalisation: " + e.what());
+  }
+  const std::string bytes = read_bytes(weights_file);
+  const auto& w = m.value("weights", nlohmann::json::object());
+  if (w.value("bytes", std::size_t{0}) != bytes.size())
+    throw ModelError(weights_file + ": " + std::to_string(bytes.size()) + " bytes, the manifest says " +
+                     std::to_string(w.value("bytes", std::size_t{0})) + " (truncated or replaced)");
+  if (w.value("fnv1a64", std::string()) != fnv1a64(bytes))
+    throw ModelError(weights_file + ": checksum differs from the manifest's (corrupt or replaced)");
+  torch::serialize::InputArchive archive;
+  try {
+    std::istringstream is(bytes);
+    archive.load_from(is);
+  } catch (const c10::Error& e) {
+    throw ModelError(weights_file + ": not a LibTorch archive (" + e.what_without_backtrace() + ")");
+  }
+  torch::NoGradGuard no_grad;
+  for (auto& [name, t] : named_state(model)) {
+    torch::Tensor stored;
+    try {
+      archive.read(name, stored);
+    } catch (const c10::Error&) {
+      throw ModelError(weights_file + ": has no tensor '" + name + "' that the manifest's architecture needs");
+    }
+    if (stored.sizes() != t.sizes()) {
+      std::ostringstream os;
+      os << weights_file << ": tensor '" << name << "' is " << stored.sizes() << ", the manifest's architecture needs "
+         << t.sizes();
+      throw ModelError(os.str());
+    }
+    t.copy_(stored);
+  }
+  model.eval();
+  return model;
+}
+
+}  // namespace daf::model

@@ -1,0 +1,94 @@
+#include "daf/model/sound_input.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "daf/audio/spectral.hpp"
+
+namespace daf::model {
+
+std::string InputSpec::describe() const {
+  std::ostringstream os;
+  os << "log|STFT| 2x" << bands << "x" << frames << " (pool " << frame_pool << ", onset " << onset_db
+     << " dB), xcorr +-" << max_lag << " over " << xcorr_window << ", PSD 2x129";
+  return os.str();
+}
+
+namespace {
+
+constexpr int kBins = 257;
+
+// First frame whose energy (both ears) is within onset_db of the loudest.
+std::size_t onset_frame(const std::vector<float>& mag, std::size_t frames, double onset_db) {
+  std::vector<double> energy(frames, 0.0);
+  for (int ch = 0; ch < 2; ++ch)
+    for (int b = 0; b < kBins; ++b) {
+      const float* row = mag.data() + (static_cast<std::size_t>(ch) * kBins + b) * frames;
+      for (std::size_t t = 0; t < frames; ++t) energy[t] += static_cast<double>(row[t]) * row[t];
+    }
+  const double threshold = *std::max_element(energy.begin(), energy.end()) * std::pow(10.0, onset_db / 10);
+  for (std::size_t t = 0; t < frames; ++t)
+    if (energy[t] >= threshold) return t;
+  return 0;
+}
+
+// Normalised cross-correlation of the ears over [start, start + window).
+void interaural_xcorr(const audio::Audio& a, std::size_t start, const InputSpec& s, float* out) {
+  const std::size_t n = a.frames();
+  const std::size_t end = std::min(n, start + static_cast<std::size_t>(s.xcorr_window));
+  const float* x = a.samples.data();
+  double el = 0, er = 0;
+  for (std::size_t i = start; i < end; ++i) {
+    el += static_cast<double>(x[2 * i]) * x[2 * i];
+    er += static_cast<double>(x[2 * i + 1]) * x[2 * i + 1];
+  }
+  const double norm = std::sqrt(el * er) + 1e-30;
+  for (int lag = -s.max_lag; lag <= s.max_lag; ++lag) {
+    double acc = 0;  // sum l[i] r[i - lag]: positive lag = the left ear hears it later
+    for (std::size_t i = start; i < end; ++i) {
+      const long j = static_cast<long>(i) - lag;
+      if (j >= static_cast<long>(start) && j < static_cast<long>(end))
+        acc += static_cast<double>(x[2 * i]) * x[2 * static_cast<std::size_t>(j) + 1];
+    }
+    out[lag + s.max_lag] = static_cast<float>(acc / norm);
+  }
+}
+
+}  // namespace
+
+SoundInput make_sound_input(const audio::Audio& a, const InputSpec& s) {
+  const std::size_t n = a.frames(), frames = audio::stft_frames(n);
+  std::vector<float> mag(2 * kBins * frames);
+  for (int ch = 0; ch < 2; ++ch) {
+    audio::stft_magnitude_into(a.samples.data() + ch, n, 2, mag.data() + static_cast<std::size_t>(ch) * kBins * frames);
+  }
+  const std::size_t t0 = onset_frame(mag, frames, s.onset_db);
+  SoundInput in;
+  in.spec.assign(static_cast<std::size_t>(s.spec_size()), 0.0f);
+  const int bin_pool = 256 / s.bands;
+  for (int ch = 0; ch < 2; ++ch)
+    for (int b = 0; b < s.bands; ++b)
+      for (int f = 0; f < s.frames; ++f) {
+        double sum = 0;  // frames past the clip's end count as silence
+        for (int db = 0; db < bin_pool; ++db) {
+          const float* row = mag.data() + (static_cast<std::size_t>(ch) * kBins + b * bin_pool + db) * frames;
+          for (int dt = 0; dt < s.frame_pool; ++dt) {
+            const std::size_t t = t0 + static_cast<std::size_t>(f * s.frame_pool + dt);
+            if (t < frames) sum += row[t];
+          }
+        }
+        in.spec[(static_cast<std::size_t>(ch) * s.bands + b) * s.frames + f] =
+            static_cast<float>(std::log(sum / (bin_pool * s.frame_pool) + s.log_floor));
+      }
+  // STFT frame t spans samples [t * hop - nperseg / 2, t * hop + nperseg / 2) of the clip.
+  const std::size_t onset_sample = t0 * 128 > 256 ? t0 * 128 - 256 : 0;
+  in.xcorr.resize(static_cast<std::size_t>(s.xcorr_size()));
+  interaural_xcorr(a, std::min(onset_sample, n - 1), s, in.xcorr.data());
+  in.psd.resize(2 * 129);
+  for (int ch = 0; ch < 2; ++ch)
+    audio::welch_psd_into(a.samples.data() + ch, n, 2, a.sample_rate, in.psd.data() + ch * 129);
+  return in;
+}
+
+}  // namespace daf::model

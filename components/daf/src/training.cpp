@@ -1,0 +1,299 @@
+#include "daf/model/training.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "daf/audio/atomic_file.hpp"
+#include "daf/model/inference.hpp"
+
+namespace fs = std::filesystem;
+
+namespace daf::model {
+
+// ---- config ----
+
+TrainConfig TrainConfig::from(const runtime::Config& c) {
+  c.require_only({"model", "loss_weights", "epochs", "batch_size", "learning_rate", "final_learning_rate_fraction",
+                  "position_noise_m", "seed", "threads", "train_split", "val_split"});
+  TrainConfig t;
+  const auto m = c.child_or_empty("model");
+  m.require_only({"input", "latent_dim", "encoder_channels", "encoder_hidden", "dropout", "generator", "target",
+                  "generator_width", "generator_blocks", "fourier_frequencies"});
+  auto& mc = t.model;
+  const auto in = m.child_or_empty("input");
+  in.require_only({"bands", "frames", "frame_pool", "onset_db", "xcorr_window", "max_lag"});
+  mc.input.bands = in.get_or("bands", mc.input.bands);
+  mc.input.frames = in.get_or("frames", mc.input.frames);
+  mc.input.frame_pool = in.get_or("frame_pool", mc.input.frame_pool);
+  mc.input.onset_db = in.get_or("onset_db", mc.input.onset_db);
+  mc.input.xcorr_window = in.get_or("xcorr_window", mc.input.xcorr_window);
+  mc.input.max_lag = in.get_or("max_lag", mc.input.max_lag);
+  mc.latent_dim = m.get_or("latent_dim", mc.latent_dim);
+  mc.encoder_channels = m.get_or("encoder_channels", mc.encoder_channels);
+  mc.encoder_hidden = m.get_or("encoder_hidden", mc.encoder_hidden);
+  mc.dropout = m.get_or("dropout", mc.dropout);
+  mc.generator = m.get_or("generator", mc.generator);
+  mc.target = m.get_or("target", mc.target);
+  mc.generator_width = m.get_or("generator_width", mc.generator_width);
+  mc.generator_blocks = m.get_or("generator_blocks", mc.generator_blocks);
+  mc.fourier_frequencies = m.get_or("fourier_frequencies", mc.fourier_frequencies);
+  try {
+    model_config_from_json(daf::model::to_json(mc));  // the architecture's own checks
+  } catch (const ModelError& e) {
+    m.fail("", e.what());
+  }
+  const auto w = c.child_or_empty("loss_weights");
+  w.require_only({"category", "material", "position", "kl", "reconstruction"});
+  t.weights = {w.get_or("category", 0.5), w.get_or("material", 0.5), w.get_or("position", 1.0), w.get_or("kl", 1e-2),
+               w.get_or("reconstruction", 10.0)};
+  t.epochs = c.get_or("epochs", t.epochs);
+  t.batch_size = c.get_or("batch_size", t.batch_size);
+  t.learning_rate = c.get_or("learning_rate", t.learning_rate);
+  t.final_learning_rate_fraction = c.get_or("final_learning_rate_fraction", t.final_learning_rate_fraction);
+  t.position_noise_m = c.get_or("position_noise_m", t.position_noise_m);
+  t.seed = c.get_or("seed", t.seed);
+  t.threads = c.get_or("threads", t.threads);
+  t.train_split = c.get_or("train_split", t.train_split);
+  t.val_split = c.get_or("val_split", t.val_split);
+  if (t.epochs < 1) c.fail("epochs", "must be at least 1");
+  if (t.batch_size < 2) c.fail("batch_size", "must be at least 2 (batch normalisation)");
+  if (!(t.learning_rate > 0)) c.fail("learning_rate", "must be positive");
+  return t;
+}
+
+nlohmann::json TrainConfig::to_json() const {
+  return {{"model", daf::model::to_json(model)},
+          {"loss_weights", {{"category", weights.category}, {"material", weights.material}, {"position", weights.position},
+                            {"kl", weights.kl}, {"reconstruction", weights.reconstruction}}},
+          {"epochs", epochs}, {"batch_size", batch_size}, {"learning_rate", learning_rate},
+          {"final_learning_rate_fraction", final_learning_rate_fraction}, {"position_noise_m", position_noise_m},
+          {"seed", seed}, {"train_split", train_split}, {"val_split", val_split}};
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+TargetNorm fit_norm(const InputBatch& train) {
+  TargetNorm n;
+  auto psd = train.psd.flatten().contiguous();
+  const long k = static_cast<long>(0.99 * static_cast<double>(psd.numel() - 1));
+  n.psd_p99 = std::get<0>(psd.kthvalue(k + 1)).item<double>();
+  const auto pooled = torch::avg_pool2d(train.spec, 2);
+  n.stft_mean = pooled.mean().item<double>();
+  n.stft_std = pooled.std().item<double>();
+  return n;
+}
+
+struct Labels {
+  torch::Tensor category, material, position;
+};
+
+Labels gather_labels(const SoundDataset& d, const std::vector<std::size_t>& idx) {
+  std::vector<long> cat, mat;
+  std::vector<float> pos;
+  for (auto i : idx) {
+    cat.push_back(d.labels[i].category);
+    mat.push_back(d.labels[i].material);
+    pos.insert(pos.end(), d.labels[i].ego.begin(), d.labels[i].ego.end());
+  }
+  return {torch::tensor(cat, torch::kLong), torch::tensor(mat, torch::kLong), torch::tensor(pos).view({-1, 2})};
+}
+
+void set_mode(DafModel& m, bool train) {
+  m.encoder->train(train);
+  if (m.generator) m.generator->train(train);
+}
+
+// The loss of one batch; the map gets each (weighted-free) term.
+torch::Tensor batch_loss(DafModel& model, const TrainConfig& cfg, const torch::Tensor& spec, const torch::Tensor& xcorr,
+                         const Labels& y, const torch::Tensor& target, std::map<std::string, double>& terms) {
+  const auto out = model.encoder->forward(spec, xcorr);
+  const auto position = y.position + cfg.position_noise_m * torch::randn_like(y.position);
+  const auto ce_cat = torch::nn::functional::cross_entropy(out.category, y.category);
+  const auto ce_mat = torch::nn::functional::cross_entropy(out.material, y.material);
+  const auto mse_pos = torch::mse_loss(out.position, position);
+  auto loss = cfg.weights.category * ce_cat + cfg.weights.material * ce_mat + cfg.weights.position * mse_pos;
+  terms["category"] += ce_cat.item<double>();
+  terms["material"] += ce_mat.item<double>();
+  terms["position"] += mse_pos.item<double>();
+  if (model.generator) {
+    // Reparameterisation: z = mu + sigma * eps keeps the sample differentiable.
+    const auto z = out.mu + torch::exp(0.5 * out.logvar) * torch::randn_like(out.mu);
+    const auto kl = -0.5 * torch::sum(1 + out.logvar - out.mu.pow(2) - out.logvar.exp()) / spec.size(0);
+    const auto pred = model.generator->forward(position, torch::softmax(out.material, 1), torch::softmax(out.category, 1), z);
+    const auto recon = torch::mse_loss(pred, target);
+    loss = loss + cfg.weights.kl * kl + cfg.weights.reconstruction * recon;
+    terms["kl"] += kl.item<double>();
+    terms["reconstruction"] += recon.item<double>();
+  }
+  terms["total"] += loss.item<double>();
+  return loss;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+std::string cpu_name() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+nlohmann::json dataset_provenance(const SoundDataset& d) {
+  nlohmann::json j = {{"dir", d.dir}, {"count", d.size()}, {"input", d.spec.describe()}};
+  for (const char* s : {"train", "val", "test"}) j["split_counts"][s] = d.indices(s).size();
+  const auto desc = read_json(d.dir + "/dataset.json");
+  if (!desc.is_null()) j["generated_by"] = desc;
+  return j;
+}
+
+nlohmann::json run_key(const TrainConfig& cfg, const SoundDataset& d) {
+  return {{"config", cfg.to_json()}, {"dataset_count", d.size()}, {"dataset_input", d.spec.describe()}};
+}
+
+}  // namespace
+
+double reconstruction_mse(DafModel& model, const SoundDataset& d, const std::vector<std::size_t>& idx) {
+  if (!model.generator || idx.empty()) return 0;
+  torch::NoGradGuard no_grad;
+  model.eval();
+  double sum = 0;
+  for (std::size_t s = 0; s < idx.size(); s += 256) {
+    const std::vector<std::size_t> part(idx.begin() + static_cast<long>(s),
+                                        idx.begin() + static_cast<long>(std::min(idx.size(), s + 256)));
+    const auto b = gather_inputs(d, part);
+    const auto y = gather_labels(d, part);
+    const auto out = model.encoder->forward(b.spec, b.xcorr);
+    const auto pred = model.generator->forward(y.position, torch::softmax(out.material, 1),
+                                               torch::softmax(out.category, 1), out.mu);
+    const auto target = model.config.target == "psd" ? model.psd_target(b.psd) : model.stft_target(b.spec);
+    sum += torch::mse_loss(pred, target).item<double>() * static_cast<double>(part.size());
+  }
+  return sum / static_cast<double>(idx.size());
+}
+
+DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std::string& out_dir,
+                     const TrainCallbacks& cb) {
+  const int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  set_torch_threads(threads);
+  const auto train_idx = data.indices(cfg.train_split), val_idx = data.indices(cfg.val_split);
+  if (train_idx.size() < static_cast<std::size_t>(cfg.batch_size))
+    throw ModelError(data.dir + ": split '" + cfg.train_split + "' has " + std::to_string(train_idx.size()) +
+                     " instances, fewer than one batch");
+  const auto key = run_key(cfg, data);
+  const auto finished = read_json(out_dir + "/manifest.json");
+  if (!finished.is_null() && finished.value("run_key", nlohmann::json()) == key) return DafModel::load(out_dir);
+
+  const std::string ckpt = out_dir + "/checkpoint";
+  const auto state = read_json(ckpt + "/state.json");
+  const bool resume = !state.is_null();
+  if (resume && state.at("run_key") != key)
+    throw ModelError(ckpt + ": a checkpoint of a different config or dataset; remove it or train into another --out");
+  torch::manual_seed(cfg.seed);
+  DafModel model = resume ? DafModel::load(ckpt) : DafModel(cfg.model);
+  const auto train = gather_inputs(data, train_idx);
+  if (!resume) model.norm = fit_norm(train);
+  const auto labels = gather_labels(data, train_idx);
+  const auto target = cfg.model.target == "psd" ? model.psd_target(train.psd) : model.stft_target(train.spec);
+
+  std::vector<torch::Tensor> params = model.encoder->parameters();
+  if (model.generator) {
+    auto g = model.generator->parameters();
+    params.insert(params.end(), g.begin(), g.end());
+  }
+  torch::optim::Adam opt(params, torch::optim::AdamOptions(cfg.learning_rate));
+  int start = 0;
+  double elapsed = 0;
+  nlohmann::json history = nlohmann::json::array();
+  if (resume) {
+    torch::load(opt, ckpt + "/optimizer.pt");
+    start = state.at("epochs_done");
+    elapsed = state.at("seconds");
+    history = state.at("history");
+    if (cb.resumed) cb.resumed(start);
+  }
+
+  const long n = static_cast<long>(train_idx.size());
+  const long batches = n / cfg.batch_size;  // the last partial batch is dropped (batch normalisation)
+  for (int epoch = start; epoch < cfg.epochs; ++epoch) {
+    const auto t0 = Clock::now();
+    const double cosine = 0.5 * (1 + std::cos(M_PI * epoch / cfg.epochs));
+    const double lr = cfg.learning_rate * (cfg.final_learning_rate_fraction + (1 - cfg.final_learning_rate_fraction) * cosine);
+    for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    torch::manual_seed(cfg.seed * 1000003 + static_cast<std::uint64_t>(epoch));  // resume draws the same batches
+    const auto perm = torch::randperm(n, torch::kLong);
+    set_mode(model, true);
+    std::map<std::string, double> terms;
+    for (long b = 0; b < batches; ++b) {
+      const auto idx = perm.slice(0, b * cfg.batch_size, (b + 1) * cfg.batch_size);
+      const Labels y{labels.category.index_select(0, idx), labels.material.index_select(0, idx),
+                     labels.position.index_select(0, idx)};
+      opt.zero_grad();
+      auto loss = batch_loss(model, cfg, train.spec.index_select(0, idx), train.xcorr.index_select(0, idx), y,
+                             target.index_select(0, idx), terms);
+      loss.backward();
+      opt.step();
+      if (cb.batch) {
+        std::map<std::string, double> mean;
+        for (const auto& [k, v] : terms) mean[k] = v / static_cast<double>(b + 1);
+        cb.batch(epoch, static_cast<std::size_t>(b + 1), static_cast<std::size_t>(batches), mean);
+      }
+    }
+    EpochReport r;
+    r.epoch = epoch + 1;
+    r.epochs = cfg.epochs;
+    r.learning_rate = lr;
+    for (const auto& [k, v] : terms) r.train_loss[k] = v / static_cast<double>(batches);
+    if (!val_idx.empty()) {
+      std::vector<SoundEstimate> est;
+      for (const auto& inf : infer(model, data, val_idx)) est.push_back(inf.estimate);
+      r.val = score(est, data, val_idx);
+      r.val_reconstruction_mse = reconstruction_mse(model, data, val_idx);
+    }
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    elapsed += r.seconds;
+    history.push_back({{"epoch", r.epoch}, {"seconds", r.seconds}, {"learning_rate", lr}, {"train_loss", r.train_loss},
+                       {"val", to_json(r.val)}, {"val_reconstruction_mse", r.val_reconstruction_mse}});
+    // The state file is written last: it vouches for the weights and optimizer beside it.
+    model.save(ckpt);
+    torch::save(opt, ckpt + "/optimizer.pt");
+    audio::write_file_atomically(
+        ckpt + "/state.json",
+        nlohmann::json{{"run_key", key}, {"epochs_done", epoch + 1}, {"seconds", elapsed}, {"history", history}}.dump() + "\n");
+    if (cb.epoch) cb.epoch(r);
+  }
+
+  const auto test_idx = data.indices("test");
+  nlohmann::json metrics;
+  for (const auto& [name, idx] : {std::pair{std::string("val"), val_idx}, std::pair{std::string("test"), test_idx}}) {
+    if (idx.empty()) continue;
+    std::vector<SoundEstimate> est;
+    for (const auto& inf : infer(model, data, idx)) est.push_back(inf.estimate);
+    metrics[name] = to_json(score(est, data, idx));
+    if (model.generator) metrics[name]["reconstruction_mse"] = reconstruction_mse(model, data, idx);
+  }
+  model.manifest = {{"kind", cfg.model.generator ? "daf" : "modular_predictor"},
+                    {"run_key", key},
+                    {"training", {{"config", cfg.to_json()}, {"dataset", dataset_provenance(data)}, {"seconds", elapsed},
+                                  {"threads", threads}, {"machine", {{"cpu", cpu_name()}, {"cores", std::thread::hardware_concurrency()}}},
+                                  {"history", history}}},
+                    {"metrics", metrics}};
+  model.save(out_dir);
+  fs::remove_all(ckpt);
+  return model;
+}
+
+}  // namespace daf::model
