@@ -50,6 +50,7 @@ daf_integration_test(test_topic_tools TIMEOUT 120 DEPENDS dafctl daf_probe_sourc
 daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
 daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
 daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
+daf_integration_test(test_sound_perception TIMEOUT 300 DEPENDS daf_sound_perception daf_inversion LIBS daf_model daf_sim daf_geometry)
 
 # Benchmarks (./daf bench), not part of ctest.
 add_executable(bench_transport bench/bench_transport.cpp)
@@ -71,3 +72,6 @@ add_test(NAME reference.features_of_dafctl_with_scipy
 set_tests_properties(reference.features_of_dafctl_with_scipy PROPERTIES LABELS unit TIMEOUT 300)
 add_executable(bench_features bench/bench_features.cpp)
 target_link_libraries(bench_features PRIVATE daf_audio benchmark::benchmark daf_warnings)
+add_executable(bench_daf bench/bench_daf.cpp)
+target_link_libraries(bench_daf PRIVATE daf_model benchmark::benchmark daf_warnings)
+target_compile_definitions(bench_daf PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")

@@ -2,11 +2,26 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 #include <iostream>
 #include <thread>
 
+#include "daf/audio/npy.hpp"
+#include "daf/model/clip_check.hpp"
+#include "daf/model/inference.hpp"
+#include "daf/model/inversion.hpp"
+#include "daf/model/loss_map.hpp"
+#include "daf/model/loss_map_image.hpp"
+#include "daf/model/sound_evaluation.hpp"
 #include "daf/model/training.hpp"
+#include "daf/frames.hpp"
+#include "daf/sim/object_catalog.hpp"
+#include "daf/audio/atomic_file.hpp"
 #include "daf/runtime/errors.hpp"
 #include "progress_bar.hpp"
 
@@ -83,6 +98,225 @@ int run_train(const TrainArgs& a) {
   return 0;
 }
 
+
+// ---- lossmap ----
+
+struct LossMapArgs {
+  std::string model = "models/daf", audio, pose = "0,0,0", npy, png, truth;
+  int threads = 0;
+};
+
+std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& option) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw runtime::ConfigError(option + " " + text + ": '" + part + "' is not a number");
+    }
+    if (!std::isfinite(v.back())) throw runtime::ConfigError(option + " " + text + ": not finite");
+  }
+  if (v.size() != count) throw runtime::ConfigError(option + " " + text + ": expected " + std::to_string(count) + " comma-separated numbers");
+  return v;
+}
+
+const sim::ObjectCatalog& catalog() {
+  static const auto c = sim::ObjectCatalog::load(DAF_SIM_CONFIG_DIR "/objects.yaml");
+  return c;
+}
+
+// World position of an egocentric estimate (inverse = true: world -> ego).
+std::array<double, 2> ego_to_world_array(const std::array<float, 2>& p, const model::AgentPose& a, bool inverse = false) {
+  const Eigen::Vector2d v(p[0], p[1]), agent(a.x, a.y);
+  const Eigen::Vector2d w = inverse ? world_to_ego(v, agent, a.yaw) : ego_to_world(v, agent, a.yaw);
+  return {w.x(), w.y()};
+}
+
+void print_classes(const model::SoundEstimate& e) {
+  std::vector<float> pc(e.category.begin(), e.category.end()), pm(e.material.begin(), e.material.end());
+  auto softmax = [](std::vector<float>& v) {
+    const float mx = *std::max_element(v.begin(), v.end());
+    double sum = 0;
+    for (auto& x : v) sum += (x = std::exp(x - mx));
+    for (auto& x : v) x = static_cast<float>(x / sum);
+  };
+  softmax(pc);
+  softmax(pm);
+  std::printf("category:");
+  for (int k : model::top_k(pc.data(), 30, 3))
+    std::printf(" %s %.2f", catalog().categories[static_cast<std::size_t>(k)].name.c_str(), pc[static_cast<std::size_t>(k)]);
+  const int mat = model::top_k(pm.data(), 10, 1)[0];
+  std::printf("\nmaterial: %s %.2f\n", sim::kMaterialNames[static_cast<std::size_t>(mat)], pm[static_cast<std::size_t>(mat)]);
+}
+
+int run_lossmap(const LossMapArgs& a) {
+  const auto pose = parse_numbers(a.pose, 3, "--pose");
+  model::configure_torch(a.threads > 0 ? a.threads : cores());
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto m = model::DafModel::load(a.model);
+    const auto t1 = std::chrono::steady_clock::now();
+    const auto clip = audio::read_wav(a.audio);
+    model::check_clip(clip);
+    const auto input = model::make_sound_input(clip, m.config.input);
+    const auto inf = model::infer(m, input);
+    const model::LossMapRenderer renderer(m);
+    const model::AgentPose agent{pose[0], pose[1], pose[2] * M_PI / 180};
+    const auto t2 = std::chrono::steady_clock::now();
+    const auto map = renderer.render(inf, input.psd, agent);
+    const auto t3 = std::chrono::steady_clock::now();
+    const auto ms = [](auto a0, auto a1) { return std::chrono::duration<double, std::milli>(a1 - a0).count(); };
+    const auto world = ego_to_world_array(inf.estimate.ego, agent);
+    std::printf("%s: model %s loaded in %.0f ms; loss map %d x %d in %.1f ms\n", a.audio.c_str(), a.model.c_str(),
+                ms(t0, t1), map.grid.cells, map.grid.cells, ms(t2, t3));
+    std::printf("position: ego (%.2f, %.2f) m, world (%.2f, %.2f) m\n", inf.estimate.ego[0], inf.estimate.ego[1], world[0], world[1]);
+    print_classes(inf.estimate);
+    for (std::size_t k = 0; k < map.minima.size(); ++k)
+      std::printf("minimum %zu: world (%.2f, %.2f) m, ego (%.2f, %.2f) m, loss %.4f\n", k + 1, map.minima[k].world[0],
+                  map.minima[k].world[1], map.minima[k].ego[0], map.minima[k].ego[1], map.minima[k].value);
+    if (!a.npy.empty()) {
+      const auto n = static_cast<std::size_t>(map.grid.cells);
+      audio::write_npy(a.npy, {{n, n}, map.values});
+    }
+    if (!a.png.empty()) {
+      std::optional<std::array<double, 2>> truth;
+      if (!a.truth.empty()) {
+        const auto t = parse_numbers(a.truth, 2, "--truth");
+        const auto e = ego_to_world_array({static_cast<float>(t[0]), static_cast<float>(t[1])}, agent, true);
+        truth = e;
+      }
+      model::write_loss_map_png(map, a.png, truth);
+    }
+  } catch (const model::ModelError& e) {
+    throw runtime::ConfigError(e.what());
+  } catch (const model::ClipError& e) {
+    throw runtime::ConfigError(a.audio + ": " + e.what());
+  } catch (const audio::AudioError& e) {
+    throw runtime::ConfigError(e.what());
+  }
+  return 0;
+}
+
+// ---- eval-sound ----
+
+struct EvalArgs {
+  std::string model = "models/daf", modular, data, json, split = "test";
+  std::vector<std::string> cross, ablation;
+  std::size_t inversion_count = 200;
+  int threads = 0;
+};
+
+// "NAME=A,B,C" -> NAME, {A, B, C}.
+std::pair<std::string, std::vector<std::string>> parse_named_list(const std::string& text, std::size_t count,
+                                                                  const std::string& option) {
+  const auto eq = text.find('=');
+  std::vector<std::string> parts;
+  if (eq != std::string::npos) {
+    std::stringstream ss(text.substr(eq + 1));
+    for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
+  }
+  if (eq == std::string::npos || eq == 0 || parts.size() != count)
+    throw runtime::ConfigError(option + " " + text + ": expected NAME=" + (count == 3 ? "DAF_DIR,MODULAR_DIR,DATA_DIR" : "MODEL_DIR"));
+  return {text.substr(0, eq), parts};
+}
+
+std::string modular_sibling(const std::string& model_dir) {
+  const auto parent = std::filesystem::path(model_dir).lexically_normal().parent_path();
+  return (parent / "modular_predictor").string();
+}
+
+void print_row(const std::string& split, const std::string& method, const model::SoundMetrics& m) {
+  std::printf("%-18s %-19s %8.3f %8.3f %8.3f %8.3f %8.3f %6zu\n", split.c_str(), method.c_str(), m.position_error_mean_m,
+              m.position_error_median_m, m.category_top3, m.category_top1, m.material_top1, m.count);
+  std::fflush(stdout);
+}
+
+std::vector<std::size_t> first_n(std::vector<std::size_t> v, std::size_t n) {
+  if (n && v.size() > n) v.resize(n);
+  return v;
+}
+
+// All four methods on one split.
+nlohmann::json evaluate_split(const std::string& name, const std::string& daf_dir, const std::string& modular_dir,
+                              const model::SoundDataset& data, const EvalArgs& a) {
+  nlohmann::json out;
+  const auto idx = data.indices(a.split);
+  if (idx.empty()) throw runtime::ConfigError(data.dir + ": no instances in split '" + a.split + "'");
+  auto record = [&](const std::string& method, const std::vector<model::SoundEstimate>& est,
+                    const std::vector<std::size_t>& which) {
+    const auto m = model::score(est, data, which);
+    print_row(name, method, m);
+    out[method] = model::to_json(m);
+  };
+  if (std::filesystem::exists(modular_dir + "/manifest.json")) {
+    auto mp = model::DafModel::load(modular_dir);
+    record("modular_predictor", model::encoder_estimates(mp, data, idx), idx);
+  } else {
+    std::fprintf(stderr, "%s: no modular predictor at %s, skipped\n", name.c_str(), modular_dir.c_str());
+  }
+  auto daf = model::DafModel::load(daf_dir);
+  const auto sub = first_n(idx, a.inversion_count);
+  ProgressBar inv_bar("gradient inversion", sub.size());
+  record("gradient_inversion",
+         model::inversion_estimates(daf, data, sub, {}, [&](std::size_t d, std::size_t t) { inv_bar.update(d, d == t); }), sub);
+  record("daf", model::encoder_estimates(daf, data, idx), idx);
+  ProgressBar ref_bar("refinement", idx.size());
+  record("daf_refined",
+         model::refined_estimates(daf, data, idx, {}, [&](std::size_t d, std::size_t t) { ref_bar.update(d, d == t); }), idx);
+  record("daf_loss_map_minimum", model::loss_map_estimates(daf, data, idx), idx);
+  return out;
+}
+
+int run_eval(const EvalArgs& a) {
+  model::configure_torch(a.threads > 0 ? a.threads : cores());
+  try {
+    auto daf_probe = model::DafModel::load(a.model);  // fail early on a bad model
+    const auto spec = daf_probe.config.input;
+    nlohmann::json result;
+    std::printf("%-18s %-19s %8s %8s %8s %8s %8s %6s\n", "split", "method", "pos mean", "median", "cat top3", "top1",
+                "material", "count");
+    {
+      const auto data = load_dataset(a.data, spec);
+      result["splits"][a.split] = evaluate_split(a.split, a.model, a.modular.empty() ? modular_sibling(a.model) : a.modular, data, a);
+      for (const auto& abl : a.ablation) {
+        const auto [name, dirs] = parse_named_list(abl, 1, "--ablation");
+        auto m = model::DafModel::load(dirs[0]);
+        const auto d2 = m.config.input.describe() == spec.describe() ? data : load_dataset(a.data, m.config.input);
+        const auto idx = d2.indices(a.split);
+        const auto sm = model::score(model::encoder_estimates(m, d2, idx), d2, idx);
+        print_row("ablation", name, sm);
+        auto j = model::to_json(sm);
+        j["model"] = dirs[0];
+        j["target"] = m.config.target;
+        j["generator_width"] = m.config.generator_width;
+        j["reconstruction_mse"] = model::reconstruction_mse(m, d2, idx);
+        if (m.config.target == "psd") {
+          const auto lm = model::score(model::loss_map_estimates(m, d2, idx), d2, idx);
+          j["loss_map_minimum_error_mean_m"] = lm.position_error_mean_m;
+          j["loss_map_minimum_error_median_m"] = lm.position_error_median_m;
+        }
+        result["ablations"][name] = j;
+      }
+    }
+    for (const auto& c : a.cross) {
+      const auto [name, dirs] = parse_named_list(c, 3, "--cross");
+      const auto data = load_dataset(dirs[2], spec);
+      result["splits"][name] = evaluate_split(name, dirs[0], dirs[1], data, a);
+    }
+    result["inversion_count"] = a.inversion_count;
+    if (!a.json.empty()) audio::write_file_atomically(a.json, result.dump(2) + "\n");
+  } catch (const model::ModelError& e) {
+    throw runtime::ConfigError(e.what());
+  } catch (const audio::AudioError& e) {
+    throw runtime::ConfigError(e.what());
+  }
+  return 0;
+}
+
 }  // namespace
 
 void add_model_commands(CLI::App& app, std::function<int()>& action) {
@@ -93,6 +327,31 @@ void add_model_commands(CLI::App& app, std::function<int()>& action) {
   train->add_option("--out", t.out, "model directory: checkpoint/ while training, then model.pt + manifest.json")->required();
   train->add_option("--set", t.set, "override a config key, e.g. --set epochs=2 (repeatable)");
   train->callback([&action] { action = [] { return run_train(t); }; });
+
+  static LossMapArgs l;
+  auto* lm = app.add_subcommand("lossmap", "Infer a sound's object and render its loss map (paper Algorithm 1)");
+  lm->add_option("--model", l.model, "DAF model directory")->capture_default_str();
+  lm->add_option("--audio", l.audio, "binaural WAV (16-bit PCM or float32, 44.1 kHz)")->required();
+  lm->add_option("--pose", l.pose, "the listening pose X,Y,YAW_DEG in the world frame")->capture_default_str();
+  lm->add_option("--npy", l.npy, "write the 100 x 100 map (float32, [row = ego y][col = ego x])");
+  lm->add_option("--png", l.png, "write a heat map with the agent, the minima and --truth marked");
+  lm->add_option("--truth", l.truth, "the true world position X,Y, starred on the PNG");
+  lm->add_option("--threads", l.threads, "LibTorch threads (0: every core)");
+  lm->callback([&action] { action = [] { return run_lossmap(l); }; });
+
+  static EvalArgs e;
+  auto* ev = app.add_subcommand("eval-sound", "Sound-inference accuracy of every method (the paper's Table II)");
+  ev->add_option("--model", e.model, "DAF model directory")->capture_default_str();
+  ev->add_option("--modular", e.modular, "modular predictor directory (default: modular_predictor beside --model)");
+  ev->add_option("--data", e.data, "dataset directory")->required();
+  ev->add_option("--split", e.split, "split to evaluate")->capture_default_str();
+  ev->add_option("--json", e.json, "write {\"splits\": {SPLIT: {METHOD: metrics}}, \"ablations\": ...}");
+  ev->add_option("--cross", e.cross, "another split NAME=DAF_DIR,MODULAR_DIR,DATA_DIR (repeatable), e.g. kitchen-to-study");
+  ev->add_option("--ablation", e.ablation, "a variant NAME=MODEL_DIR scored on --data (repeatable)");
+  ev->add_option("--inversion-count", e.inversion_count, "gradient inversion on the first N sounds of each split (0: all)")
+      ->capture_default_str();
+  ev->add_option("--threads", e.threads, "LibTorch threads (0: every core)");
+  ev->callback([&action] { action = [] { return run_eval(e); }; });
 }
 
 }  // namespace daf::dafctl

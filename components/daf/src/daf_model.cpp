@@ -1,5 +1,7 @@
 #include "daf/model/daf_model.hpp"
 
+#include <malloc.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,8 +14,15 @@ namespace fs = std::filesystem;
 
 namespace daf::model {
 
-void set_torch_threads(int threads) {
+void configure_torch(int threads) {
   torch::set_num_threads(std::max(1, threads));
+  static const bool heap_tuned = [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest allowed threshold
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_TOP_PAD, 64 << 20);
+    return true;
+  }();
+  (void)heap_tuned;
 }
 
 // ---- config ----
@@ -25,7 +34,8 @@ nlohmann::json to_json(const ModelConfig& c) {
           {"latent_dim", c.latent_dim}, {"encoder_channels", c.encoder_channels}, {"encoder_hidden", c.encoder_hidden},
           {"dropout", c.dropout}, {"generator", c.generator}, {"target", c.target},
           {"generator_width", c.generator_width}, {"generator_blocks", c.generator_blocks},
-          {"fourier_frequencies", c.fourier_frequencies}};
+          {"fourier_frequencies", c.fourier_frequencies}, {"fourier_max_wavelength_m", c.fourier_max_wavelength_m},
+          {"fourier_min_wavelength_m", c.fourier_min_wavelength_m}};
 }
 
 ModelConfig model_config_from_json(const nlohmann::json& j) {
@@ -48,6 +58,10 @@ ModelConfig model_config_from_json(const nlohmann::json& j) {
     c.generator_width = j.at("generator_width");
     c.generator_blocks = j.at("generator_blocks");
     c.fourier_frequencies = j.at("fourier_frequencies");
+    c.fourier_max_wavelength_m = j.at("fourier_max_wavelength_m");
+    c.fourier_min_wavelength_m = j.at("fourier_min_wavelength_m");
+    if (!(c.fourier_min_wavelength_m > 0) || c.fourier_max_wavelength_m < c.fourier_min_wavelength_m)
+      throw ModelError("fourier wavelengths must satisfy 0 < min <= max");
     const int pools = 1 << c.encoder_channels.size();
     if (c.input.bands <= 0 || 256 % c.input.bands || c.input.bands % pools || c.input.frames % pools)
       throw ModelError("input bands must divide 256, and bands and frames must be multiples of 2^(conv layers)");
@@ -95,11 +109,11 @@ EncoderOutput EncoderImpl::forward(const torch::Tensor& spec, const torch::Tenso
 // ---- generator ----
 
 GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
-  // Wavelengths from 16 m (the largest room diagonal) down to 0.25 m, geometric.
   const int f = c.fourier_frequencies;
+  const double lmax = c.fourier_max_wavelength_m, lmin = c.fourier_min_wavelength_m;
   std::vector<float> w(static_cast<std::size_t>(f));
   for (int k = 0; k < f; ++k) {
-    const double wavelength = 16.0 * std::pow(0.25 / 16.0, f > 1 ? static_cast<double>(k) / (f - 1) : 0.0);
+    const double wavelength = lmax * std::pow(lmin / lmax, f > 1 ? static_cast<double>(k) / (f - 1) : 0.0);
     w[static_cast<std::size_t>(k)] = static_cast<float>(2 * M_PI / wavelength);
   }
   frequencies = register_buffer("frequencies", torch::tensor(w));

@@ -10,7 +10,7 @@ namespace daf::model {
 
 std::string InputSpec::describe() const {
   std::ostringstream os;
-  os << "log|STFT| 2x" << bands << "x" << frames << " (pool " << frame_pool << ", onset " << onset_db
+  os << "v2 log|STFT| 2x" << bands << "x" << frames << " (pool " << frame_pool << ", onset " << onset_db
      << " dB), xcorr +-" << max_lag << " over " << xcorr_window << ", PSD 2x129";
   return os.str();
 }
@@ -31,6 +31,29 @@ std::size_t onset_frame(const std::vector<float>& mag, std::size_t frames, doubl
   for (std::size_t t = 0; t < frames; ++t)
     if (energy[t] >= threshold) return t;
   return 0;
+}
+
+// The sound's first sample, to within a few: where the energy of both ears
+// over 128 samples first comes within onset_db of its maximum.
+std::size_t onset_sample(const audio::Audio& a, double onset_db) {
+  constexpr std::size_t kRun = 128;
+  const std::size_t n = a.frames();
+  std::vector<double> run(n, 0.0);
+  double acc = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    acc += static_cast<double>(a.samples[2 * i]) * a.samples[2 * i] + static_cast<double>(a.samples[2 * i + 1]) * a.samples[2 * i + 1];
+    if (i >= kRun)
+      acc -= static_cast<double>(a.samples[2 * (i - kRun)]) * a.samples[2 * (i - kRun)] +
+             static_cast<double>(a.samples[2 * (i - kRun) + 1]) * a.samples[2 * (i - kRun) + 1];
+    run[i] = acc;
+  }
+  double loudest = 0;
+  for (const double e : run) loudest = std::max(loudest, e);
+  const double threshold = loudest * std::pow(10.0, onset_db / 10);
+  const std::size_t first = static_cast<std::size_t>(std::find_if(run.begin(), run.end(), [&](double e) { return e >= threshold; }) - run.begin());
+  // run[i] ends at sample i: the stretch that crossed began kRun earlier.
+  const std::size_t start = first > kRun ? first - kRun : 0;
+  return std::min(start, n - 1);
 }
 
 // Normalised cross-correlation of the ears over [start, start + window).
@@ -81,10 +104,8 @@ SoundInput make_sound_input(const audio::Audio& a, const InputSpec& s) {
         in.spec[(static_cast<std::size_t>(ch) * s.bands + b) * s.frames + f] =
             static_cast<float>(std::log(sum / (bin_pool * s.frame_pool) + s.log_floor));
       }
-  // STFT frame t spans samples [t * hop - nperseg / 2, t * hop + nperseg / 2) of the clip.
-  const std::size_t onset_sample = t0 * 128 > 256 ? t0 * 128 - 256 : 0;
   in.xcorr.resize(static_cast<std::size_t>(s.xcorr_size()));
-  interaural_xcorr(a, std::min(onset_sample, n - 1), s, in.xcorr.data());
+  interaural_xcorr(a, onset_sample(a, s.onset_db), s, in.xcorr.data());
   in.psd.resize(2 * 129);
   for (int ch = 0; ch < 2; ++ch)
     audio::welch_psd_into(a.samples.data() + ch, n, 2, a.sample_rate, in.psd.data() + ch * 129);

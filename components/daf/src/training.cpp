@@ -18,11 +18,13 @@ namespace daf::model {
 
 TrainConfig TrainConfig::from(const runtime::Config& c) {
   c.require_only({"model", "loss_weights", "epochs", "batch_size", "learning_rate", "final_learning_rate_fraction",
-                  "position_noise_m", "seed", "threads", "train_split", "val_split"});
+                  "position_noise_m", "weight_decay", "augment_mirror", "seed", "threads", "train_split",
+                  "val_split"});
   TrainConfig t;
   const auto m = c.child_or_empty("model");
   m.require_only({"input", "latent_dim", "encoder_channels", "encoder_hidden", "dropout", "generator", "target",
-                  "generator_width", "generator_blocks", "fourier_frequencies"});
+                  "generator_width", "generator_blocks", "fourier_frequencies", "fourier_max_wavelength_m",
+                  "fourier_min_wavelength_m"});
   auto& mc = t.model;
   const auto in = m.child_or_empty("input");
   in.require_only({"bands", "frames", "frame_pool", "onset_db", "xcorr_window", "max_lag"});
@@ -41,6 +43,8 @@ TrainConfig TrainConfig::from(const runtime::Config& c) {
   mc.generator_width = m.get_or("generator_width", mc.generator_width);
   mc.generator_blocks = m.get_or("generator_blocks", mc.generator_blocks);
   mc.fourier_frequencies = m.get_or("fourier_frequencies", mc.fourier_frequencies);
+  mc.fourier_max_wavelength_m = m.get_or("fourier_max_wavelength_m", mc.fourier_max_wavelength_m);
+  mc.fourier_min_wavelength_m = m.get_or("fourier_min_wavelength_m", mc.fourier_min_wavelength_m);
   try {
     model_config_from_json(daf::model::to_json(mc));  // the architecture's own checks
   } catch (const ModelError& e) {
@@ -55,6 +59,8 @@ TrainConfig TrainConfig::from(const runtime::Config& c) {
   t.learning_rate = c.get_or("learning_rate", t.learning_rate);
   t.final_learning_rate_fraction = c.get_or("final_learning_rate_fraction", t.final_learning_rate_fraction);
   t.position_noise_m = c.get_or("position_noise_m", t.position_noise_m);
+  t.weight_decay = c.get_or("weight_decay", t.weight_decay);
+  t.augment_mirror = c.get_or("augment_mirror", t.augment_mirror);
   t.seed = c.get_or("seed", t.seed);
   t.threads = c.get_or("threads", t.threads);
   t.train_split = c.get_or("train_split", t.train_split);
@@ -71,6 +77,7 @@ nlohmann::json TrainConfig::to_json() const {
                             {"kl", weights.kl}, {"reconstruction", weights.reconstruction}}},
           {"epochs", epochs}, {"batch_size", batch_size}, {"learning_rate", learning_rate},
           {"final_learning_rate_fraction", final_learning_rate_fraction}, {"position_noise_m", position_noise_m},
+          {"weight_decay", weight_decay}, {"augment_mirror", augment_mirror},
           {"seed", seed}, {"train_split", train_split}, {"val_split", val_split}};
 }
 
@@ -107,6 +114,19 @@ Labels gather_labels(const SoundDataset& d, const std::vector<std::size_t>& idx)
 void set_mode(DafModel& m, bool train) {
   m.encoder->train(train);
   if (m.generator) m.generator->train(train);
+}
+
+// Mirrors a random half of the batch left-right: the ears swap (spec
+// channels, PSD halves), the correlation reverses, ego y changes sign.
+void mirror_half(torch::Tensor& spec, torch::Tensor& xcorr, Labels& y, torch::Tensor& target, const std::string& kind) {
+  const auto flip = torch::rand({spec.size(0)}) < 0.5;
+  const auto f4 = flip.view({-1, 1, 1, 1}), f2 = flip.view({-1, 1});
+  spec = torch::where(f4, spec.flip({1}), spec);
+  xcorr = torch::where(f2, xcorr.flip({1}), xcorr);
+  y.position = torch::where(f2, y.position * torch::tensor({1.0f, -1.0f}).view({1, 2}), y.position);
+  const auto swapped = kind == "psd" ? target.view({-1, 2, 129}).flip({1}).reshape({-1, 258})
+                                     : target.view({-1, 2, target.size(1) / 2}).flip({1}).reshape({-1, target.size(1)});
+  target = torch::where(f2, swapped, target);
 }
 
 // The loss of one batch; the map gets each (weighted-free) term.
@@ -171,9 +191,9 @@ double reconstruction_mse(DafModel& model, const SoundDataset& d, const std::vec
   torch::NoGradGuard no_grad;
   model.eval();
   double sum = 0;
-  for (std::size_t s = 0; s < idx.size(); s += 256) {
+  for (std::size_t s = 0; s < idx.size(); s += 64) {
     const std::vector<std::size_t> part(idx.begin() + static_cast<long>(s),
-                                        idx.begin() + static_cast<long>(std::min(idx.size(), s + 256)));
+                                        idx.begin() + static_cast<long>(std::min(idx.size(), s + 64)));
     const auto b = gather_inputs(d, part);
     const auto y = gather_labels(d, part);
     const auto out = model.encoder->forward(b.spec, b.xcorr);
@@ -188,7 +208,7 @@ double reconstruction_mse(DafModel& model, const SoundDataset& d, const std::vec
 DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std::string& out_dir,
                      const TrainCallbacks& cb) {
   const int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  set_torch_threads(threads);
+  configure_torch(threads);
   const auto train_idx = data.indices(cfg.train_split), val_idx = data.indices(cfg.val_split);
   if (train_idx.size() < static_cast<std::size_t>(cfg.batch_size))
     throw ModelError(data.dir + ": split '" + cfg.train_split + "' has " + std::to_string(train_idx.size()) +
@@ -214,7 +234,7 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
     auto g = model.generator->parameters();
     params.insert(params.end(), g.begin(), g.end());
   }
-  torch::optim::Adam opt(params, torch::optim::AdamOptions(cfg.learning_rate));
+  torch::optim::Adam opt(params, torch::optim::AdamOptions(cfg.learning_rate).weight_decay(cfg.weight_decay));
   int start = 0;
   double elapsed = 0;
   nlohmann::json history = nlohmann::json::array();
@@ -239,11 +259,13 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
     std::map<std::string, double> terms;
     for (long b = 0; b < batches; ++b) {
       const auto idx = perm.slice(0, b * cfg.batch_size, (b + 1) * cfg.batch_size);
-      const Labels y{labels.category.index_select(0, idx), labels.material.index_select(0, idx),
+      Labels y{labels.category.index_select(0, idx), labels.material.index_select(0, idx),
                      labels.position.index_select(0, idx)};
+      auto spec = train.spec.index_select(0, idx), xcorr = train.xcorr.index_select(0, idx);
+      auto tgt = target.index_select(0, idx);
+      if (cfg.augment_mirror) mirror_half(spec, xcorr, y, tgt, cfg.model.target);
       opt.zero_grad();
-      auto loss = batch_loss(model, cfg, train.spec.index_select(0, idx), train.xcorr.index_select(0, idx), y,
-                             target.index_select(0, idx), terms);
+      auto loss = batch_loss(model, cfg, spec, xcorr, y, tgt, terms);
       loss.backward();
       opt.step();
       if (cb.batch) {

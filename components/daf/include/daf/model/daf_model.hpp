@@ -37,6 +37,9 @@ struct ModelConfig {
   int generator_width = 64;
   int generator_blocks = 3;
   int fourier_frequencies = 10;
+  // Wavelengths of the embedding, geometric between these: a PSD varies
+  // smoothly with position, and finer ones let the field memorise noise.
+  double fourier_max_wavelength_m = 16, fourier_min_wavelength_m = 1;
   int target_size() const { return target == "psd" ? 258 : 2 * (input.bands / 2) * (input.frames / 2); }
 };
 
@@ -110,7 +113,11 @@ struct DafModel {
   static DafModel load(const std::string& dir);
 };
 
-// LibTorch starts with one thread: every entry point sets the count explicitly.
-void set_torch_threads(int threads);
+// Every entry point calls this first. LibTorch starts with one thread, so
+// the count is set explicitly; and glibc would hand each tensor above its
+// mmap threshold back to the kernel when freed, so the next one page-faults
+// its memory in again (measured: 3x slower training, two thirds of it in
+// the kernel): tensors up to 32 MB stay in the heap.
+void configure_torch(int threads);
 
 }  // namespace daf::model

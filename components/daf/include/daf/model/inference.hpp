@@ -25,6 +25,6 @@ std::vector<Inference> infer(DafModel& model, const InputBatch& batch);
 Inference infer(DafModel& model, const SoundInput& input);
 // All of `indices`, `batch_size` at a time.
 std::vector<Inference> infer(DafModel& model, const SoundDataset& data, const std::vector<std::size_t>& indices,
-                             std::size_t batch_size = 256);
+                             std::size_t batch_size = 64);
 
 }  // namespace daf::model

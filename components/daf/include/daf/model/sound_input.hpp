@@ -18,8 +18,10 @@ struct InputSpec {
   int bands = 64;          // STFT bins 0..255 averaged in groups of 256 / bands
   int frames = 64;         // pooled frames after the onset
   int frame_pool = 6;      // STFT frames per pooled frame: 64 x 6 x 128 samples = 1.11 s
-  double onset_db = -30;   // onset: the first STFT frame within this of the loudest
-  int xcorr_window = 2048; // samples of the onset correlated between the ears
+  double onset_db = -30;   // onset: the first STFT frame (and, for the correlation, the
+                           // first 128-sample stretch) within this of the loudest
+  int xcorr_window = 256;  // samples from the onset correlated between the ears: the
+                           // direct sound, before reflections blur the delay
   int max_lag = 32;        // +-0.73 ms at 44.1 kHz, beyond the head's largest ITD
   double log_floor = 1e-3; // log(|X| + floor), as the authors
 

@@ -27,6 +27,10 @@ struct TrainConfig {
   double learning_rate = 1e-3;
   double final_learning_rate_fraction = 0.05;  // cosine decay to this fraction
   double position_noise_m = 0.05;              // N(0, s) on position targets, as the authors
+  double weight_decay = 0;                     // L2 on every weight (Adam's weight_decay)
+  // Half of each batch mirrored left-right: ears swapped, correlation
+  // reversed, ego y negated (exact for a symmetric head; doubles the rooms' variety).
+  bool augment_mirror = false;
   std::uint64_t seed = 1;
   int threads = 0;                             // 0: every core
   std::string train_split = "train", val_split = "val";

@@ -1,0 +1,137 @@
+#include "daf/model/inversion.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+
+namespace daf::model {
+namespace {
+
+// Residual r = G(p, softmax(c), softmax(m), z) - y over the 4 parameter
+// blocks; Jacobian rows from one backward pass of a batch of identical
+// inputs, one row per residual.
+class GeneratorResidual : public ceres::CostFunction {
+ public:
+  GeneratorResidual(DafModel& model, torch::Tensor target) : model_(model), target_(std::move(target)) {
+    set_num_residuals(static_cast<int>(target_.numel()));
+    *mutable_parameter_block_sizes() = {2, kCategories, kMaterials, model.config.latent_dim};
+  }
+
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    const int r = num_residuals();
+    const auto& sizes = parameter_block_sizes();
+    std::vector<torch::Tensor> inputs;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      std::vector<float> v(params[b], params[b] + sizes[b]);
+      inputs.push_back(torch::tensor(v).view({1, -1}));
+    }
+    const bool want_jacobian = jacobians != nullptr;
+    const long batch = want_jacobian ? r : 1;
+    std::vector<torch::Tensor> leaves;
+    for (std::size_t b = 0; b < inputs.size(); ++b) {
+      auto x = inputs[b].expand({batch, sizes[b]}).clone();
+      if (want_jacobian && jacobians[b]) x.requires_grad_(true);
+      leaves.push_back(x);
+    }
+    torch::Tensor out;
+    {
+      torch::AutoGradMode grad(want_jacobian);
+      out = model_.generator->forward(leaves[0], torch::softmax(leaves[2], 1), torch::softmax(leaves[1], 1), leaves[3]);
+    }
+    const auto row = (out[0] - target_).to(torch::kDouble).contiguous();
+    std::copy_n(row.data_ptr<double>(), r, residuals);
+    if (!want_jacobian) return true;
+    std::vector<torch::Tensor> wanted;
+    std::vector<std::size_t> which;
+    for (std::size_t b = 0; b < leaves.size(); ++b)
+      if (jacobians[b]) wanted.push_back(leaves[b]), which.push_back(b);
+    if (wanted.empty()) return true;
+    // Row k of the batch carries d out_k: the gradients are the Jacobian's rows.
+    const auto grads = torch::autograd::grad({out}, wanted, {torch::eye(r)});
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      const auto j = grads[k].to(torch::kDouble).contiguous();  // r x size, row-major as Ceres wants
+      std::copy_n(j.data_ptr<double>(), j.numel(), jacobians[which[k]]);
+    }
+    return true;
+  }
+
+ private:
+  DafModel& model_;
+  torch::Tensor target_;
+};
+
+struct Start {
+  std::array<double, 2> position;
+  std::vector<double> category, material, z;
+};
+
+InversionResult solve(DafModel& model, const std::vector<float>& psd, const std::vector<Start>& starts, bool position_only,
+                      const InversionOptions& opt) {
+  if (!model.generator) throw ModelError("inversion needs a generator; this model is a modular predictor");
+  if (psd.size() != 258) throw ModelError("inversion: the observed PSD must have 2 x 129 values");
+  torch::NoGradGuard outer;  // gradients only inside the residual, where asked for
+  model.eval();
+  const auto target = model.psd_target(torch::tensor(psd)).view({-1});
+  InversionResult best;
+  best.cost = std::numeric_limits<double>::infinity();
+  int evaluations = 0;
+  for (const auto& s : starts) {
+    std::array<double, 2> p = s.position;
+    std::vector<double> c = s.category, m = s.material, z = s.z;
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    problem.AddResidualBlock(new GeneratorResidual(model, target), nullptr, p.data(), c.data(), m.data(), z.data());
+    for (int k = 0; k < 2; ++k) {
+      problem.SetParameterLowerBound(p.data(), k, -opt.position_bound_m);
+      problem.SetParameterUpperBound(p.data(), k, opt.position_bound_m);
+    }
+    if (position_only) {
+      problem.SetParameterBlockConstant(c.data());
+      problem.SetParameterBlockConstant(m.data());
+      problem.SetParameterBlockConstant(z.data());
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = opt.max_iterations;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    evaluations += summary.num_residual_evaluations;
+    if (summary.final_cost < best.cost) {
+      best.cost = summary.final_cost;
+      best.estimate.ego = {static_cast<float>(p[0]), static_cast<float>(p[1])};
+      std::transform(c.begin(), c.end(), best.estimate.category.begin(), [](double v) { return static_cast<float>(v); });
+      std::transform(m.begin(), m.end(), best.estimate.material.begin(), [](double v) { return static_cast<float>(v); });
+      best.z.assign(z.begin(), z.end());
+    }
+  }
+  best.evaluations = evaluations;
+  return best;
+}
+
+}  // namespace
+
+InversionResult invert_generator(DafModel& model, const std::vector<float>& psd, const InversionOptions& opt) {
+  std::vector<Start> starts;
+  const auto latent = static_cast<std::size_t>(model.config.latent_dim);
+  for (const auto& p : opt.starts)  // uniform class beliefs, the prior's mean latent
+    starts.push_back({p, std::vector<double>(kCategories, 0.0), std::vector<double>(kMaterials, 0.0), std::vector<double>(latent, 0.0)});
+  return solve(model, psd, starts, false, opt);
+}
+
+InversionResult refine_position(DafModel& model, const Inference& inf, const std::vector<float>& psd,
+                                const std::vector<LossMinimum>& minima, const InversionOptions& opt) {
+  const std::vector<double> c(inf.estimate.category.begin(), inf.estimate.category.end()),
+      m(inf.estimate.material.begin(), inf.estimate.material.end()), z(inf.mu.begin(), inf.mu.end());
+  auto clamp = [&](double v) { return std::clamp(v, -opt.position_bound_m, opt.position_bound_m); };
+  std::vector<Start> starts{{{clamp(inf.estimate.ego[0]), clamp(inf.estimate.ego[1])}, c, m, z}};
+  for (const auto& mm : minima) starts.push_back({{clamp(mm.ego[0]), clamp(mm.ego[1])}, c, m, z});
+  auto r = solve(model, psd, starts, true, opt);
+  r.estimate.category = inf.estimate.category;  // the encoder's, unchanged
+  r.estimate.material = inf.estimate.material;
+  return r;
+}
+
+}  // namespace daf::model

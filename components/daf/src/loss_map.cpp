@@ -1,0 +1,114 @@
+#include "daf/model/loss_map.hpp"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+
+#include "daf/frames.hpp"
+
+namespace daf::model {
+
+std::array<double, 2> LossMapGrid::cell_centre(int col, int row) const {
+  const double half = cells * resolution / 2;
+  return {-half + (col + 0.5) * resolution, -half + (row + 0.5) * resolution};
+}
+
+std::array<double, 2> LossMap::origin_world() const {
+  const double half = grid.cells * grid.resolution / 2;
+  const auto w = ego_to_world({-half, -half}, {agent.x, agent.y}, agent.yaw);
+  return {w.x(), w.y()};
+}
+
+namespace {
+
+std::array<double, 2> to_world(const std::array<double, 2>& ego, const AgentPose& a) {
+  const auto w = ego_to_world({ego[0], ego[1]}, {a.x, a.y}, a.yaw);
+  return {w.x(), w.y()};
+}
+
+}  // namespace
+
+std::vector<LossMinimum> find_minima(const std::vector<float>& v, const LossMapGrid& g, const AgentPose& agent,
+                                     const MinimaOptions& opt) {
+  const int n = g.cells;
+  std::vector<LossMinimum> found;
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const float x = v[static_cast<std::size_t>(r * n + c)];
+      bool minimum = true;
+      for (int dr = -1; dr <= 1 && minimum; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int rr = r + dr, cc = c + dc;
+          if ((dr || dc) && rr >= 0 && rr < n && cc >= 0 && cc < n) {
+            const float y = v[static_cast<std::size_t>(rr * n + cc)];
+            // Ties: only the first cell in scan order of a plateau counts.
+            if (y < x || (y == x && (rr * n + cc) < (r * n + c))) {
+              minimum = false;
+              break;
+            }
+          }
+        }
+      if (minimum) found.push_back({c, r, x, g.cell_centre(c, r), {}});
+    }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
+  std::vector<LossMinimum> kept;
+  for (auto& m : found) {
+    if (static_cast<int>(kept.size()) >= opt.max_count) break;
+    const bool far = std::all_of(kept.begin(), kept.end(), [&](const LossMinimum& k) {
+      return std::hypot(k.ego[0] - m.ego[0], k.ego[1] - m.ego[1]) >= opt.min_separation_m;
+    });
+    if (!far) continue;
+    m.world = to_world(m.ego, agent);
+    kept.push_back(m);
+  }
+  return kept;
+}
+
+LossMapRenderer::LossMapRenderer(DafModel& model, const LossMapGrid& grid, const MinimaOptions& minima)
+    : model_(model), grid_(grid), minima_(minima) {
+  if (!model.generator) throw ModelError("a loss map needs a generator; this model is a modular predictor");
+  if (model.config.target != "psd") throw ModelError("a loss map compares PSDs; this model's target is " + model.config.target);
+  torch::NoGradGuard no_grad;
+  model.eval();
+  std::vector<float> pos;
+  for (int r = 0; r < grid.cells; ++r)
+    for (int c = 0; c < grid.cells; ++c) {
+      const auto e = grid.cell_centre(c, r);
+      pos.push_back(static_cast<float>(e[0]));
+      pos.push_back(static_cast<float>(e[1]));
+    }
+  position_features_ = model.generator->position_features(torch::tensor(pos).view({-1, 2})).contiguous();
+  const auto w = model.generator->output->weight;  // 258 x width
+  gram_ = torch::matmul(w.t().to(torch::kDouble), w.to(torch::kDouble)).to(torch::kFloat);
+}
+
+double LossMapRenderer::flops_per_map() const {
+  const double w = model_.config.generator_width, n = static_cast<double>(grid_.cells) * grid_.cells;
+  // Per cell: 2 matmuls per residual block, the quadratic form, the linear term.
+  return 2 * n * (2 * model_.config.generator_blocks * w * w + w * w + 2 * w);
+}
+
+LossMap LossMapRenderer::render(const Inference& inf, const std::vector<float>& observed_psd, const AgentPose& agent) const {
+  if (observed_psd.size() != 258) throw ModelError("loss map: the observed PSD must have 2 x 129 values");
+  torch::NoGradGuard no_grad;
+  auto& g = model_.generator;
+  const auto logits_m = torch::tensor(std::vector<float>(inf.estimate.material.begin(), inf.estimate.material.end())).view({1, -1});
+  const auto logits_c = torch::tensor(std::vector<float>(inf.estimate.category.begin(), inf.estimate.category.end())).view({1, -1});
+  const auto z = torch::tensor(inf.mu).view({1, -1});
+  const auto code = g->code_features(torch::softmax(logits_m, 1), torch::softmax(logits_c, 1), z);
+  const auto h = g->trunk(position_features_ + code);  // cells^2 x width
+  const auto y = model_.psd_target(torch::tensor(observed_psd).view({1, 258})) - g->output->bias.view({1, 258});
+  const auto v = torch::matmul(y, g->output->weight);  // 1 x width: W'(y - b)
+  const double c = y.pow(2).sum().item<double>();
+  const auto quad = (torch::matmul(h, gram_) * h).sum(1) - 2 * torch::matmul(h, v.t()).squeeze(1);
+  const auto mse = ((quad + c) / 258.0).clamp_min(0).contiguous();
+  LossMap map;
+  map.grid = grid_;
+  map.agent = agent;
+  map.values.assign(mse.data_ptr<float>(), mse.data_ptr<float>() + mse.numel());
+  map.minima = find_minima(map.values, grid_, agent, minima_);
+  return map;
+}
+
+}  // namespace daf::model

@@ -1,0 +1,62 @@
+#include "daf/model/loss_map_image.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "daf/audio/atomic_file.hpp"
+#include "daf/model/daf_model.hpp"
+
+namespace daf::model {
+
+namespace {
+
+// Image pixel of an egocentric point: forward (x) up, left (y) to the left.
+cv::Point pixel(const LossMapGrid& g, double x, double y, int scale) {
+  const double half = g.cells * g.resolution / 2;
+  return {static_cast<int>(std::lround((half - y) / g.resolution * scale)),
+          static_cast<int>(std::lround((half - x) / g.resolution * scale))};
+}
+
+}  // namespace
+
+void write_loss_map_png(const LossMap& map, const std::string& path, const std::optional<std::array<double, 2>>& truth,
+                        int scale) {
+  const int n = map.grid.cells;
+  cv::Mat values(n, n, CV_32F);
+  // Image row i is ego x from +half down, column j is ego y from +half down.
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      values.at<float>(i, j) = map.values[static_cast<std::size_t>((n - 1 - j) * n + (n - 1 - i))];
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(values, &lo, &hi);
+  cv::Mat grey;
+  values.convertTo(grey, CV_8U, hi > lo ? 255.0 / (hi - lo) : 0.0, hi > lo ? -255.0 * lo / (hi - lo) : 0.0);
+  cv::Mat big, image;
+  cv::resize(grey, big, cv::Size(n * scale, n * scale), 0, 0, cv::INTER_NEAREST);
+  cv::applyColorMap(big, image, cv::COLORMAP_VIRIDIS);
+  const cv::Point agent = pixel(map.grid, 0, 0, scale);
+  cv::circle(image, agent, 6, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::arrowedLine(image, agent, pixel(map.grid, 0.6, 0, scale), cv::Scalar(255, 255, 255), 2);
+  for (std::size_t k = 0; k < map.minima.size(); ++k) {
+    const auto& m = map.minima[k];
+    cv::circle(image, pixel(map.grid, m.ego[0], m.ego[1], scale), 8, cv::Scalar(0, 0, 255), k == 0 ? cv::FILLED : 2);
+  }
+  if (truth) cv::drawMarker(image, pixel(map.grid, (*truth)[0], (*truth)[1], scale), cv::Scalar(0, 215, 255), cv::MARKER_STAR, 18, 2);
+  char caption[160];
+  std::snprintf(caption, sizeof caption, "loss %.3g..%.3g  agent (%.2f, %.2f) yaw %.0f deg  forward up", lo, hi, map.agent.x,
+                map.agent.y, map.agent.yaw * 180 / M_PI);
+  cv::putText(image, caption, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", image, png)) throw ModelError(path + ": cannot encode the PNG");
+  try {
+    audio::write_file_atomically(path, std::string(png.begin(), png.end()));
+  } catch (const std::exception& e) {
+    throw ModelError(e.what());
+  }
+}
+
+}  // namespace daf::model

@@ -1,0 +1,143 @@
+#include "sound_perception.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "daf/frames.hpp"
+#include "daf/model/clip_check.hpp"
+#include "daf/model/inference.hpp"
+#include "daf/model/inversion.hpp"
+
+namespace daf::perception {
+
+namespace {
+
+std::vector<float> softmax(const float* logits, int n) {
+  std::vector<float> p(logits, logits + n);
+  float mx = p[0];
+  for (float v : p) mx = std::max(mx, v);
+  double sum = 0;
+  for (auto& v : p) sum += (v = std::exp(v - mx));
+  for (auto& v : p) v = static_cast<float>(v / sum);
+  return p;
+}
+
+}  // namespace
+
+SoundPerception::SoundPerception(const std::string& default_name, const std::string& method, int argc, char** argv)
+    : Component(default_name, argc, argv), method_(method) {}
+
+void SoundPerception::on_start() {
+  allow_config_keys({"model", "threads", "pose_wait"});
+  const auto dir = config().get_or<std::string>("model", std::string(DAF_MODELS_DIR) + "/daf");
+  model::configure_torch(config().get_or<int>("threads", 1));
+  pose_wait_s_ = config().get_or<double>("pose_wait", 2.0);
+  try {
+    model_ = std::make_unique<model::DafModel>(model::DafModel::load(dir));
+    renderer_ = std::make_unique<model::LossMapRenderer>(*model_);
+  } catch (const model::ModelError& e) {
+    throw runtime::ConfigError(e.what());  // no model: the process cannot serve
+  }
+  inference_out_ = output<daf_msgs::SoundInference>("inference", "latched");
+  loss_map_out_ = output<daf_msgs::LossMap>("loss_map", "latched");
+  pose_in_ = input<daf_msgs::Pose2D>("pose", "sensor");
+  pose_in_->on_message([this](const daf_msgs::Pose2D& p) {
+    std::lock_guard<std::mutex> lock(pose_mutex_);
+    pose_ = model::AgentPose{p.x(), p.y(), p.yaw()};
+  });
+  audio_in_ = input<daf_msgs::BinauralAudio>("audio", "stream");
+  audio_in_->on_message([this](const daf_msgs::BinauralAudio& a) { handle(a); });
+  spdlog::info("{}: {} from {} ({} kB weights)", name(), method_, dir,
+               model_->manifest.at("weights").at("bytes").get<std::size_t>() / 1024);
+}
+
+void SoundPerception::on_stop() {
+  audio_in_.reset();
+  pose_in_.reset();
+}
+
+// The pose the sound was heard at: the latest one, waiting briefly for a first.
+std::optional<model::AgentPose> SoundPerception::pose_for_listening() {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(pose_wait_s_);
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(pose_mutex_);
+      if (pose_) return pose_;
+    }
+    if (std::chrono::steady_clock::now() >= deadline || shutdown_requested()) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
+  const auto started = std::chrono::steady_clock::now();
+  audio::Audio clip{static_cast<int>(msg.sample_rate()), static_cast<int>(msg.channels()), msg.samples()};
+  try {
+    model::check_clip(clip);
+  } catch (const model::ClipError& e) {
+    report_error("dropped audio seq " + std::to_string(msg.header().seq()) + ": " + e.what());
+    return;
+  }
+  const auto pose = pose_for_listening();
+  if (!pose) {
+    report_error("dropped audio seq " + std::to_string(msg.header().seq()) + ": no agent pose within " +
+                 std::to_string(pose_wait_s_) + " s");
+    return;
+  }
+  const auto input = model::make_sound_input(clip, model_->config.input);
+  model::Inference inf = model::infer(*model_, input);
+  if (method_ == "gradient_inversion") {
+    const auto r = model::invert_generator(*model_, input.psd);
+    inf.estimate = r.estimate;
+    inf.mu.assign(r.z.begin(), r.z.end());
+    inf.logvar.assign(r.z.size(), -std::numeric_limits<float>::infinity());  // a point estimate: no spread
+  }
+  const auto map = renderer_->render(inf, input.psd, *pose);
+
+  daf_msgs::MessageHeader header;
+  header.stamp_ns(runtime::monotonic_ns());
+  header.frame_id("world");
+  header.episode_id(msg.header().episode_id());
+  header.seq(seq_++);
+
+  daf_msgs::SoundInference out;
+  out.header(header);
+  out.method(method_);
+  const auto pc = softmax(inf.estimate.category.data(), model::kCategories);
+  const auto pm = softmax(inf.estimate.material.data(), model::kMaterials);
+  std::copy(pc.begin(), pc.end(), out.category_prob().begin());
+  std::copy(pm.begin(), pm.end(), out.material_prob().begin());
+  out.ego_x(inf.estimate.ego[0]);
+  out.ego_y(inf.estimate.ego[1]);
+  const auto world = ego_to_world({inf.estimate.ego[0], inf.estimate.ego[1]}, {pose->x, pose->y}, pose->yaw);
+  out.global_x(world.x());
+  out.global_y(world.y());
+  out.latent_mean(inf.mu);
+  std::vector<float> stdev;
+  for (float lv : inf.logvar) stdev.push_back(std::exp(0.5f * lv));
+  out.latent_std(stdev);
+
+  daf_msgs::LossMap lm;
+  lm.header(header);
+  const auto origin = map.origin_world();
+  lm.info().resolution(map.grid.resolution);
+  lm.info().origin_x(origin[0]);
+  lm.info().origin_y(origin[1]);
+  lm.info().origin_yaw(pose->yaw);
+  lm.info().width(static_cast<std::uint32_t>(map.grid.cells));
+  lm.info().height(static_cast<std::uint32_t>(map.grid.cells));
+  lm.values(map.values);
+  for (const auto& m : map.minima) {
+    daf_msgs::LossMinimum mm;
+    mm.x(m.world[0]);
+    mm.y(m.world[1]);
+    mm.value(m.value);
+    lm.minima().push_back(mm);
+  }
+  if (!inference_out_->publish(out) || !loss_map_out_->publish(lm)) report_error("could not publish the inference");
+  spdlog::info("{}: audio seq {} -> ({:.2f}, {:.2f}) in {:.1f} ms", name(), msg.header().seq(), world.x(), world.y(),
+               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
+}
+
+}  // namespace daf::perception

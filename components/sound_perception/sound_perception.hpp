@@ -1,0 +1,40 @@
+#pragma once
+// The sound-perception process: each BinauralAudio heard at the agent's
+// latest pose becomes a SoundInference and a LossMap. One class serves
+// both methods: "daf" (encoder + loss map, sound_perception) and
+// "gradient_inversion" (the Ceres baseline, the inversion process).
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "daf/model/daf_model.hpp"
+#include "daf/model/loss_map.hpp"
+#include "daf/runtime/component.hpp"
+#include "daf/runtime/messages.hpp"
+
+namespace daf::perception {
+
+class SoundPerception : public runtime::Component {
+ public:
+  SoundPerception(const std::string& default_name, const std::string& method, int argc, char** argv);
+
+ private:
+  void on_start() override;
+  void on_stop() override;
+  void handle(const daf_msgs::BinauralAudio& audio);
+  std::optional<model::AgentPose> pose_for_listening();
+
+  std::string method_;
+  std::unique_ptr<model::DafModel> model_;
+  std::unique_ptr<model::LossMapRenderer> renderer_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::SoundInference>> inference_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::LossMap>> loss_map_out_;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in_;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::BinauralAudio>> audio_in_;
+  std::mutex pose_mutex_;
+  std::optional<model::AgentPose> pose_;
+  double pose_wait_s_ = 2.0;
+  std::uint32_t seq_ = 0;
+};
+
+}  // namespace daf::perception

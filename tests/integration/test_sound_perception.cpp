@@ -1,0 +1,184 @@
+// The sound-perception processes as the agent sees them: a simulated impact
+// sound and a pose in, a SoundInference and a LossMap out, from the DAF
+// (daf_sound_perception) and the Ceres baseline (daf_inversion) side by
+// side; bad audio is dropped with a health error and the process serves on.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "daf/frames.hpp"
+#include "daf/model/inference.hpp"
+#include "daf/runtime/node.hpp"
+#include "daf/sim/hrtf.hpp"
+#include "daf/sim/object_catalog.hpp"
+#include "daf/sim/scene.hpp"
+#include "daf/sim/trial.hpp"
+#include "support/test_domain.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+const std::string kModel = std::string(DAF_SOURCE_DIR) + "/models/daf";
+
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string bin = std::string(DAF_BIN_DIR) + "/" + exe;
+    std::vector<char*> argv{const_cast<char*>(bin.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+void stop(pid_t pid) {
+  kill(pid, SIGTERM);
+  int status = 0;
+  if (!daf::runtime::wait_until([&] { return waitpid(pid, &status, WNOHANG) == pid; }, 15s)) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    ADD_FAILURE() << "pid " << pid << " ignored SIGTERM";
+  }
+}
+
+struct SimulatedSound {
+  daf::sim::Trial trial;
+  daf_msgs::BinauralAudio msg;
+};
+
+SimulatedSound simulate(std::uint64_t seed) {
+  const std::string dir = std::string(DAF_SOURCE_DIR) + "/config/sim";
+  const auto family = daf::sim::RoomFamily::load(dir + "/study.yaml");
+  const auto catalog = daf::sim::ObjectCatalog::load(dir + "/objects.yaml");
+  const auto scene = daf::sim::make_scene(family, 3);
+  SimulatedSound s{daf::sim::sample_trial(scene, catalog, seed), {}};
+  const daf::sim::Hrtf hrtf;
+  const auto sound = daf::sim::render_trial_sound(s.trial, scene, catalog, hrtf);
+  s.msg.header().frame_id("agent");
+  s.msg.header().episode_id(seed);
+  s.msg.sample_rate(static_cast<std::uint32_t>(sound.sample_rate));
+  s.msg.channels(2);
+  s.msg.samples(sound.interleaved);
+  return s;
+}
+
+template <class T>
+std::optional<T> take_within(daf::runtime::Subscriber<T>& sub, std::chrono::seconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline)
+    if (auto m = sub.take(200ms)) return m;
+  return std::nullopt;
+}
+
+void expect_consistent(const daf_msgs::SoundInference& inf, const daf_msgs::LossMap& map, const daf_msgs::Pose2D& pose,
+                       const std::string& method) {
+  EXPECT_EQ(inf.method(), method);
+  EXPECT_NEAR(std::accumulate(inf.category_prob().begin(), inf.category_prob().end(), 0.0), 1.0, 1e-4);
+  EXPECT_NEAR(std::accumulate(inf.material_prob().begin(), inf.material_prob().end(), 0.0), 1.0, 1e-4);
+  // The global estimate is the egocentric one through the agent's pose.
+  const auto w = daf::ego_to_world({inf.ego_x(), inf.ego_y()}, {pose.x(), pose.y()}, pose.yaw());
+  EXPECT_NEAR(inf.global_x(), w.x(), 1e-4);
+  EXPECT_NEAR(inf.global_y(), w.y(), 1e-4);
+  // The map: 100 x 100 at 0.1 m, its corner 5 m behind-right of the agent, turned with it.
+  EXPECT_EQ(map.info().width(), 100u);
+  EXPECT_EQ(map.info().height(), 100u);
+  EXPECT_DOUBLE_EQ(map.info().resolution(), 0.1);
+  const auto corner = daf::ego_to_world({-5, -5}, {pose.x(), pose.y()}, pose.yaw());
+  EXPECT_NEAR(map.info().origin_x(), corner.x(), 1e-9);
+  EXPECT_NEAR(map.info().origin_y(), corner.y(), 1e-9);
+  EXPECT_DOUBLE_EQ(map.info().origin_yaw(), pose.yaw());
+  ASSERT_EQ(map.values().size(), 10000u);
+  const float lowest = *std::min_element(map.values().begin(), map.values().end());
+  ASSERT_FALSE(map.minima().empty());
+  EXPECT_FLOAT_EQ(map.minima()[0].value, lowest);  // the best minimum is the global one
+  for (const auto& m : map.minima()) {
+    const auto e = daf::world_to_ego({m.x(), m.y()}, {pose.x(), pose.y()}, pose.yaw());
+    EXPECT_LE(std::abs(e.x()), 5.0);
+    EXPECT_LE(std::abs(e.y()), 5.0);
+  }
+}
+
+TEST(SoundPerception, DafAndInversionAnswerASimulatedSoundAndDropBadAudio) {
+  const auto options = daf::test::isolated_options();
+  const std::vector<std::string> common{"--set", "model=" + kModel, "--set", "health_period=0.2"};
+  auto args = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+  const pid_t daf_pid = spawn("daf_sound_perception", args({}));
+  const pid_t inv_pid = spawn("daf_inversion", args({"--remap", "inference=inversion/inference", "--remap",
+                                                      "loss_map=inversion/loss_map"}));
+  daf::runtime::Node node(options);
+  auto health = node.make_subscriber<daf_msgs::ComponentHealth>("health", "latched");
+  auto inf_daf = node.make_subscriber<daf_msgs::SoundInference>("inference", "latched");
+  auto map_daf = node.make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
+  auto inf_inv = node.make_subscriber<daf_msgs::SoundInference>("inversion/inference", "latched");
+  auto map_inv = node.make_subscriber<daf_msgs::LossMap>("inversion/loss_map", "latched");
+  auto audio = node.make_publisher<daf_msgs::BinauralAudio>("audio", "stream");
+  auto poses = node.make_publisher<daf_msgs::Pose2D>("pose", "sensor");
+  ASSERT_TRUE(audio->wait_for_subscribers(2, 60s)) << "the two processes did not come up";
+  ASSERT_TRUE(poses->wait_for_subscribers(2, 10s));
+
+  const auto sound = simulate(11);
+  daf_msgs::Pose2D pose;
+  pose.header().frame_id("world");
+  pose.x(sound.trial.agent.x);
+  pose.y(sound.trial.agent.y);
+  pose.yaw(sound.trial.agent.yaw);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(poses->publish(pose));  // sensor QoS: may drop one
+
+  // Bad: mono. Both drop it, say why, and keep serving.
+  auto mono = sound.msg;
+  mono.channels(1);
+  ASSERT_TRUE(audio->publish(mono));
+  std::set<std::string> complained;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (complained.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    auto h = health->take(500ms);
+    if (h && h->errors() > 0) {
+      EXPECT_NE(h->last_error().find("needs 2 channels"), std::string::npos) << h->last_error();
+      complained.insert(h->name());
+    }
+  }
+  EXPECT_EQ(complained, (std::set<std::string>{"sound_perception", "inversion"}));
+  EXPECT_EQ(kill(daf_pid, 0), 0);
+  EXPECT_EQ(kill(inv_pid, 0), 0);
+
+  // Good: the simulated sound.
+  ASSERT_TRUE(audio->publish(sound.msg));
+  const auto a = take_within(*inf_daf, 30s);
+  const auto am = take_within(*map_daf, 30s);
+  const auto b = take_within(*inf_inv, 60s);
+  const auto bm = take_within(*map_inv, 60s);
+  ASSERT_TRUE(a && am) << "no DAF output";
+  ASSERT_TRUE(b && bm) << "no inversion output";
+  expect_consistent(*a, *am, pose, "daf");
+  expect_consistent(*b, *bm, pose, "gradient_inversion");
+  EXPECT_EQ(a->header().episode_id(), 11u);
+
+  // The process computes what the library computes on the same clip.
+  daf::model::configure_torch(1);
+  auto model = daf::model::DafModel::load(kModel);
+  const daf::audio::Audio clip{44100, 2, sound.msg.samples()};
+  const auto direct = daf::model::infer(model, daf::model::make_sound_input(clip, model.config.input));
+  EXPECT_NEAR(a->ego_x(), direct.estimate.ego[0], 1e-4);
+  EXPECT_NEAR(a->ego_y(), direct.estimate.ego[1], 1e-4);
+  ASSERT_EQ(a->latent_mean().size(), direct.mu.size());
+  for (std::size_t k = 0; k < direct.mu.size(); ++k) EXPECT_NEAR(a->latent_mean()[k], direct.mu[k], 1e-4);
+
+  inf_daf.reset();
+  map_daf.reset();
+  inf_inv.reset();
+  map_inv.reset();
+  health.reset();
+  stop(daf_pid);
+  stop(inv_pid);
+}
+
+}  // namespace
