@@ -26,6 +26,10 @@ daf_unit_test(test_scene_trial unit/test_scene_trial.cpp)
 target_link_libraries(test_scene_trial PRIVATE daf_config)
 target_compile_definitions(test_scene_trial PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
+set(DAF_TEST_LIBS daf_model)
+daf_unit_test(test_daf_model unit/test_daf_model.cpp)
+daf_unit_test(test_sound_input unit/test_sound_input.cpp)
+
 set(DAF_TEST_LIBS daf_launch)
 daf_unit_test(test_launch_file unit/test_launch_file.cpp)
 daf_unit_test(test_supervisor unit/test_supervisor.cpp)

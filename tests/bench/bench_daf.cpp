@@ -99,7 +99,9 @@ void BM_GradientInversion(benchmark::State& state) {
   configure_torch(1);
   auto& m = shipped();
   const auto p = probe(m);
-  for (auto _ : state) benchmark::DoNotOptimize(invert_generator(m, p.psd).cost);
+  int evaluations = 0;
+  for (auto _ : state) evaluations = invert_generator(m, p.psd).evaluations;
+  state.counters["evaluations"] = evaluations;
 }
 
 void BM_Refinement(benchmark::State& state) {
@@ -108,11 +110,22 @@ void BM_Refinement(benchmark::State& state) {
   const auto p = probe(m);
   const LossMapRenderer r(m);
   const auto map = r.render(p.inf, p.psd, {});
-  for (auto _ : state) benchmark::DoNotOptimize(refine_position(m, p.inf, p.psd, map.minima).cost);
+  int evaluations = 0;
+  for (auto _ : state) evaluations = refine_position(m, p.inf, p.psd, map.minima).evaluations;
+  state.counters["evaluations"] = evaluations;
+}
+
+void BM_Jacobian(benchmark::State& state) {
+  configure_torch(1);
+  auto& m = shipped();
+  const auto p = torch::tensor({2.0f, 1.0f}), c = torch::randn({30}), mat = torch::randn({10}),
+             z = torch::randn({m.config.latent_dim});
+  for (auto _ : state) benchmark::DoNotOptimize(m.generator->jacobian(p, c, mat, z).second.data_ptr<float>());
 }
 
 }  // namespace
 
+BENCHMARK(BM_Jacobian)->Name("daf/generator_jacobian_one_point")->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_LossMap)->Name("daf/loss_map_100x100/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GeneratorOnGrid)->Name("daf/full_generator_on_grid/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Generator512OnGrid)->Name("daf/generator_512_on_grid/threads")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <sstream>
 #include <iostream>
 #include <thread>
@@ -204,7 +206,7 @@ int run_lossmap(const LossMapArgs& a) {
 // ---- eval-sound ----
 
 struct EvalArgs {
-  std::string model = "models/daf", modular, data, json, split = "test";
+  std::string model = "models/daf", modular, data, json, predictions, split = "test";
   std::vector<std::string> cross, ablation;
   std::size_t inversion_count = 200;
   int threads = 0;
@@ -241,14 +243,30 @@ std::vector<std::size_t> first_n(std::vector<std::size_t> v, std::size_t n) {
 }
 
 // All four methods on one split.
+// One JSON line per instance and method: the estimate beside the truth.
+void write_predictions(std::ostream& out, const std::string& split, const std::string& method,
+                       const std::vector<model::SoundEstimate>& est, const model::SoundDataset& data,
+                       const std::vector<std::size_t>& which) {
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    const auto& l = data.labels[which[k]];
+    const auto& e = est[k];
+    out << nlohmann::json{{"split", split}, {"method", method}, {"wav", l.wav}, {"room", l.room},
+                          {"ego", e.ego}, {"true_ego", l.ego}, {"category", model::top_k(e.category.data(), 30, 3)},
+                          {"true_category", l.category}, {"material", model::top_k(e.material.data(), 10, 1)[0]},
+                          {"true_material", l.material}}.dump()
+        << "\n";
+  }
+}
+
 nlohmann::json evaluate_split(const std::string& name, const std::string& daf_dir, const std::string& modular_dir,
-                              const model::SoundDataset& data, const EvalArgs& a) {
+                              const model::SoundDataset& data, const EvalArgs& a, std::ostream* predictions) {
   nlohmann::json out;
   const auto idx = data.indices(a.split);
   if (idx.empty()) throw runtime::ConfigError(data.dir + ": no instances in split '" + a.split + "'");
   auto record = [&](const std::string& method, const std::vector<model::SoundEstimate>& est,
                     const std::vector<std::size_t>& which) {
     const auto m = model::score(est, data, which);
+    if (predictions) write_predictions(*predictions, name, method, est, data, which);
     print_row(name, method, m);
     out[method] = model::to_json(m);
   };
@@ -268,6 +286,16 @@ nlohmann::json evaluate_split(const std::string& name, const std::string& daf_di
   record("daf_refined",
          model::refined_estimates(daf, data, idx, {}, [&](std::size_t d, std::size_t t) { ref_bar.update(d, d == t); }), idx);
   record("daf_loss_map_minimum", model::loss_map_estimates(daf, data, idx), idx);
+  auto pct = model::true_cell_percentiles(daf, data, idx);
+  if (!pct.empty()) {
+    double mean = 0;
+    for (double v : pct) mean += v / static_cast<double>(pct.size());
+    std::nth_element(pct.begin(), pct.begin() + static_cast<long>(pct.size() / 2), pct.end());
+    out["daf_loss_map_minimum"]["true_cell_percentile_mean"] = mean;
+    out["daf_loss_map_minimum"]["true_cell_percentile_median"] = pct[pct.size() / 2];
+    std::printf("%-18s loss map: the true cell beats %.1f %% of cells on average (median %.1f %%; chance 50 %%)\n",
+                name.c_str(), 100 * (1 - mean), 100 * (1 - pct[pct.size() / 2]));
+  }
   return out;
 }
 
@@ -277,11 +305,17 @@ int run_eval(const EvalArgs& a) {
     auto daf_probe = model::DafModel::load(a.model);  // fail early on a bad model
     const auto spec = daf_probe.config.input;
     nlohmann::json result;
+    std::unique_ptr<std::ofstream> predictions;
+    if (!a.predictions.empty()) {
+      predictions = std::make_unique<std::ofstream>(a.predictions);
+      if (!*predictions) throw runtime::ConfigError(a.predictions + ": cannot write");
+    }
     std::printf("%-18s %-19s %8s %8s %8s %8s %8s %6s\n", "split", "method", "pos mean", "median", "cat top3", "top1",
                 "material", "count");
     {
       const auto data = load_dataset(a.data, spec);
-      result["splits"][a.split] = evaluate_split(a.split, a.model, a.modular.empty() ? modular_sibling(a.model) : a.modular, data, a);
+      result["splits"][a.split] =
+          evaluate_split(a.split, a.model, a.modular.empty() ? modular_sibling(a.model) : a.modular, data, a, predictions.get());
       for (const auto& abl : a.ablation) {
         const auto [name, dirs] = parse_named_list(abl, 1, "--ablation");
         auto m = model::DafModel::load(dirs[0]);
@@ -305,7 +339,7 @@ int run_eval(const EvalArgs& a) {
     for (const auto& c : a.cross) {
       const auto [name, dirs] = parse_named_list(c, 3, "--cross");
       const auto data = load_dataset(dirs[2], spec);
-      result["splits"][name] = evaluate_split(name, dirs[0], dirs[1], data, a);
+      result["splits"][name] = evaluate_split(name, dirs[0], dirs[1], data, a, predictions.get());
     }
     result["inversion_count"] = a.inversion_count;
     if (!a.json.empty()) audio::write_file_atomically(a.json, result.dump(2) + "\n");
@@ -348,6 +382,7 @@ void add_model_commands(CLI::App& app, std::function<int()>& action) {
   ev->add_option("--json", e.json, "write {\"splits\": {SPLIT: {METHOD: metrics}}, \"ablations\": ...}");
   ev->add_option("--cross", e.cross, "another split NAME=DAF_DIR,MODULAR_DIR,DATA_DIR (repeatable), e.g. kitchen-to-study");
   ev->add_option("--ablation", e.ablation, "a variant NAME=MODEL_DIR scored on --data (repeatable)");
+  ev->add_option("--predictions", e.predictions, "write every estimate beside its truth, one JSON line each");
   ev->add_option("--inversion-count", e.inversion_count, "gradient inversion on the first N sounds of each split (0: all)")
       ->capture_default_str();
   ev->add_option("--threads", e.threads, "LibTorch threads (0: every core)");

@@ -146,6 +146,53 @@ torch::Tensor GeneratorImpl::trunk(torch::Tensor h) {
   return h;
 }
 
+std::pair<torch::Tensor, torch::Tensor> GeneratorImpl::jacobian(const torch::Tensor& p, const torch::Tensor& cl,
+                                                                const torch::Tensor& ml, const torch::Tensor& z,
+                                                                const std::array<bool, 4>& wanted_blocks) {
+  torch::NoGradGuard no_grad;
+  const long latent = z.numel(), n_in = 2 + kCategories + kMaterials + latent;
+  // Tangents of the first layer's inputs, one row per input direction.
+  const auto pv = p.view({2});
+  const auto phase = pv.unsqueeze(1) * frequencies.view({1, -1});  // 2 x F
+  const long f = frequencies.numel();
+  auto d_embed = torch::zeros({2, 2 + 4 * f});  // d embed / d p_k
+  for (long k = 0; k < 2; ++k) {
+    d_embed[k][k] = 1.0 / 5.0;
+    d_embed[k].slice(0, 2 + k * f, 2 + (k + 1) * f) = frequencies * torch::cos(phase[k]);
+    d_embed[k].slice(0, 2 + 2 * f + k * f, 2 + 2 * f + (k + 1) * f) = -frequencies * torch::sin(phase[k]);
+  }
+  const auto sc = torch::softmax(cl.view({-1}), 0), sm = torch::softmax(ml.view({-1}), 0);
+  const auto jc = torch::diag(sc) - torch::outer(sc, sc);  // d softmax / d logits (symmetric)
+  const auto jm = torch::diag(sm) - torch::outer(sm, sm);
+  auto d_code = torch::zeros({n_in, kMaterials + kCategories + latent});  // code = [m, c, z]
+  d_code.slice(0, 2, 2 + kCategories).slice(1, kMaterials, kMaterials + kCategories) = jc;
+  d_code.slice(0, 2 + kCategories, 2 + kCategories + kMaterials).slice(1, 0, kMaterials) = jm;
+  d_code.slice(0, 2 + kCategories + kMaterials).slice(1, kMaterials + kCategories) = torch::eye(latent);
+  // Only the wanted directions go through the network.
+  const long sizes[4] = {2, kCategories, kMaterials, latent};
+  std::vector<long> rows;
+  for (long b = 0, first = 0; b < 4; first += sizes[b], ++b)
+    for (long k = 0; wanted_blocks[static_cast<std::size_t>(b)] && k < sizes[b]; ++k) rows.push_back(first + k);
+  const auto wanted = torch::tensor(rows, torch::kLong);
+  auto slope = [](const torch::Tensor& x) { return torch::where(x > 0, torch::ones_like(x), torch::full_like(x, 0.1)); };
+  // Primal pass and tangent pass side by side.
+  const auto h0 = position_features(p.view({1, 2})) + code_features(sm.view({1, -1}), sc.view({1, -1}), z.view({1, -1}));
+  auto dh = torch::zeros({n_in, h0.size(1)});
+  dh.slice(0, 0, 2) = torch::matmul(d_embed, from_position->weight.t());
+  dh = (dh + torch::matmul(d_code, from_code->weight.t())).index_select(0, wanted);
+  auto h = torch::leaky_relu(h0, 0.1);
+  dh = dh * slope(h0);
+  for (auto& [a, b] : blocks) {
+    const auto pa = a->forward(h);
+    const auto u = torch::leaky_relu(pa, 0.1);
+    const auto du = torch::matmul(dh, a->weight.t()) * slope(pa);
+    const auto pb = b->forward(u);
+    h = h + torch::leaky_relu(pb, 0.1);
+    dh = dh + torch::matmul(du, b->weight.t()) * slope(pb);
+  }
+  return {output->forward(h).view({-1}), torch::matmul(dh, output->weight.t()).t().contiguous()};
+}
+
 torch::Tensor GeneratorImpl::forward(const torch::Tensor& p, const torch::Tensor& m, const torch::Tensor& c,
                                      const torch::Tensor& z) {
   return output->forward(trunk(position_features(p) + code_features(m, c, z)));

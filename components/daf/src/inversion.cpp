@@ -3,13 +3,13 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 
 namespace daf::model {
 namespace {
 
 // Residual r = G(p, softmax(c), softmax(m), z) - y over the 4 parameter
-// blocks; Jacobian rows from one backward pass of a batch of identical
-// inputs, one row per residual.
+// blocks, with the generator's exact Jacobian.
 class GeneratorResidual : public ceres::CostFunction {
  public:
   GeneratorResidual(DafModel& model, torch::Tensor target) : model_(model), target_(std::move(target)) {
@@ -20,37 +20,34 @@ class GeneratorResidual : public ceres::CostFunction {
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
     const int r = num_residuals();
     const auto& sizes = parameter_block_sizes();
-    std::vector<torch::Tensor> inputs;
+    std::vector<torch::Tensor> in;
     for (std::size_t b = 0; b < sizes.size(); ++b) {
-      std::vector<float> v(params[b], params[b] + sizes[b]);
-      inputs.push_back(torch::tensor(v).view({1, -1}));
+      const std::vector<float> v(params[b], params[b] + sizes[b]);
+      in.push_back(torch::tensor(v));
     }
-    const bool want_jacobian = jacobians != nullptr;
-    const long batch = want_jacobian ? r : 1;
-    std::vector<torch::Tensor> leaves;
-    for (std::size_t b = 0; b < inputs.size(); ++b) {
-      auto x = inputs[b].expand({batch, sizes[b]}).clone();
-      if (want_jacobian && jacobians[b]) x.requires_grad_(true);
-      leaves.push_back(x);
+    torch::Tensor out, jac;
+    std::array<bool, 4> wanted{};
+    for (std::size_t b = 0; jacobians && b < 4; ++b) wanted[b] = jacobians[b] != nullptr;
+    if (jacobians) {
+      std::tie(out, jac) = model_.generator->jacobian(in[0], in[1], in[2], in[3], wanted);
+    } else {
+      torch::NoGradGuard no_grad;
+      out = model_.generator->forward(in[0].view({1, -1}), torch::softmax(in[2], 0).view({1, -1}),
+                                      torch::softmax(in[1], 0).view({1, -1}), in[3].view({1, -1}))
+                .view({-1});
     }
-    torch::Tensor out;
-    {
-      torch::AutoGradMode grad(want_jacobian);
-      out = model_.generator->forward(leaves[0], torch::softmax(leaves[2], 1), torch::softmax(leaves[1], 1), leaves[3]);
-    }
-    const auto row = (out[0] - target_).to(torch::kDouble).contiguous();
-    std::copy_n(row.data_ptr<double>(), r, residuals);
-    if (!want_jacobian) return true;
-    std::vector<torch::Tensor> wanted;
-    std::vector<std::size_t> which;
-    for (std::size_t b = 0; b < leaves.size(); ++b)
-      if (jacobians[b]) wanted.push_back(leaves[b]), which.push_back(b);
-    if (wanted.empty()) return true;
-    // Row k of the batch carries d out_k: the gradients are the Jacobian's rows.
-    const auto grads = torch::autograd::grad({out}, wanted, {torch::eye(r)});
-    for (std::size_t k = 0; k < which.size(); ++k) {
-      const auto j = grads[k].to(torch::kDouble).contiguous();  // r x size, row-major as Ceres wants
-      std::copy_n(j.data_ptr<double>(), j.numel(), jacobians[which[k]]);
+    const auto res = (out - target_).to(torch::kDouble).contiguous();
+    std::copy_n(res.data_ptr<double>(), r, residuals);
+    if (!jacobians) return true;
+    const auto j = jac.to(torch::kDouble).contiguous();  // r x (the wanted blocks' sizes)
+    const double* jp = j.data_ptr<double>();
+    const long cols = j.size(1);
+    long offset = 0;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      if (!wanted[b]) continue;
+      // Ceres wants each block's r x size, row-major.
+      for (int i = 0; i < r; ++i) std::copy_n(jp + i * cols + offset, sizes[b], jacobians[b] + i * sizes[b]);
+      offset += sizes[b];
     }
     return true;
   }

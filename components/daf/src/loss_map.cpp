@@ -36,20 +36,22 @@ std::vector<LossMinimum> find_minima(const std::vector<float>& v, const LossMapG
   for (int r = 0; r < n; ++r)
     for (int c = 0; c < n; ++c) {
       const float x = v[static_cast<std::size_t>(r * n + c)];
-      bool minimum = true;
+      // No neighbour lower, one at least higher (a flat region is no
+      // minimum), and of a tied pair only the first in scan order.
+      bool minimum = true, rises = false;
       for (int dr = -1; dr <= 1 && minimum; ++dr)
         for (int dc = -1; dc <= 1; ++dc) {
           const int rr = r + dr, cc = c + dc;
           if ((dr || dc) && rr >= 0 && rr < n && cc >= 0 && cc < n) {
             const float y = v[static_cast<std::size_t>(rr * n + cc)];
-            // Ties: only the first cell in scan order of a plateau counts.
+            rises = rises || y > x;
             if (y < x || (y == x && (rr * n + cc) < (r * n + c))) {
               minimum = false;
               break;
             }
           }
         }
-      if (minimum) found.push_back({c, r, x, g.cell_centre(c, r), {}});
+      if (minimum && rises) found.push_back({c, r, x, g.cell_centre(c, r), {}});
     }
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
   std::vector<LossMinimum> kept;

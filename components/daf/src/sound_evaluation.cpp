@@ -1,5 +1,8 @@
 #include "daf/model/sound_evaluation.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace daf::model {
 namespace {
 
@@ -52,6 +55,25 @@ std::vector<SoundEstimate> loss_map_estimates(DafModel& model, const SoundDatase
     if (!map.minima.empty()) e.ego = {static_cast<float>(map.minima[0].ego[0]), static_cast<float>(map.minima[0].ego[1])};
     out.push_back(e);
     tick(progress, k + 1, idx.size());
+  }
+  return out;
+}
+
+std::vector<double> true_cell_percentiles(DafModel& model, const SoundDataset& data, const std::vector<std::size_t>& idx) {
+  const LossMapRenderer renderer(model);
+  const auto inferred = infer(model, data, idx);
+  std::vector<double> out;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const auto& g = renderer.grid();
+    const auto& truth = data.labels[idx[k]].ego;
+    const double half = g.cells * g.resolution / 2;
+    const int col = static_cast<int>(std::floor((truth[0] + half) / g.resolution));
+    const int row = static_cast<int>(std::floor((truth[1] + half) / g.resolution));
+    if (col < 0 || row < 0 || col >= g.cells || row >= g.cells) continue;
+    const auto map = renderer.render(inferred[k], psd_of(data, idx[k]), {});
+    const float at_truth = map.values[static_cast<std::size_t>(row * g.cells + col)];
+    const auto below = std::count_if(map.values.begin(), map.values.end(), [&](float v) { return v < at_truth; });
+    out.push_back(static_cast<double>(below) / static_cast<double>(map.values.size()));
   }
   return out;
 }

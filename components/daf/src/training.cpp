@@ -296,6 +296,8 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
         ckpt + "/state.json",
         nlohmann::json{{"run_key", key}, {"epochs_done", epoch + 1}, {"seconds", elapsed}, {"history", history}}.dump() + "\n");
     if (cb.epoch) cb.epoch(r);
+    if (cb.stop_after_epoch && epoch + 1 < cfg.epochs && cb.stop_after_epoch(epoch + 1))
+      throw TrainingStopped(ckpt + ": stopped after epoch " + std::to_string(epoch + 1) + "; run again to resume");
   }
 
   const auto test_idx = data.indices("test");

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -75,6 +76,17 @@ class GeneratorImpl : public torch::nn::Module {
   torch::Tensor position_features(const torch::Tensor& position);
   torch::Tensor code_features(const torch::Tensor& material, const torch::Tensor& category, const torch::Tensor& z);
   torch::Tensor trunk(torch::Tensor first_layer);  // -> B x width, before the output layer
+  // One input's output (target_size) and its exact Jacobian (target_size x
+  // (2 + 30 + 10 + latent)) with respect to position, category logits,
+  // material logits and z, the class inputs being softmax(logits). The
+  // trunk is piecewise linear (LeakyReLU), so one batched forward pass of
+  // the input's tangents, with the slopes of its own pass, gives the
+  // Jacobian; the embedding and the softmax have theirs in closed form.
+  // `wanted_blocks` picks the inputs (position, category, material, z) whose
+  // columns are wanted, in that order: fewer tangents, a cheaper pass.
+  std::pair<torch::Tensor, torch::Tensor> jacobian(const torch::Tensor& position, const torch::Tensor& category_logits,
+                                                   const torch::Tensor& material_logits, const torch::Tensor& z,
+                                                   const std::array<bool, 4>& wanted_blocks = {true, true, true, true});
   torch::nn::Linear output{nullptr};
 
  private:

@@ -57,6 +57,7 @@ class LossMapRenderer {
   LossMap render(const Inference& inference, const std::vector<float>& observed_psd, const AgentPose& agent) const;
   // Multiply-adds of one map (for achieved GFLOP/s).
   double flops_per_map() const;
+  const LossMapGrid& grid() const { return grid_; }
 
  private:
   DafModel& model_;

@@ -29,4 +29,10 @@ std::vector<SoundEstimate> refined_estimates(DafModel& model, const SoundDataset
 std::vector<SoundEstimate> loss_map_estimates(DafModel& model, const SoundDataset& data,
                                               const std::vector<std::size_t>& indices, const EvalProgress& progress = {});
 
+// How informative the loss maps are where it matters: per instance, the
+// fraction of cells whose loss is below the true position's cell (0: the
+// truth is the best cell; 0.5: no better than chance). Instances whose
+// truth is off the map are skipped.
+std::vector<double> true_cell_percentiles(DafModel& model, const SoundDataset& data, const std::vector<std::size_t>& indices);
+
 }  // namespace daf::model

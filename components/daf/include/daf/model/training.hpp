@@ -52,6 +52,14 @@ struct TrainCallbacks {
   std::function<void(int epoch, std::size_t batch, std::size_t batches, const std::map<std::string, double>& loss)> batch;
   std::function<void(const EpochReport&)> epoch;
   std::function<void(int next_epoch)> resumed;
+  // Asked after each epoch's checkpoint: true stops the run there (as an
+  // interruption would), throwing TrainingStopped; a later call resumes.
+  std::function<bool(int epochs_done)> stop_after_epoch;
+};
+
+class TrainingStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Trains into out_dir (checkpoint/ while training, then model.pt and

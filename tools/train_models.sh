@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Reproduces every shipped model from the project's own simulated data:
+# the three datasets, then the DAF, the modular predictor, the ablation
+# variants and the cross-family models. Each step resumes where an
+# interrupted run stopped, and a finished one is skipped.
+#   tools/train_models.sh [DATA_DIR=data] [MODELS_DIR=models]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DATA=${1:-data}
+MODELS=${2:-models}
+DAFCTL=${DAFCTL:-build/release/bin/dafctl}
+
+for set in default kitchen_all study_all; do
+  "$DAFCTL" dataset --config "config/dataset/$set.yaml" --out "$DATA/$set"
+done
+
+train() {  # NAME DATASET [--set KEY=VALUE ...]
+  local name=$1 data=$2
+  shift 2
+  echo "== $name (on $data)"
+  "$DAFCTL" train --config config/train/daf.yaml --data "$DATA/$data" --out "$MODELS/$name" "$@"
+}
+train daf default
+train modular_predictor default --set model.generator=false
+train daf_stft_target default --set model.target=stft
+train daf_generator_512 default --set model.generator_width=512
+train daf_kitchen kitchen_all
+train modular_kitchen kitchen_all --set model.generator=false
+train daf_study study_all
+train modular_study study_all --set model.generator=false
