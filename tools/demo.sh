@@ -31,4 +31,16 @@ for k in ("frames", "poses", "audio"):
           f"{s['latency_us']['median']:18.0f} {s['bytes']/1e6:8.1f}")
 print("verdict:", "every message arrived complete, in order and intact" if r["ok"] else "FAILED")
 PY
+
+# The DAF on a sound it never heard: a trial in a held-out (test) study room.
+echo "== dafctl sim impact --family study --room 29 --seed 1: a fallen object, heard binaurally =="
+"$BIN/dafctl" sim impact --family study --room 29 --seed 1 --out results/demo/impact.wav --meta results/demo/impact.json
+read -r pose truth < <(python3 -c "
+import json, math; m = json.load(open('results/demo/impact.json')); a = m['agent']
+print('%.3f,%.3f,%.2f' % (a['x'], a['y'], math.degrees(a['yaw'])), '%.3f,%.3f' % tuple(m['global_position']))
+print('truth: %s (%s), world (%.2f, %.2f) m, ego (%.2f, %.2f) m' % (m['category_name'], m['material'],
+      *m['global_position'], *m['egocentric_position']), file=__import__('sys').stderr)")
+echo "== dafctl lossmap --model models/daf --pose $pose (results/demo/lossmap.png) =="
+"$BIN/dafctl" lossmap --model models/daf --audio results/demo/impact.wav --pose "$pose" --truth "$truth" \
+  --npy results/demo/lossmap.npy --png results/demo/lossmap.png
 exit $status

@@ -14,6 +14,7 @@ model:
   fourier_frequencies: 10
   fourier_max_wavelength_m: 16
   fourier_min_wavelength_m: 1
+  polar_embedding: true
 loss_weights: {category: 0.5, material: 0.5, position: 1.0, kl: 0.01, reconstruction: 10.0}
 epochs: 30
 batch_size: 64

@@ -58,7 +58,7 @@ void generator_on_grid(benchmark::State& state, DafModel& m) {
   const auto cat = torch::softmax(torch::randn({1, 30}), 1).expand({10000, 30});
   const auto z = torch::randn({1, m.config.latent_dim}).expand({10000, m.config.latent_dim});
   const auto y = torch::randn({1, m.config.target_size()});
-  const double w = m.config.generator_width, in = 2 + 4 * m.config.fourier_frequencies + 10 + 30 + m.config.latent_dim;
+  const double w = m.config.generator_width, in = m.config.embedding_size() + 10 + 30 + m.config.latent_dim;
   const double flops = 2.0 * 10000 * (in * w + 2 * m.config.generator_blocks * w * w + w * m.config.target_size());
   for (auto _ : state) {
     auto mse = (m.generator->forward(pos, mat, cat, z) - y).pow(2).mean(1);

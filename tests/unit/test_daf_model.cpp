@@ -171,7 +171,7 @@ TEST(ModelFiles, RoundTripAndClearErrors) {
     j["weights"] = narrow["weights"];
     std::ofstream(dir / "manifest.json") << j.dump();
   }
-  expect_error("tensor 'generator.from_position.weight' is [16, 18], the manifest's architecture needs [24, 18]");
+  expect_error("tensor 'generator.from_position.weight' is [16, 21], the manifest's architecture needs [24, 21]");
   std::ofstream(dir / "manifest.json") << "{not json";
   expect_error("manifest.json: not valid JSON");
   fs::remove(dir / "manifest.json");

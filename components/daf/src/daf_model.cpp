@@ -35,7 +35,7 @@ nlohmann::json to_json(const ModelConfig& c) {
           {"dropout", c.dropout}, {"generator", c.generator}, {"target", c.target},
           {"generator_width", c.generator_width}, {"generator_blocks", c.generator_blocks},
           {"fourier_frequencies", c.fourier_frequencies}, {"fourier_max_wavelength_m", c.fourier_max_wavelength_m},
-          {"fourier_min_wavelength_m", c.fourier_min_wavelength_m}};
+          {"fourier_min_wavelength_m", c.fourier_min_wavelength_m}, {"polar_embedding", c.polar_embedding}};
 }
 
 ModelConfig model_config_from_json(const nlohmann::json& j) {
@@ -60,6 +60,7 @@ ModelConfig model_config_from_json(const nlohmann::json& j) {
     c.fourier_frequencies = j.at("fourier_frequencies");
     c.fourier_max_wavelength_m = j.at("fourier_max_wavelength_m");
     c.fourier_min_wavelength_m = j.at("fourier_min_wavelength_m");
+    c.polar_embedding = j.at("polar_embedding");
     if (!(c.fourier_min_wavelength_m > 0) || c.fourier_max_wavelength_m < c.fourier_min_wavelength_m)
       throw ModelError("fourier wavelengths must satisfy 0 < min <= max");
     const int pools = 1 << c.encoder_channels.size();
@@ -118,7 +119,8 @@ GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
   }
   frequencies = register_buffer("frequencies", torch::tensor(w));
   const int width = c.generator_width;
-  from_position = register_module("from_position", torch::nn::Linear(2 + 4 * f, width));
+  polar_ = c.polar_embedding;
+  from_position = register_module("from_position", torch::nn::Linear(c.embedding_size(), width));
   from_code = register_module("from_code",
                               torch::nn::Linear(torch::nn::LinearOptions(kMaterials + kCategories + c.latent_dim, width).bias(false)));
   for (int b = 0; b < c.generator_blocks; ++b) {
@@ -129,9 +131,20 @@ GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
   output = register_module("output", torch::nn::Linear(width, c.target_size()));
 }
 
+// Range is softened by kRangeSoftening so the bearing stays smooth at the agent.
+constexpr double kRangeSoftening = 0.1;
+
 torch::Tensor GeneratorImpl::embed(const torch::Tensor& p) const {
   auto phase = p.unsqueeze(2) * frequencies.view({1, 1, -1});  // B x 2 x F
-  return torch::cat({p / 5.0, torch::sin(phase).flatten(1), torch::cos(phase).flatten(1)}, 1);
+  std::vector<torch::Tensor> parts{p / 5.0};
+  if (polar_) {
+    const auto r = torch::sqrt(p.pow(2).sum(1, true) + kRangeSoftening * kRangeSoftening);
+    parts.push_back(r / 5.0);
+    parts.push_back(p / r);
+  }
+  parts.push_back(torch::sin(phase).flatten(1));
+  parts.push_back(torch::cos(phase).flatten(1));
+  return torch::cat(parts, 1);
 }
 
 torch::Tensor GeneratorImpl::position_features(const torch::Tensor& p) { return from_position->forward(embed(p)); }
@@ -155,11 +168,22 @@ std::pair<torch::Tensor, torch::Tensor> GeneratorImpl::jacobian(const torch::Ten
   const auto pv = p.view({2});
   const auto phase = pv.unsqueeze(1) * frequencies.view({1, -1});  // 2 x F
   const long f = frequencies.numel();
-  auto d_embed = torch::zeros({2, 2 + 4 * f});  // d embed / d p_k
+  const long pre = polar_ ? 5 : 2;  // p / 5, then r / 5 and p / r
+  auto d_embed = torch::zeros({2, pre + 4 * f});  // d embed / d p_k
   for (long k = 0; k < 2; ++k) {
     d_embed[k][k] = 1.0 / 5.0;
-    d_embed[k].slice(0, 2 + k * f, 2 + (k + 1) * f) = frequencies * torch::cos(phase[k]);
-    d_embed[k].slice(0, 2 + 2 * f + k * f, 2 + 2 * f + (k + 1) * f) = -frequencies * torch::sin(phase[k]);
+    d_embed[k].slice(0, pre + k * f, pre + (k + 1) * f) = frequencies * torch::cos(phase[k]);
+    d_embed[k].slice(0, pre + 2 * f + k * f, pre + 2 * f + (k + 1) * f) = -frequencies * torch::sin(phase[k]);
+  }
+  if (polar_) {
+    const double x = pv[0].item<double>(), y = pv[1].item<double>(), e2 = kRangeSoftening * kRangeSoftening;
+    const double r = std::sqrt(x * x + y * y + e2), r3 = r * r * r;
+    d_embed[0][2] = x / r / 5.0;
+    d_embed[1][2] = y / r / 5.0;
+    d_embed[0][3] = (y * y + e2) / r3;  // d(x/r)/dx
+    d_embed[1][3] = -x * y / r3;
+    d_embed[0][4] = -x * y / r3;        // d(y/r)/dx
+    d_embed[1][4] = (x * x + e2) / r3;
   }
   const auto sc = torch::softmax(cl.view({-1}), 0), sm = torch::softmax(ml.view({-1}), 0);
   const auto jc = torch::diag(sc) - torch::outer(sc, sc);  // d softmax / d logits (symmetric)

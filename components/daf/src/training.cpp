@@ -24,7 +24,7 @@ TrainConfig TrainConfig::from(const runtime::Config& c) {
   const auto m = c.child_or_empty("model");
   m.require_only({"input", "latent_dim", "encoder_channels", "encoder_hidden", "dropout", "generator", "target",
                   "generator_width", "generator_blocks", "fourier_frequencies", "fourier_max_wavelength_m",
-                  "fourier_min_wavelength_m"});
+                  "fourier_min_wavelength_m", "polar_embedding"});
   auto& mc = t.model;
   const auto in = m.child_or_empty("input");
   in.require_only({"bands", "frames", "frame_pool", "onset_db", "xcorr_window", "max_lag"});
@@ -45,6 +45,7 @@ TrainConfig TrainConfig::from(const runtime::Config& c) {
   mc.fourier_frequencies = m.get_or("fourier_frequencies", mc.fourier_frequencies);
   mc.fourier_max_wavelength_m = m.get_or("fourier_max_wavelength_m", mc.fourier_max_wavelength_m);
   mc.fourier_min_wavelength_m = m.get_or("fourier_min_wavelength_m", mc.fourier_min_wavelength_m);
+  mc.polar_embedding = m.get_or("polar_embedding", mc.polar_embedding);
   try {
     model_config_from_json(daf::model::to_json(mc));  // the architecture's own checks
   } catch (const ModelError& e) {

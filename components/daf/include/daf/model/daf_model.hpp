@@ -41,6 +41,11 @@ struct ModelConfig {
   // Wavelengths of the embedding, geometric between these: a PSD varies
   // smoothly with position, and finer ones let the field memorise noise.
   double fourier_max_wavelength_m = 16, fourier_min_wavelength_m = 1;
+  // Also range and bearing (r, x/r, y/r): a sound's level and interaural
+  // differences follow distance and direction, which a per-axis Fourier
+  // embedding can only approximate with axis-aligned stripes.
+  bool polar_embedding = true;
+  int embedding_size() const { return 2 + (polar_embedding ? 3 : 0) + 4 * fourier_frequencies; }
   int target_size() const { return target == "psd" ? 258 : 2 * (input.bands / 2) * (input.frames / 2); }
 };
 
@@ -92,6 +97,7 @@ class GeneratorImpl : public torch::nn::Module {
  private:
   torch::Tensor embed(const torch::Tensor& position) const;
   torch::Tensor frequencies;
+  bool polar_ = true;
   torch::nn::Linear from_position{nullptr}, from_code{nullptr};
   std::vector<std::pair<torch::nn::Linear, torch::nn::Linear>> blocks;
 };
