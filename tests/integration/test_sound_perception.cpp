@@ -96,7 +96,7 @@ void expect_consistent(const daf_msgs::SoundInference& inf, const daf_msgs::Loss
   ASSERT_EQ(map.values().size(), 10000u);
   const float lowest = *std::min_element(map.values().begin(), map.values().end());
   ASSERT_FALSE(map.minima().empty());
-  EXPECT_FLOAT_EQ(map.minima()[0].value, lowest);  // the best minimum is the global one
+  EXPECT_FLOAT_EQ(map.minima()[0].value(), lowest);  // the best minimum is the global one
   for (const auto& m : map.minima()) {
     const auto e = daf::world_to_ego({m.x(), m.y()}, {pose.x(), pose.y()}, pose.yaw());
     EXPECT_LE(std::abs(e.x()), 5.0);
