@@ -206,7 +206,7 @@ int run_lossmap(const LossMapArgs& a) {
 // ---- eval-sound ----
 
 struct EvalArgs {
-  std::string model = "models/daf", modular, data, json, predictions, split = "test";
+  std::string model = "models/daf", modular, data, json, predictions, split = "test", split_name;
   std::vector<std::string> cross, ablation;
   std::size_t inversion_count = 200;
   int threads = 0;
@@ -314,9 +314,13 @@ int run_eval(const EvalArgs& a) {
                 "material", "count");
     {
       const auto data = load_dataset(a.data, spec);
-      result["splits"][a.split] =
-          evaluate_split(a.split, a.model, a.modular.empty() ? modular_sibling(a.model) : a.modular, data, a, predictions.get());
-      for (const auto& abl : a.ablation) {
+      const auto primary = a.split_name.empty() ? a.split : a.split_name;
+      result["splits"][primary] =
+          evaluate_split(primary, a.model, a.modular.empty() ? modular_sibling(a.model) : a.modular, data, a, predictions.get());
+      // The shipped model first, so every variant has its reference on the same sounds.
+      std::vector<std::string> variants{"reference=" + a.model};
+      variants.insert(variants.end(), a.ablation.begin(), a.ablation.end());
+      for (const auto& abl : a.ablation.empty() ? std::vector<std::string>{} : variants) {
         const auto [name, dirs] = parse_named_list(abl, 1, "--ablation");
         auto m = model::DafModel::load(dirs[0]);
         const auto d2 = m.config.input.describe() == spec.describe() ? data : load_dataset(a.data, m.config.input);
@@ -328,10 +332,18 @@ int run_eval(const EvalArgs& a) {
         j["target"] = m.config.target;
         j["generator_width"] = m.config.generator_width;
         j["reconstruction_mse"] = model::reconstruction_mse(m, d2, idx);
-        if (m.config.target == "psd") {
-          const auto lm = model::score(model::loss_map_estimates(m, d2, idx), d2, idx);
+        if (m.config.target == "psd") {  // maps cost the generator's width squared: a subset
+          const auto sub = first_n(idx, a.inversion_count);
+          const auto lm = model::score(model::loss_map_estimates(m, d2, sub), d2, sub);
+          auto pct = model::true_cell_percentiles(m, d2, sub);
+          double mean = 0;
+          for (double v : pct) mean += v / static_cast<double>(std::max<std::size_t>(1, pct.size()));
+          j["loss_map_count"] = sub.size();
           j["loss_map_minimum_error_mean_m"] = lm.position_error_mean_m;
           j["loss_map_minimum_error_median_m"] = lm.position_error_median_m;
+          j["loss_map_true_cell_percentile_mean"] = mean;
+          std::printf("%-18s %-19s loss map on %zu: minimum %.3f m (median %.3f), true cell beats %.1f %%\n", "ablation",
+                      name.c_str(), sub.size(), lm.position_error_mean_m, lm.position_error_median_m, 100 * (1 - mean));
         }
         result["ablations"][name] = j;
       }
@@ -379,11 +391,13 @@ void add_model_commands(CLI::App& app, std::function<int()>& action) {
   ev->add_option("--modular", e.modular, "modular predictor directory (default: modular_predictor beside --model)");
   ev->add_option("--data", e.data, "dataset directory")->required();
   ev->add_option("--split", e.split, "split to evaluate")->capture_default_str();
+  ev->add_option("--split-name", e.split_name, "name of --split in the output (e.g. kitchen-to-study; default: the split)");
   ev->add_option("--json", e.json, "write {\"splits\": {SPLIT: {METHOD: metrics}}, \"ablations\": ...}");
   ev->add_option("--cross", e.cross, "another split NAME=DAF_DIR,MODULAR_DIR,DATA_DIR (repeatable), e.g. kitchen-to-study");
   ev->add_option("--ablation", e.ablation, "a variant NAME=MODEL_DIR scored on --data (repeatable)");
   ev->add_option("--predictions", e.predictions, "write every estimate beside its truth, one JSON line each");
-  ev->add_option("--inversion-count", e.inversion_count, "gradient inversion on the first N sounds of each split (0: all)")
+  ev->add_option("--inversion-count", e.inversion_count,
+                 "gradient inversion, and the ablations' loss maps, on the first N sounds of each split (0: all)")
       ->capture_default_str();
   ev->add_option("--threads", e.threads, "LibTorch threads (0: every core)");
   ev->callback([&action] { action = [] { return run_eval(e); }; });
