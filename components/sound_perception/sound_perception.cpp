@@ -8,22 +8,9 @@
 #include "daf/model/clip_check.hpp"
 #include "daf/model/inference.hpp"
 #include "daf/model/inversion.hpp"
+#include "daf/model/sound_metrics.hpp"
 
 namespace daf::perception {
-
-namespace {
-
-std::vector<float> softmax(const float* logits, int n) {
-  std::vector<float> p(logits, logits + n);
-  float mx = p[0];
-  for (float v : p) mx = std::max(mx, v);
-  double sum = 0;
-  for (auto& v : p) sum += (v = std::exp(v - mx));
-  for (auto& v : p) v = static_cast<float>(v / sum);
-  return p;
-}
-
-}  // namespace
 
 SoundPerception::SoundPerception(const std::string& default_name, const std::string& method, int argc, char** argv)
     : Component(default_name, argc, argv), method_(method) {}
@@ -104,8 +91,8 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
   daf_msgs::SoundInference out;
   out.header(header);
   out.method(method_);
-  const auto pc = softmax(inf.estimate.category.data(), model::kCategories);
-  const auto pm = softmax(inf.estimate.material.data(), model::kMaterials);
+  const auto pc = model::softmax(inf.estimate.category.data(), model::kCategories);
+  const auto pm = model::softmax(inf.estimate.material.data(), model::kMaterials);
   std::copy(pc.begin(), pc.end(), out.category_prob().begin());
   std::copy(pm.begin(), pm.end(), out.material_prob().begin());
   out.ego_x(inf.estimate.ego[0]);

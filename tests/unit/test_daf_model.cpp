@@ -2,6 +2,7 @@
 // against LibTorch autograd, the loss map's quadratic form against the plain
 // MSE, minima on a hand-made map, model files that are corrupt, truncated or
 // mismatched, deterministic resumable training, and the metrics by hand.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -277,6 +278,18 @@ TEST(Metrics, ByHand) {
   EXPECT_DOUBLE_EQ(m.category_top3, 2.0 / 3);
   EXPECT_DOUBLE_EQ(m.material_top1, 2.0 / 3);
   EXPECT_EQ(m.count, 3u);
+}
+
+TEST(Metrics, SoftmaxByHandAndWithoutOverflow) {
+  const float logits[3] = {0.0f, std::log(2.0f), std::log(5.0f)};  // weights 1 : 2 : 5
+  const auto p = softmax(logits, 3);
+  EXPECT_NEAR(p[0], 1.0 / 8, 1e-7);
+  EXPECT_NEAR(p[1], 2.0 / 8, 1e-7);
+  EXPECT_NEAR(p[2], 5.0 / 8, 1e-7);
+  const float huge[2] = {1000.0f, 1000.0f};  // exp(1000) overflows float and double
+  const auto q = softmax(huge, 2);
+  EXPECT_FLOAT_EQ(q[0], 0.5f);
+  EXPECT_FLOAT_EQ(q[1], 0.5f);
 }
 
 }  // namespace

@@ -139,15 +139,7 @@ std::array<double, 2> ego_to_world_array(const std::array<float, 2>& p, const mo
 }
 
 void print_classes(const model::SoundEstimate& e) {
-  std::vector<float> pc(e.category.begin(), e.category.end()), pm(e.material.begin(), e.material.end());
-  auto softmax = [](std::vector<float>& v) {
-    const float mx = *std::max_element(v.begin(), v.end());
-    double sum = 0;
-    for (auto& x : v) sum += (x = std::exp(x - mx));
-    for (auto& x : v) x = static_cast<float>(x / sum);
-  };
-  softmax(pc);
-  softmax(pm);
+  const auto pc = model::softmax(e.category.data(), 30), pm = model::softmax(e.material.data(), 10);
   std::printf("category:");
   for (int k : model::top_k(pc.data(), 30, 3))
     std::printf(" %s %.2f", catalog().categories[static_cast<std::size_t>(k)].name.c_str(), pc[static_cast<std::size_t>(k)]);

@@ -16,6 +16,17 @@ std::vector<int> top_k(const float* scores, int n, int k) {
   return order;
 }
 
+std::vector<float> softmax(const float* logits, int n) {
+  if (n <= 0) return {};
+  std::vector<float> p(logits, logits + n);
+  float mx = p[0];
+  for (float v : p) mx = std::max(mx, v);
+  double sum = 0;
+  for (auto& v : p) sum += (v = std::exp(v - mx));
+  for (auto& v : p) v = static_cast<float>(v / sum);
+  return p;
+}
+
 SoundMetrics score(const std::vector<SoundEstimate>& est, const SoundDataset& data, const std::vector<std::size_t>& idx) {
   if (est.size() != idx.size()) throw std::invalid_argument("score: one estimate per instance");
   SoundMetrics m;

@@ -31,4 +31,7 @@ nlohmann::json to_json(const SoundMetrics& m);
 // The `k` best-scored classes, best first.
 std::vector<int> top_k(const float* scores, int n, int k);
 
+// Probabilities of `n` logits (max-shifted, so large logits do not overflow).
+std::vector<float> softmax(const float* logits, int n);
+
 }  // namespace daf::model
