@@ -25,6 +25,7 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(embree 3 REQUIRED)
 find_package(CycloneDDS REQUIRED)   # interoperability tests only
 find_package(Threads REQUIRED)
 

@@ -1,5 +1,6 @@
-# The embedded simulator's libraries (no DDS). Room acoustics so far; scenes,
-# objects, impact synthesis and binaural rendering follow (issue 3).
+# The embedded simulator's library (no DDS): rooms and their acoustics,
+# objects, falls, impact sounds, binaural rendering, RGB-D rendering (Embree),
+# the agent's body, episodes and their metrics.
 add_library(daf_sim
   src/octave_bands.cpp
   src/materials.cpp
@@ -16,7 +17,25 @@ add_library(daf_sim
   src/fall.cpp
   src/convolution.cpp
   src/trial.cpp
-  src/dataset.cpp)
+  src/dataset.cpp
+  src/camera.cpp
+  src/appearance.cpp
+  src/rgbd_renderer.cpp
+  src/agent_body.cpp
+  src/geodesic.cpp
+  src/success_rule.cpp
+  src/optimal_reference.cpp
+  src/episode_metrics.cpp
+  src/episode.cpp
+  src/episode_config.cpp)
 target_include_directories(daf_sim PUBLIC include)
-target_link_libraries(daf_sim PUBLIC Eigen3::Eigen daf_geometry nlohmann_json::nlohmann_json PRIVATE daf_config daf_audio fftw3 fftw3f mysofa nlohmann_json::nlohmann_json daf_warnings)
+target_link_libraries(daf_sim PUBLIC Eigen3::Eigen daf_geometry daf_config nlohmann_json::nlohmann_json PRIVATE embree daf_audio fftw3 fftw3f mysofa nlohmann_json::nlohmann_json daf_warnings)
 target_compile_definitions(daf_sim PRIVATE DAF_MODE_TABLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pyimpact_modes")
+
+# The DDS process: episodes in lockstep with any agent (bridge/).
+add_library(daf_sim_bridge_node bridge/sim_bridge_node.cpp)
+target_include_directories(daf_sim_bridge_node PUBLIC bridge)
+target_link_libraries(daf_sim_bridge_node PUBLIC daf_runtime daf_sim PRIVATE daf_warnings)
+target_compile_definitions(daf_sim_bridge_node PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
+add_executable(daf_sim_bridge bridge/sim_bridge_main.cpp)
+target_link_libraries(daf_sim_bridge PRIVATE daf_sim_bridge_node daf_warnings)

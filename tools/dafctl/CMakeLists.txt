@@ -9,7 +9,7 @@ target_link_libraries(daf_topic_tools PUBLIC daf_runtime PRIVATE daf_warnings)
 
 add_library(daf_sim_commands sim_commands.cpp)
 target_include_directories(daf_sim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(daf_sim_commands PUBLIC CLI11::CLI11 PRIVATE daf_sim daf_audio daf_runtime daf_warnings)
+target_link_libraries(daf_sim_commands PUBLIC CLI11::CLI11 PRIVATE daf_sim daf_sim_bridge_node daf_audio daf_runtime opencv_imgcodecs opencv_imgproc daf_warnings)
 target_compile_definitions(daf_sim_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
 add_library(daf_audio_commands audio_commands.cpp)

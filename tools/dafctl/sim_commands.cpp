@@ -15,8 +15,13 @@
 
 #include <thread>
 #include "daf/sim/trial.hpp"
+#include "daf/sim/episode_config.hpp"
+#include "sim_bridge_node.hpp"
 
 #include <fstream>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace daf::dafctl {
 namespace {
@@ -178,6 +183,76 @@ int run_dataset(const DatasetArgs& a) {
   return 0;
 }
 
+struct ServeArgs {
+  std::string config;
+  std::size_t episodes = 0;
+  std::uint64_t seed = 0;
+  bool seed_given = false;
+  std::string records;
+  std::vector<std::string> extras;  // passed to the component: --domain, --prefix, --remap, --set
+};
+
+int run_serve(const ServeArgs& a) {
+  std::vector<std::string> args{"dafctl sim serve", "--config", a.config};
+  if (a.episodes) args.insert(args.end(), {"--set", "episodes=" + std::to_string(a.episodes)});
+  if (a.seed_given) args.insert(args.end(), {"--set", "seed=" + std::to_string(a.seed)});
+  if (!a.records.empty()) args.insert(args.end(), {"--set", "records=" + a.records});
+  args.insert(args.end(), a.extras.begin(), a.extras.end());
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  return runtime::run_component<sim_bridge::SimBridge>(static_cast<int>(args.size()), argv.data());
+}
+
+struct ViewArgs {
+  std::string config;
+  std::uint64_t seed = 1;
+  std::size_t index = 0;
+  std::string actions;  // before the view: f, l, r letters
+  std::string out;
+};
+
+// A colour per label: background dark grey, furniture brown, categories spread over the hues.
+cv::Vec3b label_colour(int label) {
+  if (label == sim::kLabelBackground) return {60, 60, 60};
+  if (label == sim::kLabelFurniture) return {40, 90, 140};
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar((label - sim::kLabelFirstCategory) * 179 / sim::kNumCategories, 255, 255)), bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  return bgr.at<cv::Vec3b>(0, 0);
+}
+
+int run_view(const ViewArgs& a) {
+  const auto cfg = runtime::Config::load_file(a.config);
+  const auto ec = sim::episode_config_from(cfg);
+  const auto world = sim::EpisodeWorld::load(cfg.get_or<std::string>("sim_config_dir", DAF_SIM_CONFIG_DIR), ec.families);
+  sim::Episode ep(world, ec, a.seed, a.index);
+  for (char c : a.actions) {
+    if (c != 'f' && c != 'l' && c != 'r') throw ConfigError("--actions " + a.actions + ": use the letters f (forward), l (left), r (right)");
+    ep.act(c == 'f' ? sim::Action::MoveForward : c == 'l' ? sim::Action::TurnLeft : sim::Action::TurnRight);
+  }
+  std::filesystem::create_directories(a.out);
+  const auto& v = ep.view();
+  cv::Mat rgb(v.height, v.width, CV_8UC3, const_cast<std::uint8_t*>(v.rgb.data())), bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  cv::Mat depth(v.height, v.width, CV_32F, const_cast<float*>(v.depth.data())), depth8, depth_colour;
+  depth.convertTo(depth8, CV_8U, 255.0 / 10.0);  // 0..10 m
+  cv::applyColorMap(depth8, depth_colour, cv::COLORMAP_VIRIDIS);
+  cv::Mat labels(v.height, v.width, CV_8UC3);
+  for (int r = 0; r < v.height; ++r)
+    for (int c = 0; c < v.width; ++c) {
+      const auto i = static_cast<std::size_t>(r * v.width + c);
+      labels.at<cv::Vec3b>(r, c) = v.instance[i] == sim::kInstanceTarget ? cv::Vec3b(255, 255, 255) : label_colour(v.category[i]);
+    }
+  if (!cv::imwrite(a.out + "/rgb.png", bgr) || !cv::imwrite(a.out + "/depth.png", depth_colour) || !cv::imwrite(a.out + "/labels.png", labels))
+    throw ConfigError(a.out + ": cannot write the PNG files");
+  write_text(a.out + "/episode.json", ep.record().dump(2) + "\n");
+  std::cout << a.out << ": rgb.png, depth.png (0..10 m), labels.png (target white), episode.json; "
+            << ep.scene().id << ", target " << world.catalog.categories[static_cast<std::size_t>(ep.target().category)].name
+            << " with " << v.count(sim::kInstanceTarget) << " pixels in view at " << sim::target_distance(ep.pose(), ep.target())
+            << " m\n";
+  return 0;
+}
+
 // Library errors of these commands are bad input: exit code 2 with their message.
 template <class F>
 std::function<int()> as_command(F f) {
@@ -222,6 +297,28 @@ void add_sim_commands(CLI::App& app, std::function<int()>& action) {
   impact->add_option("--config-dir", b.config_dir, "directory of kitchen.yaml, study.yaml, objects.yaml")->capture_default_str();
   impact->add_option("--sofa", b.sofa, "SOFA HRTF file")->capture_default_str();
   impact->callback([&action] { action = as_command([] { return run_impact(b); }); });
+
+  static ServeArgs sv;
+  auto* serve = sim->add_subcommand("serve", "Play scored episodes over DDS in lockstep with any agent (docs/simulator-contract.md)");
+  serve->add_option("--config", sv.config, "episode settings (e.g. config/sim/serve.yaml)")->required();
+  serve->add_option("--episodes", sv.episodes, "episodes to play (default: the config's)");
+  serve->add_option("--seed", sv.seed, "seed of the episodes (default: the config's)")->each([](const std::string&) { sv.seed_given = true; });
+  serve->add_option("--records", sv.records, "append one JSON line per episode here");
+  serve->allow_extras();
+  serve->footer("Other flags (--domain, --prefix, --remap ROLE=TOPIC, --set KEY=VALUE) go to the sim_bridge component.");
+  serve->callback([&action, serve] {
+    sv.extras = serve->remaining();
+    action = as_command([] { return run_serve(sv); });
+  });
+
+  static ViewArgs vw;
+  auto* view = sim->add_subcommand("view", "Render an episode's view (RGB, depth, labels) to PNG files");
+  view->add_option("--config", vw.config, "episode settings (e.g. config/sim/serve.yaml)")->required();
+  view->add_option("--seed", vw.seed, "seed of the episodes")->capture_default_str();
+  view->add_option("--index", vw.index, "episode index")->capture_default_str();
+  view->add_option("--actions", vw.actions, "actions before the view: letters f (forward), l (left), r (right)");
+  view->add_option("--out", vw.out, "output directory")->required();
+  view->callback([&action] { action = as_command([] { return run_view(vw); }); });
 
   static DatasetArgs d;
   auto* ds = app.add_subcommand("dataset", "Generate a dataset of trial sounds (parallel, resumable)");

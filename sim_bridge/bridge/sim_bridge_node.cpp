@@ -1,0 +1,201 @@
+#include "sim_bridge_node.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "daf/sim/episode_config.hpp"
+
+namespace daf::sim_bridge {
+SimBridge::SimBridge(int argc, char** argv) : Component("sim_bridge", argc, argv) {}
+
+void SimBridge::on_start() {
+  allow_config_keys({"episodes", "seed", "split", "families", "camera", "body", "max_steps", "max_found_claims",
+                     "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent",
+                     "records", "labels", "sim_config_dir"});
+  const auto& c = config();
+  episode_config_ = sim::episode_config_from(c);
+  episodes_ = c.get_or<std::size_t>("episodes", 1);
+  seed_ = c.get_or<std::uint64_t>("seed", 1);
+  step_timeout_s_ = c.get_or<double>("step_timeout", step_timeout_s_);
+  start_timeout_s_ = c.get_or<double>("start_timeout", start_timeout_s_);
+  wait_for_agent_s_ = c.get_or<double>("wait_for_agent", wait_for_agent_s_);
+  publish_labels_ = c.get_or<bool>("labels", true);
+  records_path_ = c.get_or<std::string>("records", "");
+  world_ = std::make_unique<sim::EpisodeWorld>(
+      sim::EpisodeWorld::load(c.get_or<std::string>("sim_config_dir", DAF_SIM_CONFIG_DIR), episode_config_.families));
+  for (const auto& f : world_->families) f.split_instances(episode_config_.split);  // an unknown split fails now
+  if (!records_path_.empty()) {
+    records_.open(records_path_, std::ios::app);
+    if (!records_) throw runtime::ConfigError(records_path_ + ": cannot write the episode records");
+  }
+  start_out_ = output<daf_msgs::EpisodeStart>("episode_start", "latched");
+  pose_out_ = output<daf_msgs::Pose2D>("pose", "latched");
+  audio_out_ = output<daf_msgs::BinauralAudio>("audio", "latched");
+  rgbd_out_ = output<daf_msgs::RgbdFrame>("rgbd", "latched");
+  status_out_ = output<daf_msgs::EpisodeStatus>("episode_status", "command");
+  action_in_ = input<daf_msgs::AgentAction>("action", "command");
+  action_in_->on_invalid([this](const std::string& why) {
+    ++invalid_actions_;
+    report_error("ignored an invalid action: " + why);
+  });
+  worker_ = std::thread([this] { play_all(); });
+}
+
+void SimBridge::on_stop() {
+  if (worker_.joinable()) worker_.join();
+  action_in_.reset();
+}
+
+void SimBridge::play_all() {
+  if (!action_in_->wait_for_publishers(1, std::chrono::milliseconds(static_cast<long>(wait_for_agent_s_ * 1000))))
+    spdlog::warn("{}: no agent joined within {} s; playing anyway", name(), wait_for_agent_s_);
+  for (std::size_t i = 0; i < episodes_ && !shutdown_requested(); ++i) {
+    try {
+      play(i);
+    } catch (const std::exception& e) {
+      report_error("episode " + std::to_string(i) + " could not be played: " + e.what());
+    }
+  }
+  const auto m = sim::aggregate(scores_);
+  spdlog::info("{}: {} episodes, SR {:.3f}, SPL {:.3f}, SNA {:.3f} (toolkit SPL {:.3f}, SNA {:.3f})", name(), m.episodes, m.sr,
+               m.spl, m.sna, m.spl_toolkit, m.sna_toolkit);
+  request_shutdown(0);
+}
+
+daf_msgs::MessageHeader SimBridge::header(const sim::Episode& ep, std::uint32_t seq, const char* frame) const {
+  daf_msgs::MessageHeader h;
+  h.stamp_ns(runtime::monotonic_ns());
+  h.frame_id(frame);
+  h.episode_id(ep.plan().episode_id);
+  h.seq(seq);
+  return h;
+}
+
+void SimBridge::play(std::size_t index) {
+  sim::Episode ep(*world_, episode_config_, seed_, index);
+  invalid_actions_ = 0;
+  daf_msgs::EpisodeStart start;
+  start.header(header(ep, static_cast<std::uint32_t>(index), "world"));
+  start.scene_id(ep.scene().id);
+  start.room_family(ep.plan().family);
+  start.seed(seed_);
+  start.max_steps(static_cast<std::uint32_t>(episode_config_.max_steps));
+  start.max_found_claims(static_cast<std::uint16_t>(episode_config_.max_found_claims));
+  if (!start_out_->publish(start)) report_error("could not publish the episode start");
+  spdlog::info("{}: episode {} ({}) in {}: target {} at ({:.2f}, {:.2f}), start ({:.2f}, {:.2f}), shortest {:.2f} m / {} actions",
+               name(), index, ep.plan().episode_id, ep.scene().id,
+               world_->catalog.categories[static_cast<std::size_t>(ep.target().category)].name, ep.target().position.x(),
+               ep.target().position.y(), ep.pose().x, ep.pose().y, ep.reference().shortest_path, ep.reference().least_actions);
+  publish_step(ep);  // the pose first: the sound is heard there
+  daf_msgs::BinauralAudio audio;
+  audio.header(header(ep, 0, "agent_head"));
+  audio.sample_rate(static_cast<std::uint32_t>(ep.sound().sample_rate));
+  audio.channels(2);
+  audio.samples(ep.sound().interleaved);
+  if (!audio_out_->publish(audio)) report_error("could not publish the episode's sound");
+  while (!ep.done() && !shutdown_requested()) {
+    const auto action = wait_for_action(ep, ep.step() == 0 ? start_timeout_s_ : step_timeout_s_);
+    if (!action) {
+      if (shutdown_requested()) ep.abort("shutdown");
+      else ep.abort("timeout: no action for step " + std::to_string(ep.step()) + " within " +
+                    std::to_string(ep.step() == 0 ? start_timeout_s_ : step_timeout_s_) + " s");
+      break;
+    }
+    ep.act(*action);
+    if (!ep.done()) publish_step(ep);
+  }
+  if (!ep.done()) ep.abort("shutdown");
+  for (int k = 0; k < invalid_actions_; ++k) ep.count_ignored("invalid");
+  publish_status(ep);
+  scores_.push_back(ep.result().score);
+  if (records_) records_ << ep.record().dump() << "\n" << std::flush;
+  const auto& r = ep.result();
+  spdlog::info("{}: episode {} {} ({}) after {} actions, {:.2f} m walked, SPL {:.3f}, SNA {:.3f}", name(), index,
+               r.success ? "succeeded" : "failed", r.reason, r.actions, r.path_length, r.score.spl, r.score.sna);
+}
+
+std::optional<sim::Action> SimBridge::wait_for_action(sim::Episode& ep, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto id = ep.plan().episode_id;
+  const auto step = static_cast<std::uint32_t>(ep.step());
+  while (!shutdown_requested()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    const auto msg = action_in_->take(std::min(left, std::chrono::milliseconds(200)));
+    if (!msg) continue;
+    const auto got_id = msg->header().episode_id();
+    const auto got_step = msg->step();
+    std::string kind;
+    if (got_id != id) kind = "stale_episode";
+    else if (step > 0 && got_step == step - 1) kind = "duplicate";
+    else if (got_step < step) kind = "stale_step";
+    else if (got_step > step) kind = "future_step";
+    if (kind.empty()) return static_cast<sim::Action>(static_cast<int>(msg->action()));
+    ep.count_ignored(kind);
+    spdlog::warn("{}: ignored an action ({}): episode {} step {} while at episode {} step {}", name(), kind, got_id, got_step, id, step);
+  }
+  return std::nullopt;
+}
+
+void SimBridge::publish_step(const sim::Episode& ep) {
+  const auto seq = static_cast<std::uint32_t>(ep.step());
+  daf_msgs::Pose2D pose;
+  pose.header(header(ep, seq, "world"));
+  pose.x(ep.pose().x);
+  pose.y(ep.pose().y);
+  pose.yaw(ep.pose().yaw);
+  const auto& v = ep.view();
+  daf_msgs::RgbdFrame f;
+  f.header(header(ep, seq, "head_camera"));
+  f.width(static_cast<std::uint32_t>(v.width));
+  f.height(static_cast<std::uint32_t>(v.height));
+  const auto& cam = episode_config_.camera;
+  f.intrinsics().fx(cam.fx());
+  f.intrinsics().fy(cam.fy());
+  f.intrinsics().cx(cam.cx());
+  f.intrinsics().cy(cam.cy());
+  const auto cp = ep.camera();
+  const auto q = cp.quaternion();
+  f.camera_pose().x(cp.position.x());
+  f.camera_pose().y(cp.position.y());
+  f.camera_pose().z(cp.position.z());
+  f.camera_pose().qw(q.w());
+  f.camera_pose().qx(q.x());
+  f.camera_pose().qy(q.y());
+  f.camera_pose().qz(q.z());
+  f.rgb(v.rgb);
+  f.depth(v.depth);
+  if (publish_labels_) {
+    f.category(v.category);
+    f.instance(v.instance);
+  }
+  if (!pose_out_->publish(pose) || !rgbd_out_->publish(f)) report_error("could not publish step " + std::to_string(seq));
+}
+
+void SimBridge::publish_status(const sim::Episode& ep) {
+  const auto& r = ep.result();
+  daf_msgs::EpisodeStatus s;
+  s.header(header(ep, static_cast<std::uint32_t>(r.actions), "world"));
+  s.scene_id(ep.scene().id);
+  s.room_family(ep.plan().family);
+  s.seed(seed_);
+  s.steps(static_cast<std::uint32_t>(r.actions));
+  s.done(true);
+  s.success(r.success);
+  s.reason(r.reason);
+  auto& m = s.metrics();
+  m.spl(r.score.spl);
+  m.sna(r.score.sna);
+  m.spl_toolkit(r.score.spl_toolkit);
+  m.sna_toolkit(r.score.sna_toolkit);
+  m.path_length(r.path_length);
+  m.shortest_path(r.shortest_path);
+  m.actions(static_cast<std::uint32_t>(r.actions));
+  m.min_actions(static_cast<std::uint32_t>(std::max(r.min_actions, 0)));
+  m.collisions(static_cast<std::uint32_t>(r.collisions));
+  m.found_claims(static_cast<std::uint16_t>(r.found_claims));
+  m.final_distance(r.final_distance);
+  if (!status_out_->publish(s)) report_error("could not publish the episode status");
+}
+
+}  // namespace daf::sim_bridge

@@ -1,0 +1,66 @@
+#pragma once
+// The sim_bridge process: plays episodes of the embedded simulator over DDS
+// in lockstep with any agent (docs/simulator-contract.md).
+//
+//   out episode_start  EpisodeStart    latched, once per episode
+//   out pose           Pose2D          latched, after every action (seq = step)
+//   out audio          BinauralAudio   latched, once per episode (heard at the step-0 pose)
+//   out rgbd           RgbdFrame       latched, after every action (seq = step)
+//   out episode_status EpisodeStatus   command, when an episode ends, with its metrics
+//   in  action         AgentAction     command: must name the episode and the current step
+//
+// Actions for another episode or step, duplicates and unknown actions are
+// ignored with a warning and counted; an agent that stays silent for
+// step_timeout seconds ends the episode as a failure and the next one starts.
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "daf/runtime/component.hpp"
+#include "daf/runtime/messages.hpp"
+#include "daf/sim/episode.hpp"
+
+namespace daf::sim_bridge {
+
+class SimBridge : public runtime::Component {
+ public:
+  SimBridge(int argc, char** argv);
+
+  // Episodes played and won so far (for dafctl sim serve's summary).
+  const std::vector<sim::EpisodeScore>& scores() const { return scores_; }
+
+ private:
+  void on_start() override;
+  void on_stop() override;
+  void play_all();
+  void play(std::size_t index);
+  void publish_step(const sim::Episode& ep);
+  void publish_status(const sim::Episode& ep);
+  // The action answering the current step, or nothing on timeout.
+  std::optional<sim::Action> wait_for_action(sim::Episode& ep, double timeout_s);
+  daf_msgs::MessageHeader header(const sim::Episode& ep, std::uint32_t seq, const char* frame) const;
+
+  sim::EpisodeConfig episode_config_;
+  std::unique_ptr<sim::EpisodeWorld> world_;
+  std::size_t episodes_ = 1;
+  std::uint64_t seed_ = 1;
+  double step_timeout_s_ = 10, start_timeout_s_ = 60, wait_for_agent_s_ = 30;
+  bool publish_labels_ = true;
+  std::string records_path_;
+  std::ofstream records_;
+
+  std::unique_ptr<runtime::Publisher<daf_msgs::EpisodeStart>> start_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::Pose2D>> pose_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::BinauralAudio>> audio_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::RgbdFrame>> rgbd_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::EpisodeStatus>> status_out_;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> action_in_;
+  std::atomic<int> invalid_actions_{0};
+  std::vector<sim::EpisodeScore> scores_;
+  std::thread worker_;
+};
+
+}  // namespace daf::sim_bridge

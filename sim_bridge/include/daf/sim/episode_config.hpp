@@ -1,0 +1,11 @@
+#pragma once
+// Episode settings from YAML (config/sim/serve.yaml documents every key).
+#include "daf/runtime/config.hpp"
+#include "daf/sim/episode.hpp"
+
+namespace daf::sim {
+
+// Throws runtime::ConfigError naming the file and key.
+EpisodeConfig episode_config_from(const runtime::Config& config);
+
+}  // namespace daf::sim

@@ -1,0 +1,205 @@
+#include "daf/sim/appearance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace daf::sim {
+namespace {
+
+float uniform(std::mt19937_64& rng, float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
+
+Rgb hsv(float h, float s, float v) {
+  h = h - std::floor(h);
+  const float c = v * s, x = c * (1 - std::abs(std::fmod(h * 6, 2.0f) - 1)), m = v - c;
+  const int sector = static_cast<int>(h * 6) % 6;
+  static const int perm[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {2, 1, 0}, {1, 2, 0}, {0, 2, 1}};
+  float rgb[3] = {c, x, 0};
+  return Rgb(rgb[perm[sector][0]], rgb[perm[sector][1]], rgb[perm[sector][2]]) + Rgb::Constant(m);
+}
+
+// A colour near `hue, sat, val` with a random jitter of each.
+Rgb jittered(std::mt19937_64& rng, float hue, float sat, float val, float dh, float ds, float dv) {
+  return hsv(hue + uniform(rng, -dh, dh), std::clamp(sat + uniform(rng, -ds, ds), 0.0f, 1.0f),
+             std::clamp(val + uniform(rng, -dv, dv), 0.02f, 1.0f));
+}
+
+std::uint32_t mix(std::uint32_t h) {
+  h ^= h >> 16;
+  h *= 0x7feb352dU;
+  h ^= h >> 15;
+  h *= 0x846ca68bU;
+  h ^= h >> 16;
+  return h;
+}
+
+}  // namespace
+
+float hash_noise(std::uint32_t seed, int x, int y, int z) {
+  const auto h = mix(seed ^ mix(static_cast<std::uint32_t>(x) * 0x9E3779B1U ^ mix(static_cast<std::uint32_t>(y) * 0x85EBCA77U ^
+                                                                          static_cast<std::uint32_t>(z) * 0xC2B2AE3DU)));
+  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+}
+
+float value_noise(std::uint32_t seed, float x, float y) {
+  const float fx = std::floor(x), fy = std::floor(y);
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  float tx = x - fx, ty = y - fy;
+  tx = tx * tx * (3 - 2 * tx);
+  ty = ty * ty * (3 - 2 * ty);
+  const float a = hash_noise(seed, ix, iy), b = hash_noise(seed, ix + 1, iy);
+  const float c = hash_noise(seed, ix, iy + 1), d = hash_noise(seed, ix + 1, iy + 1);
+  return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
+}
+
+Rgb albedo(const SurfaceLook& s, const Eigen::Vector3f& p) {
+  if (s.contrast <= 0) return s.base;
+  const float inv = 1.0f / s.scale;
+  float w = 0;  // weight of the second colour
+  switch (s.pattern) {
+    case Pattern::Plain: return s.base;
+    case Pattern::Speckle: w = value_noise(s.seed, p.x() * inv * 8, p.y() * inv * 8 + p.z() * inv * 8); break;
+    case Pattern::Planks: {  // boards along x, offset joints, grain inside
+      const float row = std::floor(p.y() * inv);
+      const float along = p.x() * inv * 0.25f + hash_noise(s.seed, 0, static_cast<int>(row));
+      const float edge = std::min(p.y() * inv - row, along - std::floor(along));
+      w = 0.6f * hash_noise(s.seed, static_cast<int>(std::floor(along)), static_cast<int>(row)) +
+          0.4f * value_noise(s.seed + 1, p.x() * inv * 0.5f, p.y() * inv * 12);
+      if (edge < 0.04f) w = 1.0f;
+      break;
+    }
+    case Pattern::Tiles: {
+      const float gx = p.x() * inv, gy = p.y() * inv;
+      const bool grout = gx - std::floor(gx) < 0.05f || gy - std::floor(gy) < 0.05f;
+      w = grout ? 1.0f : 0.3f * hash_noise(s.seed, static_cast<int>(std::floor(gx)), static_cast<int>(std::floor(gy)));
+      break;
+    }
+    case Pattern::Grain: w = value_noise(s.seed, p.x() * inv, (p.y() + p.z()) * inv * 10); break;
+    case Pattern::Stripes: w = std::fmod(std::abs(p.x() + p.z()) * inv, 1.0f) < 0.5f ? 1.0f : 0.0f; break;
+  }
+  return s.base + (s.second - s.base) * (w * s.contrast);
+}
+
+SurfaceLook object_look(const std::string& m, std::mt19937_64& rng) {
+  SurfaceLook s;
+  s.seed = static_cast<std::uint32_t>(rng());
+  s.scale = uniform(rng, 0.02f, 0.06f);
+  if (m == "metal") {
+    s.base = jittered(rng, 0.58f, 0.05f, 0.62f, 0.1f, 0.05f, 0.2f);
+    s.shininess = 0.8f;
+  } else if (m == "plastic_hard") {
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.7f, 0.7f, 0, 0.3f, 0.3f);
+    s.shininess = 0.4f;
+  } else if (m == "plastic_soft_foam") {
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.5f, 0.8f, 0, 0.3f, 0.15f);
+  } else if (m == "ceramic") {
+    s.base = jittered(rng, 0.1f, 0.12f, 0.85f, 0.1f, 0.1f, 0.1f);
+    s.shininess = 0.6f;
+  } else if (m == "cardboard") {
+    s.base = jittered(rng, 0.08f, 0.5f, 0.55f, 0.02f, 0.1f, 0.1f);
+  } else if (m == "glass") {
+    s.base = jittered(rng, 0.45f, 0.15f, 0.75f, 0.1f, 0.1f, 0.15f);
+    s.shininess = 1.0f;
+  } else if (m == "stone") {
+    s.base = jittered(rng, 0.1f, 0.1f, 0.5f, 0.1f, 0.08f, 0.2f);
+  } else {  // woods: darker the harder
+    const float val = m == "wood_hard" ? 0.35f : m == "wood_medium" ? 0.5f : 0.7f;
+    s.base = jittered(rng, 0.07f, 0.55f, val, 0.02f, 0.1f, 0.1f);
+  }
+  // Half of the objects carry a pattern (a label band, a grain, a print).
+  if (uniform(rng, 0, 1) < 0.5f) {
+    s.pattern = m.rfind("wood", 0) == 0 ? Pattern::Grain : uniform(rng, 0, 1) < 0.5f ? Pattern::Stripes : Pattern::Speckle;
+    s.second = jittered(rng, uniform(rng, 0, 1), 0.5f, 0.5f, 0, 0.4f, 0.4f);
+    s.contrast = uniform(rng, 0.2f, 0.6f);
+  }
+  return s;
+}
+
+SurfaceLook floor_look(const std::string& f, std::mt19937_64& rng) {
+  SurfaceLook s;
+  s.seed = static_cast<std::uint32_t>(rng());
+  if (f.find("Parquet") != std::string::npos || f.find("Wood") != std::string::npos) {
+    s.pattern = Pattern::Planks;
+    s.base = jittered(rng, 0.08f, 0.55f, 0.55f, 0.02f, 0.15f, 0.2f);
+    s.second = s.base * 0.6f;
+    s.scale = uniform(rng, 0.1f, 0.2f);
+    s.contrast = 0.7f;
+  } else if (f.find("Tile") != std::string::npos) {
+    s.pattern = Pattern::Tiles;
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.1f, 0.7f, 0, 0.1f, 0.2f);
+    s.second = jittered(rng, 0.1f, 0.05f, 0.4f, 0.1f, 0.05f, 0.1f);
+    s.scale = uniform(rng, 0.3f, 0.6f);
+    s.contrast = 1.0f;
+  } else if (f.find("Carpet") != std::string::npos) {
+    s.pattern = Pattern::Speckle;
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.35f, 0.45f, 0, 0.15f, 0.15f);
+    s.second = s.base * 0.75f;
+    s.scale = 0.05f;
+    s.contrast = 0.8f;
+  } else {  // linoleum and the like: a plain sheet with a mottle
+    s.pattern = Pattern::Speckle;
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.25f, 0.6f, 0, 0.15f, 0.2f);
+    s.second = s.base * 0.85f;
+    s.scale = 0.2f;
+    s.contrast = 0.6f;
+  }
+  return s;
+}
+
+SurfaceLook wall_look(std::mt19937_64& rng) {
+  SurfaceLook s;
+  s.seed = static_cast<std::uint32_t>(rng());
+  s.base = jittered(rng, uniform(rng, 0, 1), 0.12f, 0.85f, 0, 0.1f, 0.1f);
+  s.second = s.base * 0.93f;
+  s.pattern = Pattern::Speckle;
+  s.scale = 0.5f;
+  s.contrast = 0.5f;
+  return s;
+}
+
+SurfaceLook ceiling_look(std::mt19937_64& rng) {
+  SurfaceLook s;
+  s.seed = static_cast<std::uint32_t>(rng());
+  s.base = jittered(rng, 0.12f, 0.03f, 0.92f, 0.1f, 0.03f, 0.05f);
+  return s;
+}
+
+SurfaceLook furniture_look(const std::string& type, std::mt19937_64& rng) {
+  SurfaceLook s;
+  s.seed = static_cast<std::uint32_t>(rng());
+  if (type == "fridge") {
+    s.base = jittered(rng, 0.6f, 0.03f, 0.88f, 0.1f, 0.03f, 0.08f);
+    s.shininess = 0.5f;
+  } else if (type == "counter" || type == "cabinet") {
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.2f, 0.7f, 0, 0.2f, 0.25f);
+    s.second = s.base * 0.7f;
+    s.pattern = Pattern::Stripes;
+    s.scale = 0.6f;
+    s.contrast = 0.3f;
+  } else if (type == "sofa" || type == "armchair" || type == "bed") {
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.45f, 0.5f, 0, 0.2f, 0.2f);
+    s.second = s.base * 0.8f;
+    s.pattern = Pattern::Speckle;
+    s.scale = 0.1f;
+    s.contrast = 0.6f;
+  } else {  // tables, chairs, desks, shelves: wood
+    s.base = jittered(rng, 0.07f, 0.55f, uniform(rng, 0.3f, 0.7f), 0.02f, 0.1f, 0.05f);
+    s.second = s.base * 0.7f;
+    s.pattern = Pattern::Grain;
+    s.scale = 0.3f;
+    s.contrast = 0.6f;
+  }
+  return s;
+}
+
+Lighting room_lighting(const Eigen::Vector3d& size, std::mt19937_64& rng) {
+  Lighting l;
+  l.light = {static_cast<float>(size.x()) * uniform(rng, 0.3f, 0.7f), static_cast<float>(size.y()) * uniform(rng, 0.3f, 0.7f),
+             static_cast<float>(size.z()) - 0.3f};
+  const float warm = uniform(rng, -1, 1);  // colour temperature
+  l.colour = Rgb(1.0f + 0.08f * warm, 1.0f, 1.0f - 0.12f * warm);
+  l.intensity = uniform(rng, 2.5f, 6.0f);
+  l.ambient = uniform(rng, 0.2f, 0.45f);
+  return l;
+}
+
+}  // namespace daf::sim

@@ -1,0 +1,38 @@
+#include "daf/sim/episode_config.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace daf::sim {
+
+EpisodeConfig episode_config_from(const runtime::Config& c) {
+  EpisodeConfig e;
+  e.families = c.get_or<std::vector<std::string>>("families", e.families);
+  e.split = c.get_or<std::string>("split", e.split);
+  const auto cam = c.child_or_empty("camera");
+  cam.require_only({"width", "height", "fov_deg", "mount_height", "tilt_deg"});
+  e.camera.width = cam.get_or<int>("width", e.camera.width);
+  e.camera.height = cam.get_or<int>("height", e.camera.height);
+  e.camera.horizontal_fov = cam.get_or<double>("fov_deg", 90.0) * M_PI / 180;
+  e.camera.mount_height = cam.get_or<double>("mount_height", e.camera.mount_height);
+  e.camera.tilt = cam.get_or<double>("tilt_deg", 30.0) * M_PI / 180;
+  try {
+    e.camera.validate();
+  } catch (const std::invalid_argument& err) {
+    throw runtime::ConfigError(cam.where() + ": " + err.what());
+  }
+  const auto body = c.child_or_empty("body");
+  body.require_only({"radius", "step", "turn_deg"});
+  e.body.radius = body.get_or<double>("radius", e.body.radius);
+  e.body.step = body.get_or<double>("step", e.body.step);
+  e.body.turn = body.get_or<double>("turn_deg", 30.0) * M_PI / 180;
+  e.max_steps = c.get_or<int>("max_steps", e.max_steps);
+  e.max_found_claims = c.get_or<int>("max_found_claims", e.max_found_claims);
+  e.success.min_pixels = c.get_or<int>("min_target_pixels", e.success.min_pixels);
+  e.success.distance = c.get_or<double>("success_distance", e.success.distance);
+  if (e.max_steps < 1 || e.max_found_claims < 1 || e.success.min_pixels < 1 || !(e.success.distance > 0))
+    throw runtime::ConfigError(c.where() + ": max_steps, max_found_claims, min_target_pixels and success_distance must be positive");
+  return e;
+}
+
+}  // namespace daf::sim

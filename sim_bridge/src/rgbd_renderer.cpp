@@ -1,0 +1,316 @@
+#include "daf/sim/rgbd_renderer.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace daf::sim {
+namespace {
+
+// One Embree device for the process: it is thread-safe, and its BVH builds
+// stay on the calling thread ("threads=1") like the rest of the simulator.
+RTCDevice device() {
+  static RTCDevice d = [] {
+    RTCDevice dev = rtcNewDevice("threads=1,set_affinity=0");
+    if (!dev) throw std::runtime_error("embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    return dev;
+  }();
+  return d;
+}
+
+struct Mesh {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<std::array<unsigned, 3>> triangles;
+
+  void quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, const Eigen::Vector3f& d) {
+    const auto n = static_cast<unsigned>(vertices.size());
+    vertices.insert(vertices.end(), {a, b, c, d});
+    triangles.push_back({n, n + 1, n + 2});
+    triangles.push_back({n, n + 2, n + 3});
+  }
+};
+
+// An axis-aligned box (lo, hi) in its own frame.
+Mesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  Mesh m;
+  auto v = [&](int i) { return Eigen::Vector3f(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()); };
+  static const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) m.quad(v(f[0]), v(f[1]), v(f[2]), v(f[3]));
+  return m;
+}
+
+// A cylinder filling the box of half-sizes h, its axis along `axis` (0 or 2).
+Mesh cylinder_mesh(const Eigen::Vector3f& h, int axis, int segments = 20) {
+  Mesh m;
+  const int a = axis, b = (axis + 1) % 3, c = (axis + 2) % 3;
+  auto point = [&](float along, int k) {
+    const float phi = 2.0f * static_cast<float>(M_PI) * static_cast<float>(k) / static_cast<float>(segments);
+    Eigen::Vector3f p;
+    p[a] = along;
+    p[b] = h[b] * std::cos(phi);
+    p[c] = h[c] * std::sin(phi);
+    return p;
+  };
+  for (int k = 0; k < segments; ++k) {
+    m.quad(point(-h[a], k), point(-h[a], k + 1), point(h[a], k + 1), point(h[a], k));
+    Eigen::Vector3f e0 = Eigen::Vector3f::Zero(), e1 = Eigen::Vector3f::Zero();
+    e0[a] = -h[a];
+    e1[a] = h[a];
+    const auto n = static_cast<unsigned>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), {e0, point(-h[a], k), point(-h[a], k + 1), e1, point(h[a], k), point(h[a], k + 1)});
+    m.triangles.push_back({n, n + 2, n + 1});
+    m.triangles.push_back({n + 3, n + 4, n + 5});
+  }
+  return m;
+}
+
+// An ellipsoid filling the box of half-sizes h.
+Mesh ellipsoid_mesh(const Eigen::Vector3f& h, int rings = 10, int segments = 16) {
+  Mesh m;
+  auto point = [&](int i, int k) {
+    const float th = static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(rings);
+    const float phi = 2.0f * static_cast<float>(M_PI) * static_cast<float>(k) / static_cast<float>(segments);
+    return Eigen::Vector3f(h.x() * std::sin(th) * std::cos(phi), h.y() * std::sin(th) * std::sin(phi), h.z() * std::cos(th));
+  };
+  for (int i = 0; i < rings; ++i)
+    for (int k = 0; k < segments; ++k) m.quad(point(i, k), point(i + 1, k), point(i + 1, k + 1), point(i, k + 1));
+  return m;
+}
+
+Mesh object_mesh(const RenderObject& o) {
+  const Eigen::Vector3f h = (0.5 * o.extent).cast<float>();
+  const auto close = [](float p, float q) { return std::abs(p - q) <= 1e-6f * std::max(p, q); };
+  switch (o.shape) {
+    case Shape::Box: return box_mesh(-h, h);
+    case Shape::Sphere: return ellipsoid_mesh(h);
+    case Shape::Cylinder: return cylinder_mesh(h, !close(h.y(), h.z()) && close(h.x(), h.y()) ? 2 : 0);
+  }
+  return box_mesh(-h, h);
+}
+
+struct VisibleSurface {
+  std::uint8_t label = kLabelBackground;
+  std::uint16_t instance = kInstanceRoom;
+  SurfaceLook look;
+  Eigen::Matrix3f to_local = Eigen::Matrix3f::Identity();  // world -> the surface's own frame
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+};
+
+std::uint8_t to_srgb8(float linear) {
+  const float c = std::clamp(linear, 0.0f, 1.0f);
+  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  return static_cast<std::uint8_t>(std::lround(255.0f * s));
+}
+
+}  // namespace
+
+std::size_t RgbdImage::count(std::uint16_t id) const {
+  return static_cast<std::size_t>(std::count(instance.begin(), instance.end(), id));
+}
+
+SceneLook scene_look(const Scene& scene) {
+  std::mt19937_64 rng(stable_seed("look:" + scene.id, 0));
+  SceneLook l;
+  l.floor = floor_look(scene.floor_material, rng);
+  l.walls = wall_look(rng);
+  l.ceiling = ceiling_look(rng);
+  for (const auto& f : scene.furniture) l.furniture.push_back(furniture_look(f.type, rng));
+  l.lighting = room_lighting(scene.room.size, rng);
+  return l;
+}
+
+struct RgbdRenderer::Impl {
+  RTCScene scene = nullptr;
+  std::vector<VisibleSurface> surfaces;  // by geometry id
+  Lighting lighting;
+
+  void add(const Mesh& mesh, const Eigen::Matrix3f& rot, const Eigen::Vector3f& centre, VisibleSurface s) {
+    RTCGeometry g = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          mesh.vertices.size()));
+    auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                             mesh.triangles.size()));
+    if (!v || !t) throw std::runtime_error("embree: cannot allocate a geometry buffer");
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+      const Eigen::Vector3f w = rot * mesh.vertices[i] + centre;
+      std::copy(w.data(), w.data() + 3, v + 3 * i);
+    }
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) std::copy(mesh.triangles[i].begin(), mesh.triangles[i].end(), t + 3 * i);
+    rtcCommitGeometry(g);
+    const unsigned id = rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+    s.to_local = rot.transpose();
+    s.origin = centre;
+    if (surfaces.size() <= id) surfaces.resize(id + 1);
+    surfaces[id] = s;
+  }
+
+  Eigen::Vector3f shade(const VisibleSurface& s, const Eigen::Vector3f& p, Eigen::Vector3f n, const Eigen::Vector3f& dir) const {
+    n.normalize();
+    if (n.dot(dir) > 0) n = -n;
+    const Rgb a = albedo(s.look, s.to_local * (p - s.origin));
+    Eigen::Vector3f to_light = lighting.light - p;
+    const float d2 = std::max(to_light.squaredNorm(), 0.05f);
+    to_light /= std::sqrt(d2);
+    const float diffuse = lighting.intensity * std::max(0.0f, n.dot(to_light)) / d2;
+    float spec = 0;
+    if (s.look.shininess > 0) {
+      const Eigen::Vector3f half = (to_light - dir.normalized()).normalized();
+      spec = s.look.shininess * lighting.intensity * std::pow(std::max(0.0f, n.dot(half)), 40.0f) / d2;
+    }
+    return (a * (lighting.ambient + diffuse) + Eigen::Vector3f::Constant(0.5f * spec)).cwiseProduct(lighting.colour);
+  }
+};
+
+RgbdRenderer::RgbdRenderer(const Scene& scene, const std::vector<RenderObject>& objects, const SceneLook& look)
+    : impl_(std::make_unique<Impl>()) {
+  if (look.furniture.size() != scene.furniture.size()) throw std::invalid_argument("scene look: one look per piece of furniture");
+  impl_->scene = rtcNewScene(device());
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  impl_->lighting = look.lighting;
+  const Eigen::Vector3f size = scene.room.size.cast<float>();
+  const auto I = Eigen::Matrix3f::Identity();
+  const Eigen::Vector3f o = Eigen::Vector3f::Zero();
+  auto room_surface = [](const SurfaceLook& l) {
+    VisibleSurface s;
+    s.look = l;
+    return s;
+  };
+  Mesh floor, ceiling, walls;
+  floor.quad({0, 0, 0}, {size.x(), 0, 0}, {size.x(), size.y(), 0}, {0, size.y(), 0});
+  ceiling.quad({0, 0, size.z()}, {0, size.y(), size.z()}, {size.x(), size.y(), size.z()}, {size.x(), 0, size.z()});
+  walls.quad({0, 0, 0}, {0, 0, size.z()}, {size.x(), 0, size.z()}, {size.x(), 0, 0});
+  walls.quad({0, size.y(), 0}, {size.x(), size.y(), 0}, {size.x(), size.y(), size.z()}, {0, size.y(), size.z()});
+  walls.quad({0, 0, 0}, {0, size.y(), 0}, {0, size.y(), size.z()}, {0, 0, size.z()});
+  walls.quad({size.x(), 0, 0}, {size.x(), 0, size.z()}, {size.x(), size.y(), size.z()}, {size.x(), size.y(), 0});
+  impl_->add(floor, I, o, room_surface(look.floor));
+  impl_->add(ceiling, I, o, room_surface(look.ceiling));
+  impl_->add(walls, I, o, room_surface(look.walls));
+  for (std::size_t i = 0; i < scene.furniture.size(); ++i) {
+    const auto& f = scene.furniture[i];
+    VisibleSurface s;
+    s.label = kLabelFurniture;
+    s.instance = static_cast<std::uint16_t>(kInstanceFirstFurniture + i);
+    s.look = look.furniture[i];
+    impl_->add(box_mesh({static_cast<float>(f.min.x()), static_cast<float>(f.min.y()), 0},
+                        {static_cast<float>(f.max.x()), static_cast<float>(f.max.y()), static_cast<float>(f.height)}),
+               I, o, s);
+  }
+  for (const auto& obj : objects) {
+    if (obj.category < 0 || obj.category >= kNumCategories) throw std::invalid_argument("render object: category out of range");
+    VisibleSurface s;
+    s.label = static_cast<std::uint8_t>(kLabelFirstCategory + obj.category);
+    s.instance = obj.instance;
+    s.look = obj.look;
+    const Eigen::Matrix3f rot = Eigen::AngleAxisf(static_cast<float>(obj.yaw), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    impl_->add(object_mesh(obj), rot, obj.centre().cast<float>(), s);
+  }
+  rtcCommitScene(impl_->scene);
+  if (const auto err = rtcGetDeviceError(device()); err != RTC_ERROR_NONE)
+    throw std::runtime_error("embree: scene build failed (error " + std::to_string(err) + ")");
+}
+
+RgbdRenderer::~RgbdRenderer() {
+  if (impl_ && impl_->scene) rtcReleaseScene(impl_->scene);
+}
+
+RgbdImage RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose) const {
+  RgbdImage img;
+  render(camera, pose, img);
+  return img;
+}
+
+void RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out) const {
+  camera.validate();
+  const int w = camera.width, h = camera.height;
+  const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  out.width = w;
+  out.height = h;
+  out.rgb.resize(3 * n);
+  out.depth.resize(n);
+  out.category.resize(n);
+  out.instance.resize(n);
+  const Eigen::Matrix3f R = pose.rotation.cast<float>();
+  const Eigen::Vector3f org = pose.position.cast<float>();
+  const float fx = static_cast<float>(camera.fx()), fy = static_cast<float>(camera.fy());
+  const float cx = static_cast<float>(camera.cx()), cy = static_cast<float>(camera.cy());
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 rh;
+  alignas(64) int valid[16];
+  for (int ty = 0; ty < h; ty += 4)
+    for (int tx = 0; tx < w; tx += 4) {
+      for (int k = 0; k < 16; ++k) {
+        const int u = tx + (k & 3), v = ty + (k >> 2);
+        valid[k] = u < w && v < h ? -1 : 0;
+        const Eigen::Vector3f d = R * Eigen::Vector3f(1.0f, (cx - (static_cast<float>(u) + 0.5f)) / fx,
+                                                      (cy - (static_cast<float>(v) + 0.5f)) / fy);
+        rh.ray.org_x[k] = org.x();
+        rh.ray.org_y[k] = org.y();
+        rh.ray.org_z[k] = org.z();
+        rh.ray.dir_x[k] = d.x();
+        rh.ray.dir_y[k] = d.y();
+        rh.ray.dir_z[k] = d.z();
+        rh.ray.tnear[k] = 0.0f;
+        rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+        rh.ray.time[k] = 0.0f;
+        rh.ray.mask[k] = 0xFFFFFFFFu;
+        rh.ray.id[k] = 0;
+        rh.ray.flags[k] = 0;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, impl_->scene, &ctx, &rh);
+      for (int k = 0; k < 16; ++k) {
+        if (!valid[k]) continue;
+        const auto i = static_cast<std::size_t>(ty + (k >> 2)) * static_cast<std::size_t>(w) + static_cast<std::size_t>(tx + (k & 3));
+        const unsigned g = rh.hit.geomID[k];
+        if (g == RTC_INVALID_GEOMETRY_ID) {
+          out.depth[i] = 0;
+          out.category[i] = kLabelBackground;
+          out.instance[i] = kInstanceRoom;
+          out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0;
+          continue;
+        }
+        const float t = rh.ray.tfar[k];
+        const VisibleSurface& s = impl_->surfaces[g];
+        const Eigen::Vector3f dir(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+        const Eigen::Vector3f c = impl_->shade(s, org + t * dir, {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, dir);
+        out.depth[i] = t;  // the body direction's forward component is 1
+        out.category[i] = s.label;
+        out.instance[i] = s.instance;
+        for (int ch = 0; ch < 3; ++ch) out.rgb[3 * i + static_cast<std::size_t>(ch)] = to_srgb8(c[ch]);
+      }
+    }
+}
+
+int RgbdRenderer::first_hit(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  const Eigen::Vector3f o = from.cast<float>(), d = (to - from).cast<float>();
+  rh.ray.org_x = o.x();
+  rh.ray.org_y = o.y();
+  rh.ray.org_z = o.z();
+  rh.ray.dir_x = d.x();
+  rh.ray.dir_y = d.y();
+  rh.ray.dir_z = d.z();
+  rh.ray.tnear = 1e-4f;
+  rh.ray.tfar = 1.0f - 1e-4f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -1;
+  return impl_->surfaces[rh.hit.geomID].instance;
+}
+
+}  // namespace daf::sim
