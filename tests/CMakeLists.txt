@@ -25,6 +25,9 @@ target_link_libraries(test_impact_synthesis PRIVATE fftw3)
 daf_unit_test(test_scene_trial unit/test_scene_trial.cpp)
 target_link_libraries(test_scene_trial PRIVATE daf_config)
 target_compile_definitions(test_scene_trial PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
+daf_unit_test(test_rgbd_renderer unit/test_rgbd_renderer.cpp)
+daf_unit_test(test_episode unit/test_episode.cpp)
+target_compile_definitions(test_episode PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
 set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)
@@ -54,6 +57,7 @@ daf_integration_test(test_topic_tools TIMEOUT 120 DEPENDS dafctl daf_probe_sourc
 daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
 daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
 daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
+daf_integration_test(test_sim_bridge TIMEOUT 300 DEPENDS daf_sim_bridge LIBS daf_sim)
 daf_integration_test(test_sound_perception TIMEOUT 300 DEPENDS daf_sound_perception daf_inversion LIBS daf_model daf_sim daf_geometry)
 
 # Benchmarks (./daf bench), not part of ctest.

@@ -28,12 +28,16 @@ void SoundPerception::on_start() {
   }
   inference_out_ = output<daf_msgs::SoundInference>("inference", "latched");
   loss_map_out_ = output<daf_msgs::LossMap>("loss_map", "latched");
-  pose_in_ = input<daf_msgs::Pose2D>("pose", "sensor");
+  // Latched inputs: a perception process that starts late, or restarts,
+  // still gets the episode's sound and the pose it was heard at.
+  pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
   pose_in_->on_message([this](const daf_msgs::Pose2D& p) {
     std::lock_guard<std::mutex> lock(pose_mutex_);
-    pose_ = model::AgentPose{p.x(), p.y(), p.yaw()};
+    const model::AgentPose pose{p.x(), p.y(), p.yaw()};
+    latest_pose_ = {p.header().episode_id(), pose};
+    if (p.header().seq() == 0) start_pose_ = {p.header().episode_id(), pose};
   });
-  audio_in_ = input<daf_msgs::BinauralAudio>("audio", "stream");
+  audio_in_ = input<daf_msgs::BinauralAudio>("audio", "latched");
   audio_in_->on_message([this](const daf_msgs::BinauralAudio& a) { handle(a); });
   spdlog::info("{}: {} from {} ({} kB weights)", name(), method_, dir,
                model_->manifest.at("weights").at("bytes").get<std::size_t>() / 1024);
@@ -44,16 +48,26 @@ void SoundPerception::on_stop() {
   pose_in_.reset();
 }
 
-// The pose the sound was heard at: the latest one, waiting briefly for a first.
-std::optional<model::AgentPose> SoundPerception::pose_for_listening() {
+// The pose the sound was heard at. In an episode (id != 0) that is the
+// episode's first pose (seq 0); failing it within pose_wait, the episode's
+// latest one. Outside episodes, the latest pose.
+std::optional<model::AgentPose> SoundPerception::pose_for_listening(std::uint64_t episode) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(pose_wait_s_);
   for (;;) {
+    const bool late = std::chrono::steady_clock::now() >= deadline || shutdown_requested();
     {
       std::lock_guard<std::mutex> lock(pose_mutex_);
-      if (pose_) return pose_;
+      if (episode == 0 && latest_pose_) return latest_pose_->second;
+      if (episode != 0 && start_pose_ && start_pose_->first == episode) return start_pose_->second;
+      if (late) {
+        if (episode != 0 && latest_pose_ && latest_pose_->first == episode) {
+          spdlog::warn("{}: episode {}: no step-0 pose, using the latest one", name(), episode);
+          return latest_pose_->second;
+        }
+        return std::nullopt;
+      }
     }
-    if (std::chrono::steady_clock::now() >= deadline || shutdown_requested()) return std::nullopt;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 }
 
@@ -66,7 +80,7 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
     report_error("dropped audio seq " + std::to_string(msg.header().seq()) + ": " + e.what());
     return;
   }
-  const auto pose = pose_for_listening();
+  const auto pose = pose_for_listening(msg.header().episode_id());
   if (!pose) {
     report_error("dropped audio seq " + std::to_string(msg.header().seq()) + ": no agent pose within " +
                  std::to_string(pose_wait_s_) + " s");

@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <utility>
 
 #include "daf/model/daf_model.hpp"
 #include "daf/model/loss_map.hpp"
@@ -22,7 +23,7 @@ class SoundPerception : public runtime::Component {
   void on_start() override;
   void on_stop() override;
   void handle(const daf_msgs::BinauralAudio& audio);
-  std::optional<model::AgentPose> pose_for_listening();
+  std::optional<model::AgentPose> pose_for_listening(std::uint64_t episode);
 
   std::string method_;
   std::unique_ptr<model::DafModel> model_;
@@ -32,7 +33,7 @@ class SoundPerception : public runtime::Component {
   std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::BinauralAudio>> audio_in_;
   std::mutex pose_mutex_;
-  std::optional<model::AgentPose> pose_;
+  std::optional<std::pair<std::uint64_t, model::AgentPose>> latest_pose_, start_pose_;  // (episode, pose)
   double pose_wait_s_ = 2.0;
   std::uint32_t seq_ = 0;
 };

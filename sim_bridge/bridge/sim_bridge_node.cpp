@@ -97,8 +97,8 @@ void SimBridge::play(std::size_t index) {
     const auto action = wait_for_action(ep, ep.step() == 0 ? start_timeout_s_ : step_timeout_s_);
     if (!action) {
       if (shutdown_requested()) ep.abort("shutdown");
-      else ep.abort("timeout: no action for step " + std::to_string(ep.step()) + " within " +
-                    std::to_string(ep.step() == 0 ? start_timeout_s_ : step_timeout_s_) + " s");
+      else ep.abort(fmt::format("timeout: no action for step {} within {:g} s", ep.step(),
+                                ep.step() == 0 ? start_timeout_s_ : step_timeout_s_));
       break;
     }
     ep.act(*action);

@@ -120,18 +120,19 @@ TEST(SoundPerception, DafAndInversionAnswerASimulatedSoundAndDropBadAudio) {
   auto map_daf = node.make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
   auto inf_inv = node.make_subscriber<daf_msgs::SoundInference>("inversion/inference", "latched");
   auto map_inv = node.make_subscriber<daf_msgs::LossMap>("inversion/loss_map", "latched");
-  auto audio = node.make_publisher<daf_msgs::BinauralAudio>("audio", "stream");
-  auto poses = node.make_publisher<daf_msgs::Pose2D>("pose", "sensor");
+  auto audio = node.make_publisher<daf_msgs::BinauralAudio>("audio", "latched");
+  auto poses = node.make_publisher<daf_msgs::Pose2D>("pose", "latched");
   ASSERT_TRUE(audio->wait_for_subscribers(2, 60s)) << "the two processes did not come up";
   ASSERT_TRUE(poses->wait_for_subscribers(2, 10s));
 
   const auto sound = simulate(11);
   daf_msgs::Pose2D pose;
   pose.header().frame_id("world");
+  pose.header().episode_id(11);  // the sound's episode; seq 0: where it was heard
   pose.x(sound.trial.agent.x);
   pose.y(sound.trial.agent.y);
   pose.yaw(sound.trial.agent.yaw);
-  for (int i = 0; i < 5; ++i) ASSERT_TRUE(poses->publish(pose));  // sensor QoS: may drop one
+  ASSERT_TRUE(poses->publish(pose));
 
   // Bad: mono. Both drop it, say why, and keep serving.
   auto mono = sound.msg;

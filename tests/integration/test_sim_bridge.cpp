@@ -1,0 +1,165 @@
+// The sim_bridge process plays episodes over DDS with a scripted agent in
+// this test process: lockstep frames and poses, the latched sound, bad
+// actions ignored and counted, a silent agent timed out, the next episode
+// started, and everything equal to the library's own episode.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "daf/runtime/messages.hpp"
+#include "daf/runtime/node.hpp"
+#include "daf/runtime/publisher.hpp"
+#include "daf/runtime/subscriber.hpp"
+#include "daf/sim/episode.hpp"
+#include "support/test_domain.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string bin = std::string(DAF_BIN_DIR) + "/" + exe;
+    std::vector<char*> argv{const_cast<char*>(bin.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid, std::chrono::seconds timeout) {
+  int status = 0;
+  if (!daf::runtime::wait_until([&] { return waitpid(pid, &status, WNOHANG) == pid; }, timeout)) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+template <class T>
+std::optional<T> take_matching(daf::runtime::Subscriber<T>& sub, std::uint64_t episode, std::uint32_t seq,
+                               std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto m = sub.take(200ms);
+    if (m && m->header().episode_id() == episode && m->header().seq() == seq) return m;
+  }
+  return std::nullopt;
+}
+
+daf_msgs::AgentAction action(std::uint64_t episode, std::uint32_t step, daf_msgs::ActionType a) {
+  daf_msgs::AgentAction m;
+  m.header().episode_id(episode);
+  m.header().frame_id("agent");
+  m.step(step);
+  m.action(a);
+  return m;
+}
+
+TEST(SimBridge, PlaysLockstepEpisodesWithAScriptedAgent) {
+  const auto options = daf::test::isolated_options();
+  const auto records = fs::temp_directory_path() / ("sim_bridge_" + std::to_string(getpid()) + ".jsonl");
+  fs::remove(records);
+  const std::uint64_t seed = 4;
+  const pid_t sim = spawn("daf_sim_bridge", {"--config", std::string(DAF_SOURCE_DIR) + "/config/sim/serve.yaml", "--set",
+                                             "episodes=3", "--set", "seed=" + std::to_string(seed), "--set", "step_timeout=3",
+                                             "--set", "start_timeout=3", "--set", "records=" + records.string()});
+  daf::runtime::Node node(options);
+  auto starts = node.make_subscriber<daf_msgs::EpisodeStart>("episode_start", "latched");
+  auto rgbd = node.make_subscriber<daf_msgs::RgbdFrame>("rgbd", "latched");
+  auto poses = node.make_subscriber<daf_msgs::Pose2D>("pose", "latched");
+  auto audio = node.make_subscriber<daf_msgs::BinauralAudio>("audio", "latched");
+  auto status = node.make_subscriber<daf_msgs::EpisodeStatus>("episode_status", "command");
+  auto actions = node.make_publisher<daf_msgs::AgentAction>("action", "command");
+  ASSERT_TRUE(actions->wait_for_subscribers(1, 30s)) << "sim_bridge did not come up";
+
+  // The library plays the same episode beside us.
+  const auto world = daf::sim::EpisodeWorld::load(std::string(DAF_SOURCE_DIR) + "/config/sim", {"kitchen", "study"});
+  daf::sim::Episode twin(world, daf::sim::EpisodeConfig{}, seed, 0);
+  const auto id = twin.plan().episode_id;
+
+  const auto start = take_matching(*starts, id, 0, 30s);
+  ASSERT_TRUE(start);
+  EXPECT_EQ(start->scene_id(), twin.scene().id);
+  EXPECT_EQ(start->max_steps(), 200u);
+  const auto sound = take_matching(*audio, id, 0, 10s);
+  ASSERT_TRUE(sound);
+  EXPECT_EQ(sound->channels(), 2);
+  EXPECT_EQ(sound->samples(), twin.sound().interleaved);
+
+  using A = daf_msgs::ActionType;
+  const std::vector<A> script{daf_msgs::TURN_LEFT, daf_msgs::MOVE_FORWARD, daf_msgs::MOVE_FORWARD, daf_msgs::TURN_RIGHT,
+                              daf_msgs::MOVE_FORWARD, daf_msgs::FOUND, daf_msgs::FOUND};
+  for (std::uint32_t k = 0; k < script.size(); ++k) {
+    const auto frame = take_matching(*rgbd, id, k, 10s);
+    const auto pose = take_matching(*poses, id, k, 10s);
+    ASSERT_TRUE(frame && pose) << "no frame or pose for step " << k;
+    EXPECT_EQ(frame->width(), 256u);
+    EXPECT_EQ(frame->rgb(), twin.view().rgb) << "step " << k;
+    EXPECT_EQ(frame->depth(), twin.view().depth);
+    EXPECT_EQ(frame->instance(), twin.view().instance);
+    EXPECT_DOUBLE_EQ(pose->x(), twin.pose().x);
+    EXPECT_DOUBLE_EQ(pose->yaw(), twin.pose().yaw);
+    if (k == 2) {
+      ASSERT_TRUE(actions->publish(action(id + 999, k, script[k])));  // a foreign episode
+    }
+    if (k == 3) {
+      ASSERT_TRUE(actions->publish(action(id, k - 1, script[k - 1])));  // a duplicate of the last answer
+    }
+    ASSERT_TRUE(actions->publish(action(id, k, script[k])));
+    twin.act(static_cast<daf::sim::Action>(static_cast<int>(script[k])));
+    if (twin.done()) break;
+  }
+  const auto end = take_matching(*status, id, static_cast<std::uint32_t>(twin.result().actions), 20s);
+  ASSERT_TRUE(end);
+  EXPECT_TRUE(end->done());
+  EXPECT_EQ(end->success(), twin.result().success);
+  EXPECT_EQ(end->reason(), twin.result().reason);
+  EXPECT_EQ(end->steps(), static_cast<std::uint32_t>(twin.result().actions));
+  EXPECT_DOUBLE_EQ(end->metrics().spl(), twin.result().score.spl);
+  EXPECT_DOUBLE_EQ(end->metrics().shortest_path(), twin.result().shortest_path);
+  EXPECT_EQ(end->metrics().min_actions(), static_cast<std::uint32_t>(twin.reference().least_actions));
+  EXPECT_DOUBLE_EQ(end->metrics().path_length(), twin.result().path_length);
+
+  // Episode 1: the agent stays silent. It times out as a failure...
+  daf::sim::Episode second(world, daf::sim::EpisodeConfig{}, seed, 1);
+  const auto timed_out = take_matching(*status, second.plan().episode_id, 0, 20s);
+  ASSERT_TRUE(timed_out);
+  EXPECT_FALSE(timed_out->success());
+  EXPECT_EQ(timed_out->reason().rfind("timeout", 0), 0u) << timed_out->reason();
+  // ... and episode 2 starts; two claims end it, and the process exits.
+  const std::uint64_t third = daf::sim::plan_episode({}, world, seed, 2).episode_id;
+  ASSERT_TRUE(take_matching(*rgbd, third, 0, 30s));
+  ASSERT_TRUE(actions->publish(action(third, 0, daf_msgs::FOUND)));
+  ASSERT_TRUE(take_matching(*rgbd, third, 1, 10s));
+  ASSERT_TRUE(actions->publish(action(third, 1, daf_msgs::FOUND)));
+  const auto last = take_matching(*status, third, 2, 10s);
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->reason(), "claims_exhausted");
+  EXPECT_EQ(wait_exit(sim, 30s), 0);
+
+  // The records: one line per episode, the ignored actions counted.
+  std::ifstream in(records);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0]["ignored_actions"]["stale_episode"], 1);
+  EXPECT_EQ(lines[0]["ignored_actions"]["duplicate"], 1);
+  EXPECT_EQ(lines[0]["actions"].size(), static_cast<std::size_t>(twin.result().actions));
+  EXPECT_EQ(lines[0]["outcome"]["reason"], twin.result().reason);
+  EXPECT_EQ(lines[1]["outcome"]["success"], false);
+  fs::remove(records);
+}
+
+}  // namespace
