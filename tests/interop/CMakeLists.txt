@@ -17,12 +17,21 @@ set_target_properties(cyclone_peer PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED 
 target_compile_options(cyclone_peer PRIVATE -Wall -Wextra)
 target_link_libraries(cyclone_peer PRIVATE daf_msgs_cyclone CycloneDDS::ddsc daf_warnings)
 
+# A Cyclone agent that plays whole episodes against sim_bridge.
+add_executable(cyclone_agent cyclone_agent.c)
+set_target_properties(cyclone_agent PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(cyclone_agent PRIVATE -Wall -Wextra)
+target_link_libraries(cyclone_agent PRIVATE daf_msgs_cyclone CycloneDDS::ddsc)
+
 add_executable(test_cyclone_interop test_cyclone_interop.cpp)
-target_link_libraries(test_cyclone_interop PRIVATE GTest::gtest_main daf_runtime daf_probe_pattern daf_warnings)
+target_link_libraries(test_cyclone_interop PRIVATE GTest::gtest_main daf_runtime daf_probe_pattern nlohmann_json::nlohmann_json daf_warnings)
 target_compile_definitions(test_cyclone_interop PRIVATE
   DAF_BIN_DIR="$<TARGET_FILE_DIR:daf_probe_source>"
   CYCLONE_PEER_PATH="$<TARGET_FILE:cyclone_peer>"
+  CYCLONE_AGENT_PATH="$<TARGET_FILE:cyclone_agent>"
+  SIM_BRIDGE_PATH="$<TARGET_FILE:daf_sim_bridge>"
+  DAF_SOURCE_DIR="${DAF_SOURCE_DIR}"
   INTEROP_XML="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml")
 # The processes the tests start must be built with them.
-add_dependencies(test_cyclone_interop cyclone_peer daf_probe_source)
+add_dependencies(test_cyclone_interop cyclone_peer cyclone_agent daf_probe_source daf_sim_bridge)
 gtest_discover_tests(test_cyclone_interop PROPERTIES LABELS interop TIMEOUT 120 DISCOVERY_TIMEOUT 30)

@@ -35,6 +35,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "daf/runtime/node.hpp"
 #include "probe_pattern.hpp"
 
@@ -320,6 +322,40 @@ TEST_F(CycloneInterop, CycloneToFastDds) {
   const auto peer_exit = peer.wait(kWaitTimeout);
   ASSERT_TRUE(peer_exit.has_value()) << "cyclone_peer still running after the timeout";
   EXPECT_EQ(*peer_exit, 0) << "cyclone_peer publish-audio failed (1: no reader, or no acknowledgments in time)";
+}
+
+// A whole episode: sim_bridge (Fast DDS) against an agent on Cyclone DDS,
+// frames of 650 kB over UDP (shared memory does not cross vendors).
+TEST_F(CycloneInterop, CycloneAgentPlaysAnEpisodeAgainstSimBridge) {
+  const fs::path records = dir_ / "episodes.jsonl";
+  Child& sim = spawn("daf_sim_bridge",
+                     {SIM_BRIDGE_PATH, "--config", std::string(DAF_SOURCE_DIR) + "/config/sim/serve.yaml", "--set", "episodes=1",
+                      "--set", "seed=9", "--set", "records=" + records.string()},
+                     daf_env_);
+  Child& agent = spawn("cyclone_agent", {CYCLONE_AGENT_PATH, std::to_string(domain_), prefix_, "1", "90"}, cyclone_env_);
+  const auto agent_exit = agent.wait(120s);
+  ASSERT_TRUE(agent_exit.has_value()) << "cyclone_agent still running";
+  EXPECT_EQ(*agent_exit, 0) << "cyclone_agent did not finish its episode";
+  const auto sim_exit = sim.wait(30s);
+  ASSERT_TRUE(sim_exit.has_value()) << "sim_bridge still running after its one episode";
+  EXPECT_EQ(*sim_exit, 0);
+  // The agent saw the episode end, and the simulator recorded its actions.
+  const std::string log = read_file(agent.log());
+  EXPECT_NE(log.find("status "), std::string::npos) << log;
+  std::ifstream in(records);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line)) << "no episode record";
+  const auto r = nlohmann::json::parse(line);
+  const auto& acts = r["actions"];
+  ASSERT_GE(acts.size(), 5u);
+  EXPECT_EQ(acts[0], "turn_left");
+  EXPECT_EQ(acts[2], "turn_left");
+  EXPECT_EQ(acts[3], "move_forward");
+  EXPECT_EQ(acts[4], "found");
+  EXPECT_TRUE(r["outcome"]["done"].get<bool>());
+  const std::string reason = r["outcome"]["reason"];
+  EXPECT_TRUE(reason == "claims_exhausted" || reason == "found") << reason;
+  EXPECT_NE(log.find("reason=" + reason), std::string::npos) << log;
 }
 
 }  // namespace
