@@ -35,8 +35,8 @@ std::uint32_t mix(std::uint32_t h) {
 }  // namespace
 
 float hash_noise(std::uint32_t seed, int x, int y, int z) {
-  const auto h = mix(seed ^ mix(static_cast<std::uint32_t>(x) * 0x9E3779B1U ^ mix(static_cast<std::uint32_t>(y) * 0x85EBCA77U ^
-                                                                          static_cast<std::uint32_t>(z) * 0xC2B2AE3DU)));
+  const auto h = mix(seed ^ (static_cast<std::uint32_t>(x) * 0x9E3779B1U) ^ (static_cast<std::uint32_t>(y) * 0x85EBCA77U) ^
+                     (static_cast<std::uint32_t>(z) * 0xC2B2AE3DU));
   return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
 }
 

@@ -1,10 +1,13 @@
-// The simulator's sound path on one core: a binaural RIR (order-3 image
-// sources through the KEMAR HRIRs, diffuse tail, band split), the modal
-// synthesis of an impact, and a whole trial sound at the agent.
+// The simulator on one core: the sound path (a binaural RIR of order-3 image
+// sources through the KEMAR HRIRs with a diffuse tail, the modal synthesis
+// of an impact, a whole trial sound at the agent), the RGB-D render of a
+// view (256 x 256 and the benchmark's 300 x 300), an action step, and the
+// set-up of an episode (trial, sound, optimal references).
 #include <benchmark/benchmark.h>
 
 #include "daf/sim/binaural_rir.hpp"
 #include "daf/sim/impact_synthesis.hpp"
+#include "daf/sim/episode.hpp"
 #include "daf/sim/trial.hpp"
 
 namespace {
@@ -43,8 +46,56 @@ void BM_TrialSound(benchmark::State& state) {
   }
 }
 
+const EpisodeWorld& world() {
+  static const auto w = EpisodeWorld::load(kConfig, {"kitchen", "study"});
+  return w;
+}
+
+// Renders the start views of eight episodes' rooms in turn: furniture,
+// target and distractors, textured and lit.
+void BM_RenderView(benchmark::State& state) {
+  EpisodeConfig c;
+  c.camera.width = c.camera.height = static_cast<int>(state.range(0));
+  std::vector<std::unique_ptr<Episode>> eps;
+  for (std::size_t i = 0; i < 8; ++i) eps.push_back(std::make_unique<Episode>(world(), c, 1, i));
+  std::vector<std::unique_ptr<RgbdRenderer>> renderers;
+  for (const auto& e : eps) renderers.push_back(std::make_unique<RgbdRenderer>(e->scene(), e->objects(), scene_look(e->scene())));
+  RgbdImage img;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& e = *eps[k % eps.size()];
+    renderers[k % eps.size()]->render(c.camera, e.camera(), img);
+    benchmark::DoNotOptimize(img.rgb.data());
+    ++k;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0) * state.range(0));
+}
+
+// One action of an episode: the move and the new view.
+void BM_EpisodeStep(benchmark::State& state) {
+  Episode ep(world(), EpisodeConfig{}, 1, 0);
+  int k = 0;
+  for (auto _ : state) {
+    if (ep.done() || ep.step() >= 190) {
+      state.PauseTiming();
+      ep = Episode(world(), EpisodeConfig{}, 1, static_cast<std::size_t>(++k));
+      state.ResumeTiming();
+    }
+    ep.act(k % 3 == 0 ? Action::MoveForward : Action::TurnLeft);
+    benchmark::DoNotOptimize(ep.view().rgb.data());
+  }
+}
+
+void BM_EpisodeSetup(benchmark::State& state) {
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(Episode(world(), EpisodeConfig{}, 2, i++).reference());
+}
+
 }  // namespace
 
+BENCHMARK(BM_RenderView)->Name("sim/render_rgbd")->Arg(256)->Arg(300)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EpisodeStep)->Name("sim/episode_step")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EpisodeSetup)->Name("sim/episode_setup")->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_BinauralRir)->Name("sim/binaural_rir_order3")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImpactSynthesis)->Name("sim/impact_synthesis")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrialSound)->Name("sim/trial_sound_at_agent")->Unit(benchmark::kMillisecond)->Iterations(64);
