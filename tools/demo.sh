@@ -43,4 +43,8 @@ print('truth: %s (%s), world (%.2f, %.2f) m, ego (%.2f, %.2f) m' % (m['category_
 echo "== dafctl lossmap --model models/daf --pose $pose (results/demo/lossmap.png) =="
 "$BIN/dafctl" lossmap --model models/daf --audio results/demo/impact.wav --pose "$pose" --truth "$truth" \
   --npy results/demo/lossmap.npy --png results/demo/lossmap.png
+
+# What the agent sees: the ray-traced RGB-D view of an episode's start, and after a few steps.
+echo "== dafctl sim view: episode 0 of seed 1, after 5 turns and 15 steps (results/demo/view/) =="
+"$BIN/dafctl" sim view --config config/sim/serve.yaml --seed 1 --index 0 --actions lllllfffffffffffffff --out results/demo/view
 exit $status
