@@ -117,6 +117,9 @@ TEST(SimBridge, PlaysLockstepEpisodesWithAScriptedAgent) {
     if (k == 3) {
       ASSERT_TRUE(actions->publish(action(id, k - 1, script[k - 1])));  // a duplicate of the last answer
     }
+    if (k == 4) {
+      ASSERT_TRUE(actions->publish(action(id, k, static_cast<daf_msgs::ActionType>(7))));  // no such action
+    }
     ASSERT_TRUE(actions->publish(action(id, k, script[k])));
     twin.act(static_cast<daf::sim::Action>(static_cast<int>(script[k])));
     if (twin.done()) break;
@@ -156,6 +159,7 @@ TEST(SimBridge, PlaysLockstepEpisodesWithAScriptedAgent) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0]["ignored_actions"]["stale_episode"], 1);
   EXPECT_EQ(lines[0]["ignored_actions"]["duplicate"], 1);
+  EXPECT_EQ(lines[0]["ignored_actions"]["invalid"], 1);
   EXPECT_EQ(lines[0]["actions"].size(), static_cast<std::size_t>(twin.result().actions));
   EXPECT_EQ(lines[0]["outcome"]["reason"], twin.result().reason);
   EXPECT_EQ(lines[1]["outcome"]["success"], false);
