@@ -21,5 +21,10 @@ target_include_directories(daf_model_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(daf_model_commands PUBLIC CLI11::CLI11 PRIVATE daf_model daf_sim daf_geometry daf_runtime daf_warnings)
 target_compile_definitions(daf_model_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
+add_library(daf_vision_commands vision_commands.cpp)
+target_include_directories(daf_vision_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_vision_commands PUBLIC CLI11::CLI11 PRIVATE daf_vision daf_sim daf_audio daf_runtime daf_warnings)
+target_compile_definitions(daf_vision_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
+
 add_executable(dafctl main.cpp)
-target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_runtime CLI11::CLI11 daf_warnings)
+target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_runtime CLI11::CLI11 daf_warnings)

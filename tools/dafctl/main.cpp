@@ -11,6 +11,7 @@
 #include "supervisor.hpp"
 #include "audio_commands.hpp"
 #include "model_commands.hpp"
+#include "vision_commands.hpp"
 #include "sim_commands.hpp"
 #include "topic_tools.hpp"
 
@@ -116,6 +117,7 @@ int main(int argc, char** argv) {
   dafctl::add_sim_commands(app, action);
   dafctl::add_audio_commands(app, action);
   dafctl::add_model_commands(app, action);
+  dafctl::add_vision_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

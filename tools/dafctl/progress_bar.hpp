@@ -15,6 +15,7 @@ class ProgressBar {
       : label_(std::move(label)), total_(total), already_(already), tty_(isatty(STDERR_FILENO)),
         start_(std::chrono::steady_clock::now()) {}
 
+  void relabel(std::string label) { label_ = std::move(label); }
   // `done` counts this run's items (on top of `already`).
   void update(std::size_t done, bool final = false) {
     const std::size_t n = already_ + done;

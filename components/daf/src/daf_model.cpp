@@ -243,58 +243,25 @@ torch::Tensor DafModel::stft_target(const torch::Tensor& spec) const {
 
 namespace {
 
-std::vector<std::pair<std::string, torch::Tensor>> named_state(const DafModel& m) {
-  std::vector<std::pair<std::string, torch::Tensor>> out;
-  auto add = [&out](const std::string& prefix, const torch::nn::Module& mod) {
-    for (const auto& p : mod.named_parameters(true)) out.emplace_back(prefix + p.key(), p.value());
-    for (const auto& b : mod.named_buffers(true)) out.emplace_back(prefix + b.key(), b.value());
-  };
-  add("encoder.", *m.encoder);
-  if (m.generator) add("generator.", *m.generator);
+NamedTensors named_state(const DafModel& m) {
+  NamedTensors out;
+  append_state(out, "encoder.", *m.encoder);
+  if (m.generator) append_state(out, "generator.", *m.generator);
   return out;
-}
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path + ": cannot read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-std::string fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : bytes) h = (h ^ ch) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
 }
 
 }  // namespace
 
 void DafModel::save(const std::string& dir) const {
-  fs::create_directories(dir);
-  torch::serialize::OutputArchive archive;
-  for (const auto& [name, t] : named_state(*this)) archive.write(name, t);
-  std::ostringstream os;
-  archive.save_to(os);
-  const std::string bytes = os.str();
-  audio::write_file_atomically(dir + "/model.pt", bytes);
   nlohmann::json m = manifest;
   m["model"] = to_json(config);
   m["normalisation"] = {{"psd_p99", norm.psd_p99}, {"stft_mean", norm.stft_mean}, {"stft_std", norm.stft_std}};
-  m["weights"] = {{"file", "model.pt"}, {"bytes", bytes.size()}, {"fnv1a64", fnv1a64(bytes)}};
-  audio::write_file_atomically(dir + "/manifest.json", m.dump(2) + "\n");
+  write_model_files(dir, named_state(*this), m);
 }
 
 DafModel DafModel::load(const std::string& dir) {
-  const std::string manifest_file = dir + "/manifest.json", weights_file = dir + "/model.pt";
-  nlohmann::json m;
-  try {
-    m = nlohmann::json::parse(read_bytes(manifest_file));
-  } catch (const nlohmann::json::exception& e) {
-    throw ModelError(manifest_file + ": not valid JSON (" + e.what() + ")");
-  }
+  const std::string manifest_file = dir + "/manifest.json";
+  const nlohmann::json m = read_manifest(dir);
   ModelConfig config;
   try {
     config = model_config_from_json(m.at("model"));
@@ -309,36 +276,7 @@ DafModel DafModel::load(const std::string& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw ModelError(manifest_file + ": normalisation: " + e.what());
   }
-  const std::string bytes = read_bytes(weights_file);
-  const auto& w = m.value("weights", nlohmann::json::object());
-  if (w.value("bytes", std::size_t{0}) != bytes.size())
-    throw ModelError(weights_file + ": " + std::to_string(bytes.size()) + " bytes, the manifest says " +
-                     std::to_string(w.value("bytes", std::size_t{0})) + " (truncated or replaced)");
-  if (w.value("fnv1a64", std::string()) != fnv1a64(bytes))
-    throw ModelError(weights_file + ": checksum differs from the manifest's (corrupt or replaced)");
-  torch::serialize::InputArchive archive;
-  try {
-    std::istringstream is(bytes);
-    archive.load_from(is);
-  } catch (const c10::Error& e) {
-    throw ModelError(weights_file + ": not a LibTorch archive (" + e.what_without_backtrace() + ")");
-  }
-  torch::NoGradGuard no_grad;
-  for (auto& [name, t] : named_state(model)) {
-    torch::Tensor stored;
-    try {
-      archive.read(name, stored);
-    } catch (const c10::Error&) {
-      throw ModelError(weights_file + ": has no tensor '" + name + "' that the manifest's architecture needs");
-    }
-    if (stored.sizes() != t.sizes()) {
-      std::ostringstream os;
-      os << weights_file << ": tensor '" << name << "' is " << stored.sizes() << ", the manifest's architecture needs "
-         << t.sizes();
-      throw ModelError(os.str());
-    }
-    t.copy_(stored);
-  }
+  read_weights(dir, m, named_state(model));
   model.eval();
   return model;
 }

@@ -156,27 +156,10 @@ torch::Tensor batch_loss(DafModel& model, const TrainConfig& cfg, const torch::T
   return loss;
 }
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;
-  }
-}
-
-std::string cpu_name() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
-
 nlohmann::json dataset_provenance(const SoundDataset& d) {
   nlohmann::json j = {{"dir", d.dir}, {"count", d.size()}, {"input", d.spec.describe()}};
   for (const char* s : {"train", "val", "test"}) j["split_counts"][s] = d.indices(s).size();
-  const auto desc = read_json(d.dir + "/dataset.json");
+  const auto desc = read_json_or_null(d.dir + "/dataset.json");
   if (!desc.is_null()) j["generated_by"] = desc;
   return j;
 }
@@ -215,11 +198,11 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
     throw ModelError(data.dir + ": split '" + cfg.train_split + "' has " + std::to_string(train_idx.size()) +
                      " instances, fewer than one batch");
   const auto key = run_key(cfg, data);
-  const auto finished = read_json(out_dir + "/manifest.json");
+  const auto finished = read_json_or_null(out_dir + "/manifest.json");
   if (!finished.is_null() && finished.value("run_key", nlohmann::json()) == key) return DafModel::load(out_dir);
 
   const std::string ckpt = out_dir + "/checkpoint";
-  const auto state = read_json(ckpt + "/state.json");
+  const auto state = read_json_or_null(ckpt + "/state.json");
   const bool resume = !state.is_null();
   if (resume && state.at("run_key") != key)
     throw ModelError(ckpt + ": a checkpoint of a different config or dataset; remove it or train into another --out");
@@ -313,7 +296,7 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
   model.manifest = {{"kind", cfg.model.generator ? "daf" : "modular_predictor"},
                     {"run_key", key},
                     {"training", {{"config", cfg.to_json()}, {"dataset", dataset_provenance(data)}, {"seconds", elapsed},
-                                  {"threads", threads}, {"machine", {{"cpu", cpu_name()}, {"cores", std::thread::hardware_concurrency()}}},
+                                  {"threads", threads}, {"machine", machine_description()},
                                   {"history", history}}},
                     {"metrics", metrics}};
   model.save(out_dir);

@@ -8,6 +8,8 @@
 // Without a generator the same encoder is the modular predictor baseline.
 #include <torch/torch.h>
 
+#include "daf/model/model_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -22,10 +24,6 @@ namespace daf::model {
 constexpr int kMaterials = 10;
 constexpr int kCategories = 30;
 
-class ModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct ModelConfig {
   InputSpec input;

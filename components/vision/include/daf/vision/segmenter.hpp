@@ -1,0 +1,65 @@
+#pragma once
+// Semantic segmentation of RGB-D views: a compact fully convolutional
+// network in LibTorch (the paper used a pre-trained Mask R-CNN; no weights
+// can be downloaded here, so this one is trained on rendered frames).
+// Input: RGB and depth at full resolution (4 channels). Encoder: three
+// stride-2 3x3 convolutions (to 1/8) and a dilated context convolution;
+// decoder: two 2x upsamplings with skip connections, a 1x1 classifier at
+// 1/2 resolution, bilinear upsampling of the logits to full resolution.
+// Classes: the frame labels (0 background, 1 furniture, 2 + c objects).
+#include <torch/torch.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "daf/model/model_file.hpp"
+#include "daf/vision/labels.hpp"
+
+namespace daf::vision {
+
+struct SegConfig {
+  std::vector<int> channels{16, 32, 64};  // at 1/2, 1/4, 1/8
+  int decoder_channels = 32;              // at 1/4; the 1/2 stage uses channels[0]
+  bool use_depth = true;
+  float depth_scale = 5.0f;               // m: depth / scale - 0.5 is the input
+};
+nlohmann::json to_json(const SegConfig& c);
+SegConfig seg_config_from_json(const nlohmann::json& j);
+
+struct SegNetImpl : torch::nn::Module {
+  explicit SegNetImpl(const SegConfig& c);
+  torch::Tensor forward(const torch::Tensor& x);  // N x 4 x H x W -> N x classes x H x W logits
+
+  torch::nn::Sequential stem{nullptr}, down1{nullptr}, down2{nullptr}, context{nullptr};
+  torch::nn::Sequential up1{nullptr}, up2{nullptr};
+  torch::nn::Conv2d classifier{nullptr};
+};
+TORCH_MODULE(SegNet);
+
+// Network input of a batch of frames: rgb N*H*W*3 bytes, depth N*H*W floats.
+torch::Tensor seg_input(const std::uint8_t* rgb, const float* depth, int n, int height, int width, const SegConfig& c);
+
+struct Segmentation {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> labels;  // per pixel, as the frame labels
+  std::vector<float> confidence;     // the winning class's probability
+};
+
+class Segmenter {
+ public:
+  explicit Segmenter(const SegConfig& config = {});
+  // Throws model::ModelError naming the file and what does not match.
+  static Segmenter load(const std::string& dir);
+  void save(const std::string& dir) const;
+
+  Segmentation segment(const std::uint8_t* rgb, const float* depth, int width, int height);
+
+  SegConfig config;
+  SegNet net;
+  nlohmann::json manifest;
+};
+
+}  // namespace daf::vision

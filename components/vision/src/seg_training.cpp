@@ -1,0 +1,208 @@
+#include "daf/vision/seg_training.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "daf/audio/atomic_file.hpp"
+#include "daf/model/daf_model.hpp"
+
+namespace daf::vision {
+
+namespace fs = std::filesystem;
+
+SegTrainConfig SegTrainConfig::from(const runtime::Config& c) {
+  c.require_only({"model", "epochs", "batch_size", "crop", "learning_rate", "final_learning_rate_fraction", "weight_decay",
+                  "class_weight_power", "seed", "threads"});
+  SegTrainConfig t;
+  const auto m = c.child_or_empty("model");
+  m.require_only({"channels", "decoder_channels", "use_depth", "depth_scale"});
+  if (m.has("channels")) {
+    t.model.channels.clear();
+    for (double v : m.get<std::vector<double>>("channels")) t.model.channels.push_back(static_cast<int>(v));
+    if (t.model.channels.size() != 3) m.fail("channels", "expected 3 widths");
+  }
+  t.model.decoder_channels = m.get_or<int>("decoder_channels", t.model.decoder_channels);
+  t.model.use_depth = m.get_or<bool>("use_depth", t.model.use_depth);
+  t.model.depth_scale = static_cast<float>(m.get_or<double>("depth_scale", t.model.depth_scale));
+  t.epochs = c.get_or<int>("epochs", t.epochs);
+  t.batch_size = c.get_or<int>("batch_size", t.batch_size);
+  t.crop = c.get_or<int>("crop", t.crop);
+  t.learning_rate = c.get_or<double>("learning_rate", t.learning_rate);
+  t.final_learning_rate_fraction = c.get_or<double>("final_learning_rate_fraction", t.final_learning_rate_fraction);
+  t.weight_decay = c.get_or<double>("weight_decay", t.weight_decay);
+  t.class_weight_power = c.get_or<double>("class_weight_power", t.class_weight_power);
+  t.seed = c.get_or<std::uint64_t>("seed", t.seed);
+  t.threads = c.get_or<int>("threads", t.threads);
+  if (t.epochs < 1 || t.batch_size < 1 || t.crop < 16 || t.crop % 8 != 0) c.fail("crop", "epochs and batch_size >= 1, crop a multiple of 8 >= 16");
+  return t;
+}
+
+nlohmann::json SegTrainConfig::to_json() const {
+  return {{"model", vision::to_json(model)}, {"epochs", epochs}, {"batch_size", batch_size}, {"crop", crop},
+          {"learning_rate", learning_rate}, {"final_learning_rate_fraction", final_learning_rate_fraction},
+          {"weight_decay", weight_decay}, {"class_weight_power", class_weight_power}, {"seed", seed}};
+}
+
+nlohmann::json to_json(const SegMetrics& m) {
+  nlohmann::json iou = nlohmann::json::object();
+  for (int k = 0; k < kSegClasses; ++k)
+    if (m.support[static_cast<std::size_t>(k)] > 0) iou[std::to_string(k)] = m.iou[static_cast<std::size_t>(k)];
+  return {{"mean_iou", m.mean_iou}, {"mean_object_iou", m.mean_object_iou}, {"pixel_accuracy", m.pixel_accuracy},
+          {"frames", m.frames}, {"iou_by_label", iou}};
+}
+
+SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
+  std::array<std::uint64_t, kSegClasses> inter{}, uni{}, support{};
+  std::uint64_t correct = 0, total = 0;
+  const auto px = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
+  for (std::size_t i = 0; i < f.count; ++i) {
+    const auto seg = s.segment(&f.rgb[i * px * 3], &f.depth[i * px], f.width, f.height);
+    for (std::size_t p = 0; p < px; ++p) {
+      const int t = f.labels[i * px + p], y = seg.labels[p];
+      ++support[static_cast<std::size_t>(t)];
+      correct += t == y;
+      ++total;
+      if (t == y) {
+        ++inter[static_cast<std::size_t>(t)];
+        ++uni[static_cast<std::size_t>(t)];
+      } else {
+        ++uni[static_cast<std::size_t>(t)];
+        ++uni[static_cast<std::size_t>(y)];
+      }
+    }
+  }
+  SegMetrics m;
+  m.frames = f.count;
+  m.support = support;
+  int present = 0, objects = 0;
+  for (int k = 0; k < kSegClasses; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    if (uni[ks]) m.iou[ks] = static_cast<double>(inter[ks]) / static_cast<double>(uni[ks]);
+    if (!support[ks]) continue;
+    m.mean_iou += m.iou[ks];
+    ++present;
+    if (k >= kLabelFirstCategory) {
+      m.mean_object_iou += m.iou[ks];
+      ++objects;
+    }
+  }
+  m.mean_iou /= std::max(1, present);
+  m.mean_object_iou /= std::max(1, objects);
+  m.pixel_accuracy = total ? static_cast<double>(correct) / static_cast<double>(total) : 0;
+  return m;
+}
+
+namespace {
+
+// Class weights from the training labels: (frequency / max frequency)^-power, capped at 50.
+torch::Tensor class_weights(const FrameSet& f, double power) {
+  std::array<double, kSegClasses> count{};
+  for (auto l : f.labels) ++count[l];
+  const double mx = *std::max_element(count.begin(), count.end());
+  std::vector<float> w(kSegClasses);
+  for (int k = 0; k < kSegClasses; ++k)
+    w[static_cast<std::size_t>(k)] = count[static_cast<std::size_t>(k)] > 0
+                                         ? static_cast<float>(std::min(50.0, std::pow(count[static_cast<std::size_t>(k)] / mx, -power)))
+                                         : 0.0f;
+  return torch::tensor(w);
+}
+
+// A batch of random crops (and flips) of random frames.
+std::pair<torch::Tensor, torch::Tensor> batch(const FrameSet& f, const SegConfig& mc, int n, int crop, std::mt19937_64& rng) {
+  const auto px = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(n * crop * crop * 3)), lab(static_cast<std::size_t>(n * crop * crop));
+  std::vector<float> dep(static_cast<std::size_t>(n * crop * crop));
+  for (int b = 0; b < n; ++b) {
+    const std::size_t i = std::uniform_int_distribution<std::size_t>(0, f.count - 1)(rng);
+    const int x0 = std::uniform_int_distribution<int>(0, f.width - crop)(rng), y0 = std::uniform_int_distribution<int>(0, f.height - crop)(rng);
+    const bool flip = rng() & 1;
+    for (int y = 0; y < crop; ++y)
+      for (int x = 0; x < crop; ++x) {
+        const int sx = x0 + (flip ? crop - 1 - x : x);
+        const std::size_t src = i * px + static_cast<std::size_t>((y0 + y) * f.width + sx);
+        const auto dst = static_cast<std::size_t>((b * crop + y) * crop + x);
+        for (int c = 0; c < 3; ++c) rgb[dst * 3 + static_cast<std::size_t>(c)] = f.rgb[src * 3 + static_cast<std::size_t>(c)];
+        dep[dst] = f.depth[src];
+        lab[dst] = f.labels[src];
+      }
+  }
+  auto x = seg_input(rgb.data(), dep.data(), n, crop, crop, mc);
+  auto y = torch::from_blob(lab.data(), {n, crop, crop}, torch::kUInt8).to(torch::kLong);
+  return {x, y};
+}
+
+}  // namespace
+
+Segmenter train_segmenter(const FrameSet& train, const FrameSet& val, const SegTrainConfig& cfg, const std::string& out_dir,
+                          const std::string& data_dir, const SegTrainCallbacks& cb) {
+  const int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  model::configure_torch(threads);
+  if (train.width < cfg.crop || train.height < cfg.crop) throw model::ModelError(data_dir + ": frames smaller than the crop");
+  const nlohmann::json key = {{"config", cfg.to_json()}, {"data", data_dir}, {"train_frames", train.count}, {"val_frames", val.count}};
+  const auto finished = model::read_json_or_null(out_dir + "/manifest.json");
+  if (!finished.is_null() && finished.value("run_key", nlohmann::json()) == key) return Segmenter::load(out_dir);
+  const std::string ckpt = out_dir + "/checkpoint";
+  const auto state = model::read_json_or_null(ckpt + "/state.json");
+  const bool resume = !state.is_null();
+  if (resume && state.at("run_key") != key)
+    throw model::ModelError(ckpt + ": a checkpoint of a different config or dataset; remove it or train into another --out");
+  torch::manual_seed(cfg.seed);
+  Segmenter seg = resume ? Segmenter::load(ckpt) : Segmenter(cfg.model);
+  torch::optim::Adam opt(seg.net->parameters(), torch::optim::AdamOptions(cfg.learning_rate).weight_decay(cfg.weight_decay));
+  int start = 0;
+  double elapsed = 0;
+  nlohmann::json history = nlohmann::json::array();
+  if (resume) {
+    torch::load(opt, ckpt + "/optimizer.pt");
+    start = state.at("epochs_done");
+    elapsed = state.at("seconds");
+    history = state.at("history");
+    if (cb.resumed) cb.resumed(start);
+  }
+  const auto weights = class_weights(train, cfg.class_weight_power);
+  // An epoch is one random crop per training frame.
+  const std::size_t batches = std::max<std::size_t>(1, train.count / static_cast<std::size_t>(cfg.batch_size));
+  for (int epoch = start; epoch < cfg.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double cosine = 0.5 * (1 + std::cos(M_PI * epoch / cfg.epochs));
+    const double lr = cfg.learning_rate * (cfg.final_learning_rate_fraction + (1 - cfg.final_learning_rate_fraction) * cosine);
+    for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    std::mt19937_64 rng(cfg.seed * 1000003 + static_cast<std::uint64_t>(epoch));  // resume draws the same crops
+    seg.net->train();
+    double sum = 0;
+    for (std::size_t b = 0; b < batches; ++b) {
+      auto [x, y] = batch(train, cfg.model, cfg.batch_size, cfg.crop, rng);
+      opt.zero_grad();
+      auto loss = torch::nn::functional::cross_entropy(seg.net->forward(x), y,
+                                                       torch::nn::functional::CrossEntropyFuncOptions().weight(weights));
+      loss.backward();
+      opt.step();
+      sum += loss.item<double>();
+      if (cb.batch) cb.batch(epoch, b + 1, batches, sum / static_cast<double>(b + 1));
+    }
+    const auto val_metrics = val.count ? evaluate_segmenter(seg, val) : SegMetrics{};
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    elapsed += secs;
+    history.push_back({{"epoch", epoch + 1}, {"seconds", secs}, {"learning_rate", lr}, {"train_loss", sum / static_cast<double>(batches)},
+                       {"val_mean_iou", val_metrics.mean_iou}, {"val_mean_object_iou", val_metrics.mean_object_iou}});
+    seg.save(ckpt);
+    torch::save(opt, ckpt + "/optimizer.pt");
+    audio::write_file_atomically(
+        ckpt + "/state.json",
+        nlohmann::json{{"run_key", key}, {"epochs_done", epoch + 1}, {"seconds", elapsed}, {"history", history}}.dump() + "\n");
+    if (cb.epoch) cb.epoch(epoch + 1, cfg.epochs, secs, sum / static_cast<double>(batches), val_metrics);
+  }
+  seg.manifest = {{"run_key", key},
+                  {"training", {{"config", cfg.to_json()}, {"data", data_dir}, {"frames", {{"train", train.count}, {"val", val.count}}},
+                                {"generated_by", model::read_json_or_null(data_dir + "/frames.json")},
+                                {"seconds", elapsed}, {"threads", threads}, {"machine", model::machine_description()},
+                                {"history", history}}}};
+  if (val.count) seg.manifest["metrics"]["val"] = to_json(evaluate_segmenter(seg, val));
+  seg.save(out_dir);
+  fs::remove_all(ckpt);
+  return seg;
+}
+
+}  // namespace daf::vision

@@ -1,0 +1,164 @@
+#include "vision_commands.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "daf/audio/atomic_file.hpp"
+#include "daf/model/daf_model.hpp"
+#include "daf/runtime/errors.hpp"
+#include "daf/sim/object_catalog.hpp"
+#include "daf/vision/frame_dataset.hpp"
+#include "daf/vision/seg_training.hpp"
+#include "progress_bar.hpp"
+
+namespace daf::dafctl {
+namespace {
+
+using runtime::ConfigError;
+
+struct FramesArgs {
+  std::string config, out, sim_config_dir = DAF_SIM_CONFIG_DIR;
+  int jobs = 0;
+};
+
+int run_frames(const FramesArgs& a) {
+  const auto cfg = vision::FrameDatasetConfig::load(a.config, a.sim_config_dir);
+  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  vision::FrameProgress progress;
+  std::unique_ptr<ProgressBar> bar;
+  std::mutex m;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto made = vision::generate_frames(cfg, a.out, jobs, progress, [&] {
+    std::lock_guard<std::mutex> lock(m);
+    if (!bar) bar = std::make_unique<ProgressBar>("frames", progress.total, progress.already);
+    bar->update(progress.done, progress.already + progress.done == progress.total);
+  });
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s: %zu frames (%zu made in %.1f s with %d threads)\n", a.out.c_str(), progress.total, made, secs, jobs);
+  return 0;
+}
+
+struct TrainSegArgs {
+  std::string config, data, out;
+  std::vector<std::string> sets;
+};
+
+void print_metrics(const char* what, const vision::SegMetrics& m) {
+  static const auto catalog = sim::ObjectCatalog::load(DAF_SIM_CONFIG_DIR "/objects.yaml");
+  std::printf("%s: %zu frames, mean IoU %.3f (objects %.3f), pixel accuracy %.3f\n", what, m.frames, m.mean_iou,
+              m.mean_object_iou, m.pixel_accuracy);
+  for (int k = 0; k < vision::kSegClasses; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    if (!m.support[ks]) continue;
+    const std::string name = k == 0 ? "background" : k == 1 ? "furniture" : catalog.categories[ks - 2].name;
+    std::printf("  %-20s IoU %.3f  (%llu px)\n", name.c_str(), m.iou[ks], static_cast<unsigned long long>(m.support[ks]));
+  }
+}
+
+int run_train_seg(const TrainSegArgs& a) {
+  auto yaml = runtime::Config::load_file(a.config);
+  for (const auto& s : a.sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw ConfigError("--set " + s + ": expected KEY=VALUE");
+    yaml.set_path(s.substr(0, eq), s.substr(eq + 1));
+  }
+  const auto cfg = vision::SegTrainConfig::from(yaml);
+  vision::FrameSet train, val;
+  try {
+    train = vision::load_frames(a.data, "train");
+    val = vision::load_frames(a.data, "val");
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
+  std::printf("%s: %zu train and %zu val frames of %d x %d\n", a.data.c_str(), train.count, val.count, train.width, train.height);
+  std::unique_ptr<ProgressBar> bar;
+  vision::SegTrainCallbacks cb;
+  cb.resumed = [](int next) { std::printf("resuming at epoch %d\n", next + 1); };
+  cb.batch = [&](int epoch, std::size_t b, std::size_t n, double loss) {
+    if (b == 1) bar = std::make_unique<ProgressBar>("epoch " + std::to_string(epoch + 1) + " loss", n);
+    if (b % 10 == 0 || b == n) {
+      char label[64];
+      std::snprintf(label, sizeof label, "epoch %d loss %.3f", epoch + 1, loss);
+      bar->relabel(label);
+      bar->update(b, b == n);
+    }
+  };
+  cb.epoch = [](int epoch, int epochs, double secs, double loss, const vision::SegMetrics& v) {
+    std::printf("epoch %d/%d %.1f s | loss %.4f | val: mean IoU %.3f, objects %.3f, pixel accuracy %.3f\n", epoch, epochs, secs,
+                loss, v.mean_iou, v.mean_object_iou, v.pixel_accuracy);
+    std::fflush(stdout);
+  };
+  try {
+    auto seg = vision::train_segmenter(train, val, cfg, a.out, a.data, cb);
+    print_metrics("val", vision::evaluate_segmenter(seg, val));
+  } catch (const model::ModelError& e) {
+    throw ConfigError(e.what());
+  }
+  std::printf("model in %s\n", a.out.c_str());
+  return 0;
+}
+
+struct EvalSegArgs {
+  std::string model = "models/seg", data, split = "test", json;
+  int threads = 0;
+};
+
+int run_eval_seg(const EvalSegArgs& a) {
+  model::configure_torch(a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  try {
+    auto seg = vision::Segmenter::load(a.model);
+    const auto frames = vision::load_frames(a.data, a.split);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto m = vision::evaluate_segmenter(seg, frames);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames.count;
+    print_metrics(a.split.c_str(), m);
+    std::printf("%.1f ms per frame\n", ms);
+    if (!a.json.empty()) {
+      auto j = vision::to_json(m);
+      j["model"] = a.model;
+      j["data"] = a.data;
+      j["split"] = a.split;
+      j["ms_per_frame"] = ms;
+      audio::write_file_atomically(a.json, j.dump(2) + "\n");
+    }
+  } catch (const model::ModelError& e) {
+    throw ConfigError(e.what());
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_vision_commands(CLI::App& app, std::function<int()>& action) {
+  static FramesArgs f;
+  auto* frames = app.add_subcommand("frames", "Render RGB-D frames with labels for the segmenter (parallel, resumable)");
+  frames->add_option("--config", f.config, "frame dataset config (e.g. config/vision/frames.yaml)")->required();
+  frames->add_option("--out", f.out, "output directory: <split>/NNNNNN_{rgb,depth,label}.png, frames.json")->required();
+  frames->add_option("--jobs", f.jobs, "threads (default: all cores)");
+  frames->add_option("--sim-config-dir", f.sim_config_dir, "directory of the room families and objects")->capture_default_str();
+  frames->callback([&action] { action = [] { return run_frames(f); }; });
+
+  static TrainSegArgs t;
+  auto* train = app.add_subcommand("train-seg", "Train the segmenter on rendered frames (resumable)");
+  train->add_option("--config", t.config, "training config (e.g. config/train/seg.yaml)")->required();
+  train->add_option("--data", t.data, "frames directory (dafctl frames)")->required();
+  train->add_option("--out", t.out, "model directory")->required();
+  train->add_option("--set", t.sets, "override a config key: KEY=VALUE");
+  train->callback([&action] { action = [] { return run_train_seg(t); }; });
+
+  static EvalSegArgs e;
+  auto* ev = app.add_subcommand("eval-seg", "Mean and per-category IoU of a segmenter on a split of frames");
+  ev->add_option("--model", e.model, "segmenter directory")->capture_default_str();
+  ev->add_option("--data", e.data, "frames directory")->required();
+  ev->add_option("--split", e.split, "train | val | test")->capture_default_str();
+  ev->add_option("--json", e.json, "write the metrics here");
+  ev->add_option("--threads", e.threads, "LibTorch threads (default: all cores)");
+  ev->callback([&action] { action = [] { return run_eval_seg(e); }; });
+}
+
+}  // namespace daf::dafctl
