@@ -29,6 +29,10 @@ daf_unit_test(test_rgbd_renderer unit/test_rgbd_renderer.cpp)
 daf_unit_test(test_episode unit/test_episode.cpp)
 target_compile_definitions(test_episode PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
+set(DAF_TEST_LIBS daf_vision_maps daf_sim)
+daf_unit_test(test_vision_maps unit/test_vision_maps.cpp)
+target_compile_definitions(test_vision_maps PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
+
 set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)
 daf_unit_test(test_sound_input unit/test_sound_input.cpp)

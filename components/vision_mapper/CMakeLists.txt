@@ -1,0 +1,7 @@
+# The vision_mapper process (daf_vision_mapper).
+add_library(daf_vision_mapper_node vision_mapper.cpp)
+target_include_directories(daf_vision_mapper_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_vision_mapper_node PUBLIC daf_runtime daf_vision PRIVATE daf_warnings)
+target_compile_definitions(daf_vision_mapper_node PRIVATE DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
+add_executable(daf_vision_mapper vision_mapper_main.cpp)
+target_link_libraries(daf_vision_mapper PRIVATE daf_vision_mapper_node daf_warnings)

@@ -1,0 +1,112 @@
+#include "vision_mapper.hpp"
+
+#include <chrono>
+
+#include "daf/model/daf_model.hpp"
+
+namespace daf::vision_mapper {
+
+VisionMapper::VisionMapper(int argc, char** argv) : Component("vision_mapper", argc, argv) {}
+
+void VisionMapper::on_start() {
+  allow_config_keys({"segmentation", "model", "threads", "resolution", "cells", "stride", "obstacle_min_height",
+                     "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence"});
+  const auto& c = config();
+  const auto mode = c.get_or<std::string>("segmentation", "model");
+  if (mode != "model" && mode != "oracle") throw runtime::ConfigError(c.where("segmentation") + ": expected model or oracle, got '" + mode + "'");
+  oracle_ = mode == "oracle";
+  if (!oracle_) {
+    model::configure_torch(c.get_or<int>("threads", 1));
+    const auto dir = c.get_or<std::string>("model", std::string(DAF_MODELS_DIR) + "/seg");
+    try {
+      segmenter_ = std::make_unique<vision::Segmenter>(vision::Segmenter::load(dir));
+    } catch (const model::ModelError& e) {
+      throw runtime::ConfigError(e.what());
+    }
+  }
+  map_config_.resolution = c.get_or<double>("resolution", map_config_.resolution);
+  map_config_.cells = c.get_or<int>("cells", map_config_.cells);
+  map_config_.stride = c.get_or<int>("stride", map_config_.stride);
+  map_config_.obstacle_min_height = c.get_or<double>("obstacle_min_height", map_config_.obstacle_min_height);
+  map_config_.obstacle_max_height = c.get_or<double>("obstacle_max_height", map_config_.obstacle_max_height);
+  map_config_.max_depth = static_cast<float>(c.get_or<double>("max_depth", map_config_.max_depth));
+  map_config_.min_obstacle_hits = c.get_or<int>("min_obstacle_hits", map_config_.min_obstacle_hits);
+  map_config_.min_object_evidence = static_cast<float>(c.get_or<double>("min_object_evidence", map_config_.min_object_evidence));
+  if (!(map_config_.resolution > 0) || map_config_.cells < 1 || map_config_.cells > 4096 || map_config_.stride < 1)
+    throw runtime::ConfigError(c.where() + ": resolution > 0, cells 1..4096 and stride >= 1 are needed");
+  map_ = std::make_unique<vision::TopDownMap>(map_config_);
+  occupancy_out_ = output<daf_msgs::OccupancyGrid>("occupancy", "latched");
+  semantic_out_ = output<daf_msgs::SemanticGrid>("semantic", "latched");
+  candidates_out_ = output<daf_msgs::ObjectCandidates>("candidates", "latched");
+  rgbd_in_ = input<daf_msgs::RgbdFrame>("rgbd", "latched");
+  rgbd_in_->on_message([this](const daf_msgs::RgbdFrame& f) { handle(f); });
+  spdlog::info("{}: {} segmentation, {} x {} cells of {} m", name(), mode, map_config_.cells, map_config_.cells,
+               map_config_.resolution);
+}
+
+void VisionMapper::on_stop() { rgbd_in_.reset(); }
+
+void VisionMapper::handle(const daf_msgs::RgbdFrame& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int w = static_cast<int>(f.width()), h = static_cast<int>(f.height());
+  if (oracle_ && f.category().empty()) {
+    report_error("dropped frame seq " + std::to_string(f.header().seq()) + ": oracle segmentation needs the category labels");
+    return;
+  }
+  const auto& p = f.camera_pose();
+  vision::CameraPose pose{{p.x(), p.y(), p.z()}, Eigen::Quaterniond(p.qw(), p.qx(), p.qy(), p.qz())};
+  if (!episode_ || *episode_ != f.header().episode_id()) {
+    episode_ = f.header().episode_id();
+    map_->reset({p.x(), p.y()});
+  }
+  const vision::Intrinsics k{f.intrinsics().fx(), f.intrinsics().fy(), f.intrinsics().cx(), f.intrinsics().cy()};
+  const vision::DepthView view{w, h, f.depth().data()};
+  if (oracle_) {
+    map_->integrate(view, k, pose, f.category().data());
+  } else {
+    const auto seg = segmenter_->segment(f.rgb().data(), f.depth().data(), w, h);
+    map_->integrate(view, k, pose, seg.labels.data(), seg.confidence.data());
+  }
+  publish(f.header());
+  spdlog::debug("{}: frame {} mapped in {:.1f} ms", name(), f.header().seq(),
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+}
+
+void VisionMapper::publish(const daf_msgs::MessageHeader& in) {
+  daf_msgs::MessageHeader header = in;
+  header.stamp_ns(runtime::monotonic_ns());
+  header.frame_id("world");
+  daf_msgs::GridInfo info;
+  info.resolution(map_config_.resolution);
+  info.origin_x(map_->origin().x());
+  info.origin_y(map_->origin().y());
+  info.origin_yaw(0);
+  info.width(static_cast<std::uint32_t>(map_config_.cells));
+  info.height(static_cast<std::uint32_t>(map_config_.cells));
+  daf_msgs::OccupancyGrid occ;
+  occ.header(header);
+  occ.info(info);
+  occ.cells(map_->occupancy_cells());
+  occ.confidence(map_->occupancy_confidence());
+  daf_msgs::SemanticGrid sem;
+  sem.header(header);
+  sem.info(info);
+  sem.num_categories(vision::kCategories);
+  sem.category(map_->semantic_cells());
+  sem.confidence(map_->semantic_confidence());
+  daf_msgs::ObjectCandidates cand;
+  cand.header(header);
+  for (const auto& c : map_->candidates()) {
+    daf_msgs::ObjectCandidate o;
+    o.x(c.position.x());
+    o.y(c.position.y());
+    o.category(static_cast<std::uint16_t>(c.category));
+    o.score(c.score);
+    o.cells(static_cast<std::uint32_t>(c.cells));
+    cand.candidates().push_back(o);
+  }
+  if (!occupancy_out_->publish(occ) || !semantic_out_->publish(sem) || !candidates_out_->publish(cand))
+    report_error("could not publish the maps of frame " + std::to_string(in.seq()));
+}
+
+}  // namespace daf::vision_mapper

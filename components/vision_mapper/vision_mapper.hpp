@@ -1,0 +1,47 @@
+#pragma once
+// The vision_mapper process: every RgbdFrame (its depth, and its camera pose
+// in the world) is segmented, back-projected and fused into the episode's
+// top-down maps, which are published after each frame.
+//
+//   in  rgbd        RgbdFrame         latched (the simulator's last view)
+//   out occupancy   OccupancyGrid     latched, seq = the frame's step
+//   out semantic    SemanticGrid      latched
+//   out candidates  ObjectCandidates  latched
+//
+// Segmentation: "model" (models/seg, the trained segmenter) or "oracle" (the
+// frame's own category labels, for ablations). A frame of a new episode
+// resets the maps, centred where the camera stands. A frame that fails
+// validation (sizes that disagree with the buffers, NaN or negative depth, a
+// non-unit quaternion) never reaches the maps: it is dropped and reported.
+#include <memory>
+#include <optional>
+
+#include "daf/runtime/component.hpp"
+#include "daf/runtime/messages.hpp"
+#include "daf/vision/segmenter.hpp"
+#include "daf/vision/top_down_map.hpp"
+
+namespace daf::vision_mapper {
+
+class VisionMapper : public runtime::Component {
+ public:
+  VisionMapper(int argc, char** argv);
+
+ private:
+  void on_start() override;
+  void on_stop() override;
+  void handle(const daf_msgs::RgbdFrame& frame);
+  void publish(const daf_msgs::MessageHeader& header);
+
+  bool oracle_ = false;
+  std::unique_ptr<vision::Segmenter> segmenter_;
+  vision::MapConfig map_config_;
+  std::unique_ptr<vision::TopDownMap> map_;
+  std::optional<std::uint64_t> episode_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::OccupancyGrid>> occupancy_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::SemanticGrid>> semantic_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::ObjectCandidates>> candidates_out_;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::RgbdFrame>> rgbd_in_;
+};
+
+}  // namespace daf::vision_mapper

@@ -1,0 +1,165 @@
+// Back-projection and the fused top-down maps against independent truth:
+// points worked out by hand and the simulator's own projection; after an
+// exploration run of a real room, the occupancy grid against the room's true
+// obstacles (IoU), and object candidates against where the objects lie.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "daf/sim/agent_body.hpp"
+#include "daf/sim/episode.hpp"
+#include "daf/sim/rgbd_renderer.hpp"
+#include "daf/vision/top_down_map.hpp"
+
+namespace daf::vision {
+namespace {
+
+CameraPose to_pose(const sim::CameraPose& p) { return {p.position, p.quaternion()}; }
+Intrinsics to_k(const sim::CameraModel& c) { return {c.fx(), c.fy(), c.cx(), c.cy()}; }
+
+TEST(BackProjection, PointsByHand) {
+  const int n = 101;
+  std::vector<float> depth(n * n, 0.0f);
+  depth[50 * n + 50] = 2.0f;  // the centre pixel: on the optical axis
+  depth[0] = 2.0f;            // the top-left corner
+  const Intrinsics k{50.5, 50.5, 50.5, 50.5};
+  const CameraPose pose{{1, 2, 1.2}, Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()))};  // facing +y
+  const auto pts = back_project({n, n, depth.data()}, k, pose);
+  ASSERT_EQ(pts.size(), 2u);  // no return elsewhere
+  EXPECT_EQ(pts[0].pixel, 0);
+  // Corner: body (1, 50/50.5, 50/50.5); forward is +y, left is -x, up is +z.
+  const double s = 50.0 / 50.5;
+  EXPECT_NEAR(pts[0].p.x(), 1 - 2 * s, 1e-5);
+  EXPECT_NEAR(pts[0].p.y(), 2 + 2, 1e-5);
+  EXPECT_NEAR(pts[0].p.z(), 1.2 + 2 * s, 1e-5);
+  EXPECT_NEAR(pts[1].p.x(), 1.0, 1e-6);
+  EXPECT_NEAR(pts[1].p.y(), 4.0, 1e-6);
+  EXPECT_NEAR(pts[1].p.z(), 1.2, 1e-6);
+}
+
+TEST(BackProjection, InvertsTheSimulatorsProjection) {
+  sim::CameraModel cam;
+  cam.width = 300;
+  cam.height = 200;
+  const auto sp = sim::camera_pose(cam, {3, 1, -2.2});
+  std::mt19937 rng(4);
+  std::vector<float> depth(300 * 200, 0.0f);
+  for (auto& d : depth) d = std::uniform_real_distribution<float>(0.3f, 8.0f)(rng);
+  const auto pts = back_project({300, 200, depth.data()}, to_k(cam), to_pose(sp), 7);
+  ASSERT_EQ(pts.size(), static_cast<std::size_t>(((300 + 6) / 7) * ((200 + 6) / 7)));
+  for (const auto& p : pts) {
+    const auto pr = sim::project(cam, sp, p.p.cast<double>());
+    EXPECT_NEAR(pr.u, p.pixel % 300 + 0.5, 2e-3);
+    EXPECT_NEAR(pr.v, p.pixel / 300 + 0.5, 2e-3);
+    EXPECT_NEAR(pr.depth, depth[static_cast<std::size_t>(p.pixel)], 1e-4);
+  }
+}
+
+// Views from a 1 m lattice of free places, 12 headings each: an exploration.
+struct Exploration {
+  sim::Scene scene;
+  std::vector<sim::RenderObject> objects;
+  std::vector<sim::RgbdImage> views;
+  std::vector<sim::CameraPose> poses;
+  sim::CameraModel camera;
+  Exploration() {
+    const auto world = sim::EpisodeWorld::load(DAF_SIM_CONFIG_DIR, {"kitchen"});
+    scene = sim::make_scene(world.family("kitchen"), 29);
+    objects = sim::trial_objects(sim::sample_trial(scene, world.catalog, 12), world.catalog);
+    const sim::RgbdRenderer r(scene, objects, sim::scene_look(scene));
+    for (double y = 0.5; y < scene.room.size.y(); y += 1.0)
+      for (double x = 0.5; x < scene.room.size.x(); x += 1.0) {
+        if (!sim::position_free(scene, {x, y}, 0.3)) continue;
+        for (int k = 0; k < 12; ++k) {
+          poses.push_back(sim::camera_pose(camera, {x, y, k * M_PI / 6}));
+          views.push_back(r.render(camera, poses.back()));
+        }
+      }
+  }
+  void integrate(TopDownMap& m, std::size_t i) const {
+    m.integrate({views[i].width, views[i].height, views[i].depth.data()}, to_k(camera), to_pose(poses[i]), views[i].category.data());
+  }
+};
+
+const Exploration& exploration() {
+  static const Exploration e;
+  return e;
+}
+
+TEST(TopDownMap, OccupancyMatchesTheTrueMapAfterExploring) {
+  const auto& e = exploration();
+  ASSERT_GT(e.views.size(), 100u);
+  TopDownMap map({}, {e.scene.room.size.x() / 2, e.scene.room.size.y() / 2});
+  for (std::size_t i = 0; i < e.views.size(); ++i) e.integrate(map, i);
+  // A cell is truly occupied when its square touches a wall's outside or a furniture box.
+  const double half = 0.5 * map.config().resolution;
+  const Eigen::Vector2d room = e.scene.room.size.head<2>();
+  std::size_t inter = 0, uni = 0, known = 0, cells = 0;
+  for (int r = 0; r < map.config().cells; ++r)
+    for (int c = 0; c < map.config().cells; ++c) {
+      const Eigen::Vector2d p = map.centre_of(c, r);
+      if (p.x() < -half || p.y() < -half || p.x() > room.x() + half || p.y() > room.y() + half) continue;  // outside the room
+      ++cells;
+      const auto state = map.occupancy(c, r);
+      if (state == kUnknown) continue;
+      ++known;
+      bool truth = p.x() < half || p.y() < half || p.x() > room.x() - half || p.y() > room.y() - half;
+      for (const auto& f : e.scene.furniture)
+        truth = truth || ((p.array() > (f.min.array() - half)).all() && (p.array() < (f.max.array() + half)).all());
+      const bool pred = state == kOccupied;
+      inter += pred && truth;
+      uni += pred || truth;
+    }
+  const double iou = static_cast<double>(inter) / static_cast<double>(uni);
+  RecordProperty("occupancy_iou", std::to_string(iou));
+  std::printf("occupancy IoU %.3f (%zu / %zu occupied cells) over %zu known of %zu room cells (%zu views)\n", iou, inter, uni, known, cells, e.views.size());
+  EXPECT_GE(iou, 0.8);
+  EXPECT_GT(static_cast<double>(known), 0.8 * static_cast<double>(cells));  // explored
+}
+
+TEST(TopDownMap, OracleCandidatesLieOnTheObjects) {
+  const auto& e = exploration();
+  TopDownMap map({}, {e.scene.room.size.x() / 2, e.scene.room.size.y() / 2});
+  std::vector<std::size_t> seen(e.objects.size(), 0);
+  for (std::size_t i = 0; i < e.views.size(); ++i) {
+    e.integrate(map, i);
+    for (std::size_t o = 0; o < e.objects.size(); ++o) seen[o] += e.views[i].count(e.objects[o].instance);
+  }
+  const auto cands = map.candidates();
+  int found = 0, visible = 0;
+  for (std::size_t o = 0; o < e.objects.size(); ++o) {
+    if (seen[o] < 50) continue;  // hardly seen: no promise
+    ++visible;
+    double best = 1e9;
+    for (const auto& c : cands)
+      if (c.category == e.objects[o].category) best = std::min(best, (c.position - e.objects[o].position).norm());
+    EXPECT_LE(best, 0.2) << "object " << o << " (category " << e.objects[o].category << "), " << seen[o] << " pixels";
+    found += best <= 0.2;
+  }
+  std::printf("%d of %d visible objects have a candidate within 0.2 m; %zu candidates\n", found, visible, cands.size());
+  EXPECT_GE(visible, 2);
+  EXPECT_EQ(found, visible);
+  // With true labels there is no candidate away from every object.
+  for (const auto& c : cands) {
+    double best = 1e9;
+    for (const auto& o : e.objects) best = std::min(best, (c.position - o.position).norm());
+    EXPECT_LE(best, 0.3) << "a candidate of category " << c.category << " at (" << c.position.x() << ", " << c.position.y() << ")";
+  }
+}
+
+TEST(TopDownMap, FusionIsOrderFreeAndResets) {
+  const auto& e = exploration();
+  TopDownMap a({}, {3, 3}), b({}, {3, 3});
+  for (std::size_t i = 0; i < 24; ++i) e.integrate(a, i);
+  for (std::size_t i = 24; i-- > 0;) e.integrate(b, i);
+  EXPECT_EQ(a.occupancy_cells(), b.occupancy_cells());
+  EXPECT_EQ(a.semantic_cells(), b.semantic_cells());
+  EXPECT_EQ(a.views(), 24u);
+  a.reset({3, 3});
+  EXPECT_EQ(a.views(), 0u);
+  for (auto c : a.occupancy_cells()) ASSERT_EQ(c, kUnknown);
+}
+
+}  // namespace
+}  // namespace daf::vision
