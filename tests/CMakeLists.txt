@@ -88,3 +88,6 @@ target_link_libraries(bench_features PRIVATE daf_audio benchmark::benchmark daf_
 add_executable(bench_daf bench/bench_daf.cpp)
 target_link_libraries(bench_daf PRIVATE daf_model benchmark::benchmark daf_warnings)
 target_compile_definitions(bench_daf PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
+add_executable(bench_vision bench/bench_vision.cpp)
+target_link_libraries(bench_vision PRIVATE daf_vision daf_sim benchmark::benchmark daf_warnings)
+target_compile_definitions(bench_vision PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
