@@ -10,7 +10,7 @@ VisionMapper::VisionMapper(int argc, char** argv) : Component("vision_mapper", a
 
 void VisionMapper::on_start() {
   allow_config_keys({"segmentation", "model", "threads", "resolution", "cells", "stride", "obstacle_min_height",
-                     "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence"});
+                     "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence", "min_label_confidence"});
   const auto& c = config();
   const auto mode = c.get_or<std::string>("segmentation", "model");
   if (mode != "model" && mode != "oracle") throw runtime::ConfigError(c.where("segmentation") + ": expected model or oracle, got '" + mode + "'");
@@ -32,6 +32,7 @@ void VisionMapper::on_start() {
   map_config_.max_depth = static_cast<float>(c.get_or<double>("max_depth", map_config_.max_depth));
   map_config_.min_obstacle_hits = c.get_or<int>("min_obstacle_hits", map_config_.min_obstacle_hits);
   map_config_.min_object_evidence = static_cast<float>(c.get_or<double>("min_object_evidence", map_config_.min_object_evidence));
+  map_config_.min_label_confidence = static_cast<float>(c.get_or<double>("min_label_confidence", map_config_.min_label_confidence));
   if (!(map_config_.resolution > 0) || map_config_.cells < 1 || map_config_.cells > 4096 || map_config_.stride < 1)
     throw runtime::ConfigError(c.where() + ": resolution > 0, cells 1..4096 and stride >= 1 are needed");
   map_ = std::make_unique<vision::TopDownMap>(map_config_);

@@ -49,7 +49,7 @@ void TopDownMap::integrate(const DepthView& view, const Intrinsics& k, const Cam
     if (!labels) continue;
     const std::uint8_t label = labels[wp.pixel];
     const float w = label_confidence ? label_confidence[wp.pixel] : 1.0f;
-    if (label >= kLabelFirstCategory && label < kLabelFirstCategory + kCategories) {
+    if (label >= kLabelFirstCategory && label < kLabelFirstCategory + kCategories && w >= config_.min_label_confidence) {
       if (z <= obj_hi) object_evidence_[cell * kCategories + (label - kLabelFirstCategory)] += w;
     } else {
       other_evidence_[cell] += w;

@@ -38,6 +38,7 @@ struct MapConfig {
   int min_obstacle_hits = 3;
   float min_object_evidence = 2.0f;  // summed pixel confidence for a cell to hold an object
   float min_object_share = 0.3f;     // of the cell's evidence
+  float min_label_confidence = 0.5f; // object pixels the segmenter is less sure of count as background
 };
 
 struct Candidate {
