@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces every shipped model from the project's own simulated data:
-# the three datasets, then the DAF, the modular predictor, the ablation
+# the four datasets, then the DAF, the modular predictor, the ablation
 # variants and the cross-family models. Each step resumes where an
 # interrupted run stopped, and a finished one is skipped.
 #   tools/train_models.sh [DATA_DIR=data] [MODELS_DIR=models]
@@ -10,7 +10,7 @@ DATA=${1:-data}
 MODELS=${2:-models}
 DAFCTL=${DAFCTL:-build/release/bin/dafctl}
 
-for set in default kitchen_all study_all; do
+for set in large default kitchen_all study_all; do
   "$DAFCTL" dataset --config "config/dataset/$set.yaml" --out "$DATA/$set"
 done
 
@@ -20,8 +20,10 @@ train() {  # NAME DATASET [--set KEY=VALUE ...]
   echo "== $name (on $data)"
   "$DAFCTL" train --config config/train/daf.yaml --data "$DATA/$data" --out "$MODELS/$name" "$@"
 }
-train daf default
-train modular_predictor default --set model.generator=false
+train daf large
+train modular_predictor large --set model.generator=false
+train daf_8k default
+train modular_predictor_8k default --set model.generator=false
 train daf_stft_target default --set model.target=stft
 train daf_generator_512 default --set model.generator_width=512
 train daf_kitchen kitchen_all

@@ -1,4 +1,4 @@
-# The default DAF (models/daf): the compact encoder and the fast generator
+# The DAF (models/daf, on data/large): the compact encoder and the fast generator
 # (docs/daf.md explains each choice and its measurements). Loss weights are
 # the authors' (REFERENCE section 2); learning rate and schedule are ours.
 model:
