@@ -22,7 +22,11 @@ void SoundPerception::on_start() {
   pose_wait_s_ = config().get_or<double>("pose_wait", 2.0);
   try {
     model_ = std::make_unique<model::DafModel>(model::DafModel::load(dir));
-    renderer_ = std::make_unique<model::LossMapRenderer>(*model_);
+    // The modular predictor has no generator: it answers with an inference
+    // and no loss map (the baseline plans without one).
+    if (model_->generator) renderer_ = std::make_unique<model::LossMapRenderer>(*model_);
+    if (!model_->generator && method_ != "daf")
+      throw runtime::ConfigError(dir + ": gradient inversion needs a model with a generator");
   } catch (const model::ModelError& e) {
     throw runtime::ConfigError(e.what());  // no model: the process cannot serve
   }
@@ -94,7 +98,6 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
     inf.mu.assign(r.z.begin(), r.z.end());
     inf.logvar.assign(r.z.size(), -std::numeric_limits<float>::infinity());  // a point estimate: no spread
   }
-  const auto map = renderer_->render(inf, input.psd, *pose);
 
   daf_msgs::MessageHeader header;
   header.stamp_ns(runtime::monotonic_ns());
@@ -119,6 +122,13 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
   for (float lv : inf.logvar) stdev.push_back(std::exp(0.5f * lv));
   out.latent_std(stdev);
 
+  if (!inference_out_->publish(out)) report_error("could not publish the inference");
+  if (!renderer_) {
+    spdlog::info("{}: audio seq {} -> ({:.2f}, {:.2f}) in {:.1f} ms (no generator: no loss map)", name(), msg.header().seq(), world.x(),
+                 world.y(), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
+    return;
+  }
+  const auto map = renderer_->render(inf, input.psd, *pose);
   daf_msgs::LossMap lm;
   lm.header(header);
   const auto origin = map.origin_world();
@@ -136,7 +146,7 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
     mm.value(m.value);
     lm.minima().push_back(mm);
   }
-  if (!inference_out_->publish(out) || !loss_map_out_->publish(lm)) report_error("could not publish the inference");
+  if (!loss_map_out_->publish(lm)) report_error("could not publish the loss map");
   spdlog::info("{}: audio seq {} -> ({:.2f}, {:.2f}) in {:.1f} ms", name(), msg.header().seq(), world.x(), world.y(),
                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
 }

@@ -23,3 +23,4 @@ start_timeout: 60           # s for the first action of an episode (components l
 wait_for_agent: 30          # s to wait for an agent before the first episode
 labels: true                # publish the category and instance label images
 records: ""                 # append one JSON line per episode to this file ("" = none)
+publish_truth: false        # publish the true target on "truth" (only for the oracle bound)

@@ -11,7 +11,7 @@ SimBridge::SimBridge(int argc, char** argv) : Component("sim_bridge", argc, argv
 void SimBridge::on_start() {
   allow_config_keys({"episodes", "seed", "split", "families", "camera", "body", "max_steps", "max_found_claims",
                      "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent",
-                     "records", "labels", "sim_config_dir"});
+                     "records", "labels", "publish_truth", "sim_config_dir"});
   const auto& c = config();
   episode_config_ = sim::episode_config_from(c);
   episodes_ = c.get_or<std::size_t>("episodes", 1);
@@ -20,6 +20,7 @@ void SimBridge::on_start() {
   start_timeout_s_ = c.get_or<double>("start_timeout", start_timeout_s_);
   wait_for_agent_s_ = c.get_or<double>("wait_for_agent", wait_for_agent_s_);
   publish_labels_ = c.get_or<bool>("labels", true);
+  publish_truth_ = c.get_or<bool>("publish_truth", false);
   records_path_ = c.get_or<std::string>("records", "");
   world_ = std::make_unique<sim::EpisodeWorld>(
       sim::EpisodeWorld::load(c.get_or<std::string>("sim_config_dir", DAF_SIM_CONFIG_DIR), episode_config_.families));
@@ -33,6 +34,7 @@ void SimBridge::on_start() {
   audio_out_ = output<daf_msgs::BinauralAudio>("audio", "latched");
   rgbd_out_ = output<daf_msgs::RgbdFrame>("rgbd", "latched");
   status_out_ = output<daf_msgs::EpisodeStatus>("episode_status", "command");
+  if (publish_truth_) truth_out_ = output<daf_msgs::SoundInference>("truth", "latched");
   action_in_ = input<daf_msgs::AgentAction>("action", "command");
   action_in_->on_invalid([this](const std::string& why) {
     ++invalid_actions_;
@@ -93,6 +95,21 @@ void SimBridge::play(std::size_t index) {
   audio.channels(2);
   audio.samples(ep.sound().interleaved);
   if (!audio_out_->publish(audio)) report_error("could not publish the episode's sound");
+  if (truth_out_) {
+    daf_msgs::SoundInference t;
+    t.header(header(ep, 0, "world"));
+    t.method("truth");
+    t.category_prob().fill(0.0f);
+    t.category_prob()[static_cast<std::size_t>(ep.target().category)] = 1.0f;
+    t.material_prob().fill(0.0f);
+    t.material_prob()[static_cast<std::size_t>(std::max(0, sim::material_index(ep.trial().target.material)))] = 1.0f;
+    const auto ego = ep.trial().egocentric();
+    t.ego_x(ego.x());
+    t.ego_y(ego.y());
+    t.global_x(ep.target().position.x());
+    t.global_y(ep.target().position.y());
+    if (!truth_out_->publish(t)) report_error("could not publish the truth");
+  }
   while (!ep.done() && !shutdown_requested()) {
     const auto action = wait_for_action(ep, ep.step() == 0 ? start_timeout_s_ : step_timeout_s_);
     if (!action) {

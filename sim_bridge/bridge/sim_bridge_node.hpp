@@ -7,6 +7,7 @@
 //   out audio          BinauralAudio   latched, once per episode (heard at the step-0 pose)
 //   out rgbd           RgbdFrame       latched, after every action (seq = step)
 //   out episode_status EpisodeStatus   command, when an episode ends, with its metrics
+//   out truth          SoundInference  latched, the true target (publish_truth: for oracle bounds only)
 //   in  action         AgentAction     command: must name the episode and the current step
 //
 // Actions for another episode or step, duplicates and unknown actions are
@@ -48,7 +49,7 @@ class SimBridge : public runtime::Component {
   std::size_t episodes_ = 1;
   std::uint64_t seed_ = 1;
   double step_timeout_s_ = 10, start_timeout_s_ = 60, wait_for_agent_s_ = 30;
-  bool publish_labels_ = true;
+  bool publish_labels_ = true, publish_truth_ = false;
   std::string records_path_;
   std::ofstream records_;
 
@@ -57,6 +58,7 @@ class SimBridge : public runtime::Component {
   std::unique_ptr<runtime::Publisher<daf_msgs::BinauralAudio>> audio_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::RgbdFrame>> rgbd_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::EpisodeStatus>> status_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::SoundInference>> truth_out_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> action_in_;
   std::atomic<int> invalid_actions_{0};
   std::vector<sim::EpisodeScore> scores_;

@@ -1,0 +1,182 @@
+#include "agent_node.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace daf::agent_node {
+
+AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
+
+void AgentNode::on_start() {
+  allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
+                     "map_timeout", "sound_timeout", "seed", "radius"});
+  const auto& c = config();
+  position_source_ = c.get_or<std::string>("position_source", position_source_);
+  category_source_ = c.get_or<std::string>("category_source", category_source_);
+  for (const auto& [key, v] : {std::pair{"position_source", position_source_}, std::pair{"category_source", category_source_}})
+    if (v != "daf" && v != "modular" && v != "truth" && v != "none")
+      throw runtime::ConfigError(c.where(key) + ": expected daf, modular, truth or none, got '" + v + "'");
+  policy_config_.use_loss_map = c.get_or<bool>("use_loss_map", true);
+  policy_config_.random = c.get_or<bool>("random", false);
+  policy_config_.planner = c.get_or<std::string>("planner", "astar");
+  policy_config_.ompl_time_limit_s = c.get_or<double>("ompl_time_limit", 0.05);
+  policy_config_.top_k = c.get_or<int>("top_k", 3);
+  policy_config_.seed = c.get_or<std::uint64_t>("seed", 1);
+  policy_config_.cost.radius = c.get_or<double>("radius", 0.2);
+  map_timeout_s_ = c.get_or<double>("map_timeout", map_timeout_s_);
+  sound_timeout_s_ = c.get_or<double>("sound_timeout", sound_timeout_s_);
+  try {
+    policy_ = std::make_unique<agent::SearchPolicy>(policy_config_);
+  } catch (const std::invalid_argument& e) {
+    throw runtime::ConfigError(c.where("planner") + ": " + e.what());
+  }
+  action_out_ = output<daf_msgs::AgentAction>("action", "command");
+  auto keep = [this](auto& slot) {
+    return [this, &slot](const auto& m) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        slot = m;
+      }
+      changed_.notify_all();
+    };
+  };
+  start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
+  start_in_->on_message(keep(start_));
+  pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
+  pose_in_->on_message(keep(pose_));
+  occupancy_in_ = input<daf_msgs::OccupancyGrid>("occupancy", "latched");
+  occupancy_in_->on_message(keep(occupancy_));
+  candidates_in_ = input<daf_msgs::ObjectCandidates>("candidates", "latched");
+  candidates_in_->on_message(keep(candidates_));
+  loss_in_ = input<daf_msgs::LossMap>("loss_map", "latched");
+  loss_in_->on_message(keep(loss_map_));
+  auto sound = [this](const std::string& source) {
+    return [this, source](const daf_msgs::SoundInference& m) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        inference_[source] = m;
+      }
+      changed_.notify_all();
+    };
+  };
+  daf_in_ = input<daf_msgs::SoundInference>("inference", "latched");
+  daf_in_->on_message(sound("daf"));
+  modular_in_ = input<daf_msgs::SoundInference>("modular_inference", "latched");
+  modular_in_->on_message(sound("modular"));
+  truth_in_ = input<daf_msgs::SoundInference>("truth", "latched");
+  truth_in_->on_message(sound("truth"));
+  worker_ = std::thread([this] { decide_loop(); });
+  spdlog::info("{}: position from {}, categories from {}, loss map {}, planner {}{}", name(), position_source_, category_source_,
+               policy_config_.use_loss_map ? "on" : "off", policy_config_.planner, policy_config_.random ? ", random" : "");
+}
+
+void AgentNode::on_stop() {
+  changed_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+bool AgentNode::wait(std::unique_lock<std::mutex>& lock, double timeout_s, const std::function<bool()>& ready) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!ready()) {
+    if (shutdown_requested() || std::chrono::steady_clock::now() >= deadline) return false;
+    changed_.wait_for(lock, std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
+bool AgentNode::sound_ready(std::uint64_t episode) const {
+  for (const auto& src : {position_source_, category_source_}) {
+    if (src == "none" || policy_config_.random) continue;
+    const auto it = inference_.find(src);
+    if (it == inference_.end() || it->second.header().episode_id() != episode) return false;
+  }
+  return true;
+}
+
+agent::SoundBelief AgentNode::belief(std::uint64_t episode) const {
+  agent::SoundBelief b;
+  if (policy_config_.random) return b;
+  const auto fresh = [&](const std::string& src) -> const daf_msgs::SoundInference* {
+    const auto it = inference_.find(src);
+    return it != inference_.end() && it->second.header().episode_id() == episode ? &it->second : nullptr;
+  };
+  if (const auto* m = position_source_ != "none" ? fresh(position_source_) : nullptr) b.position = Eigen::Vector2d(m->global_x(), m->global_y());
+  if (const auto* m = category_source_ != "none" ? fresh(category_source_) : nullptr)
+    std::copy(m->category_prob().begin(), m->category_prob().end(), b.category_prob.begin());
+  return b;
+}
+
+void AgentNode::decide_loop() {
+  std::uint64_t episode = 0;
+  std::int64_t answered = -1;
+  while (!shutdown_requested()) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    // The next step to answer: a pose newer than the last answered one.
+    if (!wait(lock, 0.5, [&] {
+          return pose_ && (pose_->header().episode_id() != episode || static_cast<std::int64_t>(pose_->header().seq()) > answered);
+        }))
+      continue;
+    const auto pose = *pose_;
+    const auto id = pose.header().episode_id();
+    const auto step = pose.header().seq();
+    if (id != episode) {
+      episode = id;
+      answered = -1;
+      const int claims = start_ && start_->header().episode_id() == id ? start_->max_found_claims() : 2;
+      policy_->reset(claims);
+    }
+    // This step's maps, and at the first step the sound.
+    const bool maps = wait(lock, map_timeout_s_, [&] {
+      return occupancy_ && candidates_ && occupancy_->header().episode_id() == id && occupancy_->header().seq() >= step &&
+             candidates_->header().episode_id() == id && candidates_->header().seq() >= step;
+    });
+    if (!maps) report_error("episode " + std::to_string(id) + " step " + std::to_string(step) + ": no maps of this view within " +
+                            std::to_string(map_timeout_s_) + " s; acting on older ones");
+    if (step == 0 && !wait(lock, sound_timeout_s_, [&] { return sound_ready(id); }))
+      report_error("episode " + std::to_string(id) + ": no sound inference within " + std::to_string(sound_timeout_s_) +
+                   " s; searching without it");
+    agent::Grid grid;
+    if (occupancy_ && occupancy_->header().episode_id() == id) {
+      const auto& o = *occupancy_;
+      grid.width = static_cast<int>(o.info().width());
+      grid.height = static_cast<int>(o.info().height());
+      grid.resolution = o.info().resolution();
+      grid.origin = {o.info().origin_x(), o.info().origin_y()};
+      grid.cells = o.cells();
+    } else {  // no map yet: an unknown 20 m square around the agent
+      grid.width = grid.height = 200;
+      grid.origin = {pose.x() - 10, pose.y() - 10};
+      grid.cells.assign(200 * 200, agent::kUnknown);
+    }
+    std::vector<agent::CandidateObs> cands;
+    if (candidates_ && candidates_->header().episode_id() == id)
+      for (const auto& c : candidates_->candidates()) cands.push_back({{c.x(), c.y()}, c.category(), c.score(), static_cast<int>(c.cells())});
+    const auto sound = belief(id);
+    std::optional<agent::LossField> loss;
+    if (loss_map_ && loss_map_->header().episode_id() == id) {
+      const auto& m = *loss_map_;
+      loss.emplace();
+      loss->resolution = m.info().resolution();
+      loss->yaw = m.info().origin_yaw();
+      loss->origin = {m.info().origin_x(), m.info().origin_y()};
+      loss->width = static_cast<int>(m.info().width());
+      loss->height = static_cast<int>(m.info().height());
+      loss->values = m.values();
+      loss->prepare();
+    }
+    lock.unlock();
+    const auto d = policy_->decide({pose.x(), pose.y(), pose.yaw()}, grid, cands, sound, loss ? &*loss : nullptr);
+    daf_msgs::AgentAction a;
+    a.header().stamp_ns(runtime::monotonic_ns());
+    a.header().frame_id("agent");
+    a.header().episode_id(id);
+    a.header().seq(step);
+    a.step(step);
+    a.action(static_cast<daf_msgs::ActionType>(static_cast<int>(d.move)));
+    if (!action_out_->publish(a)) report_error("could not publish the action for step " + std::to_string(step));
+    answered = step;
+    spdlog::debug("{}: episode {} step {}: {} ({})", name(), id, step, static_cast<int>(d.move), d.reason);
+  }
+}
+
+}  // namespace daf::agent_node

@@ -1,0 +1,114 @@
+#pragma once
+// The uncertainty-aware search of the paper (section III-C), one decision per
+// simulator step:
+//   1. found: a candidate of a target category (the sound's top-k) within
+//      found_distance and found_angle of the heading (REFERENCE section 1);
+//   2. go to a target-category candidate, the best first: ranked by the DAF
+//      loss map's value at its place when the loss map is used (the
+//      percentile of the cell among the map's cells: lower is likelier), else
+//      by the category's probability and distance;
+//   3. with no candidate, go to the sound's predicted position, and look
+//      around there (a full turn) on arrival;
+//   4. then explore: the frontier (known free cells next to unknown ones) not
+//      yet visited, the lowest loss-map percentile first when the loss map
+//      is used, else the nearest (random: any).
+// Paths are planned on the occupancy grid with the chosen planner and
+// replanned when the goal changes, the path is blocked by new cells, or
+// every few steps; a move that did not happen marks an obstacle ahead.
+#include <Eigen/Core>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "daf/agent/cost_grid.hpp"
+#include "daf/agent/path_follower.hpp"
+#include "daf/agent/path_planner.hpp"
+
+namespace daf::agent {
+
+struct SoundBelief {
+  std::array<float, 30> category_prob{};  // empty (all 0): no category information
+  std::optional<Eigen::Vector2d> position;  // world
+};
+
+// A loss map over a grid rotated by `yaw` (LossMap.info).
+struct LossField {
+  double resolution = 0.1, yaw = 0;
+  Eigen::Vector2d origin{0, 0};
+  int width = 0, height = 0;
+  std::vector<float> values;
+  // Percentile of the cell at `p` among all cells (0: the lowest loss), 0.5 outside.
+  double percentile_at(const Eigen::Vector2d& p) const;
+  void prepare();  // sorts a copy of the values for percentile_at
+
+ private:
+  std::vector<float> sorted_;
+};
+
+struct CandidateObs {
+  Eigen::Vector2d position{0, 0};
+  int category = 0;
+  float score = 0;
+  int cells = 0;
+};
+
+struct PolicyConfig {
+  bool use_loss_map = true;
+  bool random = false;            // no sound: explore at random, any object is a target
+  int top_k = 3;
+  double found_distance = 1.5;    // m
+  double found_angle = 20.0 * M_PI / 180;
+  double approach = 1.0;          // m from a candidate before facing it
+  double arrive = 0.6;            // m from the predicted position
+  int look_around_turns = 11;
+  double visited_radius = 1.0;    // m around the path that counts as visited
+  int replan_every = 5;
+  std::string planner = "astar";
+  double ompl_time_limit_s = 0.05;
+  CostOptions cost;
+  FollowOptions follow;
+  std::uint64_t seed = 1;
+};
+
+struct Decision {
+  Move move = Move::Left;
+  std::string reason;   // what the agent is doing, for logs and health
+  std::optional<Path> path;
+  std::optional<Eigen::Vector2d> goal;
+};
+
+class SearchPolicy {
+ public:
+  explicit SearchPolicy(const PolicyConfig& config);
+  // A new episode: forgets everything; `claims` found claims are allowed.
+  void reset(int claims = 2);
+  Decision decide(const AgentState& agent, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
+                  const SoundBelief& sound, const LossField* loss);
+  const PolicyConfig& config() const { return config_; }
+
+ private:
+  std::vector<int> targets(const SoundBelief& sound) const;
+  std::optional<Decision> go_to(const CostGrid& grid, const AgentState& agent, const Eigen::Vector2d& goal, double tolerance,
+                                const std::string& why);
+  void remember(const AgentState& agent, const Grid& occupancy);
+  bool visited(const Eigen::Vector2d& p) const;
+  bool blocked(const Eigen::Vector2d& p) const;
+
+  PolicyConfig config_;
+  std::unique_ptr<PathPlanner> planner_;
+  std::mt19937_64 rng_;
+  int claims_left_ = 2, steps_ = 0, look_around_left_ = -1, since_plan_ = 0;
+  bool reached_prediction_ = false;
+  std::optional<AgentState> last_pose_;
+  std::optional<Move> last_move_;
+  std::vector<Eigen::Vector2d> trail_, bumps_, rejected_, unreachable_;
+  std::optional<Path> path_;
+  std::optional<Eigen::Vector2d> path_goal_;
+  std::optional<Eigen::Vector2d> explore_goal_;
+};
+
+}  // namespace daf::agent

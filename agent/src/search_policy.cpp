@@ -1,0 +1,206 @@
+#include "daf/agent/search_policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace daf::agent {
+
+double LossField::percentile_at(const Eigen::Vector2d& p) const {
+  if (sorted_.empty()) return 0.5;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d d = p - origin;
+  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();  // into the grid's frame
+  const int col = static_cast<int>(std::floor(lx / resolution)), row = static_cast<int>(std::floor(ly / resolution));
+  if (col < 0 || row < 0 || col >= width || row >= height) return 0.5;
+  const float v = values[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col)];
+  return static_cast<double>(std::lower_bound(sorted_.begin(), sorted_.end(), v) - sorted_.begin()) / static_cast<double>(sorted_.size());
+}
+
+void LossField::prepare() {
+  sorted_ = values;
+  std::sort(sorted_.begin(), sorted_.end());
+}
+
+SearchPolicy::SearchPolicy(const PolicyConfig& c) : config_(c), planner_(make_planner(c.planner, c.ompl_time_limit_s)), rng_(c.seed) {}
+
+void SearchPolicy::reset(int claims) {
+  claims_left_ = claims;
+  steps_ = 0;
+  look_around_left_ = -1;
+  since_plan_ = 0;
+  reached_prediction_ = false;
+  last_pose_.reset();
+  last_move_.reset();
+  trail_.clear();
+  bumps_.clear();
+  rejected_.clear();
+  unreachable_.clear();
+  path_.reset();
+  path_goal_.reset();
+  explore_goal_.reset();
+}
+
+std::vector<int> SearchPolicy::targets(const SoundBelief& sound) const {
+  std::vector<int> order(30);
+  std::iota(order.begin(), order.end(), 0);
+  const bool informed = std::any_of(sound.category_prob.begin(), sound.category_prob.end(), [](float p) { return p > 0; });
+  if (config_.random || !informed) return order;  // any object is a target
+  std::partial_sort(order.begin(), order.begin() + config_.top_k, order.end(),
+                    [&](int a, int b) { return sound.category_prob[static_cast<std::size_t>(a)] > sound.category_prob[static_cast<std::size_t>(b)]; });
+  order.resize(static_cast<std::size_t>(config_.top_k));
+  return order;
+}
+
+bool SearchPolicy::visited(const Eigen::Vector2d& p) const {
+  return std::any_of(trail_.begin(), trail_.end(), [&](const Eigen::Vector2d& q) { return (p - q).norm() < config_.visited_radius; });
+}
+
+bool SearchPolicy::blocked(const Eigen::Vector2d& p) const {
+  const auto near = [&](const std::vector<Eigen::Vector2d>& v, double r) {
+    return std::any_of(v.begin(), v.end(), [&](const Eigen::Vector2d& q) { return (p - q).norm() < r; });
+  };
+  return near(rejected_, 1.0) || near(unreachable_, 0.3);
+}
+
+void SearchPolicy::remember(const AgentState& a, const Grid& occ) {
+  (void)occ;
+  // A forward move that left the pose where it was hit something the map lacks.
+  if (last_pose_ && last_move_ == Move::Forward && (a.position() - last_pose_->position()).norm() < 0.05) {
+    bumps_.push_back(a.position() + 0.3 * Eigen::Vector2d(std::cos(a.yaw), std::sin(a.yaw)));
+    path_.reset();
+  }
+  if (last_move_ == Move::Found) {  // still running after a claim: it failed here
+    rejected_.push_back(a.position() + 1.0 * Eigen::Vector2d(std::cos(a.yaw), std::sin(a.yaw)));
+    path_.reset();
+  }
+  trail_.push_back(a.position());
+  last_pose_ = a;
+}
+
+std::optional<Decision> SearchPolicy::go_to(const CostGrid& grid, const AgentState& a, const Eigen::Vector2d& goal, double tolerance,
+                                            const std::string& why) {
+  if ((a.position() - goal).norm() <= tolerance) return std::nullopt;  // arrived
+  const bool same_goal = path_goal_ && (*path_goal_ - goal).norm() < 0.2;
+  bool valid = path_ && same_goal && since_plan_ < config_.replan_every;
+  if (valid)
+    for (const auto& p : path_->points)
+      if (!grid.traversable(p) && (p - a.position()).norm() > 0.3) {
+        valid = false;
+        break;
+      }
+  if (!valid) {
+    path_ = planner_->plan(grid, a.position(), goal, tolerance);
+    path_goal_ = goal;
+    since_plan_ = 0;
+    if (!path_) {
+      unreachable_.push_back(goal);
+      return Decision{Move::Left, why + ": unreachable", std::nullopt, goal};
+    }
+  }
+  ++since_plan_;
+  // Drop the points already behind: the path starts where the agent is.
+  while (path_->points.size() > 2 && (path_->points[1] - a.position()).norm() < 0.3) path_->points.erase(path_->points.begin());
+  return Decision{follow(*path_, a, config_.follow), why, path_, goal};
+}
+
+Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
+                              const SoundBelief& sound, const LossField* loss) {
+  ++steps_;
+  remember(a, occupancy);
+  auto decision = [&]() -> Decision {
+    CostGrid grid(occupancy, config_.cost);
+    for (const auto& b : bumps_) grid.add_obstacle(b, 0.12);
+    const auto wanted = targets(sound);
+    const auto is_target = [&](int c) { return std::find(wanted.begin(), wanted.end(), c) != wanted.end(); };
+    const bool loss_on = config_.use_loss_map && loss && !config_.random;
+    // 1. Found.
+    for (const auto& c : candidates) {
+      if (!is_target(c.category) || blocked(c.position)) continue;
+      if ((c.position - a.position()).norm() <= config_.found_distance && std::abs(bearing_to(a, c.position)) <= config_.found_angle &&
+          claims_left_ > 0) {
+        --claims_left_;
+        return {Move::Found, "found: a candidate of a target category in front", std::nullopt, c.position};
+      }
+    }
+    // 2. The best target-category candidate.
+    std::vector<const CandidateObs*> ranked;
+    for (const auto& c : candidates)
+      if (is_target(c.category) && !blocked(c.position)) ranked.push_back(&c);
+    const auto rank = [&](const CandidateObs* c) {
+      const double dist = (c->position - a.position()).norm();
+      if (loss_on) return loss->percentile_at(c->position) + 0.02 * dist;
+      const double p = sound.category_prob[static_cast<std::size_t>(c->category)];
+      return -p + 0.02 * dist;
+    };
+    std::sort(ranked.begin(), ranked.end(), [&](const CandidateObs* x, const CandidateObs* y) { return rank(x) < rank(y); });
+    for (const auto* c : ranked) {
+      const double d = (c->position - a.position()).norm();
+      if (d <= config_.approach + 0.05) {
+        if (auto turn = face(a, c->position, config_.found_angle)) return {*turn, "facing a candidate", std::nullopt, c->position};
+        continue;  // facing and near but not claimable: found rule refused it (claims spent)
+      }
+      if (auto d2 = go_to(grid, a, c->position, config_.approach, "to a target-category candidate")) {
+        if (d2->path) return *d2;
+      }
+    }
+    // 3. The predicted position, then a look around there.
+    if (sound.position && !reached_prediction_ && !config_.random && !blocked(*sound.position)) {
+      if ((a.position() - *sound.position).norm() <= config_.arrive) {
+        reached_prediction_ = true;
+        look_around_left_ = config_.look_around_turns;
+      } else if (auto d = go_to(grid, a, *sound.position, config_.arrive, "to the predicted position")) {
+        if (d->path) return *d;
+        reached_prediction_ = true;  // unreachable: give it up
+      } else {
+        reached_prediction_ = true;
+        look_around_left_ = config_.look_around_turns;
+      }
+    }
+    if (look_around_left_ > 0) {
+      --look_around_left_;
+      return {Move::Left, "looking around at the predicted position", std::nullopt, sound.position};
+    }
+    // 4. Explore the frontier.
+    if (explore_goal_ && ((a.position() - *explore_goal_).norm() < 0.6 || blocked(*explore_goal_))) explore_goal_.reset();
+    if (!explore_goal_) {
+      const auto& g = grid.grid();
+      std::vector<Eigen::Vector2d> frontier;
+      for (int r = 1; r + 1 < g.height; r += 2)
+        for (int c = 1; c + 1 < g.width; c += 2) {
+          if (g.cells[g.index(c, r)] != kFree || !grid.traversable(c, r)) continue;
+          bool edge = false;
+          for (int k = 0; k < 4 && !edge; ++k) {
+            const int nc = c + (k == 0) - (k == 1), nr = r + (k == 2) - (k == 3);
+            edge = g.cells[g.index(nc, nr)] == kUnknown;
+          }
+          const auto p = g.centre_of({c, r});
+          if (edge && !visited(p) && !blocked(p) && (p - a.position()).norm() > 1.0) frontier.push_back(p);
+        }
+      if (!frontier.empty()) {
+        if (config_.random) {
+          explore_goal_ = frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng_)];
+        } else {
+          const auto score = [&](const Eigen::Vector2d& p) {
+            const double dist = (p - a.position()).norm();
+            return loss_on ? loss->percentile_at(p) + 0.05 * dist : dist;
+          };
+          explore_goal_ = *std::min_element(frontier.begin(), frontier.end(),
+                                            [&](const Eigen::Vector2d& x, const Eigen::Vector2d& y) { return score(x) < score(y); });
+        }
+      }
+    }
+    if (explore_goal_) {
+      if (auto d = go_to(grid, a, *explore_goal_, 0.3, "exploring the frontier")) {
+        if (!d->path) explore_goal_.reset();
+        return *d;
+      }
+      explore_goal_.reset();
+    }
+    return {Move::Left, "nothing to do: turning to look", std::nullopt, std::nullopt};
+  }();
+  last_move_ = decision.move;
+  return decision;
+}
+
+}  // namespace daf::agent
