@@ -17,6 +17,13 @@ double LossField::percentile_at(const Eigen::Vector2d& p) const {
   return static_cast<double>(std::lower_bound(sorted_.begin(), sorted_.end(), v) - sorted_.begin()) / static_cast<double>(sorted_.size());
 }
 
+bool LossField::contains(const Eigen::Vector2d& p) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d d = p - origin;
+  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();
+  return lx >= 0 && ly >= 0 && lx < width * resolution && ly < height * resolution;
+}
+
 void LossField::prepare() {
   sorted_ = values;
   std::sort(sorted_.begin(), sorted_.end());

@@ -231,6 +231,14 @@ LaunchSpec load_launch_file(const std::string& file, const std::vector<std::stri
   return spec;
 }
 
+std::string executable_dir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) return ".";
+  const std::string path(buf, static_cast<std::size_t>(n));
+  return path.substr(0, path.find_last_of('/'));
+}
+
 std::vector<std::string> command_line(const ComponentSpec& c) {
   std::vector<std::string> argv{c.executable, "--name", c.name};
   if (!c.config_file.empty()) argv.insert(argv.end(), {"--config", c.config_file});

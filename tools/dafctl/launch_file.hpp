@@ -43,6 +43,9 @@ inline constexpr int kMaxDomainId = 232;
 // `search_dirs`, then PATH. Throws daf::runtime::ConfigError naming file and key.
 LaunchSpec load_launch_file(const std::string& file, const std::vector<std::string>& search_dirs);
 
+// The directory of the running executable (where dafctl's sibling processes are built).
+std::string executable_dir();
+
 // argv of a component: exe --name N [--config F] [--set k=v]... [--remap r=t]... args...
 std::vector<std::string> command_line(const ComponentSpec& component);
 

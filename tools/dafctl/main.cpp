@@ -12,6 +12,7 @@
 #include "audio_commands.hpp"
 #include "model_commands.hpp"
 #include "vision_commands.hpp"
+#include "nav_commands.hpp"
 #include "sim_commands.hpp"
 #include "topic_tools.hpp"
 
@@ -20,14 +21,6 @@ namespace {
 using namespace daf;
 
 // Directory of this executable: component binaries are built beside it.
-std::string own_directory() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) return ".";
-  std::string path(buf, static_cast<std::size_t>(n));
-  return path.substr(0, path.find_last_of('/'));
-}
-
 struct Globals {
   std::string domain, prefix, transport;
   // Command-line values win over the environment, as for every component.
@@ -51,7 +44,7 @@ void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
       "required component fails for good. --domain/--prefix/--transport override the file.");
   cmd->callback([&g, &action] {
     action = [&g] {
-      auto spec = launch::load_launch_file(file, {own_directory()});
+      auto spec = launch::load_launch_file(file, {launch::executable_dir()});
       if (!g.domain.empty()) spec.domain_id = g.node_options().domain_id;
       if (!g.prefix.empty()) spec.topic_prefix = g.prefix;
       if (!g.transport.empty()) spec.transport = g.transport;
@@ -118,6 +111,7 @@ int main(int argc, char** argv) {
   dafctl::add_audio_commands(app, action);
   dafctl::add_model_commands(app, action);
   dafctl::add_vision_commands(app, action);
+  dafctl::add_nav_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -43,6 +43,7 @@ struct LossField {
   std::vector<float> values;
   // Percentile of the cell at `p` among all cells (0: the lowest loss), 0.5 outside.
   double percentile_at(const Eigen::Vector2d& p) const;
+  bool contains(const Eigen::Vector2d& p) const;
   void prepare();  // sorts a copy of the values for percentile_at
 
  private:

@@ -1,0 +1,302 @@
+#include "nav_commands.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "daf/agent/search_policy.hpp"
+#include "daf/audio/atomic_file.hpp"
+#include "daf/runtime/errors.hpp"
+#include "daf/runtime/messages.hpp"
+#include "daf/runtime/node.hpp"
+#include "daf/runtime/subscriber.hpp"
+#include "launch_file.hpp"
+#include "supervisor.hpp"
+
+namespace daf::dafctl {
+namespace {
+
+namespace fs = std::filesystem;
+using runtime::ConfigError;
+
+const std::vector<std::string> kVariants{"modular_baseline", "loss_map", "daf_position", "daf_category", "full", "oracle", "random"};
+
+// The agent's settings of a variant (docs/agent.md).
+launch::KeyValues variant_params(const std::string& v) {
+  if (v == "modular_baseline") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
+  if (v == "loss_map") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "true"}};
+  if (v == "daf_position") return {{"position_source", "daf"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
+  if (v == "daf_category") return {{"position_source", "modular"}, {"category_source", "daf"}, {"use_loss_map", "false"}};
+  if (v == "full") return {{"position_source", "daf"}, {"category_source", "daf"}, {"use_loss_map", "true"}};
+  if (v == "oracle") return {{"position_source", "truth"}, {"category_source", "truth"}, {"use_loss_map", "false"}};
+  if (v == "random") return {{"random", "true"}, {"use_loss_map", "false"}};
+  throw ConfigError("--variants: unknown variant '" + v + "' (expected modular_baseline, loss_map, daf_position, daf_category, full, oracle, random)");
+}
+
+struct SplitSetup {
+  std::string families, split = "test", daf_model, modular_model;
+};
+
+SplitSetup split_setup(const std::string& s) {
+  if (s == "test") return {"[kitchen, study]", "test", "models/daf", "models/modular_predictor"};
+  if (s == "kitchen-to-study") return {"[study]", "test", "models/daf_kitchen", "models/modular_kitchen"};
+  if (s == "study-to-kitchen") return {"[kitchen]", "test", "models/daf_study", "models/modular_study"};
+  throw ConfigError("--split " + s + ": expected test, kitchen-to-study or study-to-kitchen");
+}
+
+struct NavArgs {
+  std::size_t episodes = 10;
+  std::uint64_t seed = 1;
+  std::string split = "test", variants = "full", json, figures, out = "results/eval_nav";
+  std::string launch = "config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
+  std::size_t figure_episodes = 3;
+};
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string part; std::getline(ss, part, ',');)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+void set(launch::ComponentSpec& c, const std::string& key, const std::string& value) {
+  for (auto& [k, v] : c.params)
+    if (k == key) {
+      v = value;
+      return;
+    }
+  c.params.emplace_back(key, value);
+}
+
+// What the figures need, kept from the live topics: each episode's last
+// semantic and occupancy maps and its loss map.
+struct Watcher {
+  std::mutex mutex;
+  std::map<std::uint64_t, daf_msgs::SemanticGrid> semantic;
+  std::map<std::uint64_t, daf_msgs::OccupancyGrid> occupancy;
+  std::map<std::uint64_t, daf_msgs::LossMap> loss;
+  std::unique_ptr<runtime::Node> node;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::SemanticGrid>> sem_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occ_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in;
+  Watcher(int domain, const std::string& prefix) {
+    runtime::NodeOptions o;
+    o.name = "eval_nav";
+    o.domain_id = domain;
+    o.topic_prefix = prefix;
+    node = std::make_unique<runtime::Node>(o);
+    sem_in = node->make_subscriber<daf_msgs::SemanticGrid>("semantic", "sensor");
+    sem_in->on_message([this](const daf_msgs::SemanticGrid& m) { std::lock_guard<std::mutex> l(mutex); semantic[m.header().episode_id()] = m; });
+    occ_in = node->make_subscriber<daf_msgs::OccupancyGrid>("occupancy", "sensor");
+    occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
+    loss_in = node->make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
+    loss_in->on_message([this](const daf_msgs::LossMap& m) { std::lock_guard<std::mutex> l(mutex); loss[m.header().episode_id()] = m; });
+  }
+};
+
+// The paper's figure 5: the loss map as a heat map (left) and the semantic
+// map over the occupancy (right), the path walked, the start (circle) and
+// the true object (star).
+void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file) {
+  const std::uint64_t id = rec["episode_id"];
+  std::lock_guard<std::mutex> lock(w.mutex);
+  if (!w.occupancy.count(id)) return;
+  const auto& occ = w.occupancy[id];
+  const int n = static_cast<int>(occ.info().width());
+  const double res = occ.info().resolution();
+  const Eigen::Vector2d origin(occ.info().origin_x(), occ.info().origin_y());
+  const int scale = 3;
+  cv::Mat left(n * scale, n * scale, CV_8UC3, cv::Scalar(40, 40, 40)), right = left.clone();
+  std::optional<agent::LossField> field;
+  if (w.loss.count(id)) {
+    const auto& m = w.loss[id];
+    field.emplace();
+    field->resolution = m.info().resolution();
+    field->yaw = m.info().origin_yaw();
+    field->origin = {m.info().origin_x(), m.info().origin_y()};
+    field->width = static_cast<int>(m.info().width());
+    field->height = static_cast<int>(m.info().height());
+    field->values = m.values();
+    field->prepare();
+  }
+  const auto* sem = w.semantic.count(id) ? &w.semantic[id] : nullptr;
+  cv::Mat ramp(1, 256, CV_8U), jet, hues(1, 30, CV_8UC3), hue_bgr;
+  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
+  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  for (int k = 0; k < 30; ++k) hues.at<cv::Vec3b>(0, k) = cv::Vec3b(static_cast<std::uint8_t>(k * 6), 255, 255);
+  cv::cvtColor(hues, hue_bgr, cv::COLOR_HSV2BGR);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const auto i = static_cast<std::size_t>(r * n + c);
+      const int y = (n - 1 - r) * scale, x = c * scale;  // north up
+      const std::uint8_t o = occ.cells()[i];
+      cv::Scalar base = o == 255 ? cv::Scalar(40, 40, 40) : o == 100 ? cv::Scalar(0, 0, 0) : cv::Scalar(200, 200, 200);
+      cv::Scalar heat = base;
+      const Eigen::Vector2d wp = origin + res * Eigen::Vector2d(c + 0.5, r + 0.5);
+      if (field && o != 100 && field->contains(wp)) {
+        const double p = field->percentile_at(wp);
+        const auto v = jet.at<cv::Vec3b>(0, static_cast<int>(255 * (1 - p)));
+        heat = o == 255 ? cv::Scalar(v[0] * 0.5, v[1] * 0.5, v[2] * 0.5) : cv::Scalar(v[0], v[1], v[2]);
+      }
+      cv::Scalar s = base;
+      if (sem && sem->category()[i] != 255) {
+        const auto v = hue_bgr.at<cv::Vec3b>(0, std::min<int>(29, sem->category()[i]));
+        s = cv::Scalar(v[0], v[1], v[2]);
+      }
+      cv::rectangle(left, {x, y}, {x + scale - 1, y + scale - 1}, heat, cv::FILLED);
+      cv::rectangle(right, {x, y}, {x + scale - 1, y + scale - 1}, s, cv::FILLED);
+    }
+  auto px = [&](double wx, double wy) {
+    return cv::Point(static_cast<int>((wx - origin.x()) / res * scale), static_cast<int>((n - (wy - origin.y()) / res) * scale));
+  };
+  for (cv::Mat* img : {&left, &right}) {
+    const auto& path = rec["path"];
+    for (std::size_t k = 1; k < path.size(); ++k)
+      cv::line(*img, px(path[k - 1][0], path[k - 1][1]), px(path[k][0], path[k][1]), cv::Scalar(255, 255, 255), 2);
+    cv::circle(*img, px(rec["start"][0], rec["start"][1]), 6, cv::Scalar(0, 200, 0), 2);
+    const auto t = px(rec["target"]["position"][0], rec["target"]["position"][1]);
+    cv::drawMarker(*img, t, cv::Scalar(0, 255, 255), cv::MARKER_STAR, 18, 2);
+  }
+  cv::Mat both;
+  cv::hconcat(left, right, both);
+  const std::string caption = rec["scene"].get<std::string>() + ": " + rec["target"]["name"].get<std::string>() + ", " +
+                              rec["outcome"]["reason"].get<std::string>() + " after " +
+                              std::to_string(rec["outcome"]["actions"].get<int>()) + " actions";
+  cv::putText(both, caption, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1);
+  std::vector<unsigned char> png;
+  cv::imencode(".png", both, png);
+  audio::write_file_atomically(file, std::string(png.begin(), png.end()));
+}
+
+int run_eval_nav(const NavArgs& a) {
+  // The supervisor waits for its children's signals: no thread of ours (the
+  // figure watcher's DDS threads) may take them first, so block them here,
+  // before any thread starts; threads inherit the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (int s : {SIGCHLD, SIGINT, SIGTERM}) sigaddset(&signals, s);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const auto variants = split_list(a.variants);
+  const auto splits = split_list(a.split);
+  if (variants.empty() || splits.empty()) throw ConfigError("--variants and --split need at least one name");
+  for (const auto& v : variants) variant_params(v);
+  fs::create_directories(a.out);
+  if (!a.figures.empty()) fs::create_directories(a.figures);
+  nlohmann::json result = {{"splits", nlohmann::json::object()}, {"episodes", a.episodes}, {"seed", a.seed},
+                           {"segmentation", a.segmentation}, {"planner", a.planner}};
+  for (const auto& split : splits) {
+    const auto setup = split_setup(split);
+    for (const auto& variant : variants) {
+      auto spec = launch::load_launch_file(a.launch, {launch::executable_dir()});
+      spec.domain_id = 1 + static_cast<int>((static_cast<unsigned>(getpid()) * 7919u + std::hash<std::string>{}(split + variant)) % 232u);
+      spec.topic_prefix = "evalnav" + std::to_string(getpid()) + "/";
+      const std::string stem = a.out + "/" + split + "_" + variant;
+      fs::remove(stem + ".jsonl");
+      for (auto& c : spec.components) {
+        if (c.name == "sim_bridge") {
+          set(c, "episodes", std::to_string(a.episodes));
+          set(c, "seed", std::to_string(a.seed));
+          set(c, "families", setup.families);
+          set(c, "split", setup.split);
+          set(c, "records", stem + ".jsonl");
+          set(c, "publish_truth", variant == "oracle" ? "true" : "false");
+          set(c, "labels", a.segmentation == "oracle" ? "true" : "false");
+        } else if (c.name == "sound_perception") {
+          set(c, "model", setup.daf_model);
+        } else if (c.name == "modular_predictor") {
+          set(c, "model", setup.modular_model);
+        } else if (c.name == "vision_mapper") {
+          set(c, "segmentation", a.segmentation);
+        } else if (c.name == "agent") {
+          for (const auto& [k, v] : variant_params(variant)) set(c, k, v);
+          set(c, "planner", a.planner);
+          set(c, "seed", std::to_string(a.seed));
+        }
+      }
+      std::unique_ptr<Watcher> watcher;
+      if (!a.figures.empty()) watcher = std::make_unique<Watcher>(spec.domain_id, spec.topic_prefix);
+      const int log = ::open((stem + ".log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (log < 0) throw ConfigError(stem + ".log: cannot write");
+      launch::SupervisorOptions opts;
+      opts.output_fd = log;
+      std::fprintf(stderr, "eval-nav: %s / %s: %zu episodes (log %s.log)\n", split.c_str(), variant.c_str(), a.episodes, stem.c_str());
+      const auto t0 = std::chrono::steady_clock::now();
+      const int rc = launch::Supervisor(std::move(spec), opts).run();
+      ::close(log);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::vector<nlohmann::json> records;
+      std::ifstream in(stem + ".jsonl");
+      for (std::string line; std::getline(in, line);) records.push_back(nlohmann::json::parse(line));
+      if (rc != 0 || records.size() != a.episodes)
+        throw ConfigError(split + " / " + variant + ": the stack ended with code " + std::to_string(rc) + " after " +
+                          std::to_string(records.size()) + " of " + std::to_string(a.episodes) + " episodes (see " + stem + ".log)");
+      double sr = 0, spl = 0, sna = 0, splt = 0, snat = 0;
+      for (const auto& r : records) {
+        const auto& o = r["outcome"];
+        sr += o["success"].get<bool>();
+        spl += o["spl"].get<double>();
+        sna += o["sna"].get<double>();
+        splt += o["spl_toolkit"].get<double>();
+        snat += o["sna_toolkit"].get<double>();
+      }
+      const double n = static_cast<double>(records.size());
+      result["splits"][split][variant] = {{"sr", sr / n}, {"spl", spl / n}, {"sna", sna / n}, {"spl_toolkit", splt / n},
+                                          {"sna_toolkit", snat / n}, {"episodes", records.size()}, {"seconds", secs},
+                                          {"records", stem + ".jsonl"}};
+      std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s\n", split.c_str(), variant.c_str(), sr / n, spl / n,
+                   sna / n, secs);
+      if (watcher)
+        for (std::size_t k = 0; k < std::min(a.figure_episodes, records.size()); ++k)
+          draw_figure(records[k], *watcher, a.figures + "/" + split + "_" + variant + "_" + std::to_string(k) + ".png");
+    }
+  }
+  // The paper's table IV layout, then the toolkit's variant.
+  for (const auto& [split, table] : result["splits"].items()) {
+    std::printf("\n%s (%zu episodes per variant, seed %llu, %s segmentation, %s)\n", split.c_str(), a.episodes,
+                static_cast<unsigned long long>(a.seed), a.segmentation.c_str(), a.planner.c_str());
+    std::printf("%-18s %6s %6s %6s   %12s %12s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit");
+    for (const auto& v : kVariants)
+      if (table.contains(v))
+        std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f\n", v.c_str(), table[v]["sr"].get<double>(), table[v]["spl"].get<double>(),
+                    table[v]["sna"].get<double>(), table[v]["spl_toolkit"].get<double>(), table[v]["sna_toolkit"].get<double>());
+  }
+  if (!a.json.empty()) audio::write_file_atomically(a.json, result.dump(2) + "\n");
+  if (!a.figures.empty()) std::printf("\nfigures in %s/\n", a.figures.c_str());
+  std::printf("per-episode records and logs in %s/\n", a.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_nav_commands(CLI::App& app, std::function<int()>& action) {
+  static NavArgs a;
+  auto* ev = app.add_subcommand("eval-nav", "Navigation evaluation: SR, SPL, SNA per agent variant, with the real processes over DDS");
+  ev->add_option("--episodes", a.episodes, "episodes per variant")->capture_default_str();
+  ev->add_option("--seed", a.seed, "seed of the episodes")->capture_default_str();
+  ev->add_option("--split", a.split, "test | kitchen-to-study | study-to-kitchen (comma-separated for several)")->capture_default_str();
+  ev->add_option("--variants", a.variants, "comma-separated: modular_baseline, loss_map, daf_position, daf_category, full, oracle, random")
+      ->capture_default_str();
+  ev->add_option("--json", a.json, "write {\"splits\": {SPLIT: {VARIANT: {sr, spl, sna, episodes}}}}");
+  ev->add_option("--figures", a.figures, "directory for figure-5 pictures (loss map, semantic map, path, the object)");
+  ev->add_option("--figure-episodes", a.figure_episodes, "pictures of the first N episodes of each variant")->capture_default_str();
+  ev->add_option("--out", a.out, "per-episode records (JSON lines) and the stack's logs")->capture_default_str();
+  ev->add_option("--launch", a.launch, "the stack's launch file")->capture_default_str();
+  ev->add_option("--segmentation", a.segmentation, "model | oracle")->capture_default_str();
+  ev->add_option("--planner", a.planner, "astar | ompl_prmstar | ompl_rrtstar")->capture_default_str();
+  ev->callback([&action] { action = [] { return run_eval_nav(a); }; });
+}
+
+}  // namespace daf::dafctl
