@@ -33,6 +33,9 @@ set(DAF_TEST_LIBS daf_vision_maps daf_sim)
 daf_unit_test(test_vision_maps unit/test_vision_maps.cpp)
 target_compile_definitions(test_vision_maps PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
+set(DAF_TEST_LIBS daf_agent_lib)
+daf_unit_test(test_agent_planning unit/test_agent_planning.cpp)
+
 set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)
 daf_unit_test(test_sound_input unit/test_sound_input.cpp)

@@ -45,7 +45,7 @@ std::optional<Path> OmplPlanner::plan(const CostGrid& cg, const Eigen::Vector2d&
     const Eigen::Vector2d p(v->values[0], v->values[1]);
     return cg.traversable(p) || (p - start).norm() < 0.15;
   });
-  ss.getSpaceInformation()->setStateValidityCheckingResolution(0.25 * g.resolution / space->getMaximumExtent());
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(0.05 * g.resolution / space->getMaximumExtent());  // every 5 mm
   ob::ScopedState<> s(space), e(space);
   s[0] = start.x();
   s[1] = start.y();
