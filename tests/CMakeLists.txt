@@ -64,6 +64,7 @@ daf_integration_test(test_topic_tools TIMEOUT 120 DEPENDS dafctl daf_probe_sourc
 daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
 daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
 daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
+daf_integration_test(test_eval_nav TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent)
 daf_integration_test(test_vision_mapper TIMEOUT 300 DEPENDS daf_vision_mapper LIBS daf_sim daf_vision_maps)
 daf_integration_test(test_sim_bridge TIMEOUT 300 DEPENDS daf_sim_bridge LIBS daf_sim)
 daf_integration_test(test_sound_perception TIMEOUT 300 DEPENDS daf_sound_perception daf_inversion LIBS daf_model daf_sim daf_geometry)

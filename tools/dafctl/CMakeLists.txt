@@ -29,6 +29,7 @@ target_compile_definitions(daf_vision_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF
 add_library(daf_nav_commands nav_commands.cpp)
 target_include_directories(daf_nav_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_nav_commands PUBLIC CLI11::CLI11 PRIVATE daf_launch daf_agent_lib daf_runtime daf_audio opencv_imgcodecs opencv_imgproc daf_warnings)
+target_compile_definitions(daf_nav_commands PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 
 add_executable(dafctl main.cpp)
 target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands daf_runtime CLI11::CLI11 daf_warnings)

@@ -50,9 +50,10 @@ struct SplitSetup {
 };
 
 SplitSetup split_setup(const std::string& s) {
-  if (s == "test") return {"[kitchen, study]", "test", "models/daf", "models/modular_predictor"};
-  if (s == "kitchen-to-study") return {"[study]", "test", "models/daf_kitchen", "models/modular_kitchen"};
-  if (s == "study-to-kitchen") return {"[kitchen]", "test", "models/daf_study", "models/modular_study"};
+  const std::string m = DAF_SOURCE_DIR "/models/";
+  if (s == "test") return {"[kitchen, study]", "test", m + "daf", m + "modular_predictor"};
+  if (s == "kitchen-to-study") return {"[study]", "test", m + "daf_kitchen", m + "modular_kitchen"};
+  if (s == "study-to-kitchen") return {"[kitchen]", "test", m + "daf_study", m + "modular_study"};
   throw ConfigError("--split " + s + ": expected test, kitchen-to-study or study-to-kitchen");
 }
 
@@ -60,7 +61,7 @@ struct NavArgs {
   std::size_t episodes = 10;
   std::uint64_t seed = 1;
   std::string split = "test", variants = "full", json, figures, out = "results/eval_nav";
-  std::string launch = "config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
+  std::string launch = DAF_SOURCE_DIR "/config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
   std::size_t figure_episodes = 3;
 };
 

@@ -1,0 +1,53 @@
+// A short end-to-end evaluation: dafctl eval-nav starts the whole stack
+// (sim_bridge, the DAF and the modular predictor, vision_mapper, the agent)
+// as separate processes over DDS for 3 episodes, and writes its JSON, the
+// per-episode records and the figures.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(EvalNav, ThreeEpisodesOfTheFullAgentEndToEnd) {
+  const fs::path dir = fs::temp_directory_path() / ("eval_nav_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const auto r = daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "3", "--seed", "2",
+                                         "--variants", "full", "--segmentation", "oracle", "--launch",
+                                         std::string(DAF_SOURCE_DIR) + "/config/launch/find_fallen.yaml", "--out",
+                                         (dir / "out").string(), "--json", (dir / "nav.json").string(), "--figures",
+                                         (dir / "figures").string(), "--figure-episodes", "1"},
+                                        240);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("variant"), std::string::npos) << r.output;
+  std::ifstream in(dir / "nav.json");
+  const auto j = nlohmann::json::parse(in);
+  const auto& full = j["splits"]["test"]["full"];
+  EXPECT_EQ(full["episodes"], 3);
+  for (const char* k : {"sr", "spl", "sna"}) {
+    EXPECT_GE(full[k].get<double>(), 0.0);
+    EXPECT_LE(full[k].get<double>(), 1.0);
+  }
+  EXPECT_LE(full["spl"].get<double>(), full["sr"].get<double>());  // SPL <= SR by definition
+  // Every episode ended and was recorded with its actions and outcome.
+  std::ifstream rec(dir / "out" / "test_full.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(rec, line); ++lines) {
+    const auto e = nlohmann::json::parse(line);
+    EXPECT_TRUE(e["outcome"]["done"].get<bool>());
+    EXPECT_EQ(e["actions"].size(), e["outcome"]["actions"].get<std::size_t>());
+    EXPECT_LE(e["outcome"]["actions"].get<int>(), 200);
+    EXPECT_EQ(e["ignored_actions"].value("stale_episode", 0), 0) << "the agent answered for another episode";
+  }
+  EXPECT_EQ(lines, 3);
+  EXPECT_TRUE(fs::exists(dir / "figures" / "test_full_0.png"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
