@@ -47,4 +47,10 @@ echo "== dafctl lossmap --model models/daf --pose $pose (results/demo/lossmap.pn
 # What the agent sees: the ray-traced RGB-D view of an episode's start, and after a few steps.
 echo "== dafctl sim view: episode 0 of seed 1, after 5 turns and 15 steps (results/demo/view/) =="
 "$BIN/dafctl" sim view --config config/sim/serve.yaml --seed 1 --index 0 --actions lllllfffffffffffffff --out results/demo/view
+
+# The main job: the whole stack (simulator, DAF, modular predictor, vision
+# mapper, agent: separate processes over DDS) finds fallen objects.
+echo "== dafctl eval-nav: the full agent on 5 episodes in held-out rooms (results/demo/nav/) =="
+"$BIN/dafctl" eval-nav --episodes 5 --seed 1 --variants full --out results/demo/nav \
+  --json results/demo/nav/eval_nav.json --figures results/demo/figures --figure-episodes 5 || status=1
 exit $status

@@ -48,8 +48,8 @@ struct TrainSegArgs {
 
 void print_metrics(const char* what, const vision::SegMetrics& m) {
   static const auto catalog = sim::ObjectCatalog::load(DAF_SIM_CONFIG_DIR "/objects.yaml");
-  std::printf("%s: %zu frames, mean IoU %.3f (objects %.3f), pixel accuracy %.3f\n", what, m.frames, m.mean_iou,
-              m.mean_object_iou, m.pixel_accuracy);
+  std::printf("%s: %zu frames, mean IoU %.3f (objects %.3f), pixel accuracy %.3f, any-object IoU %.3f\n", what, m.frames,
+              m.mean_iou, m.mean_object_iou, m.pixel_accuracy, m.any_object_iou);
   for (int k = 0; k < vision::kSegClasses; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     if (!m.support[ks]) continue;

@@ -49,13 +49,13 @@ nlohmann::json to_json(const SegMetrics& m) {
   nlohmann::json iou = nlohmann::json::object();
   for (int k = 0; k < kSegClasses; ++k)
     if (m.support[static_cast<std::size_t>(k)] > 0) iou[std::to_string(k)] = m.iou[static_cast<std::size_t>(k)];
-  return {{"mean_iou", m.mean_iou}, {"mean_object_iou", m.mean_object_iou}, {"pixel_accuracy", m.pixel_accuracy},
+  return {{"mean_iou", m.mean_iou}, {"mean_object_iou", m.mean_object_iou}, {"pixel_accuracy", m.pixel_accuracy}, {"any_object_iou", m.any_object_iou},
           {"frames", m.frames}, {"iou_by_label", iou}};
 }
 
 SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
   std::array<std::uint64_t, kSegClasses> inter{}, uni{}, support{};
-  std::uint64_t correct = 0, total = 0;
+  std::uint64_t correct = 0, total = 0, obj_inter = 0, obj_union = 0;
   const auto px = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
   for (std::size_t i = 0; i < f.count; ++i) {
     const auto seg = s.segment(&f.rgb[i * px * 3], &f.depth[i * px], f.width, f.height);
@@ -63,6 +63,9 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
       const int t = f.labels[i * px + p], y = seg.labels[p];
       ++support[static_cast<std::size_t>(t)];
       correct += t == y;
+      const bool to = t >= kLabelFirstCategory, yo = y >= kLabelFirstCategory;
+      obj_inter += to && yo;
+      obj_union += to || yo;
       ++total;
       if (t == y) {
         ++inter[static_cast<std::size_t>(t)];
@@ -91,6 +94,7 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
   m.mean_iou /= std::max(1, present);
   m.mean_object_iou /= std::max(1, objects);
   m.pixel_accuracy = total ? static_cast<double>(correct) / static_cast<double>(total) : 0;
+  m.any_object_iou = obj_union ? static_cast<double>(obj_inter) / static_cast<double>(obj_union) : 0;
   return m;
 }
 

@@ -37,6 +37,7 @@ struct SegMetrics {
   double mean_iou = 0;        // over classes with support
   double mean_object_iou = 0; // over the object categories with support
   double pixel_accuracy = 0;
+  double any_object_iou = 0;  // objects against the rest, categories ignored: detection
   std::size_t frames = 0;
 };
 SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& frames);
