@@ -119,11 +119,15 @@ Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const 
     CostGrid grid(occupancy, config_.cost);
     for (const auto& b : bumps_) grid.add_obstacle(b, 0.12);
     const auto wanted = targets(sound);
-    const auto is_target = [&](int c) { return std::find(wanted.begin(), wanted.end(), c) != wanted.end(); };
+    const auto is_target_category = [&](int c) { return std::find(wanted.begin(), wanted.end(), c) != wanted.end(); };
+    const auto is_target = [&](const CandidateObs& c) {
+      return is_target_category(c.category) ||
+             (sound.position && config_.near_prediction > 0 && (c.position - *sound.position).norm() <= config_.near_prediction);
+    };
     const bool loss_on = config_.use_loss_map && loss && !config_.random;
     // 1. Found.
     for (const auto& c : candidates) {
-      if (!is_target(c.category) || blocked(c.position)) continue;
+      if (!is_target(c) || blocked(c.position)) continue;
       if ((c.position - a.position()).norm() <= config_.found_distance && std::abs(bearing_to(a, c.position)) <= config_.found_angle &&
           claims_left_ > 0) {
         --claims_left_;
@@ -133,12 +137,13 @@ Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const 
     // 2. The best target-category candidate.
     std::vector<const CandidateObs*> ranked;
     for (const auto& c : candidates)
-      if (is_target(c.category) && !blocked(c.position)) ranked.push_back(&c);
+      if (is_target(c) && !blocked(c.position)) ranked.push_back(&c);
     const auto rank = [&](const CandidateObs* c) {
       const double dist = (c->position - a.position()).norm();
-      if (loss_on) return loss->percentile_at(c->position) + 0.02 * dist;
+      const double category = is_target_category(c->category) ? 0.0 : 0.5;  // a matching category first
+      if (loss_on) return category + loss->percentile_at(c->position) + 0.02 * dist;
       const double p = sound.category_prob[static_cast<std::size_t>(c->category)];
-      return -p + 0.02 * dist;
+      return category - p + 0.02 * dist;
     };
     std::sort(ranked.begin(), ranked.end(), [&](const CandidateObs* x, const CandidateObs* y) { return rank(x) < rank(y); });
     for (const auto* c : ranked) {

@@ -166,6 +166,14 @@ TEST(SearchPolicy, ClaimsOnlyATargetCandidateInFront) {
   p.reset(2);
   const auto behind = p.decide(a, s.grid, {{{1.0, 3.0}, 4, 0.9f, 3}}, s.sound, nullptr);  // 1 m behind
   EXPECT_TRUE(behind.move == Move::Left || behind.move == Move::Right) << behind.reason;
+  // Another category where the sound says the object is: a target too.
+  p.reset(2);
+  s.sound.position = Eigen::Vector2d(3.4, 3.2);
+  EXPECT_EQ(p.decide(a, s.grid, {{{3.2, 3.1}, 20, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
+  s.sound.position = Eigen::Vector2d(5.5, 1.0);  // 2.3 m away from it: not
+  p.reset(2);
+  EXPECT_NE(p.decide(a, s.grid, {{{3.2, 3.1}, 20, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
+  s.sound.position.reset();
   // After a failed claim there, the same candidate is not claimed again.
   p.reset(2);
   ASSERT_EQ(p.decide(a, s.grid, {{{3.2, 3.0}, 4, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);

@@ -1,8 +1,10 @@
 #pragma once
 // The uncertainty-aware search of the paper (section III-C), one decision per
 // simulator step:
-//   1. found: a candidate of a target category (the sound's top-k) within
-//      found_distance and found_angle of the heading (REFERENCE section 1);
+//   1. found: a candidate of a target category (the sound's top-k), or any
+//      object candidate within near_prediction of the predicted position,
+//      within found_distance and found_angle of the heading (REFERENCE
+//      section 1);
 //   2. go to a target-category candidate, the best first: ranked by the DAF
 //      loss map's value at its place when the loss map is used (the
 //      percentile of the cell among the map's cells: lower is likelier), else
@@ -65,6 +67,10 @@ struct PolicyConfig {
   double found_angle = 20.0 * M_PI / 180;
   double approach = 1.0;          // m from a candidate before facing it
   double arrive = 0.6;            // m from the predicted position
+  // An object of another category this near the predicted position is a
+  // target too: the sound says where, the segmenter that something is
+  // there, and its category is the least reliable of the three (docs/agent.md).
+  double near_prediction = 1.5;   // m; 0 turns it off
   int look_around_turns = 11;
   double visited_radius = 1.0;    // m around the path that counts as visited
   int replan_every = 5;
