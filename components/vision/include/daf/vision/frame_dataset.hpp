@@ -23,7 +23,7 @@ namespace daf::vision {
 
 struct FrameDatasetConfig {
   std::vector<std::string> families{"kitchen", "study"};
-  std::map<std::string, std::size_t> counts{{"train", 3000}, {"val", 300}, {"test", 600}};
+  std::map<std::string, std::size_t> counts{{"train", 4000}, {"val", 300}, {"test", 600}};
   std::uint64_t seed = 1;
   sim::CameraModel camera;
   double aimed_share = 0.7;
