@@ -5,22 +5,27 @@
 
 namespace daf::sim {
 
+CameraModel camera_from(const runtime::Config& cam) {
+  CameraModel m;
+  cam.require_only({"width", "height", "fov_deg", "mount_height", "tilt_deg"});
+  m.width = cam.get_or<int>("width", m.width);
+  m.height = cam.get_or<int>("height", m.height);
+  m.horizontal_fov = cam.get_or<double>("fov_deg", 90.0) * M_PI / 180;
+  m.mount_height = cam.get_or<double>("mount_height", m.mount_height);
+  m.tilt = cam.get_or<double>("tilt_deg", 30.0) * M_PI / 180;
+  try {
+    m.validate();
+  } catch (const std::invalid_argument& err) {
+    throw runtime::ConfigError(cam.where() + ": " + err.what());
+  }
+  return m;
+}
+
 EpisodeConfig episode_config_from(const runtime::Config& c) {
   EpisodeConfig e;
   e.families = c.get_or<std::vector<std::string>>("families", e.families);
   e.split = c.get_or<std::string>("split", e.split);
-  const auto cam = c.child_or_empty("camera");
-  cam.require_only({"width", "height", "fov_deg", "mount_height", "tilt_deg"});
-  e.camera.width = cam.get_or<int>("width", e.camera.width);
-  e.camera.height = cam.get_or<int>("height", e.camera.height);
-  e.camera.horizontal_fov = cam.get_or<double>("fov_deg", 90.0) * M_PI / 180;
-  e.camera.mount_height = cam.get_or<double>("mount_height", e.camera.mount_height);
-  e.camera.tilt = cam.get_or<double>("tilt_deg", 30.0) * M_PI / 180;
-  try {
-    e.camera.validate();
-  } catch (const std::invalid_argument& err) {
-    throw runtime::ConfigError(cam.where() + ": " + err.what());
-  }
+  e.camera = camera_from(c.child_or_empty("camera"));
   const auto body = c.child_or_empty("body");
   body.require_only({"radius", "step", "turn_deg"});
   e.body.radius = body.get_or<double>("radius", e.body.radius);

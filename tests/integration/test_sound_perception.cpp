@@ -17,6 +17,7 @@
 #include "daf/sim/object_catalog.hpp"
 #include "daf/sim/scene.hpp"
 #include "daf/sim/trial.hpp"
+#include "support/process.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -25,16 +26,7 @@ using namespace std::chrono_literals;
 const std::string kModel = std::string(DAF_SOURCE_DIR) + "/models/daf";
 
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string bin = std::string(DAF_BIN_DIR) + "/" + exe;
-    std::vector<char*> argv{const_cast<char*>(bin.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(bin.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
+  return daf::test::spawn_process(std::string(DAF_BIN_DIR) + "/" + exe, args);
 }
 
 void stop(pid_t pid) {

@@ -144,4 +144,16 @@ std::vector<std::string> leaked_shm_files(double since) {
   return both;
 }
 
+int spawn_process(const std::string& executable, const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(executable.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(executable.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
 }  // namespace daf::test

@@ -23,4 +23,8 @@ std::vector<std::string> leaked_shm_files(double since);
 
 double now_epoch_s();
 
+// Starts `executable` with `args` (inheriting the environment, so the test's
+// DAF_DOMAIN_ID and DAF_TOPIC_PREFIX) and returns its pid, without waiting.
+int spawn_process(const std::string& executable, const std::vector<std::string>& args);
+
 }  // namespace daf::test

@@ -14,6 +14,7 @@
 #include "daf/runtime/config.hpp"
 #include "daf/sim/agent_body.hpp"
 #include "daf/sim/episode.hpp"
+#include "daf/sim/episode_config.hpp"
 #include "daf/sim/rgbd_renderer.hpp"
 
 namespace daf::vision {
@@ -34,13 +35,7 @@ FrameDatasetConfig FrameDatasetConfig::load(const std::string& yaml_file, const 
   }
   f.seed = c.get_or<std::uint64_t>("seed", f.seed);
   f.aimed_share = c.get_or<double>("aimed_share", f.aimed_share);
-  const auto cam = c.child_or_empty("camera");
-  cam.require_only({"width", "height", "fov_deg", "mount_height", "tilt_deg"});
-  f.camera.width = cam.get_or<int>("width", f.camera.width);
-  f.camera.height = cam.get_or<int>("height", f.camera.height);
-  f.camera.horizontal_fov = cam.get_or<double>("fov_deg", 90.0) * M_PI / 180;
-  f.camera.mount_height = cam.get_or<double>("mount_height", f.camera.mount_height);
-  f.camera.tilt = cam.get_or<double>("tilt_deg", 30.0) * M_PI / 180;
+  f.camera = sim::camera_from(c.child_or_empty("camera"));
   return f;
 }
 

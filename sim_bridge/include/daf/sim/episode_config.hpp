@@ -7,5 +7,7 @@ namespace daf::sim {
 
 // Throws runtime::ConfigError naming the file and key.
 EpisodeConfig episode_config_from(const runtime::Config& config);
+// The camera block (width, height, fov_deg, mount_height, tilt_deg), validated.
+CameraModel camera_from(const runtime::Config& camera_block);
 
 }  // namespace daf::sim
