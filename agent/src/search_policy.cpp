@@ -70,8 +70,7 @@ bool SearchPolicy::blocked(const Eigen::Vector2d& p) const {
   return near(rejected_, 1.0) || near(unreachable_, 0.3);
 }
 
-void SearchPolicy::remember(const AgentState& a, const Grid& occ) {
-  (void)occ;
+void SearchPolicy::remember(const AgentState& a) {
   // A forward move that left the pose where it was hit something the map lacks.
   if (last_pose_ && last_move_ == Move::Forward && (a.position() - last_pose_->position()).norm() < 0.05) {
     bumps_.push_back(a.position() + 0.3 * Eigen::Vector2d(std::cos(a.yaw), std::sin(a.yaw)));
@@ -114,7 +113,7 @@ std::optional<Decision> SearchPolicy::go_to(const CostGrid& grid, const AgentSta
 Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
                               const SoundBelief& sound, const LossField* loss) {
   ++steps_;
-  remember(a, occupancy);
+  remember(a);
   auto decision = [&]() -> Decision {
     CostGrid grid(occupancy, config_.cost);
     for (const auto& b : bumps_) grid.add_obstacle(b, 0.12);

@@ -35,8 +35,7 @@ EpisodePlan plan_episode(const EpisodeConfig& c, const EpisodeWorld& w, std::uin
   return p;
 }
 
-std::vector<RenderObject> trial_objects(const Trial& trial, const ObjectCatalog& catalog) {
-  (void)catalog;
+std::vector<RenderObject> trial_objects(const Trial& trial) {
   std::mt19937_64 rng(trial.seed ^ 0x5EE1F00Dull);
   std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
   auto make = [&](const ObjectInstance& o, const Eigen::Vector2d& at, std::uint16_t instance) {
@@ -65,7 +64,7 @@ Episode::Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::ui
   // is redrawn: such an episode would only measure the simulator.
   for (int attempt = 0;; ++attempt) {
     trial_ = sample_trial(scene_, world.catalog, plan_.trial_seed + static_cast<std::uint64_t>(attempt), config_.trial);
-    objects_ = trial_objects(trial_, world.catalog);
+    objects_ = trial_objects(trial_);
     renderer_ = std::make_unique<RgbdRenderer>(scene_, objects_, look);
     oracle_ = std::make_unique<SuccessOracle>(*renderer_, config_.camera, objects_.front(), config_.success);
     reference_ = optimal_reference(scene_, config_.body, *oracle_, trial_.agent, config_.max_steps);

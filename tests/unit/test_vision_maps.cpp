@@ -66,7 +66,7 @@ struct Exploration {
   Exploration() {
     const auto world = sim::EpisodeWorld::load(DAF_SIM_CONFIG_DIR, {"kitchen"});
     scene = sim::make_scene(world.family("kitchen"), 29);
-    objects = sim::trial_objects(sim::sample_trial(scene, world.catalog, 12), world.catalog);
+    objects = sim::trial_objects(sim::sample_trial(scene, world.catalog, 12));
     const sim::RgbdRenderer r(scene, objects, sim::scene_look(scene));
     for (double y = 0.5; y < scene.room.size.y(); y += 1.0)
       for (double x = 0.5; x < scene.room.size.x(); x += 1.0) {

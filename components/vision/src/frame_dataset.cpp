@@ -114,7 +114,7 @@ std::size_t generate_frames(const FrameDatasetConfig& config, const std::string&
         const auto rooms = family.split_instances(it.split);
         const auto scene = sim::make_scene(family, rooms[std::uniform_int_distribution<std::size_t>(0, rooms.size() - 1)(rng)]);
         const auto trial = sim::sample_trial(scene, world.catalog, rng());
-        const auto objects = sim::trial_objects(trial, world.catalog);
+        const auto objects = sim::trial_objects(trial);
         const sim::RgbdRenderer renderer(scene, objects, sim::scene_look(scene));
         const bool aimed = std::uniform_real_distribution<double>(0, 1)(rng) < config.aimed_share;
         const auto pose = view_pose(scene, objects, aimed, rng);

@@ -101,7 +101,7 @@ class SearchPolicy {
   std::vector<int> targets(const SoundBelief& sound) const;
   std::optional<Decision> go_to(const CostGrid& grid, const AgentState& agent, const Eigen::Vector2d& goal, double tolerance,
                                 const std::string& why);
-  void remember(const AgentState& agent, const Grid& occupancy);
+  void remember(const AgentState& agent);
   bool visited(const Eigen::Vector2d& p) const;
   bool blocked(const Eigen::Vector2d& p) const;
 

@@ -123,6 +123,6 @@ class Episode {
 
 // The objects of a trial as the renderer draws them: the target (instance 1)
 // first, then the distractors; yaw and look drawn from the trial's seed.
-std::vector<RenderObject> trial_objects(const Trial& trial, const ObjectCatalog& catalog);
+std::vector<RenderObject> trial_objects(const Trial& trial);
 
 }  // namespace daf::sim
