@@ -9,7 +9,7 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
-                     "map_timeout", "sound_timeout", "seed", "radius"});
+                     "min_target_match", "map_timeout", "sound_timeout", "seed", "radius"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
   category_source_ = c.get_or<std::string>("category_source", category_source_);
@@ -21,6 +21,9 @@ void AgentNode::on_start() {
   policy_config_.planner = c.get_or<std::string>("planner", "astar");
   policy_config_.ompl_time_limit_s = c.get_or<double>("ompl_time_limit", 0.05);
   policy_config_.top_k = c.get_or<int>("top_k", 3);
+  policy_config_.min_target_match = c.get_or<double>("min_target_match", policy_config_.min_target_match);
+  if (policy_config_.top_k < 1 || policy_config_.top_k > 30 || !(policy_config_.min_target_match >= 0 && policy_config_.min_target_match <= 1))
+    throw runtime::ConfigError(c.where() + ": top_k must be 1..30 and min_target_match in [0, 1]");
   policy_config_.seed = c.get_or<std::uint64_t>("seed", 1);
   policy_config_.cost.radius = c.get_or<double>("radius", 0.2);
   map_timeout_s_ = c.get_or<double>("map_timeout", map_timeout_s_);
@@ -150,7 +153,10 @@ void AgentNode::decide_loop() {
     }
     std::vector<agent::CandidateObs> cands;
     if (candidates_ && candidates_->header().episode_id() == id)
-      for (const auto& c : candidates_->candidates()) cands.push_back({{c.x(), c.y()}, c.category(), c.score(), static_cast<int>(c.cells())});
+      for (const auto& c : candidates_->candidates()) {
+        cands.push_back({{c.x(), c.y()}, c.category(), c.score(), static_cast<int>(c.cells())});
+        std::copy(c.category_prob().begin(), c.category_prob().end(), cands.back().category_prob.begin());
+      }
     const auto sound = belief(id);
     std::optional<agent::LossField> loss;
     if (loss_map_ && loss_map_->header().episode_id() == id) {

@@ -32,6 +32,9 @@ target_compile_definitions(test_episode PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE
 set(DAF_TEST_LIBS daf_vision_maps daf_sim)
 daf_unit_test(test_vision_maps unit/test_vision_maps.cpp)
 target_compile_definitions(test_vision_maps PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
+set(DAF_TEST_LIBS daf_vision daf_sim)
+daf_unit_test(test_segmenter unit/test_segmenter.cpp)
+target_compile_definitions(test_segmenter PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim" DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
 
 set(DAF_TEST_LIBS daf_agent_lib)
 daf_unit_test(test_agent_planning unit/test_agent_planning.cpp)

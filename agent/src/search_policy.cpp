@@ -29,6 +29,18 @@ void LossField::prepare() {
   std::sort(sorted_.begin(), sorted_.end());
 }
 
+double CandidateObs::probability(int c) const {
+  const bool sure = std::all_of(category_prob.begin(), category_prob.end(), [](float p) { return p == 0; });
+  if (sure) return c == category ? 1.0 : 0.0;
+  return c >= 0 && c < 30 ? category_prob[static_cast<std::size_t>(c)] : 0.0;
+}
+
+double CandidateObs::probability_of(const std::vector<int>& categories) const {
+  double p = 0;
+  for (const int c : categories) p += probability(c);
+  return std::min(p, 1.0);
+}
+
 SearchPolicy::SearchPolicy(const PolicyConfig& c) : config_(c), planner_(make_planner(c.planner, c.ompl_time_limit_s)), rng_(c.seed) {}
 
 void SearchPolicy::reset(int claims) {
@@ -118,9 +130,9 @@ Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const 
     CostGrid grid(occupancy, config_.cost);
     for (const auto& b : bumps_) grid.add_obstacle(b, 0.12);
     const auto wanted = targets(sound);
-    const auto is_target_category = [&](int c) { return std::find(wanted.begin(), wanted.end(), c) != wanted.end(); };
+    const auto is_target_category = [&](const CandidateObs& c) { return c.probability_of(wanted) >= config_.min_target_match; };
     const auto is_target = [&](const CandidateObs& c) {
-      return is_target_category(c.category) ||
+      return is_target_category(c) ||
              (sound.position && config_.near_prediction > 0 && (c.position - *sound.position).norm() <= config_.near_prediction);
     };
     const bool loss_on = config_.use_loss_map && loss && !config_.random;
@@ -139,9 +151,10 @@ Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const 
       if (is_target(c) && !blocked(c.position)) ranked.push_back(&c);
     const auto rank = [&](const CandidateObs* c) {
       const double dist = (c->position - a.position()).norm();
-      const double category = is_target_category(c->category) ? 0.0 : 0.5;  // a matching category first
+      const double category = 0.5 * (1.0 - c->probability_of(wanted));  // a matching category first
       if (loss_on) return category + loss->percentile_at(c->position) + 0.02 * dist;
-      const double p = sound.category_prob[static_cast<std::size_t>(c->category)];
+      double p = 0;  // that the sound and the view name the same category
+      for (int k = 0; k < 30; ++k) p += sound.category_prob[static_cast<std::size_t>(k)] * c->probability(k);
       return category - p + 0.02 * dist;
     };
     std::sort(ranked.begin(), ranked.end(), [&](const CandidateObs* x, const CandidateObs* y) { return rank(x) < rank(y); });

@@ -9,14 +9,16 @@ namespace daf::vision_mapper {
 VisionMapper::VisionMapper(int argc, char** argv) : Component("vision_mapper", argc, argv) {}
 
 void VisionMapper::on_start() {
-  allow_config_keys({"segmentation", "model", "threads", "resolution", "cells", "stride", "obstacle_min_height",
-                     "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence", "min_label_confidence"});
+  allow_config_keys({"segmentation", "model", "threads", "segmentation_scale", "resolution", "cells", "stride", "obstacle_min_height",
+                     "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence", "min_object_probability"});
   const auto& c = config();
   const auto mode = c.get_or<std::string>("segmentation", "model");
   if (mode != "model" && mode != "oracle") throw runtime::ConfigError(c.where("segmentation") + ": expected model or oracle, got '" + mode + "'");
   oracle_ = mode == "oracle";
   if (!oracle_) {
     model::configure_torch(c.get_or<int>("threads", 1));
+    seg_scale_ = c.get_or<int>("segmentation_scale", seg_scale_);
+    if (seg_scale_ != 1 && seg_scale_ != 2) throw runtime::ConfigError(c.where("segmentation_scale") + ": expected 1 or 2");
     const auto dir = c.get_or<std::string>("model", std::string(DAF_MODELS_DIR) + "/seg");
     try {
       segmenter_ = std::make_unique<vision::Segmenter>(vision::Segmenter::load(dir));
@@ -32,7 +34,8 @@ void VisionMapper::on_start() {
   map_config_.max_depth = static_cast<float>(c.get_or<double>("max_depth", map_config_.max_depth));
   map_config_.min_obstacle_hits = c.get_or<int>("min_obstacle_hits", map_config_.min_obstacle_hits);
   map_config_.min_object_evidence = static_cast<float>(c.get_or<double>("min_object_evidence", map_config_.min_object_evidence));
-  map_config_.min_label_confidence = static_cast<float>(c.get_or<double>("min_label_confidence", map_config_.min_label_confidence));
+  map_config_.min_object_probability =
+      static_cast<float>(c.get_or<double>("min_object_probability", map_config_.min_object_probability));
   if (!(map_config_.resolution > 0) || map_config_.cells < 1 || map_config_.cells > 4096 || map_config_.stride < 1)
     throw runtime::ConfigError(c.where() + ": resolution > 0, cells 1..4096 and stride >= 1 are needed");
   map_ = std::make_unique<vision::TopDownMap>(map_config_);
@@ -65,8 +68,9 @@ void VisionMapper::handle(const daf_msgs::RgbdFrame& f) {
   if (oracle_) {
     map_->integrate(view, k, pose, f.category().data());
   } else {
-    const auto seg = segmenter_->segment(f.rgb().data(), f.depth().data(), w, h);
-    map_->integrate(view, k, pose, seg.labels.data(), seg.confidence.data());
+    const auto seg = segmenter_->segment(f.rgb().data(), f.depth().data(), w, h, seg_scale_);
+    const vision::PixelProbabilities probs{seg.object_prob.data(), seg.category_prob.data(), seg.scale};
+    map_->integrate(view, k, pose, nullptr, &probs);
   }
   publish(f.header());
   spdlog::debug("{}: frame {} mapped in {:.1f} ms", name(), f.header().seq(),
@@ -102,6 +106,7 @@ void VisionMapper::publish(const daf_msgs::MessageHeader& in) {
     o.x(c.position.x());
     o.y(c.position.y());
     o.category(static_cast<std::uint16_t>(c.category));
+    std::copy(c.category_prob.begin(), c.category_prob.end(), o.category_prob().begin());
     o.score(c.score);
     o.cells(static_cast<std::uint32_t>(c.cells));
     cand.candidates().push_back(o);

@@ -9,7 +9,9 @@
 //   out candidates  ObjectCandidates  latched
 //
 // Segmentation: "model" (models/seg, the trained segmenter) or "oracle" (the
-// frame's own category labels, for ablations). A frame of a new episode
+// frame's own category labels, for ablations). The model's probabilities are
+// used at its 1/2-resolution output (segmentation_scale 2, the default) or
+// upsampled to the frame's (1). A frame of a new episode
 // resets the maps, centred where the camera stands. A frame that fails
 // validation (sizes that disagree with the buffers, NaN or negative depth, a
 // non-unit quaternion) never reaches the maps: it is dropped and reported.
@@ -34,6 +36,7 @@ class VisionMapper : public runtime::Component {
   void publish(const daf_msgs::MessageHeader& header);
 
   bool oracle_ = false;
+  int seg_scale_ = 2;  // probabilities at the network's 1/2 resolution: the maps sample every 2nd pixel
   std::unique_ptr<vision::Segmenter> segmenter_;
   vision::MapConfig map_config_;
   std::unique_ptr<vision::TopDownMap> map_;

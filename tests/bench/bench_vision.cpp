@@ -72,7 +72,7 @@ void BM_Segment(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const auto& img = v.images[i++ % v.images.size()];
-    benchmark::DoNotOptimize(seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height).labels.data());
+    benchmark::DoNotOptimize(seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, static_cast<int>(state.range(1))).labels.data());
   }
 }
 
@@ -80,6 +80,7 @@ void BM_Segment(benchmark::State& state) {
 
 BENCHMARK(BM_MapUpdate)->Name("vision/map_update_stride")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Candidates)->Name("vision/candidates_200x200")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Segment)->Name("vision/segment_threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: threads, scale (1: probabilities at the frame's resolution, 2: at the network's 1/2, as the mapper uses).
+BENCHMARK(BM_Segment)->Name("vision/segment_threads_scale")->Args({1, 1})->Args({1, 2})->Args({2, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

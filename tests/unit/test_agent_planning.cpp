@@ -180,6 +180,29 @@ TEST(SearchPolicy, ClaimsOnlyATargetCandidateInFront) {
   EXPECT_NE(p.decide(a, s.grid, {{{3.2, 3.0}, 4, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
 }
 
+// A learned segmenter gives a candidate a category distribution: it is a
+// target when enough of it lies on the sound's top 3 (box, cup, bottle).
+TEST(SearchPolicy, ClaimsAnUnsureCandidateByItsProbabilityOfATargetCategory) {
+  Scripted s;
+  SearchPolicy p(s.config);
+  const AgentState a{2, 3, 0};
+  CandidateObs c{{3.2, 3.1}, 20, 0.9f, 3};  // likeliest a pen
+  c.category_prob.fill(0.5f / 27);
+  c.category_prob[20] = 0.2f;
+  c.category_prob[4] = c.category_prob[9] = c.category_prob[1] = 0.1f;  // 0.3 on the targets
+  EXPECT_NEAR(c.probability_of({4, 9, 1}), 0.3, 1e-6);
+  p.reset(2);
+  EXPECT_EQ(p.decide(a, s.grid, {c}, s.sound, nullptr).move, Move::Found);
+  c.category_prob[4] = c.category_prob[9] = c.category_prob[1] = 0.05f;  // 0.15: not
+  c.category_prob[20] = 0.35f;
+  p.reset(2);
+  EXPECT_NE(p.decide(a, s.grid, {c}, s.sound, nullptr).move, Move::Found);
+  // Sure labels (no distribution) are one-hot.
+  const CandidateObs sure{{3.2, 3.1}, 4, 0.9f, 3};
+  EXPECT_EQ(sure.probability(4), 1.0);
+  EXPECT_EQ(sure.probability_of({9, 1}), 0.0);
+}
+
 TEST(SearchPolicy, GoesToThePredictedPositionThenLooksAround) {
   Scripted s;
   s.sound.position = Eigen::Vector2d(5.0, 3.0);

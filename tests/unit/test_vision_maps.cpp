@@ -148,6 +148,50 @@ TEST(TopDownMap, OracleCandidatesLieOnTheObjects) {
   }
 }
 
+// A segmenter fairly sure that something is there but unsure of what: every
+// object pixel has P(object) 0.8 and 0.4 of it on the true category (other
+// pixels 0.2), so no class reaches 0.5. All evidence is then 0.8 times the
+// oracle's, so with the evidence threshold scaled alike the candidates are
+// the oracle's, at the same places, carrying that uncertainty as their
+// category distribution.
+TEST(TopDownMap, UnsureCategoriesStillMakeCandidates) {
+  const auto& e = exploration();
+  const Eigen::Vector2d centre{e.scene.room.size.x() / 2, e.scene.room.size.y() / 2};
+  MapConfig scaled;
+  scaled.min_object_evidence = 0.8f * scaled.min_object_evidence - 1e-4f;
+  TopDownMap sure({}, centre), unsure(scaled, centre);
+  std::vector<float> object, category;
+  for (std::size_t i = 0; i < e.views.size(); ++i) {
+    e.integrate(sure, i);
+    const auto& v = e.views[i];
+    const std::size_t plane = v.category.size();
+    object.assign(plane, 0.2f);
+    category.assign(plane * kCategories, 0.6f / (kCategories - 1));
+    for (std::size_t px = 0; px < plane; ++px) {
+      const int label = v.category[px];
+      if (label < kLabelFirstCategory) continue;
+      object[px] = 0.8f;
+      category[static_cast<std::size_t>(label - kLabelFirstCategory) * plane + px] = 0.4f;
+    }
+    const PixelProbabilities probs{object.data(), category.data()};
+    unsure.integrate({v.width, v.height, v.depth.data()}, to_k(e.camera), to_pose(e.poses[i]), nullptr, &probs);
+  }
+  const auto a = sure.candidates(), b = unsure.candidates();
+  ASSERT_GE(a.size(), 2u);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(sure.occupancy_cells(), unsure.occupancy_cells());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR((a[i].position - b[i].position).norm(), 0.0, 1e-6);
+    EXPECT_EQ(a[i].cells, b[i].cells);
+    EXPECT_EQ(b[i].category, a[i].category);
+    EXPECT_FLOAT_EQ(a[i].category_prob[static_cast<std::size_t>(a[i].category)], 1.0f);  // sure labels: one-hot
+    EXPECT_NEAR(b[i].category_prob[static_cast<std::size_t>(a[i].category)], 0.4, 1e-4);
+    float sum = 0;
+    for (const float p : b[i].category_prob) sum += p;
+    EXPECT_NEAR(sum, 1.0, 1e-4);
+  }
+}
+
 TEST(TopDownMap, FusionIsOrderFreeAndResets) {
   const auto& e = exploration();
   TopDownMap a({}, {3, 3}), b({}, {3, 3});

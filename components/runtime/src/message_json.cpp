@@ -103,7 +103,8 @@ json to_json(const daf_msgs::SemanticGrid& m, const JsonOptions& o) {
 json to_json(const daf_msgs::ObjectCandidates& m, const JsonOptions&) {
   json list = json::array();
   for (const auto& c : m.candidates())
-    list.push_back({{"x", c.x()}, {"y", c.y()}, {"category", c.category()}, {"score", c.score()}, {"cells", c.cells()}});
+    list.push_back({{"x", c.x()}, {"y", c.y()}, {"category", c.category()},
+                    {"category_prob", array(c.category_prob(), JsonOptions{true})}, {"score", c.score()}, {"cells", c.cells()}});
   return {{"header", header(m.header())}, {"candidates", list}};
 }
 

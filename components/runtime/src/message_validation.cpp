@@ -122,8 +122,13 @@ std::string validate_message(const daf_msgs::SemanticGrid& m) {
 std::string validate_message(const daf_msgs::ObjectCandidates& m) {
   if (auto r = validate_message(m.header()); !r.empty()) return r;
   for (const auto& c : m.candidates())
+  {
     if (!std::isfinite(c.x()) || !std::isfinite(c.y()) || !std::isfinite(c.score()))
       return "a candidate has a non-finite position or score";
+    if (c.category() >= c.category_prob().size()) return "a candidate's category is not one of the 30";
+    for (const float p : c.category_prob())
+      if (!std::isfinite(p) || p < 0 || p > 1) return "a candidate's category_prob holds a value outside [0, 1]";
+  }
   return {};
 }
 

@@ -50,12 +50,15 @@ nlohmann::json to_json(const SegMetrics& m) {
   for (int k = 0; k < kSegClasses; ++k)
     if (m.support[static_cast<std::size_t>(k)] > 0) iou[std::to_string(k)] = m.iou[static_cast<std::size_t>(k)];
   return {{"mean_iou", m.mean_iou}, {"mean_object_iou", m.mean_object_iou}, {"pixel_accuracy", m.pixel_accuracy}, {"any_object_iou", m.any_object_iou},
+          {"objectness_iou", m.objectness_iou}, {"object_recall", m.object_recall}, {"object_precision", m.object_precision},
+          {"category_top1_given_object", m.category_top1}, {"category_top3_given_object", m.category_top3},
           {"frames", m.frames}, {"iou_by_label", iou}};
 }
 
 SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
   std::array<std::uint64_t, kSegClasses> inter{}, uni{}, support{};
   std::uint64_t correct = 0, total = 0, obj_inter = 0, obj_union = 0;
+  std::uint64_t soft_inter = 0, soft_true = 0, soft_pred = 0, top1 = 0, top3 = 0;
   const auto px = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
   for (std::size_t i = 0; i < f.count; ++i) {
     const auto seg = s.segment(&f.rgb[i * px * 3], &f.depth[i * px], f.width, f.height);
@@ -66,6 +69,17 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
       const bool to = t >= kLabelFirstCategory, yo = y >= kLabelFirstCategory;
       obj_inter += to && yo;
       obj_union += to || yo;
+      const bool so = seg.object_prob[p] >= 0.5f;
+      soft_inter += to && so;
+      soft_true += to;
+      soft_pred += so;
+      if (to) {  // the rank of the true category in P(c | object)
+        const float pt = seg.category_prob[static_cast<std::size_t>(t - kLabelFirstCategory) * px + p];
+        int above = 0;
+        for (int k = 0; k < kCategories; ++k) above += seg.category_prob[static_cast<std::size_t>(k) * px + p] > pt;
+        top1 += above == 0;
+        top3 += above < 3;
+      }
       ++total;
       if (t == y) {
         ++inter[static_cast<std::size_t>(t)];
@@ -95,6 +109,12 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
   m.mean_object_iou /= std::max(1, objects);
   m.pixel_accuracy = total ? static_cast<double>(correct) / static_cast<double>(total) : 0;
   m.any_object_iou = obj_union ? static_cast<double>(obj_inter) / static_cast<double>(obj_union) : 0;
+  const auto ratio = [](std::uint64_t a, std::uint64_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
+  m.objectness_iou = ratio(soft_inter, soft_true + soft_pred - soft_inter);
+  m.object_recall = ratio(soft_inter, soft_true);
+  m.object_precision = ratio(soft_inter, soft_pred);
+  m.category_top1 = ratio(top1, soft_true);
+  m.category_top3 = ratio(top3, soft_true);
   return m;
 }
 

@@ -43,12 +43,13 @@ SegNetImpl::SegNetImpl(const SegConfig& c) {
   classifier = register_module("classifier", torch::nn::Conv2d(torch::nn::Conv2dOptions(c0, kSegClasses, 1)));
 }
 
-torch::Tensor SegNetImpl::forward(const torch::Tensor& x) {
+torch::Tensor SegNetImpl::forward(const torch::Tensor& x, bool full_resolution) {
   const auto s1 = stem->forward(x);   // 1/2
   const auto s2 = down1->forward(s1);  // 1/4
   auto h = context->forward(down2->forward(s2));  // 1/8
   h = up1->forward(torch::cat({up_to(h, s2), s2}, 1));
   h = up2->forward(torch::cat({up_to(h, s1), s1}, 1));
+  if (!full_resolution) return classifier->forward(h);
   return torch::nn::functional::interpolate(
       classifier->forward(h), torch::nn::functional::InterpolateFuncOptions()
                                   .size(std::vector<int64_t>{x.size(2), x.size(3)})
@@ -97,18 +98,28 @@ Segmenter Segmenter::load(const std::string& dir) {
   return s;
 }
 
-Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int width, int height) {
+Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale) {
+  if (scale != 1 && scale != 2) throw std::invalid_argument("segment: scale must be 1 or 2, not " + std::to_string(scale));
   torch::NoGradGuard no_grad;
   net->eval();
-  const auto logits = net->forward(seg_input(rgb, depth, 1, height, width, config));
-  const auto [conf, label] = torch::softmax(logits, 1).max(1);
+  const auto probs = torch::softmax(net->forward(seg_input(rgb, depth, 1, height, width, config), scale == 1), 1)[0];  // classes x h x w
+  const auto [conf, label] = probs.max(0);
+  const auto objects = probs.narrow(0, kLabelFirstCategory, kCategories);
+  const auto object = objects.sum(0);
+  const auto category = (objects / object.clamp_min(1e-12f)).contiguous();
+  const auto copy = [](const torch::Tensor& t, auto& out) {
+    const auto c = t.contiguous();
+    using T = typename std::decay_t<decltype(out)>::value_type;
+    out.assign(c.template data_ptr<T>(), c.template data_ptr<T>() + c.numel());
+  };
   Segmentation s;
-  s.width = width;
-  s.height = height;
-  const auto l = label.to(torch::kUInt8).contiguous();
-  const auto p = conf.contiguous();
-  s.labels.assign(l.data_ptr<std::uint8_t>(), l.data_ptr<std::uint8_t>() + width * height);
-  s.confidence.assign(p.data_ptr<float>(), p.data_ptr<float>() + width * height);
+  s.width = static_cast<int>(probs.size(2));
+  s.height = static_cast<int>(probs.size(1));
+  s.scale = scale;
+  copy(label.to(torch::kUInt8), s.labels);
+  copy(conf, s.confidence);
+  copy(object, s.object_prob);
+  copy(category, s.category_prob);
   return s;
 }
 

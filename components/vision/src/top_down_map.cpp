@@ -32,13 +32,16 @@ Eigen::Vector2d TopDownMap::centre_of(int col, int row) const {
 }
 
 void TopDownMap::integrate(const DepthView& view, const Intrinsics& k, const CameraPose& pose, const std::uint8_t* labels,
-                           const float* label_confidence) {
+                           const PixelProbabilities* probs) {
   back_project(view, k, pose, config_.stride, config_.max_depth, points_);
   const float inv = static_cast<float>(1.0 / config_.resolution);
   const float ox = static_cast<float>(origin_.x()), oy = static_cast<float>(origin_.y());
   const float obs_lo = static_cast<float>(config_.obstacle_min_height), obs_hi = static_cast<float>(config_.obstacle_max_height);
   const float floor_hi = static_cast<float>(config_.floor_max_height), obj_hi = static_cast<float>(config_.object_max_height);
   const int n = config_.cells;
+  const bool soft = probs && probs->object && probs->category;
+  const int scale = soft ? std::max(1, probs->scale) : 1, plane_width = (view.width + scale - 1) / scale;
+  const auto plane = static_cast<std::size_t>(plane_width) * static_cast<std::size_t>((view.height + scale - 1) / scale);
   for (const auto& wp : points_) {
     const int col = static_cast<int>(std::floor((wp.p.x() - ox) * inv)), row = static_cast<int>(std::floor((wp.p.y() - oy) * inv));
     if (col < 0 || row < 0 || col >= n || row >= n) continue;
@@ -46,16 +49,29 @@ void TopDownMap::integrate(const DepthView& view, const Intrinsics& k, const Cam
     const float z = wp.p.z();
     if (z >= obs_lo && z <= obs_hi && obstacle_hits_[cell] < 65535) ++obstacle_hits_[cell];
     else if (z < floor_hi && floor_hits_[cell] < 65535) ++floor_hits_[cell];
-    if (!labels) continue;
-    const std::uint8_t label = labels[wp.pixel];
-    const float w = label_confidence ? label_confidence[wp.pixel] : 1.0f;
-    if (label >= kLabelFirstCategory && label < kLabelFirstCategory + kCategories && w >= config_.min_label_confidence) {
-      if (z <= obj_hi) object_evidence_[cell * kCategories + (label - kLabelFirstCategory)] += w;
+    if (!soft && !labels) continue;
+    const std::uint8_t label = labels ? labels[wp.pixel] : kLabelBackground;
+    const bool labelled_object = label >= kLabelFirstCategory && label < kLabelFirstCategory + kCategories;
+    const std::size_t at = soft ? static_cast<std::size_t>((wp.pixel / view.width) / scale * plane_width + (wp.pixel % view.width) / scale) : 0;
+    const float p_object = soft ? probs->object[at] : (labelled_object ? 1.0f : 0.0f);
+    if (p_object >= config_.min_object_probability) {
+      // Higher than an object on the floor can be: furniture or clutter, not evidence.
+      if (z <= obj_hi) add_object(cell, p_object, soft ? probs->category : nullptr, soft ? at : label - kLabelFirstCategory, plane);
     } else {
-      other_evidence_[cell] += w;
+      other_evidence_[cell] += 1.0f - p_object;
     }
   }
   ++views_;
+}
+
+// `category` null: a sure label, `pixel` is then the category itself.
+void TopDownMap::add_object(std::size_t cell, float p_object, const float* category, std::size_t pixel, std::size_t plane) {
+  float* e = &object_evidence_[cell * kCategories];
+  if (!category) {
+    e[pixel] += p_object;
+    return;
+  }
+  for (int c = 0; c < kCategories; ++c) e[c] += p_object * category[static_cast<std::size_t>(c) * plane + pixel];
 }
 
 std::uint8_t TopDownMap::occupancy(int col, int row) const {
@@ -82,13 +98,12 @@ std::vector<float> TopDownMap::occupancy_confidence() const {
 
 std::optional<std::pair<int, float>> TopDownMap::best(std::size_t cell) const {
   const float* e = &object_evidence_[cell * kCategories];
-  const auto it = std::max_element(e, e + kCategories);
-  if (*it < config_.min_object_evidence) return std::nullopt;
-  float total = other_evidence_[cell];
-  for (int k = 0; k < kCategories; ++k) total += e[k];
-  const float share = *it / total;
+  float object = 0;
+  for (int k = 0; k < kCategories; ++k) object += e[k];
+  if (object < config_.min_object_evidence) return std::nullopt;
+  const float share = object / (object + other_evidence_[cell]);
   if (share < config_.min_object_share) return std::nullopt;
-  return std::make_pair(static_cast<int>(it - e), share);
+  return std::make_pair(static_cast<int>(std::max_element(e, e + kCategories) - e), share);
 }
 
 std::vector<std::uint8_t> TopDownMap::semantic_cells() const {
@@ -107,38 +122,41 @@ std::vector<float> TopDownMap::semantic_confidence() const {
 
 std::vector<Candidate> TopDownMap::candidates() const {
   const int n = config_.cells;
-  const auto sem = semantic_cells();
-  std::vector<Candidate> out;
   cv::Mat mask(n, n, CV_8U), comp;
-  for (int k = 0; k < kCategories; ++k) {
-    bool any = false;
-    for (int i = 0; i < n * n; ++i) {
-      mask.data[i] = sem[static_cast<std::size_t>(i)] == k ? 255 : 0;
-      any = any || mask.data[i];
-    }
-    if (!any) continue;
-    const int count = cv::connectedComponents(mask, comp, 8, CV_32S);
-    std::vector<Candidate> found(static_cast<std::size_t>(count));
-    std::vector<Eigen::Vector2d> weighted(static_cast<std::size_t>(count), Eigen::Vector2d::Zero());
-    for (int r = 0; r < n; ++r)
-      for (int c = 0; c < n; ++c) {
-        const int id = comp.at<int>(r, c);
-        if (id == 0) continue;
-        auto& f = found[static_cast<std::size_t>(id)];
-        const auto cell = index(c, r);
-        const float e = object_evidence_[cell * kCategories + static_cast<std::size_t>(k)];
-        weighted[static_cast<std::size_t>(id)] += static_cast<double>(e) * centre_of(c, r);
-        f.evidence += e;
-        f.score += best(cell)->second;
-        ++f.cells;
+  std::vector<float> share(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0f);
+  for (std::size_t i = 0; i < share.size(); ++i) {
+    const auto b = best(i);
+    share[i] = b ? b->second : 0.0f;
+    mask.data[i] = b ? 255 : 0;
+  }
+  const int count = cv::connectedComponents(mask, comp, 8, CV_32S);
+  std::vector<Candidate> found(static_cast<std::size_t>(std::max(count, 1)));
+  std::vector<Eigen::Vector2d> weighted(found.size(), Eigen::Vector2d::Zero());
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const auto id = static_cast<std::size_t>(comp.at<int>(r, c));
+      if (id == 0) continue;
+      auto& f = found[id];
+      const auto cell = index(c, r);
+      float e = 0;
+      for (int k = 0; k < kCategories; ++k) {
+        const float v = object_evidence_[cell * kCategories + static_cast<std::size_t>(k)];
+        f.category_prob[static_cast<std::size_t>(k)] += v;
+        e += v;
       }
-    for (int id = 1; id < count; ++id) {
-      auto f = found[static_cast<std::size_t>(id)];
-      f.category = k;
-      f.position = weighted[static_cast<std::size_t>(id)] / f.evidence;
-      f.score /= static_cast<float>(f.cells);
-      out.push_back(f);
+      weighted[id] += static_cast<double>(e) * centre_of(c, r);
+      f.evidence += e;
+      f.score += share[cell];
+      ++f.cells;
     }
+  std::vector<Candidate> out;
+  for (std::size_t id = 1; id < found.size(); ++id) {
+    auto f = found[id];
+    for (auto& p : f.category_prob) p /= f.evidence;
+    f.category = static_cast<int>(std::max_element(f.category_prob.begin(), f.category_prob.end()) - f.category_prob.begin());
+    f.position = weighted[id] / f.evidence;
+    f.score /= static_cast<float>(f.cells);
+    out.push_back(f);
   }
   std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.evidence > b.evidence; });
   return out;

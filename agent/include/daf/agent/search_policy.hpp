@@ -1,7 +1,8 @@
 #pragma once
 // The uncertainty-aware search of the paper (section III-C), one decision per
 // simulator step:
-//   1. found: a candidate of a target category (the sound's top-k), or any
+//   1. found: a candidate of a target category (the sound's top-k; with a
+//      learned segmenter, likely enough to be one of them), or any
 //      object candidate within near_prediction of the predicted position,
 //      within found_distance and found_angle of the heading (REFERENCE
 //      section 1);
@@ -54,15 +55,23 @@ struct LossField {
 
 struct CandidateObs {
   Eigen::Vector2d position{0, 0};
-  int category = 0;
+  int category = 0;                       // the likeliest
   float score = 0;
   int cells = 0;
+  std::array<float, 30> category_prob{};  // P(category | object); all 0: sure of `category`
+  // The probability that its category is one of `categories`.
+  double probability_of(const std::vector<int>& categories) const;
+  // Of category c.
+  double probability(int c) const;
 };
 
 struct PolicyConfig {
   bool use_loss_map = true;
   bool random = false;            // no sound: explore at random, any object is a target
   int top_k = 3;
+  // A candidate is of a target category when its probability of being one
+  // of the top_k is at least this (with sure labels: when it is one).
+  double min_target_match = 0.25;
   double found_distance = 1.5;    // m
   double found_angle = 20.0 * M_PI / 180;
   double approach = 1.0;          // m from a candidate before facing it

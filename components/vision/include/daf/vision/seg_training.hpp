@@ -38,6 +38,10 @@ struct SegMetrics {
   double mean_object_iou = 0; // over the object categories with support
   double pixel_accuracy = 0;
   double any_object_iou = 0;  // objects against the rest, categories ignored: detection
+  // What the maps use (top_down_map.hpp): a pixel is an object when
+  // P(object) >= 0.5, and its category distribution is P(c | object).
+  double objectness_iou = 0, object_recall = 0, object_precision = 0;
+  double category_top1 = 0, category_top3 = 0;  // on the true object pixels, from P(c | object)
   std::size_t frames = 0;
 };
 SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& frames);

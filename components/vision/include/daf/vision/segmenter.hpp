@@ -31,7 +31,9 @@ SegConfig seg_config_from_json(const nlohmann::json& j);
 
 struct SegNetImpl : torch::nn::Module {
   explicit SegNetImpl(const SegConfig& c);
-  torch::Tensor forward(const torch::Tensor& x);  // N x 4 x H x W -> N x classes x H x W logits
+  // N x 4 x H x W -> N x classes x H x W logits, or at the classifier's own
+  // 1/2 resolution (ceil(H/2) x ceil(W/2)) when `full_resolution` is false.
+  torch::Tensor forward(const torch::Tensor& x, bool full_resolution = true);
 
   torch::nn::Sequential stem{nullptr}, down1{nullptr}, down2{nullptr}, context{nullptr};
   torch::nn::Sequential up1{nullptr}, up2{nullptr};
@@ -43,9 +45,12 @@ TORCH_MODULE(SegNet);
 torch::Tensor seg_input(const std::uint8_t* rgb, const float* depth, int n, int height, int width, const SegConfig& c);
 
 struct Segmentation {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> labels;  // per pixel, as the frame labels
-  std::vector<float> confidence;     // the winning class's probability
+  int width = 0, height = 0;         // of these planes
+  int scale = 1;                     // frame pixels per pixel here, in each direction
+  std::vector<std::uint8_t> labels;  // per pixel, as the frame labels: the most probable class
+  std::vector<float> confidence;     // the most probable class's probability
+  std::vector<float> object_prob;    // P(object): the sum over the 30 categories
+  std::vector<float> category_prob;  // kCategories planes of H*W: P(category | object)
 };
 
 class Segmenter {
@@ -55,7 +60,10 @@ class Segmenter {
   static Segmenter load(const std::string& dir);
   void save(const std::string& dir) const;
 
-  Segmentation segment(const std::uint8_t* rgb, const float* depth, int width, int height);
+  // `scale` 1: at the frame's resolution; 2: at the network's 1/2-resolution
+  // classifier output, four times fewer pixels to turn into probabilities
+  // (the maps sample every second pixel anyway).
+  Segmentation segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale = 1);
 
   SegConfig config;
   SegNet net;

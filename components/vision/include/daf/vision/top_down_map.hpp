@@ -7,14 +7,19 @@
 //     hits; a cell with min_obstacle_hits obstacle hits is occupied, any
 //     other cell with a hit is free (seen), the rest unknown. Explored =
 //     known.
-//   semantic: per cell and category, the summed confidence of the object
-//     pixels (labels 2 + c) that fall in it, against the evidence of floor
-//     and furniture there; the most likely category and its share.
-//   candidates: 8-connected components of the cells of one category, with
-//     their evidence-weighted centroid, score and size.
+//   semantic: per cell, the object evidence of the pixels that fall in it
+//     (their probability of being an object, split over the categories by
+//     their category probabilities) against the evidence of floor and
+//     furniture there; a cell holds an object when that evidence is large
+//     enough and a large enough share. Its category is the likeliest one.
+//   candidates: 8-connected components of the object cells, with their
+//     evidence-weighted centroid, category distribution, score and size.
+// Objectness and category are kept apart because a segmenter is far surer
+// that something lies on the floor than of what it is (docs/vision.md).
 // Views are fused by adding evidence, so the order of views does not matter.
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -38,13 +43,23 @@ struct MapConfig {
   int min_obstacle_hits = 3;
   float min_object_evidence = 2.0f;  // summed pixel confidence for a cell to hold an object
   float min_object_share = 0.3f;     // of the cell's evidence
-  float min_label_confidence = 0.5f; // object pixels the segmenter is less sure of count as background
+  float min_object_probability = 0.5f; // pixels less likely to be an object count as background
+};
+
+// The segmenter's soft output (segmenter.hpp), per pixel of a plane of
+// ceil(W / scale) x ceil(H / scale): frame pixel (u, v) is plane pixel
+// (u / scale, v / scale).
+struct PixelProbabilities {
+  const float* object = nullptr;    // P(object)
+  const float* category = nullptr;  // kCategories planes: P(category | object)
+  int scale = 1;
 };
 
 struct Candidate {
   Eigen::Vector2d position{0, 0};  // world, m
-  int category = 0;
-  float score = 0;                 // mean share of the cells
+  int category = 0;                // the likeliest
+  std::array<float, kCategories> category_prob{};  // sums to 1
+  float score = 0;                 // mean object share of the cells
   int cells = 0;
   float evidence = 0;
 };
@@ -54,10 +69,10 @@ class TopDownMap {
   explicit TopDownMap(const MapConfig& config = {}, const Eigen::Vector2d& centre = {0, 0});
   void reset(const Eigen::Vector2d& centre);
 
-  // One view: depth, and per-pixel labels (nullptr: occupancy only) with
-  // their confidence (nullptr: 1).
+  // One view: depth, and either sure per-pixel labels (oracle) or the
+  // segmenter's probabilities; with neither, occupancy only.
   void integrate(const DepthView& view, const Intrinsics& k, const CameraPose& pose, const std::uint8_t* labels = nullptr,
-                 const float* label_confidence = nullptr);
+                 const PixelProbabilities* probs = nullptr);
 
   const MapConfig& config() const { return config_; }
   Eigen::Vector2d origin() const { return origin_; }  // corner of cell (0, 0)
@@ -69,14 +84,15 @@ class TopDownMap {
   std::vector<std::uint8_t> occupancy_cells() const;
   std::vector<float> occupancy_confidence() const;
   std::vector<std::uint8_t> semantic_cells() const;   // category 0..29 or kNoCategory
-  std::vector<float> semantic_confidence() const;
+  std::vector<float> semantic_confidence() const;     // the object share of object cells, else 0
   std::vector<Candidate> candidates() const;
   std::size_t views() const { return views_; }
 
  private:
   std::size_t index(int col, int row) const { return static_cast<std::size_t>(row) * static_cast<std::size_t>(config_.cells) + static_cast<std::size_t>(col); }
-  // The best category of a cell and its share, or nothing.
+  // The likeliest category of an object cell and the cell's object share, or nothing.
   std::optional<std::pair<int, float>> best(std::size_t cell) const;
+  void add_object(std::size_t cell, float p_object, const float* category, std::size_t pixel, std::size_t plane);
 
   MapConfig config_;
   Eigen::Vector2d origin_{0, 0};
