@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "daf/runtime/message_json.hpp"
 #include "daf/runtime/message_validation.hpp"
+#include "daf/runtime/messages.hpp"
 
 namespace {
 
@@ -115,3 +117,22 @@ TEST(MessageJson, SummarisesLongArraysAndNamesEnums) {
 }
 
 }  // namespace
+
+// A payload with an encapsulation fastcdr does not know: the generated type
+// support lets BadParamException escape (it would end a reading process);
+// the runtime's refuses the payload. Found by tests/fuzz/fuzz_messages.
+TEST(TypeSupport, AnUnreadablePayloadIsRefusedNotThrown) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(64);
+  const unsigned char bytes[16] = {0x00, 0x09, 0x00, 0x00};  // encapsulation kind 9: no such thing
+  std::memcpy(payload.data, bytes, sizeof bytes);
+  payload.length = sizeof bytes;
+  daf_msgs::Pose2D pose;
+  daf_msgs::Pose2DPubSubType generated;
+  EXPECT_THROW(generated.deserialize(&payload, &pose), eprosima::fastcdr::exception::Exception);
+  daf::runtime::MessageTraits<daf_msgs::Pose2D>::TypeSupport safe;
+  EXPECT_FALSE(safe.deserialize(&payload, &pose));
+  // A payload cut short is refused by both.
+  payload.length = 6;
+  payload.data[1] = 0x01;  // CDR little-endian
+  EXPECT_FALSE(safe.deserialize(&payload, &pose));
+}

@@ -33,6 +33,30 @@ TEST(Npy, BadFilesAreNamedErrors) {
   EXPECT_THROW(write_npy(path, NpyArray{{3}, {1, 2}}), AudioError);
 }
 
+// Headers a hostile or broken writer could produce: each an AudioError naming the file.
+TEST(Npy, MalformedShapesAreNamedErrors) {
+  const auto npy = [](const std::string& shape, std::size_t floats) {
+    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }\n";
+    std::string b = "\x93NUMPY";
+    b += '\x01';
+    b += '\x00';
+    b += static_cast<char>(header.size() & 0xff);
+    b += static_cast<char>(header.size() >> 8);
+    return b + header + std::string(floats * 4, '\0');
+  };
+  EXPECT_EQ(parse_npy(npy("(2, 3)", 6), "x.npy").shape, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(parse_npy(npy("()", 1), "x.npy").data.size(), 1u);  // a scalar
+  for (const auto& [shape, floats] : std::vector<std::pair<std::string, std::size_t>>{
+           {"(a, 3)", 3}, {"(-2, 3)", 6}, {"(4611686018427387904, 4)", 0}, {"(99999999999999999, 1)", 1}, {"[2, 3]", 6}, {"(2, 3)", 5}}) {
+    try {
+      parse_npy(npy(shape, floats), "bad.npy");
+      ADD_FAILURE() << shape << " was accepted";
+    } catch (const AudioError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.npy"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Features, ShapesFollowScipy) {
   Audio a;
   a.channels = 2;

@@ -203,7 +203,10 @@ int parse_domain_id(const Config& root) {
 }  // namespace
 
 LaunchSpec load_launch_file(const std::string& file, const std::vector<std::string>& search_dirs) {
-  const Config root = Config::load_file(file);
+  return parse_launch(Config::load_file(file), file, search_dirs);
+}
+
+LaunchSpec parse_launch(const Config& root, const std::string& file, const std::vector<std::string>& search_dirs) {
   root.require_only({"domain_id", "topic_prefix", "transport", "stop_timeout", "components"});
   LaunchSpec spec;
   spec.file = file;

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "daf/runtime/config.hpp"
+
 namespace daf::launch {
 
 enum class RestartPolicy { Never, OnFailure };
@@ -42,6 +44,8 @@ inline constexpr int kMaxDomainId = 232;
 // Loads and validates `file`. Bare executable names are looked up in
 // `search_dirs`, then PATH. Throws daf::runtime::ConfigError naming file and key.
 LaunchSpec load_launch_file(const std::string& file, const std::vector<std::string>& search_dirs);
+// The same for a parsed file (relative paths are taken from `file`'s directory).
+LaunchSpec parse_launch(const runtime::Config& root, const std::string& file, const std::vector<std::string>& search_dirs);
 
 // The directory of the running executable (where dafctl's sibling processes are built).
 std::string executable_dir();

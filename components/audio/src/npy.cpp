@@ -38,7 +38,36 @@ NpyArray read_npy(const std::string& path) {
   if (!in) throw AudioError(path + ": cannot open");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string b = ss.str();
+  return parse_npy(ss.str(), path);
+}
+
+namespace {
+
+// The dimensions of the header's "'shape': (d0, d1, ...)" entry.
+std::vector<std::size_t> parse_shape(std::string_view header, const std::string& path) {
+  const auto key = header.find("'shape'");
+  const auto open = key == std::string_view::npos ? key : header.find('(', key);
+  const auto close = open == std::string_view::npos ? open : header.find(')', open);
+  if (close == std::string_view::npos) throw AudioError(path + ": the header has no 'shape': (...) entry");
+  std::vector<std::size_t> shape;
+  std::size_t at = open + 1;
+  while (at < close) {
+    while (at < close && (header[at] == ' ' || header[at] == ',')) ++at;
+    if (at == close) break;
+    std::size_t d = 0, digits = 0;
+    for (; at < close && header[at] >= '0' && header[at] <= '9'; ++at, ++digits) {
+      if (digits == 12) throw AudioError(path + ": a dimension of the shape is too large");
+      d = d * 10 + static_cast<std::size_t>(header[at] - '0');
+    }
+    if (digits == 0) throw AudioError(path + ": the shape holds something other than non-negative integers");
+    shape.push_back(d);
+  }
+  return shape;
+}
+
+}  // namespace
+
+NpyArray parse_npy(std::string_view b, const std::string& path) {
   if (b.size() < 10 || b.compare(0, 6, "\x93NUMPY") != 0) throw AudioError(path + ": not a .npy file");
   const int major = static_cast<unsigned char>(b[6]);
   std::size_t hlen = 0, start = 0;
@@ -52,23 +81,21 @@ NpyArray read_npy(const std::string& path) {
     hlen = l;
     start = 12;
   }
-  if (start + hlen > b.size()) throw AudioError(path + ": truncated header");
-  const std::string header = b.substr(start, hlen);
-  if (header.find("'<f4'") == std::string::npos) throw AudioError(path + ": only little-endian float32 ('<f4') is read");
-  if (header.find("'fortran_order': False") == std::string::npos) throw AudioError(path + ": only C order is read");
+  if (hlen > b.size() - start) throw AudioError(path + ": truncated header");
+  const std::string_view header = b.substr(start, hlen);
+  if (header.find("'<f4'") == std::string_view::npos) throw AudioError(path + ": only little-endian float32 ('<f4') is read");
+  if (header.find("'fortran_order': False") == std::string_view::npos) throw AudioError(path + ": only C order is read");
   NpyArray a;
-  const auto open = header.find('(', header.find("'shape'")), close = header.find(')', open);
-  std::stringstream dims(header.substr(open + 1, close - open - 1));
+  a.shape = parse_shape(header, path);
+  const std::size_t body = start + hlen, floats = (b.size() - body) / sizeof(float);
   std::size_t count = 1;
-  for (std::string d; std::getline(dims, d, ',');) {
-    if (d.find_first_not_of(' ') == std::string::npos) continue;
-    a.shape.push_back(std::stoul(d));
-    count *= a.shape.back();
+  for (const auto d : a.shape) {
+    if (d != 0 && count > floats / d) throw AudioError(path + ": data size does not match the shape");  // and no overflow
+    count *= d;
   }
-  const std::size_t body = start + hlen;
   if (b.size() - body != count * sizeof(float)) throw AudioError(path + ": data size does not match the shape");
   a.data.resize(count);
-  std::memcpy(a.data.data(), b.data() + body, count * sizeof(float));
+  if (count) std::memcpy(a.data.data(), b.data() + body, count * sizeof(float));
   return a;
 }
 

@@ -15,7 +15,7 @@ constexpr std::uint16_t kFloat = 3;
 constexpr std::uint16_t kExtensible = 0xFFFE;
 
 template <class T>
-T get(const std::vector<char>& b, std::size_t at) {
+T get(std::string_view b, std::size_t at) {
   T v;
   std::memcpy(&v, b.data() + at, sizeof v);  // WAV is little-endian, as is every target here
   return v;
@@ -31,7 +31,11 @@ void put(std::string& out, T v) {
 Audio read_wav(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw AudioError(path + ": cannot open");
-  std::vector<char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_wav(bytes, path);
+}
+
+Audio parse_wav(std::string_view b, const std::string& path) {
   if (b.size() < 12 || std::memcmp(b.data(), "RIFF", 4) != 0 || std::memcmp(b.data() + 8, "WAVE", 4) != 0)
     throw AudioError(path + ": not a RIFF/WAVE file");
   std::uint16_t format = 0, channels = 0, bits = 0;
@@ -56,6 +60,7 @@ Audio read_wav(const std::string& path) {
     at = body + size + (size & 1);
   }
   if (channels == 0 || rate == 0) throw AudioError(path + ": no valid fmt chunk");
+  if (rate > 1'000'000) throw AudioError(path + ": sample rate " + std::to_string(rate) + " Hz is not plausible");
   if (data_at == 0) throw AudioError(path + ": no data chunk");
   const bool pcm16 = format == kPcm && bits == 16, float32 = format == kFloat && bits == 32;
   if (!pcm16 && !float32)

@@ -2,6 +2,7 @@
 // NumPy .npy files (format 1.0, little-endian float32, C order).
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "daf/audio/wav.hpp"
@@ -17,5 +18,7 @@ struct NpyArray {
 void write_npy(const std::string& path, const NpyArray& array);
 // Reads '<f4' arrays in C order; AudioError naming the file otherwise.
 NpyArray read_npy(const std::string& path);
+// The same from the file's bytes; `name` is what errors call it.
+NpyArray parse_npy(std::string_view bytes, const std::string& name);
 
 }  // namespace daf::audio

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace daf::audio {
@@ -22,7 +23,10 @@ struct Audio {
 enum class WavFormat { Pcm16, Float32 };
 
 // Reads PCM 16-bit or IEEE float 32-bit (plain or WAVE_FORMAT_EXTENSIBLE).
+// Anything else, or a damaged file, is an AudioError naming the file.
 Audio read_wav(const std::string& path);
+// The same from the file's bytes; `name` is what errors call it.
+Audio parse_wav(std::string_view bytes, const std::string& name);
 // Writes atomically (a temporary file renamed into place): an error never
 // leaves a partial file behind. PCM16 clips to [-1, 1].
 void write_wav(const std::string& path, const Audio& audio, WavFormat format = WavFormat::Float32);

@@ -12,13 +12,37 @@
 #include <daf_msgs/RgbdFramePubSubTypes.h>
 #include <daf_msgs/SoundInferencePubSubTypes.h>
 
+#include <fastcdr/exceptions/Exception.h>
+
+#include <new>
+
 namespace daf::runtime {
+
+// The generated type support returns false only for a payload that is too
+// short; fastcdr's other errors (an unknown encapsulation, a malformed
+// string, ...) escape as exceptions from the DataReader and would end the
+// reading process, so a hostile publisher could kill any subscriber
+// (found by tests/fuzz/fuzz_messages). This one refuses every payload it
+// cannot read.
+template <class Generated>
+class SafeTypeSupport : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    } catch (const std::bad_alloc&) {
+      return false;
+    }
+  }
+};
 
 template <class T> struct MessageTraits;  // specialised below for every message type
 
 #define DAF_REGISTER_MESSAGE(T)                                   \
   template <> struct MessageTraits<daf_msgs::T> {                 \
-    using TypeSupport = daf_msgs::T##PubSubType;                  \
+    using TypeSupport = SafeTypeSupport<daf_msgs::T##PubSubType>; \
     static constexpr const char* type_name = "daf_msgs::" #T;     \
   }
 

@@ -1,0 +1,28 @@
+# The whole stack on the embedded simulator: the simulator plays episodes,
+# the DAF and the modular predictor hear the sound, the vision mapper builds
+# the maps, the agent searches. The launch ends when the simulator has played
+# its episodes (dafctl launch config/launch/find_fallen.yaml).
+topic_prefix: ff/
+components:
+  - name: sim_bridge
+    executable: daf_sim_bridge
+    config: ../sim/serve.yaml
+    params: {episodes: 3, seed: 1, records: results/find_fallen/episodes.jsonl, labels: false}
+    shutdown_on_exit: true
+  - name: sound_perception
+    executable: daf_sound_perception
+    params: {threads: 1}
+    restart: on-failure
+  - name: modular_predictor
+    executable: daf_sound_perception
+    params: {model: models/modular_predictor, threads: 1}
+    remap: {inference: modular_inference, loss_map: modular/loss_map}
+    restart: on-failure
+  - name: vision_mapper
+    executable: daf_vision_mapper
+    params: {segmentation: model, threads: 1}
+    restart: on-failure
+  - name: agent
+    executable: daf_agent
+    params: {position_source: daf, category_source: daf, use_loss_map: true}
+    restart: on-failure

@@ -1,0 +1,26 @@
+# Episodes of the embedded simulator (`dafctl sim serve`, the sim_bridge
+# component). Every key is optional; these are the defaults.
+episodes: 10
+seed: 1
+split: test                 # rooms of this split of each family (config/sim/<family>.yaml)
+families: [kitchen, study]  # each episode picks one at random
+camera:                     # the agent's head camera (pinhole, square pixels)
+  width: 256                # the benchmark used 300 x 300
+  height: 256
+  fov_deg: 90               # horizontal
+  mount_height: 1.2         # m above the floor
+  tilt_deg: 30              # below the horizon, so the floor near the agent is in view
+body:
+  radius: 0.2               # m, for collisions
+  step: 0.25                # m per move_forward
+  turn_deg: 30              # per turn_left / turn_right
+max_steps: 200              # actions per episode, found claims included
+max_found_claims: 2
+min_target_pixels: 1        # of the target in the view for a claim to succeed
+success_distance: 2.0       # m, agent base to target centre
+step_timeout: 10            # s without an action for the current step: the episode fails
+start_timeout: 60           # s for the first action of an episode (components load models)
+wait_for_agent: 30          # s to wait for an agent before the first episode
+labels: true                # publish the category and instance label images
+records: ""                 # append one JSON line per episode to this file ("" = none)
+publish_truth: false        # publish the true target on "truth" (only for the oracle bound)

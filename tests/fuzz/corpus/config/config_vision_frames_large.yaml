@@ -1,0 +1,10 @@
+# The larger frame set the shipped segmenter is trained on (12000 training views).
+# Rendered frames for the segmenter (dafctl frames). Views of trials in each
+# split's rooms; aimed_share of them look at an object on the floor from
+# 0.5 to 3 m, the rest are random poses. The camera is the agent's
+# (config/sim/serve.yaml).
+families: [kitchen, study]
+counts: {train: 12000, val: 300, test: 600}
+seed: 1
+aimed_share: 0.7
+camera: {width: 256, height: 256, fov_deg: 90, mount_height: 1.2, tilt_deg: 30}

@@ -1,0 +1,20 @@
+# The demo stack (./daf demo): for now the transport pipeline of the
+# foundation, source -> relay -> sink, at camera rate, with a report.
+# Later issues replace it with the simulator, perception and the agent.
+topic_prefix: demo/
+components:
+  - name: sink
+    executable: daf_probe_sink
+    config: ../probe/sink.yaml
+    params: {report: results/demo/probe_report.json}   # relative to where dafctl runs
+    remap: {frames: relayed/frames, poses: relayed/poses, audio: relayed/audio}
+    shutdown_on_exit: true
+  - name: relay
+    executable: daf_probe_relay
+    remap: {frames_in: raw/frames, poses_in: raw/poses, audio_in: raw/audio,
+            frames_out: relayed/frames, poses_out: relayed/poses, audio_out: relayed/audio}
+    restart: on-failure
+  - name: source
+    executable: daf_probe_source
+    config: ../probe/source.yaml
+    remap: {frames: raw/frames, poses: raw/poses, audio: raw/audio}
