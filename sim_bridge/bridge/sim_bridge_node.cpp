@@ -74,6 +74,7 @@ daf_msgs::MessageHeader SimBridge::header(const sim::Episode& ep, std::uint32_t 
 }
 
 void SimBridge::play(std::size_t index) {
+  const auto t0 = std::chrono::steady_clock::now();
   sim::Episode ep(*world_, episode_config_, seed_, index);
   invalid_actions_ = 0;
   daf_msgs::EpisodeStart start;
@@ -125,7 +126,12 @@ void SimBridge::play(std::size_t index) {
   for (int k = 0; k < invalid_actions_; ++k) ep.count_ignored("invalid");
   publish_status(ep);
   scores_.push_back(ep.result().score);
-  if (records_) records_ << ep.record().dump() << "\n" << std::flush;
+  if (records_) {
+    auto rec = ep.record();
+    // The episode's wall time, its setup (room, sound, first view) included: the stack's speed.
+    rec["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    records_ << rec.dump() << "\n" << std::flush;
+  }
   const auto& r = ep.result();
   spdlog::info("{}: episode {} {} ({}) after {} actions, {:.2f} m walked, SPL {:.3f}, SNA {:.3f}", name(), index,
                r.success ? "succeeded" : "failed", r.reason, r.actions, r.path_length, r.score.spl, r.score.sna);

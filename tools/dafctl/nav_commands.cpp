@@ -244,9 +244,15 @@ int run_eval_nav(const NavArgs& a) {
       if (rc != 0 || records.size() != a.episodes)
         throw ConfigError(split + " / " + variant + ": the stack ended with code " + std::to_string(rc) + " after " +
                           std::to_string(records.size()) + " of " + std::to_string(a.episodes) + " episodes (see " + stem + ".log)");
-      double sr = 0, spl = 0, sna = 0, splt = 0, snat = 0;
+      double sr = 0, spl = 0, sna = 0, splt = 0, snat = 0, wall = 0, wall_full = 0;
+      std::size_t full = 0;  // episodes that used every action (200)
       for (const auto& r : records) {
         const auto& o = r["outcome"];
+        wall += r.value("wall_seconds", 0.0);
+        if (o["reason"].get<std::string>() == "max_steps") {
+          wall_full += r.value("wall_seconds", 0.0);
+          ++full;
+        }
         sr += o["success"].get<bool>();
         spl += o["spl"].get<double>();
         sna += o["sna"].get<double>();
@@ -256,9 +262,11 @@ int run_eval_nav(const NavArgs& a) {
       const double n = static_cast<double>(records.size());
       result["splits"][split][variant] = {{"sr", sr / n}, {"spl", spl / n}, {"sna", sna / n}, {"spl_toolkit", splt / n},
                                           {"sna_toolkit", snat / n}, {"episodes", records.size()}, {"seconds", secs},
+                                          {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
+                                          {"full_length_episode_seconds_mean", full ? wall_full / static_cast<double>(full) : 0.0},
                                           {"records", stem + ".jsonl"}};
-      std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s\n", split.c_str(), variant.c_str(), sr / n, spl / n,
-                   sna / n, secs);
+      std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode; %zu used every action, %.2f s each)\n",
+                   split.c_str(), variant.c_str(), sr / n, spl / n, sna / n, secs, wall / n, full, full ? wall_full / static_cast<double>(full) : 0.0);
       if (watcher)
         for (std::size_t k = 0; k < std::min(a.figure_episodes, records.size()); ++k)
           draw_figure(records[k], *watcher, a.figures + "/" + split + "_" + variant + "_" + std::to_string(k) + ".png");
