@@ -35,7 +35,7 @@ target_compile_definitions(daf_sim PRIVATE DAF_MODE_TABLE_DIR="${CMAKE_CURRENT_S
 # The DDS process: episodes in lockstep with any agent (bridge/).
 add_library(daf_sim_bridge_node bridge/sim_bridge_node.cpp)
 target_include_directories(daf_sim_bridge_node PUBLIC bridge)
-target_link_libraries(daf_sim_bridge_node PUBLIC daf_runtime daf_sim PRIVATE daf_warnings)
+target_link_libraries(daf_sim_bridge_node PUBLIC daf_runtime daf_sim PRIVATE daf_audio daf_warnings)
 target_compile_definitions(daf_sim_bridge_node PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 add_executable(daf_sim_bridge bridge/sim_bridge_main.cpp)
 target_link_libraries(daf_sim_bridge PRIVATE daf_sim_bridge_node daf_warnings)

@@ -39,6 +39,9 @@ target_compile_definitions(test_segmenter PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOUR
 set(DAF_TEST_LIBS daf_agent_lib)
 daf_unit_test(test_agent_planning unit/test_agent_planning.cpp)
 
+set(DAF_TEST_LIBS daf_bag sqlite3)
+daf_unit_test(test_bag_file unit/test_bag_file.cpp)
+
 set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)
 daf_unit_test(test_sound_input unit/test_sound_input.cpp)
@@ -67,6 +70,10 @@ daf_integration_test(test_topic_tools TIMEOUT 120 DEPENDS dafctl daf_probe_sourc
 daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
 daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
 daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
+daf_integration_test(test_record_replay TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
+                     LIBS daf_bag daf_runtime)
+daf_integration_test(test_faults TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
+                     LIBS daf_runtime)
 daf_integration_test(test_eval_nav TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent)
 daf_integration_test(test_vision_mapper TIMEOUT 300 DEPENDS daf_vision_mapper LIBS daf_sim daf_vision_maps)
 daf_integration_test(test_sim_bridge TIMEOUT 300 DEPENDS daf_sim_bridge LIBS daf_sim)

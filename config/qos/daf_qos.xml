@@ -143,6 +143,19 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- dafctl record on a latched topic: the writer's kept sample, then
+         every later one; a recorder keeps all, where a latched reader keeps 1. -->
+    <data_reader profile_name="record_reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <data_writer profile_name="command_writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>

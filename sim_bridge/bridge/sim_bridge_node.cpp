@@ -2,7 +2,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
+#include <nlohmann/json.hpp>
+
+#include "daf/audio/atomic_file.hpp"
 #include "daf/sim/episode_config.hpp"
 
 namespace daf::sim_bridge {
@@ -51,13 +56,14 @@ void SimBridge::on_stop() {
 void SimBridge::play_all() {
   if (!action_in_->wait_for_publishers(1, std::chrono::milliseconds(static_cast<long>(wait_for_agent_s_ * 1000))))
     spdlog::warn("{}: no agent joined within {} s; playing anyway", name(), wait_for_agent_s_);
-  for (std::size_t i = 0; i < episodes_ && !shutdown_requested(); ++i) {
+  for (std::size_t i = recover_interrupted(); i < episodes_ && !shutdown_requested(); ++i) {
     try {
       play(i);
     } catch (const std::exception& e) {
       report_error("episode " + std::to_string(i) + " could not be played: " + e.what());
     }
   }
+  if (!records_path_.empty() && !shutdown_requested()) std::filesystem::remove(records_path_ + ".playing");
   const auto m = sim::aggregate(scores_);
   spdlog::info("{}: {} episodes, SR {:.3f}, SPL {:.3f}, SNA {:.3f} (toolkit SPL {:.3f}, SNA {:.3f})", name(), m.episodes, m.sr,
                m.spl, m.sna, m.spl_toolkit, m.sna_toolkit);
@@ -73,9 +79,39 @@ daf_msgs::MessageHeader SimBridge::header(const sim::Episode& ep, std::uint32_t 
   return h;
 }
 
+std::size_t SimBridge::recover_interrupted() {
+  if (records_path_.empty()) return 0;
+  std::ifstream in(records_path_ + ".playing");
+  if (!in) return 0;
+  nlohmann::json note;
+  try {
+    in >> note;
+  } catch (const nlohmann::json::exception&) {
+    report_error(records_path_ + ".playing is unreadable; starting from episode 0");
+    return 0;
+  }
+  const auto index = note.value("index", std::size_t{0});
+  if (note.value("seed", seed_ + 1) != seed_ || note.value("episodes", std::size_t{0}) != episodes_ || index >= episodes_) {
+    spdlog::warn("{}: {}.playing belongs to another run; starting from episode 0", name(), records_path_);
+    return 0;
+  }
+  sim::Episode ep(*world_, episode_config_, seed_, index);
+  ep.abort("interrupted: the simulator restarted mid-episode");
+  publish_status(ep);
+  scores_.push_back(ep.result().score);
+  records_ << ep.record().dump() << "\n" << std::flush;
+  report_error("episode " + std::to_string(index) + " was interrupted by a restart: recorded as failed; going on with episode " +
+               std::to_string(index + 1));
+  return index + 1;
+}
+
 void SimBridge::play(std::size_t index) {
   const auto t0 = std::chrono::steady_clock::now();
   sim::Episode ep(*world_, episode_config_, seed_, index);
+  if (!records_path_.empty())
+    audio::write_file_atomically(records_path_ + ".playing",
+                                 nlohmann::json{{"index", index}, {"episode_id", ep.plan().episode_id}, {"seed", seed_}, {"episodes", episodes_}}
+                                     .dump());
   invalid_actions_ = 0;
   daf_msgs::EpisodeStart start;
   start.header(header(ep, static_cast<std::uint32_t>(index), "world"));

@@ -13,6 +13,11 @@
 // Actions for another episode or step, duplicates and unknown actions are
 // ignored with a warning and counted; an agent that stays silent for
 // step_timeout seconds ends the episode as a failure and the next one starts.
+//
+// With `records` set, the episode being played is noted in RECORDS.playing.
+// A sim_bridge restarted after a crash (kill -9) finds the note, records
+// that episode as failed ("interrupted: ..."), and goes on with the next
+// one; the note is removed when every episode has been played.
 #include <atomic>
 #include <cstdint>
 #include <fstream>
@@ -37,6 +42,8 @@ class SimBridge : public runtime::Component {
   void on_start() override;
   void on_stop() override;
   void play_all();
+  // After a crash mid-episode: the index to go on from (0 without one).
+  std::size_t recover_interrupted();
   void play(std::size_t index);
   void publish_step(const sim::Episode& ep);
   void publish_status(const sim::Episode& ep);

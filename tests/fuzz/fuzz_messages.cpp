@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "daf/runtime/message_validation.hpp"
-#include "message_types.hpp"
+#include "message_pick.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 2) return 0;

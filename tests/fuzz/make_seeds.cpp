@@ -9,7 +9,7 @@
 
 #include "daf/audio/npy.hpp"
 #include "daf/audio/wav.hpp"
-#include "message_types.hpp"
+#include "message_pick.hpp"
 
 namespace {
 

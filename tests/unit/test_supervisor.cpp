@@ -2,6 +2,7 @@
 // supervisor runs in the test process with its output sent to a file; scripts
 // signal it through $PPID, so no test depends on sleeps racing each other.
 #include <fcntl.h>
+#include <sys/file.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -16,6 +17,7 @@
 #include <string>
 
 #include "launch_file.hpp"
+#include "shm_cleanup.hpp"
 #include "supervisor.hpp"
 
 namespace daf::launch {
@@ -316,3 +318,29 @@ TEST_F(SupervisorTest, MissingCleanProgramIsSkipped) {
 
 }  // namespace
 }  // namespace daf::launch
+
+// Port files of a domain left behind by a killed process: removed when no
+// one maps them or holds their lock; other domains' ports and held ones stay.
+TEST(ShmCleanup, RemovesOnlyUnusedPortsOfTheDomain) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("shm_cleanup_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto touch = [&](const std::string& f) { std::ofstream(dir / f) << "x"; };
+  // Domain 3: ports 8150..8399. 8160 is orphaned (no lock file, as after kill -9), 8161 has a free lock, 8162 a held one.
+  for (const char* f : {"fastrtps_port8160", "sem.fastrtps_port8160_mutex", "fastrtps_port8161", "fastrtps_port8161_el",
+                        "sem.fastrtps_port8161_mutex", "fastrtps_port8162", "fastrtps_port8162_el", "fastrtps_port7410",
+                        "fastrtps_port8400", "fastrtps_0123456789abcdef"})
+    touch(f);
+  const int held = ::open((dir / "fastrtps_port8162_el").c_str(), O_RDONLY);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX), 0);
+  auto removed = daf::launch::remove_unused_domain_ports(3, dir.string());
+  std::sort(removed.begin(), removed.end());
+  EXPECT_EQ(removed, (std::vector<std::string>{"fastrtps_port8160", "fastrtps_port8161", "fastrtps_port8161_el",
+                                               "sem.fastrtps_port8160_mutex", "sem.fastrtps_port8161_mutex"}));
+  for (const char* f : {"fastrtps_port8162", "fastrtps_port8162_el", "fastrtps_port7410", "fastrtps_port8400", "fastrtps_0123456789abcdef"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  ::close(held);
+  fs::remove_all(dir);
+}

@@ -1,5 +1,5 @@
 # The launcher library (no DDS), the topic tools, and the dafctl executable.
-add_library(daf_launch launch_file.cpp supervisor.cpp)
+add_library(daf_launch launch_file.cpp supervisor.cpp shm_cleanup.cpp)
 target_include_directories(daf_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_launch PUBLIC daf_runtime PRIVATE daf_warnings)
 
@@ -31,5 +31,13 @@ target_include_directories(daf_nav_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_nav_commands PUBLIC CLI11::CLI11 PRIVATE daf_launch daf_agent_lib daf_runtime daf_audio opencv_imgcodecs opencv_imgproc daf_warnings)
 target_compile_definitions(daf_nav_commands PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 
+add_library(daf_bag bag_file.cpp)
+target_include_directories(daf_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_bag PRIVATE sqlite3 daf_warnings)
+
+add_library(daf_bag_commands bag_commands.cpp)
+target_include_directories(daf_bag_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_bag_commands PRIVATE daf_bag daf_runtime daf_warnings)
+
 add_executable(dafctl main.cpp)
-target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands daf_runtime CLI11::CLI11 daf_warnings)
+target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands daf_bag_commands daf_runtime CLI11::CLI11 daf_warnings)

@@ -10,6 +10,7 @@
 #include "launch_file.hpp"
 #include "supervisor.hpp"
 #include "audio_commands.hpp"
+#include "bag_commands.hpp"
 #include "model_commands.hpp"
 #include "vision_commands.hpp"
 #include "nav_commands.hpp"
@@ -52,6 +53,49 @@ void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
       if (no_shm_clean) options.shm_clean_command.clear();
       options.color = isatty(STDOUT_FILENO);
       return launch::Supervisor(std::move(spec), options).run();
+    };
+  });
+}
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char c : s + ",") {
+    if (c != ',') {
+      cur += c;
+    } else if (!cur.empty()) {
+      out.push_back(cur);
+      cur.clear();
+    }
+  }
+  return out;
+}
+
+void add_bag(CLI::App& app, Globals& g, std::function<int()>& action) {
+  static dafctl::RecordOptions r;
+  static std::string record_topics;
+  auto* rec = app.add_subcommand("record", "Record topics to an SQLite file laid out like rosbag2's (topics, messages: CDR)");
+  rec->add_option("--out", r.out, "the recording (.db3; must not exist)")->required();
+  rec->add_option("--topics", record_topics, "comma-separated full topic names (as topic list shows them)")->required();
+  rec->add_option("--duration", r.duration_s, "seconds to record (default: until SIGINT/SIGTERM)");
+  rec->add_option("--wait", r.wait_s, "seconds to wait for each topic's first writer")->capture_default_str();
+  rec->callback([&] {
+    action = [&] {
+      r.topics = split_commas(record_topics);
+      return dafctl::record(g.node_options(), r, std::cout);
+    };
+  });
+  static dafctl::PlayOptions p;
+  static std::string play_topics;
+  auto* play = app.add_subcommand("play", "Publish a recording again with its original timing");
+  play->add_option("file", p.file, "a recording of dafctl record")->required();
+  play->add_option("--rate", p.rate, "speed factor (2: twice as fast)")->capture_default_str();
+  play->add_option("--topics", play_topics, "comma-separated topics to play (default: all)");
+  play->add_option("--wait", p.wait_s, "seconds to wait for readers of every topic first")->capture_default_str();
+  play->callback([&] {
+    action = [&] {
+      p.topics = split_commas(play_topics);
+      return dafctl::play(g.node_options(), p, std::cout);
     };
   });
 }
@@ -107,6 +151,7 @@ int main(int argc, char** argv) {
   std::function<int()> action;
   add_launch(app, g, action);
   add_topic(app, g, action);
+  add_bag(app, g, action);
   dafctl::add_sim_commands(app, action);
   dafctl::add_audio_commands(app, action);
   dafctl::add_model_commands(app, action);

@@ -1,5 +1,7 @@
 #include "supervisor.hpp"
 
+#include "shm_cleanup.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -187,6 +189,7 @@ int Supervisor::run() {
     ~Cleanup() {
       s.kill_all_now();
       s.clean_shm();
+      s.clean_domain_ports();
     }
   } cleanup{*this};
 
@@ -340,12 +343,15 @@ void Supervisor::on_exit(Child& c, int status) {
     if (!stopped_cleanly(status)) unclean_ = true;
     return log(what);
   }
-  if (s.shutdown_on_exit) {
+  const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const bool restart = !clean && s.restart == RestartPolicy::OnFailure && c.restarts < s.max_restarts;
+  // A component that ends the launch when it is done is still restarted when it fails.
+  if (s.shutdown_on_exit && !restart) {
     log(what + "; stopping the launch (shutdown_on_exit)");
     return begin_stop(Cause::ShutdownOnExit, exit_code_of(status));
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return log(what);
-  if (s.restart == RestartPolicy::OnFailure && c.restarts < s.max_restarts) {
+  if (clean) return log(what);
+  if (restart) {
     const double delay = std::min(s.backoff_s * std::pow(2.0, c.restarts), kMaxBackoffS);
     ++c.restarts;
     log(what + "; restarting in " + seconds_text(delay) + " s (" + std::to_string(c.restarts) + "/" +
@@ -433,6 +439,16 @@ void Supervisor::kill_all_now() noexcept {
     }
     if (c.out >= 0) ::close(c.out);
     c.out = -1;
+  }
+}
+
+void Supervisor::clean_domain_ports() const noexcept {
+  if (options_.shm_clean_command.empty()) return;  // cleaning was turned off
+  try {
+    const auto removed = remove_unused_domain_ports(spec_.domain_id);
+    if (!removed.empty())
+      log("removed " + std::to_string(removed.size()) + " unused shared-memory port files of domain " + std::to_string(spec_.domain_id));
+  } catch (const std::exception&) {
   }
 }
 

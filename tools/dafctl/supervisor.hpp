@@ -66,6 +66,7 @@ class Supervisor {
   int exit_code() const;
   void kill_all_now() noexcept;
   void clean_shm() const noexcept;
+  void clean_domain_ports() const noexcept;  // shm_cleanup.hpp: what fastdds shm clean misses
 
   LaunchSpec spec_;
   SupervisorOptions options_;

@@ -1,6 +1,7 @@
 #include "topic_tools.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include "message_types.hpp"
+#include "topic_discovery.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -24,65 +25,6 @@ using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
 
 std::atomic<bool> g_interrupted{false};
 void on_sigint(int) { g_interrupted = true; }
-
-struct TopicInfo {
-  std::string type;
-  int writers = 0;
-  int readers = 0;
-  bool latched = false;   // a transient-local writer
-  bool reliable = false;
-};
-
-// Collects the topics announced by remote endpoints.
-class Discovery : public eprosima::fastdds::dds::DomainParticipantListener {
- public:
-  void on_publisher_discovery(DomainParticipant*, WriterDiscoveryInfo&& info) override {
-    const int delta = info.status == WriterDiscoveryInfo::DISCOVERED_WRITER ? 1
-                      : info.status == WriterDiscoveryInfo::REMOVED_WRITER ? -1
-                                                                                                                    : 0;
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto& t = topics_[info.info.topicName().to_string()];
-    t.type = info.info.typeName().to_string();
-    t.writers += delta;
-    if (delta > 0) {
-      t.latched = info.info.m_qos.m_durability.kind == eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-      t.reliable = info.info.m_qos.m_reliability.kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
-    }
-  }
-  void on_subscriber_discovery(DomainParticipant*, ReaderDiscoveryInfo&& info) override {
-    const int delta = info.status == ReaderDiscoveryInfo::DISCOVERED_READER ? 1
-                      : info.status == ReaderDiscoveryInfo::REMOVED_READER ? -1
-                                                                                                                    : 0;
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto& t = topics_[info.info.topicName().to_string()];
-    t.type = info.info.typeName().to_string();
-    t.readers += delta;
-  }
-  std::map<std::string, TopicInfo> topics() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return topics_;
-  }
-  // Waits until some writer announces `topic`.
-  bool wait_for_writer(const std::string& topic, TopicInfo& found, double timeout_s) {
-    const auto deadline = steady_clock::now() + duration<double>(timeout_s > 0 ? timeout_s : 1e9);
-    while (!g_interrupted && steady_clock::now() < deadline) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        auto it = topics_.find(topic);
-        if (it != topics_.end() && it->second.writers > 0) {
-          found = it->second;
-          return true;
-        }
-      }
-      std::this_thread::sleep_for(milliseconds(20));
-    }
-    return false;
-  }
-
- private:
-  std::mutex mutex_;
-  std::map<std::string, TopicInfo> topics_;
-};
 
 // A live subscription of any known type, handing each message on as JSON.
 struct AnySubscription {
@@ -110,23 +52,14 @@ Factory factory() {
 }
 
 const std::map<std::string, Factory>& known_types() {
-  using runtime::MessageTraits;
-  static const std::map<std::string, Factory> types = {
-      {MessageTraits<daf_msgs::Pose2D>::type_name, factory<daf_msgs::Pose2D>()},
-      {MessageTraits<daf_msgs::BinauralAudio>::type_name, factory<daf_msgs::BinauralAudio>()},
-      {MessageTraits<daf_msgs::RgbdFrame>::type_name, factory<daf_msgs::RgbdFrame>()},
-      {MessageTraits<daf_msgs::OccupancyGrid>::type_name, factory<daf_msgs::OccupancyGrid>()},
-      {MessageTraits<daf_msgs::SemanticGrid>::type_name, factory<daf_msgs::SemanticGrid>()},
-      {MessageTraits<daf_msgs::ObjectCandidates>::type_name, factory<daf_msgs::ObjectCandidates>()},
-      {MessageTraits<daf_msgs::LossMap>::type_name, factory<daf_msgs::LossMap>()},
-      {MessageTraits<daf_msgs::SoundInference>::type_name, factory<daf_msgs::SoundInference>()},
-      {MessageTraits<daf_msgs::AgentAction>::type_name, factory<daf_msgs::AgentAction>()},
-      {MessageTraits<daf_msgs::EpisodeStart>::type_name, factory<daf_msgs::EpisodeStart>()},
-      {MessageTraits<daf_msgs::EpisodeStatus>::type_name, factory<daf_msgs::EpisodeStatus>()},
-      {MessageTraits<daf_msgs::ComponentHealth>::type_name, factory<daf_msgs::ComponentHealth>()},
-      {MessageTraits<daf_msgs::Blob>::type_name, factory<daf_msgs::Blob>()},
-      {MessageTraits<daf_msgs::PlainBlob>::type_name, factory<daf_msgs::PlainBlob>()},
-  };
+  static const std::map<std::string, Factory> types = [] {
+    std::map<std::string, Factory> m;
+    for_each_message_type([&](auto tag, int) {
+      using T = typename decltype(tag)::type;
+      m[runtime::MessageTraits<T>::type_name] = factory<T>();
+    });
+    return m;
+  }();
   return types;
 }
 
@@ -138,10 +71,10 @@ runtime::NodeOptions tool_options(runtime::NodeOptions o) {
 // Subscribes to `topic` once a writer shows its type. An observer must not
 // slow the stack down: best effort, except for latched topics whose last
 // sample only a reliable transient-local reader gets.
-std::unique_ptr<AnySubscription> subscribe_any(runtime::Node& node, Discovery& discovery, const std::string& topic,
+std::unique_ptr<AnySubscription> subscribe_any(runtime::Node& node, TopicDiscovery& discovery, const std::string& topic,
                                                double timeout_s, const runtime::JsonOptions& o, JsonSink sink) {
   TopicInfo info;
-  if (!discovery.wait_for_writer(topic, info, timeout_s))
+  if (!discovery.wait_for_writer(topic, info, timeout_s, [] { return g_interrupted.load(); }))
     throw runtime::ConfigError("topic '" + topic + "': no writer found (is the stack running on domain " +
                                std::to_string(node.options().domain_id) + "?)");
   const auto it = known_types().find(info.type);
@@ -158,7 +91,7 @@ bool wait_interrupted_or(const std::function<bool()>& done, double timeout_s) {
 }  // namespace
 
 int topic_list(const runtime::NodeOptions& options, double wait_s, std::ostream& out) {
-  Discovery discovery;
+  TopicDiscovery discovery;
   runtime::Node node(tool_options(options), &discovery);
   std::this_thread::sleep_for(duration<double>(wait_s));
   for (const auto& [name, t] : discovery.topics()) {
@@ -172,7 +105,7 @@ int topic_list(const runtime::NodeOptions& options, double wait_s, std::ostream&
 int topic_echo(const runtime::NodeOptions& options, const std::string& topic, const EchoOptions& echo,
                std::ostream& out) {
   std::signal(SIGINT, on_sigint);
-  Discovery discovery;
+  TopicDiscovery discovery;
   runtime::Node node(tool_options(options), &discovery);
   std::mutex mutex;
   long printed = 0;
@@ -198,7 +131,7 @@ int topic_echo(const runtime::NodeOptions& options, const std::string& topic, co
 int topic_hz(const runtime::NodeOptions& options, const std::string& topic, double window_s, double timeout_s,
              std::ostream& out) {
   std::signal(SIGINT, on_sigint);
-  Discovery discovery;
+  TopicDiscovery discovery;
   runtime::Node node(tool_options(options), &discovery);
   std::mutex mutex;
   std::vector<double> arrivals;

@@ -1,0 +1,108 @@
+// Record and replay: the whole stack plays one episode while dafctl record
+// captures every topic the agent reads and the actions it sends. Then, on a
+// fresh domain, a fresh agent alone is fed the recording by dafctl play, and
+// its actions are recorded again: they are the same actions, for the same
+// steps, as in the live episode.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "bag_file.hpp"
+#include "daf/runtime/messages.hpp"
+#include "support/process.hpp"
+#include "support/test_domain.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using daf::test::run_process;
+using daf::test::spawn_process;
+
+const std::string kBin = DAF_BIN_DIR;
+
+// (step, action) of every AgentAction in a recording.
+std::vector<std::pair<std::uint32_t, int>> actions_in(const std::string& file) {
+  const daf::bag::BagReader bag(file);
+  std::vector<std::int64_t> ids;
+  for (const auto& t : bag.topics())
+    if (t.type == "daf_msgs::AgentAction") ids.push_back(t.id);
+  std::vector<std::pair<std::uint32_t, int>> out;
+  if (ids.empty()) return out;
+  bag.for_each(ids, [&](const daf::bag::MessageRecord& m) {
+    daf::runtime::MessageTraits<daf_msgs::AgentAction>::TypeSupport type;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(m.data.size()));
+    std::copy(m.data.begin(), m.data.end(), payload.data);
+    payload.length = static_cast<std::uint32_t>(m.data.size());
+    daf_msgs::AgentAction a;
+    EXPECT_TRUE(type.deserialize(&payload, &a));
+    out.emplace_back(a.step(), static_cast<int>(a.action()));
+    return true;
+  });
+  return out;
+}
+
+// SIGINT, then the exit status (a recorder closes its file on SIGINT).
+int stop(int pid) {
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
+  auto options = daf::test::isolated_options();  // exports DAF_DOMAIN_ID and DAF_TOPIC_PREFIX
+  const std::string prefix = options.topic_prefix;
+  const fs::path dir = fs::temp_directory_path() / ("record_replay_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string launch = (dir / "stack.yaml").string();
+  std::ofstream(launch) << "components:\n"
+                        << "  - {name: sim_bridge, executable: daf_sim_bridge, config: " << DAF_SOURCE_DIR << "/config/sim/serve.yaml,\n"
+                        << "     params: {episodes: 1, seed: 5, records: " << (dir / "episodes.jsonl").string()
+                        << ", labels: false, start_timeout: 60}, shutdown_on_exit: true}\n"
+                        << "  - {name: sound_perception, executable: daf_sound_perception, params: {threads: 1}}\n"
+                        << "  - {name: modular_predictor, executable: daf_sound_perception,\n"
+                        << "     params: {model: " << DAF_SOURCE_DIR << "/models/modular_predictor, threads: 1},\n"
+                        << "     remap: {inference: modular_inference, loss_map: modular/loss_map}}\n"
+                        << "  - {name: vision_mapper, executable: daf_vision_mapper, params: {segmentation: model, threads: 1}}\n"
+                        << "  - {name: agent, executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true}}\n";
+  std::string inputs;
+  for (const char* t : {"episode_start", "pose", "occupancy", "candidates", "inference", "modular_inference", "loss_map"})
+    inputs += (inputs.empty() ? "" : ",") + prefix + t;
+  const std::string live = (dir / "live.db3").string(), replayed = (dir / "replayed.db3").string();
+
+  // 1. The live episode, recorded.
+  const int recorder = spawn_process(kBin + "/dafctl", {"record", "--out", live, "--topics", inputs + "," + prefix + "action", "--wait", "60"});
+  const auto run = run_process({kBin + "/dafctl", "--domain", std::to_string(options.domain_id), "--prefix", prefix, "launch", launch}, 180);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(stop(recorder), 0);
+  const auto original = actions_in(live);
+  ASSERT_GE(original.size(), 3u) << "the live episode sent too few actions";
+  {
+    std::ifstream in(dir / "episodes.jsonl");
+    std::string line;
+    ASSERT_TRUE(std::getline(in, line));
+    EXPECT_EQ(nlohmann::json::parse(line)["actions"].size(), original.size()) << "the recording missed actions";
+  }
+
+  // 2. A fresh agent on a fresh domain, fed the recording.
+  setenv("DAF_DOMAIN_ID", std::to_string(1 + (options.domain_id + 97) % 232).c_str(), 1);
+  const int agent = spawn_process(kBin + "/daf_agent", {"--set", "position_source=daf", "--set", "category_source=daf", "--set", "use_loss_map=true"});
+  const int recorder2 = spawn_process(kBin + "/dafctl", {"record", "--out", replayed, "--topics", prefix + "action", "--wait", "30"});
+  const auto play = run_process({kBin + "/dafctl", "play", live, "--topics", inputs, "--wait", "10"}, 180);
+  EXPECT_EQ(play.exit_code, 0) << play.output;
+  sleep(1);  // the last action
+  EXPECT_EQ(stop(recorder2), 0);
+  stop(agent);
+  const auto again = actions_in(replayed);
+  EXPECT_EQ(again, original) << again.size() << " replayed actions against " << original.size() << " live ones";
+  fs::remove_all(dir);
+}
+
+}  // namespace

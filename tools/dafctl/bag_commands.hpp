@@ -1,0 +1,31 @@
+#pragma once
+// `dafctl record` and `dafctl play`: topics to an SQLite recording
+// (bag_file.hpp) and back onto the domain, with the original timing.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "daf/runtime/node.hpp"
+
+namespace daf::dafctl {
+
+struct RecordOptions {
+  std::string out;                  // the .db3 file (must not exist)
+  std::vector<std::string> topics;  // full names, prefix included (as topic list shows them)
+  double duration_s = 0;            // 0: until SIGINT/SIGTERM
+  double wait_s = 10;               // for each topic's first writer, from the start
+};
+
+struct PlayOptions {
+  std::string file;
+  std::vector<std::string> topics;  // empty: every recorded topic
+  double rate = 1.0;                // 2: twice as fast
+  double wait_s = 5;                // for readers to match before the first message
+};
+
+// Records until stopped; prints per-topic counts. 0 on success.
+int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ostream& out);
+// Publishes the recorded messages in timestamp order, spaced as recorded / rate.
+int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream& out);
+
+}  // namespace daf::dafctl
