@@ -49,13 +49,10 @@ echo "== dafctl sim view: episode 0 of seed 1, after 5 turns and 15 steps (resul
 "$BIN/dafctl" sim view --config config/sim/serve.yaml --seed 1 --index 0 --actions lllllfffffffffffffff --out results/demo/view
 
 # The main job: the whole stack (simulator, DAF, modular predictor, vision
-# mapper, agent: separate processes over DDS) finds fallen objects.
-echo "== dafctl eval-nav: the full agent on 5 episodes in held-out rooms (results/demo/nav/) =="
-"$BIN/dafctl" eval-nav --episodes 5 --seed 1 --variants full --out results/demo/nav \
-  --json results/demo/nav/eval_nav.json --figures results/demo/figures --figure-episodes 5 || status=1
-# The same episodes with the simulator's labels instead of the learned
-# segmenter (an ablation, not the product): what the planner does when vision is right.
-echo "== the same 5 episodes with oracle segmentation (ablation; results/demo/nav_oracle_seg/) =="
-"$BIN/dafctl" eval-nav --episodes 5 --seed 1 --variants full --segmentation oracle --out results/demo/nav_oracle_seg \
-  --json results/demo/nav_oracle_seg/eval_nav.json --figures results/demo/figures_oracle_seg --figure-episodes 5 || status=1
+# mapper with the learned segmenter, agent: separate processes over DDS)
+# finds fallen objects in held-out rooms; the modular planning baseline
+# plays the same episodes beside it.
+echo "== dafctl eval-nav: the full agent and the modular baseline, 10 episodes in held-out rooms (results/demo/nav/) =="
+"$BIN/dafctl" eval-nav --episodes 10 --seed 1 --variants modular_baseline,full --out results/demo/nav \
+  --json results/demo/nav/eval_nav.json --figures results/demo/figures --figure-episodes 3 || status=1
 exit $status

@@ -1,10 +1,11 @@
-# The segmenter (models/seg): dafctl train-seg --config config/train/seg.yaml --data data/frames --out models/seg
+# The segmenter (models/seg): dafctl train-seg --config config/train/seg.yaml --data data/frames_large --out models/seg
+# (models/seg_4k: --data data/frames --set epochs=20)
 model:
   channels: [16, 32, 64]     # encoder widths at 1/2, 1/4, 1/8 resolution
   decoder_channels: 32
   use_depth: true            # RGB-D input
   depth_scale: 5.0
-epochs: 20                   # an epoch: one random crop per frame
+epochs: 12                   # an epoch: one random crop per frame
 batch_size: 16
 crop: 128                    # training crops; evaluation on whole frames
 learning_rate: 0.002

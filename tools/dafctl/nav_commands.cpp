@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "daf/agent/search_policy.hpp"
@@ -265,8 +266,10 @@ int run_eval_nav(const NavArgs& a) {
                                           {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
                                           {"full_length_episode_seconds_mean", full ? wall_full / static_cast<double>(full) : 0.0},
                                           {"records", stem + ".jsonl"}};
-      std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode; %zu used every action, %.2f s each)\n",
-                   split.c_str(), variant.c_str(), sr / n, spl / n, sna / n, secs, wall / n, full, full ? wall_full / static_cast<double>(full) : 0.0);
+      const std::string full_text =
+          full ? fmt::format("; {} used every action, {:.2f} s each", full, wall_full / static_cast<double>(full)) : std::string();
+      std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode%s)\n", split.c_str(),
+                   variant.c_str(), sr / n, spl / n, sna / n, secs, wall / n, full_text.c_str());
       if (watcher)
         for (std::size_t k = 0; k < std::min(a.figure_episodes, records.size()); ++k)
           draw_figure(records[k], *watcher, a.figures + "/" + split + "_" + variant + "_" + std::to_string(k) + ".png");
