@@ -34,31 +34,41 @@ void AgentNode::on_start() {
     throw runtime::ConfigError(c.where("planner") + ": " + e.what());
   }
   action_out_ = output<daf_msgs::AgentAction>("action", "command");
-  auto keep = [this](auto& slot) {
-    return [this, &slot](const auto& m) {
+  // Each latched input goes through its EpisodeSlot: a stale step or another
+  // episode's message never replaces the current one (episode_slot.hpp).
+  auto keep = [this](auto& slot, auto& view, const std::string& what) {
+    return [this, &slot, &view, what](const auto& m) {
+      std::string why;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        slot = m;
+        why = slot.offer(m);
+        view = slot.get();
       }
+      if (!why.empty()) report_error(what + ": " + why);
       changed_.notify_all();
     };
   };
   start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
-  start_in_->on_message(keep(start_));
+  start_in_->on_message([this](const daf_msgs::EpisodeStart& m) { on_episode_start(m); });
   pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
-  pose_in_->on_message(keep(pose_));
+  pose_in_->on_message(keep(pose_slot_, pose_, "pose"));
   occupancy_in_ = input<daf_msgs::OccupancyGrid>("occupancy", "latched");
-  occupancy_in_->on_message(keep(occupancy_));
+  occupancy_in_->on_message(keep(occupancy_slot_, occupancy_, "occupancy"));
   candidates_in_ = input<daf_msgs::ObjectCandidates>("candidates", "latched");
-  candidates_in_->on_message(keep(candidates_));
+  candidates_in_->on_message(keep(candidates_slot_, candidates_, "candidates"));
   loss_in_ = input<daf_msgs::LossMap>("loss_map", "latched");
-  loss_in_->on_message(keep(loss_map_));
+  loss_in_->on_message(keep(loss_slot_, loss_map_, "loss_map"));
   auto sound = [this](const std::string& source) {
     return [this, source](const daf_msgs::SoundInference& m) {
+      std::string why;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        inference_[source] = m;
+        auto& slot = inference_slots_[source];
+        if (start_) slot.start(start_->header().episode_id());
+        why = slot.offer(m);
+        if (slot.get()) inference_[source] = *slot.get();
       }
+      if (!why.empty()) report_error(source + " inference: " + why);
       changed_.notify_all();
     };
   };
@@ -71,6 +81,40 @@ void AgentNode::on_start() {
   worker_ = std::thread([this] { decide_loop(); });
   spdlog::info("{}: position from {}, categories from {}, loss map {}, planner {}{}", name(), position_source_, category_source_,
                policy_config_.use_loss_map ? "on" : "off", policy_config_.planner, policy_config_.random ? ", random" : "");
+}
+
+void AgentNode::on_episode_start(const daf_msgs::EpisodeStart& m) {
+  std::vector<std::string> dropped;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto id = m.header().episode_id();
+    if (auto why = runtime::refuse_episode_start(pose_slot_.episode(), id); !why.empty()) {
+      dropped.push_back(why);
+    } else {
+      start_ = m;
+      restart_slots(id, dropped);
+    }
+  }
+  for (const auto& d : dropped) report_error(d);
+  changed_.notify_all();
+}
+
+// Under mutex_: every slot moves to episode `id`; messages held for it become current.
+void AgentNode::restart_slots(std::uint64_t id, std::vector<std::string>& dropped) {
+  const auto restart = [&](auto& slot, auto& view, const std::string& what) {
+    if (auto why = slot.start(id); !why.empty()) dropped.push_back(what + ": " + why);
+    view = slot.get();
+  };
+  restart(pose_slot_, pose_, "pose");
+  restart(occupancy_slot_, occupancy_, "occupancy");
+  restart(candidates_slot_, candidates_, "candidates");
+  restart(loss_slot_, loss_map_, "loss_map");
+  for (auto& [source, slot] : inference_slots_) {
+    std::optional<daf_msgs::SoundInference> view;
+    restart(slot, view, source + " inference");
+    if (view) inference_[source] = *view;
+    else inference_.erase(source);
+  }
 }
 
 void AgentNode::on_stop() {
@@ -87,13 +131,17 @@ bool AgentNode::wait(std::unique_lock<std::mutex>& lock, double timeout_s, const
   return true;
 }
 
+// The sound's inferences and, when the policy uses it, its loss map: the
+// first decision waits for all of them, so it never depends on which
+// arrived first (the loss map comes after the inference it is rendered from).
 bool AgentNode::sound_ready(std::uint64_t episode) const {
+  if (policy_config_.random) return true;
   for (const auto& src : {position_source_, category_source_}) {
-    if (src == "none" || policy_config_.random) continue;
+    if (src == "none") continue;
     const auto it = inference_.find(src);
     if (it == inference_.end() || it->second.header().episode_id() != episode) return false;
   }
-  return true;
+  return !policy_config_.use_loss_map || (loss_map_ && loss_map_->header().episode_id() == episode);
 }
 
 agent::SoundBelief AgentNode::belief(std::uint64_t episode) const {

@@ -26,6 +26,7 @@
 
 #include "daf/agent/search_policy.hpp"
 #include "daf/runtime/component.hpp"
+#include "daf/runtime/episode_slot.hpp"
 #include "daf/runtime/messages.hpp"
 
 namespace daf::agent_node {
@@ -38,6 +39,8 @@ class AgentNode : public runtime::Component {
   void on_start() override;
   void on_stop() override;
   void decide_loop();
+  void on_episode_start(const daf_msgs::EpisodeStart& m);
+  void restart_slots(std::uint64_t episode, std::vector<std::string>& dropped);
   // Waits (up to `timeout`) until `ready` holds under the lock.
   bool wait(std::unique_lock<std::mutex>& lock, double timeout_s, const std::function<bool()>& ready);
   agent::SoundBelief belief(std::uint64_t episode) const;
@@ -56,6 +59,12 @@ class AgentNode : public runtime::Component {
   std::optional<daf_msgs::ObjectCandidates> candidates_;
   std::map<std::string, daf_msgs::SoundInference> inference_;  // by source
   std::optional<daf_msgs::LossMap> loss_map_;
+  // What the views above are read from (episode_slot.hpp).
+  runtime::EpisodeSlot<daf_msgs::Pose2D> pose_slot_;
+  runtime::EpisodeSlot<daf_msgs::OccupancyGrid> occupancy_slot_;
+  runtime::EpisodeSlot<daf_msgs::ObjectCandidates> candidates_slot_;
+  runtime::EpisodeSlot<daf_msgs::LossMap> loss_slot_;
+  std::map<std::string, runtime::EpisodeSlot<daf_msgs::SoundInference>> inference_slots_;
 
   std::unique_ptr<runtime::Publisher<daf_msgs::AgentAction>> action_out_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::EpisodeStart>> start_in_;

@@ -12,6 +12,7 @@ daf_unit_test(test_config unit/test_config.cpp)
 daf_unit_test(test_pubsub unit/test_pubsub.cpp)
 target_include_directories(test_pubsub PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 daf_unit_test(test_message_validation unit/test_message_validation.cpp)
+daf_unit_test(test_episode_slot unit/test_episode_slot.cpp)
 
 set(DAF_TEST_LIBS daf_audio)
 daf_unit_test(test_wav unit/test_wav.cpp)
@@ -73,6 +74,10 @@ daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
 daf_integration_test(test_record_replay TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_bag daf_runtime)
 daf_integration_test(test_faults TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
+                     LIBS daf_runtime)
+daf_integration_test(test_hostile_input TIMEOUT 400 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
+                     LIBS daf_runtime)
+daf_integration_test(test_security TIMEOUT 400 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_runtime)
 daf_integration_test(test_eval_nav TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent)
 daf_integration_test(test_vision_mapper TIMEOUT 300 DEPENDS daf_vision_mapper LIBS daf_sim daf_vision_maps)

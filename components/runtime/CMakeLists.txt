@@ -10,6 +10,7 @@ add_library(daf_runtime
   src/endpoint.cpp
   src/message_validation.cpp
   src/component.cpp
+  src/security.cpp
   src/message_json.cpp)
 target_include_directories(daf_runtime PUBLIC include)
 target_link_libraries(daf_runtime

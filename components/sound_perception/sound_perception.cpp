@@ -35,21 +35,69 @@ void SoundPerception::on_start() {
   // Latched inputs: a perception process that starts late, or restarts,
   // still gets the episode's sound and the pose it was heard at.
   pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
-  pose_in_->on_message([this](const daf_msgs::Pose2D& p) {
-    std::lock_guard<std::mutex> lock(pose_mutex_);
-    const model::AgentPose pose{p.x(), p.y(), p.yaw()};
-    latest_pose_ = {p.header().episode_id(), pose};
-    if (p.header().seq() == 0) start_pose_ = {p.header().episode_id(), pose};
-  });
+  pose_in_->on_message([this](const daf_msgs::Pose2D& p) { on_pose(p); });
   audio_in_ = input<daf_msgs::BinauralAudio>("audio", "latched");
-  audio_in_->on_message([this](const daf_msgs::BinauralAudio& a) { handle(a); });
+  audio_in_->on_message([this](const daf_msgs::BinauralAudio& a) { on_audio(a); });
+  start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
+  start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { on_episode_start(s); });
   spdlog::info("{}: {} from {} ({} kB weights)", name(), method_, dir,
                model_->manifest.at("weights").at("bytes").get<std::size_t>() / 1024);
 }
 
 void SoundPerception::on_stop() {
+  start_in_.reset();
   audio_in_.reset();
   pose_in_.reset();
+}
+
+void SoundPerception::on_pose(const daf_msgs::Pose2D& p) {
+  std::string why;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    why = latest_pose_.offer(p);
+    if (p.header().seq() == 0) start_pose_.offer(p);  // refused for the same reason, said once
+  }
+  if (!why.empty()) report_error("pose: " + why);
+}
+
+void SoundPerception::on_audio(const daf_msgs::BinauralAudio& a) {
+  std::string why;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    why = audio_.offer(a);
+  }
+  if (!why.empty()) report_error("audio: " + why);
+  handle_current_audio();
+}
+
+void SoundPerception::on_episode_start(const daf_msgs::EpisodeStart& s) {
+  std::vector<std::string> dropped;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto id = s.header().episode_id();
+    if (auto refused = runtime::refuse_episode_start(audio_.episode(), id); !refused.empty()) {
+      dropped.push_back(refused);
+    } else {
+      if (auto why = latest_pose_.start(id); !why.empty()) dropped.push_back("pose: " + why);
+      start_pose_.start(id);
+      if (auto why = audio_.start(id); !why.empty()) dropped.push_back("audio: " + why);
+    }
+  }
+  for (const auto& d : dropped) report_error(d);
+  handle_current_audio();
+}
+
+void SoundPerception::handle_current_audio() {
+  std::lock_guard<std::mutex> one(handle_mutex_);
+  std::optional<daf_msgs::BinauralAudio> audio;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto& a = audio_.get();
+    if (!a || handled_ == audio_.version()) return;
+    handled_ = audio_.version();
+    audio = a;
+  }
+  handle(*audio);
 }
 
 // The pose the sound was heard at. In an episode (id != 0) that is the
@@ -60,13 +108,16 @@ std::optional<model::AgentPose> SoundPerception::pose_for_listening(std::uint64_
   for (;;) {
     const bool late = std::chrono::steady_clock::now() >= deadline || shutdown_requested();
     {
-      std::lock_guard<std::mutex> lock(pose_mutex_);
-      if (episode == 0 && latest_pose_) return latest_pose_->second;
-      if (episode != 0 && start_pose_ && start_pose_->first == episode) return start_pose_->second;
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto& start = start_pose_.get();
+      const auto& latest = latest_pose_.get();
+      const auto pose = [](const daf_msgs::Pose2D& p) { return model::AgentPose{p.x(), p.y(), p.yaw()}; };
+      if (episode == 0 && latest) return pose(*latest);
+      if (episode != 0 && start && start->header().episode_id() == episode) return pose(*start);
       if (late) {
-        if (episode != 0 && latest_pose_ && latest_pose_->first == episode) {
+        if (episode != 0 && latest && latest->header().episode_id() == episode) {
           spdlog::warn("{}: episode {}: no step-0 pose, using the latest one", name(), episode);
-          return latest_pose_->second;
+          return pose(*latest);
         }
         return std::nullopt;
       }

@@ -1,6 +1,8 @@
 #pragma once
 // The sound-perception process: each BinauralAudio heard at the agent's
-// latest pose becomes a SoundInference and a LossMap. One class serves
+// latest pose becomes a SoundInference and a LossMap. Inputs go through
+// EpisodeSlots (episode_slot.hpp): audio or a pose of a stale step or of an
+// episode that is not being played is never used. One class serves
 // both methods: "daf" (encoder + loss map, sound_perception) and
 // "gradient_inversion" (the Ceres baseline, the inversion process).
 #include <memory>
@@ -11,6 +13,7 @@
 #include "daf/model/daf_model.hpp"
 #include "daf/model/loss_map.hpp"
 #include "daf/runtime/component.hpp"
+#include "daf/runtime/episode_slot.hpp"
 #include "daf/runtime/messages.hpp"
 
 namespace daf::perception {
@@ -22,6 +25,10 @@ class SoundPerception : public runtime::Component {
  private:
   void on_start() override;
   void on_stop() override;
+  void on_pose(const daf_msgs::Pose2D& pose);
+  void on_audio(const daf_msgs::BinauralAudio& audio);
+  void on_episode_start(const daf_msgs::EpisodeStart& start);
+  void handle_current_audio();  // once per audio message
   void handle(const daf_msgs::BinauralAudio& audio);
   std::optional<model::AgentPose> pose_for_listening(std::uint64_t episode);
 
@@ -32,8 +39,12 @@ class SoundPerception : public runtime::Component {
   std::unique_ptr<runtime::Publisher<daf_msgs::LossMap>> loss_map_out_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::BinauralAudio>> audio_in_;
-  std::mutex pose_mutex_;
-  std::optional<std::pair<std::uint64_t, model::AgentPose>> latest_pose_, start_pose_;  // (episode, pose)
+  std::unique_ptr<runtime::Subscriber<daf_msgs::EpisodeStart>> start_in_;
+  std::mutex mutex_;  // the slots
+  runtime::EpisodeSlot<daf_msgs::Pose2D> latest_pose_, start_pose_;  // any step; step 0
+  runtime::EpisodeSlot<daf_msgs::BinauralAudio> audio_;
+  std::mutex handle_mutex_;  // one inference at a time
+  std::optional<std::uint64_t> handled_;  // audio_.version() of the last audio handled
   double pose_wait_s_ = 2.0;
   std::uint32_t seq_ = 0;
 };

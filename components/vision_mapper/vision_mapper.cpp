@@ -43,12 +43,38 @@ void VisionMapper::on_start() {
   semantic_out_ = output<daf_msgs::SemanticGrid>("semantic", "latched");
   candidates_out_ = output<daf_msgs::ObjectCandidates>("candidates", "latched");
   rgbd_in_ = input<daf_msgs::RgbdFrame>("rgbd", "latched");
-  rgbd_in_->on_message([this](const daf_msgs::RgbdFrame& f) { handle(f); });
+  rgbd_in_->on_message([this](const daf_msgs::RgbdFrame& f) { on_frame(f); });
+  start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
+  start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { on_episode_start(s); });
   spdlog::info("{}: {} segmentation, {} x {} cells of {} m", name(), mode, map_config_.cells, map_config_.cells,
                map_config_.resolution);
 }
 
-void VisionMapper::on_stop() { rgbd_in_.reset(); }
+void VisionMapper::on_stop() {
+  rgbd_in_.reset();
+  start_in_.reset();
+}
+
+void VisionMapper::on_frame(const daf_msgs::RgbdFrame& f) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (const auto why = frames_.offer(f); !why.empty()) report_error("rgbd: " + why);
+  map_current();
+}
+
+void VisionMapper::on_episode_start(const daf_msgs::EpisodeStart& s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto id = s.header().episode_id();
+  if (const auto why = runtime::refuse_episode_start(frames_.episode(), id); !why.empty()) return report_error(why);
+  if (const auto why = frames_.start(id); !why.empty()) report_error("rgbd: " + why);
+  map_current();
+}
+
+void VisionMapper::map_current() {
+  const auto& f = frames_.get();
+  if (!f || mapped_ == frames_.version()) return;  // none, or mapped already
+  mapped_ = frames_.version();
+  handle(*f);
+}
 
 void VisionMapper::handle(const daf_msgs::RgbdFrame& f) {
   const auto t0 = std::chrono::steady_clock::now();

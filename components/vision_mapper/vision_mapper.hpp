@@ -4,6 +4,7 @@
 // top-down maps, which are published after each frame.
 //
 //   in  rgbd        RgbdFrame         latched (the simulator's last view)
+//   in  episode_start EpisodeStart    latched (which episode's frames to map)
 //   out occupancy   OccupancyGrid     latched, seq = the frame's step
 //   out semantic    SemanticGrid      latched
 //   out candidates  ObjectCandidates  latched
@@ -18,7 +19,10 @@
 #include <memory>
 #include <optional>
 
+#include <mutex>
+
 #include "daf/runtime/component.hpp"
+#include "daf/runtime/episode_slot.hpp"
 #include "daf/runtime/messages.hpp"
 #include "daf/vision/segmenter.hpp"
 #include "daf/vision/top_down_map.hpp"
@@ -33,6 +37,12 @@ class VisionMapper : public runtime::Component {
   void on_start() override;
   void on_stop() override;
   void handle(const daf_msgs::RgbdFrame& frame);
+  // Frames go through an EpisodeSlot (episode_slot.hpp): a stale step or
+  // another episode's frame is never mapped; the next episode's first frame,
+  // arriving before its EpisodeStart, is mapped when that start comes.
+  void on_frame(const daf_msgs::RgbdFrame& frame);
+  void on_episode_start(const daf_msgs::EpisodeStart& start);
+  void map_current();  // under mutex_
   void publish(const daf_msgs::MessageHeader& header);
 
   bool oracle_ = false;
@@ -45,6 +55,10 @@ class VisionMapper : public runtime::Component {
   std::unique_ptr<runtime::Publisher<daf_msgs::SemanticGrid>> semantic_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::ObjectCandidates>> candidates_out_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::RgbdFrame>> rgbd_in_;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::EpisodeStart>> start_in_;
+  std::mutex mutex_;
+  runtime::EpisodeSlot<daf_msgs::RgbdFrame> frames_;
+  std::optional<std::uint64_t> mapped_;  // frames_.version() of the last frame mapped
 };
 
 }  // namespace daf::vision_mapper

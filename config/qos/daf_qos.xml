@@ -5,6 +5,7 @@
   2.9.1 bug breaks matching when only some participants whitelist loopback.
 
   Participants:  daf_loopback (default: UDP on 127.0.0.1 + shared memory)
+                 daf_udp      (UDP on 127.0.0.1 only: what a capture on lo sees)
                  daf_lan      (UDP on every interface + shared memory)
   Endpoints (use the name without _writer/_reader in code):
     stream   sensor streams (frames, poses, maps): reliable, volatile,
@@ -64,6 +65,26 @@
         </builtin>
         <userTransports>
           <transport_id>daf_shm</transport_id>
+          <transport_id>daf_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Loopback UDP only, no shared memory: every byte crosses the loopback
+         interface, where a packet capture sees it (the DDS-Security test). -->
+    <participant profile_name="daf_udp">
+      <rtps>
+        <builtin>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
           <transport_id>daf_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -132,9 +153,13 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
+    <!-- A latched reader keeps 8, not 1: with depth 1 a second writer's sample
+         (a hostile or confused publisher) arriving before the reader took the
+         real one replaced it for good, and the agent stalled (test_hostile_input).
+         Components take them all; their EpisodeSlots keep the right one. -->
     <data_reader profile_name="latched_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -191,7 +191,11 @@ std::optional<sim::Action> SimBridge::wait_for_action(sim::Episode& ep, double t
     else if (got_step > step) kind = "future_step";
     if (kind.empty()) return static_cast<sim::Action>(static_cast<int>(msg->action()));
     ep.count_ignored(kind);
-    spdlog::warn("{}: ignored an action ({}): episode {} step {} while at episode {} step {}", name(), kind, got_id, got_step, id, step);
+    const auto what = fmt::format("ignored an action ({}): episode {} step {} while at episode {} step {}", kind, got_id, got_step, id, step);
+    // A duplicate is a restarted agent re-sending its last action; anything
+    // else is a confused or hostile publisher, an error of the stack.
+    if (kind == "duplicate") spdlog::warn("{}: {}", name(), what);
+    else report_error(what);
   }
   return std::nullopt;
 }

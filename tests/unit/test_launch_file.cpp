@@ -261,8 +261,8 @@ TEST_F(LaunchFileTest, OtherBadValues) {
               HasSubstr(f() + ": components[0].name: 'bad name' must match [A-Za-z0-9_-]+"));
   EXPECT_THAT(error("components: [{executable: sh}]"), HasSubstr(f() + ": components[0].name: missing required key"));
   EXPECT_THAT(error("components: [{name: a}]"), HasSubstr(f() + ": components[0].executable: missing required key"));
-  EXPECT_THAT(error("transport: udp\ncomponents: [{name: a, executable: sh}]"),
-              HasSubstr(f() + ": transport: expected one of loopback, lan, got 'udp'"));
+  EXPECT_THAT(error("transport: tcp\ncomponents: [{name: a, executable: sh}]"),
+              HasSubstr(f() + ": transport: expected one of loopback, udp, lan, got 'tcp'"));
   EXPECT_THAT(error("components: [{name: a, executable: sh, max_restarts: lots}]"),
               HasSubstr(f() + ": components[0].max_restarts: expected an integer, got 'lots'"));
   EXPECT_THAT(error("components: [{name: a, executable: sh, backoff: -1}]"),

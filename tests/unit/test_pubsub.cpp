@@ -8,6 +8,7 @@
 
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/node.hpp"
+#include "support/raw_writer.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -110,6 +111,74 @@ TEST(PubSub, InvalidMessagesAreDroppedAndReported) {
   ASSERT_EQ(reasons.size(), 1u);
   EXPECT_EQ(reasons[0], "x is not finite");
   EXPECT_EQ(sub->rejected(), 1u);
+}
+
+// Bytes no typed publisher can send: each undecodable sample is dropped and
+// reported by the Subscriber that took it, and the next good one arrives.
+TEST(PubSub, UndecodableSamplesAreDroppedAndReported) {
+  const auto o = daf::test::isolated_options();
+  Node hostile(o), a(o), b(o);
+  daf::test::RawWriter raw(hostile, "poses", "daf_msgs::Pose2D", "stream");
+  auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "stream");
+  auto sub = b.make_subscriber<daf_msgs::Pose2D>("poses", "stream");
+  std::vector<std::string> reasons;
+  sub->on_invalid([&](const std::string& r) { reasons.push_back(r); });
+  ASSERT_TRUE(raw.wait_for_readers(1, 10s));
+  ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(raw.write(daf::test::cdr_le({1, 2, 3})));                     // truncated
+  ASSERT_TRUE(raw.write({0x7f, 0x7f, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8}));       // unknown encapsulation
+  std::vector<unsigned char> huge(8, 0);                                    // stamp
+  for (unsigned char c : {0xff, 0xff, 0xff, 0x7f}) huge.push_back(c);       // frame_id of 2 GB
+  ASSERT_TRUE(raw.write(daf::test::cdr_le(huge)));
+  std::this_thread::sleep_for(300ms);  // the raw samples first (two writers: no order between them)
+  ASSERT_TRUE(pub->publish(pose(1, 1.0)));
+  auto m = sub->take(5s);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->header().seq(), 1u);
+  EXPECT_DOUBLE_EQ(m->x(), 1.0);
+  std::string all;
+  for (const auto& r : reasons) all += r + "\n";
+  EXPECT_NE(all.find("could not be decoded as daf_msgs::Pose2D"), std::string::npos) << all;
+  EXPECT_EQ(sub->rejected(), 3u);
+}
+
+// The same through take() on a command topic (the simulator reads actions so).
+TEST(PubSub, UndecodableSamplesAreReportedByTake) {
+  const auto o = daf::test::isolated_options();
+  Node hostile(o), b(o);
+  daf::test::RawWriter raw(hostile, "action", "daf_msgs::AgentAction", "command");
+  auto sub = b.make_subscriber<daf_msgs::AgentAction>("action", "command");
+  std::vector<std::string> reasons;
+  sub->on_invalid([&](const std::string& r) { reasons.push_back(r); });
+  ASSERT_TRUE(raw.wait_for_readers(1, 10s));
+  ASSERT_TRUE(raw.write(daf::test::cdr_le({1, 2, 3, 4, 5})));
+  EXPECT_FALSE(sub->take(1s).has_value());
+  ASSERT_EQ(reasons.size(), 1u);
+  EXPECT_EQ(reasons[0], "a sample of 12 bytes could not be decoded as daf_msgs::AgentAction");  // padded to 4 bytes
+}
+
+// An undecodable sample and a good one waiting together: one take passes
+// over the first and returns the second, which must be kept (losing it lost
+// an EpisodeStart and stalled the agent in test_hostile_input).
+TEST(PubSub, AGoodSampleTakenPastAnUndecodableOneIsKept) {
+  const auto o = daf::test::isolated_options();
+  Node hostile(o), a(o), b(o);
+  daf::test::RawWriter raw(hostile, "poses", "daf_msgs::Pose2D", "latched");
+  auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "latched");
+  auto sub = b.make_subscriber<daf_msgs::Pose2D>("poses", "latched");
+  std::vector<std::string> reasons;
+  sub->on_invalid([&](const std::string& r) { reasons.push_back(r); });
+  ASSERT_TRUE(raw.wait_for_readers(1, 10s));
+  ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(raw.write(daf::test::cdr_le({1, 2, 3})));
+  std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(pub->publish(pose(4, 2.0)));
+  std::this_thread::sleep_for(300ms);  // both wait in the reader
+  auto m = sub->take(2s);
+  ASSERT_TRUE(m.has_value()) << (reasons.empty() ? "" : reasons[0]);
+  EXPECT_EQ(m->header().seq(), 4u);
+  EXPECT_DOUBLE_EQ(m->x(), 2.0);
+  EXPECT_EQ(reasons.size(), 1u);
 }
 
 TEST(PubSub, PrefixesAndDomainsIsolateStacks) {

@@ -39,5 +39,10 @@ add_library(daf_bag_commands bag_commands.cpp)
 target_include_directories(daf_bag_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_bag_commands PRIVATE daf_bag daf_runtime daf_warnings)
 
+add_library(daf_security_commands security_commands.cpp)
+target_include_directories(daf_security_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_security_commands PUBLIC CLI11::CLI11 PRIVATE daf_launch daf_runtime daf_warnings)
+target_compile_definitions(daf_security_commands PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
+
 add_executable(dafctl main.cpp)
-target_link_libraries(dafctl PRIVATE daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands daf_bag_commands daf_runtime CLI11::CLI11 daf_warnings)
+target_link_libraries(dafctl PRIVATE daf_security_commands daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands daf_bag_commands daf_runtime CLI11::CLI11 daf_warnings)

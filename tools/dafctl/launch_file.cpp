@@ -207,14 +207,20 @@ LaunchSpec load_launch_file(const std::string& file, const std::vector<std::stri
 }
 
 LaunchSpec parse_launch(const Config& root, const std::string& file, const std::vector<std::string>& search_dirs) {
-  root.require_only({"domain_id", "topic_prefix", "transport", "stop_timeout", "components"});
+  root.require_only({"domain_id", "topic_prefix", "transport", "security", "stop_timeout", "components"});
   LaunchSpec spec;
   spec.file = file;
   spec.domain_id = parse_domain_id(root);
   spec.topic_prefix = root.get_or<std::string>("topic_prefix", "");
+  if (const char* t = std::getenv("DAF_TRANSPORT"); t && *t) spec.transport = t;  // dafctl --transport
   spec.transport = root.get_or<std::string>("transport", spec.transport);
-  if (spec.transport != "loopback" && spec.transport != "lan")
-    root.fail("transport", "expected one of loopback, lan, got '" + spec.transport + "'");
+  if (spec.transport != "loopback" && spec.transport != "udp" && spec.transport != "lan")
+    root.fail("transport", "expected one of loopback, udp, lan, got '" + spec.transport + "'");
+  const fs::path base = absolute_normal(file).parent_path();
+  if (const char* d = std::getenv("DAF_SECURITY_DIR"); d && *d) spec.security_dir = absolute_normal(d).string();  // dafctl --security
+  if (root.has("security")) spec.security_dir = (base / root.get<std::string>("security")).lexically_normal().string();
+  if (!spec.security_dir.empty() && !fs::is_directory(spec.security_dir))
+    root.fail("security", "'" + spec.security_dir + "' is not a directory (create it with dafctl security init DIR)");
   spec.stop_timeout_s = non_negative(root, "stop_timeout", spec.stop_timeout_s);
 
   const Config list = root.child("components");
@@ -222,7 +228,6 @@ LaunchSpec parse_launch(const Config& root, const std::string& file, const std::
   const auto elements = list.elements();
   if (elements.empty()) root.fail("components", "expected at least one component");
 
-  const fs::path base = absolute_normal(file).parent_path();
   std::map<std::string, std::size_t> seen;  // name -> index, for the duplicate message
   for (std::size_t i = 0; i < elements.size(); ++i) {
     ComponentSpec c = parse_component(elements[i], base, search_dirs);

@@ -34,7 +34,8 @@ struct LaunchSpec {
   std::string file;  // as given, for messages
   int domain_id = 0;
   std::string topic_prefix;
-  std::string transport = "loopback";
+  std::string transport = "loopback";  // loopback | udp | lan
+  std::string security_dir;            // DDS-Security files (dafctl security init); empty: off
   double stop_timeout_s = 5.0;
   std::vector<ComponentSpec> components;
 };

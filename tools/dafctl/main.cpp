@@ -11,6 +11,7 @@
 #include "supervisor.hpp"
 #include "audio_commands.hpp"
 #include "bag_commands.hpp"
+#include "security_commands.hpp"
 #include "model_commands.hpp"
 #include "vision_commands.hpp"
 #include "nav_commands.hpp"
@@ -23,13 +24,17 @@ using namespace daf;
 
 // Directory of this executable: component binaries are built beside it.
 struct Globals {
-  std::string domain, prefix, transport;
+  std::string domain, prefix, transport, security;
   // Command-line values win over the environment, as for every component.
   runtime::NodeOptions node_options() const {
+    export_options();
+    return runtime::NodeOptions::from_environment("dafctl");
+  }
+  void export_options() const {
     if (!domain.empty()) setenv("DAF_DOMAIN_ID", domain.c_str(), 1);
     if (!prefix.empty()) setenv("DAF_TOPIC_PREFIX", prefix.c_str(), 1);
     if (!transport.empty()) setenv("DAF_TRANSPORT", transport.c_str(), 1);
-    return runtime::NodeOptions::from_environment("dafctl");
+    if (!security.empty()) setenv("DAF_SECURITY_DIR", security.c_str(), 1);
   }
 };
 
@@ -45,6 +50,7 @@ void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
       "required component fails for good. --domain/--prefix/--transport override the file.");
   cmd->callback([&g, &action] {
     action = [&g] {
+      g.export_options();  // the launch file reads DAF_TRANSPORT and DAF_SECURITY_DIR
       auto spec = launch::load_launch_file(file, {launch::executable_dir()});
       if (!g.domain.empty()) spec.domain_id = g.node_options().domain_id;
       if (!g.prefix.empty()) spec.topic_prefix = g.prefix;
@@ -136,7 +142,8 @@ int main(int argc, char** argv) {
   app.fallthrough();  // global options may also follow the subcommand
   app.footer(
       "Environment: DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT, DAF_QOS_FILE (QoS profile XML,\n"
-      "default config/qos/daf_qos.xml). Examples:\n"
+      "default config/qos/daf_qos.xml), DAF_SECURITY_DIR, DAF_SECURITY_IDENTITY (default: the\n"
+      "component's name; dafctl's own is 'dafctl'). Examples:\n"
       "  dafctl launch config/launch/demo.yaml\n"
       "  dafctl --domain 42 topic list\n"
       "  dafctl topic echo demo/relayed/poses --json --count 3\n"
@@ -147,11 +154,14 @@ int main(int argc, char** argv) {
   Globals g;
   app.add_option("--domain", g.domain, "DDS domain id 0..232 (default $DAF_DOMAIN_ID or 0)");
   app.add_option("--prefix", g.prefix, "topic prefix (default $DAF_TOPIC_PREFIX)");
-  app.add_option("--transport", g.transport, "loopback | lan (default $DAF_TRANSPORT or loopback)");
+  app.add_option("--transport", g.transport, "loopback | udp | lan (default $DAF_TRANSPORT or loopback)");
+  app.add_option("--security", g.security,
+                 "DDS-Security files made by 'dafctl security init DIR' (default $DAF_SECURITY_DIR; none: off)");
   std::function<int()> action;
   add_launch(app, g, action);
   add_topic(app, g, action);
   add_bag(app, g, action);
+  dafctl::add_security_commands(app, action);
   dafctl::add_sim_commands(app, action);
   dafctl::add_audio_commands(app, action);
   dafctl::add_model_commands(app, action);

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "daf/runtime/errors.hpp"
+#include "daf/runtime/security.hpp"
 
 namespace daf::runtime {
 
@@ -43,6 +44,8 @@ NodeOptions NodeOptions::from_environment(const std::string& name) {
   if (const char* p = env("DAF_TOPIC_PREFIX")) o.topic_prefix = p;
   if (const char* t = env("DAF_TRANSPORT")) o.transport = t;
   if (const char* q = env("DAF_QOS_FILE")) o.qos_file = q;
+  if (const char* d = env("DAF_SECURITY_DIR")) o.security_dir = d;
+  if (const char* i = env("DAF_SECURITY_IDENTITY")) o.security_identity = i;
   o.validate();
   return o;
 }
@@ -51,8 +54,8 @@ void NodeOptions::validate() const {
   if (domain_id < 0 || domain_id > kMaxDomainId)
     throw ConfigError("domain id " + std::to_string(domain_id) + " is out of range 0.." +
                       std::to_string(kMaxDomainId));
-  if (transport != "loopback" && transport != "lan")
-    throw ConfigError("transport '" + transport + "' is not one of loopback, lan");
+  if (transport != "loopback" && transport != "udp" && transport != "lan")
+    throw ConfigError("transport '" + transport + "' is not one of loopback, udp, lan");
 }
 
 std::string default_qos_file() {
@@ -80,6 +83,9 @@ Node::Node(NodeOptions options, eprosima::fastdds::dds::DomainParticipantListene
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw ConfigError("QoS file has no participant profile '" + profile + "'");
   qos.name(options_.name);
+  if (!options_.security_dir.empty())
+    enable_security(qos, security_files(options_.security_dir,
+                                        options_.security_identity.empty() ? options_.name : options_.security_identity));
   participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(options_.domain_id), qos,
                                             listener, eprosima::fastdds::dds::StatusMask::none());
   if (!participant_)

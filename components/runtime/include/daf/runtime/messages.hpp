@@ -14,6 +14,7 @@
 
 #include <fastcdr/exceptions/Exception.h>
 
+#include <cstdint>
 #include <new>
 
 namespace daf::runtime {
@@ -23,18 +24,29 @@ namespace daf::runtime {
 // string, ...) escape as exceptions from the DataReader and would end the
 // reading process, so a hostile publisher could kill any subscriber
 // (found by tests/fuzz/fuzz_messages). This one refuses every payload it
-// cannot read.
+// cannot read, and counts it on the reading thread (Fast DDS decodes in
+// DataReader::take), so the Subscriber that took can report it.
+struct Undecodable {
+  std::uint64_t count = 0;
+  std::uint32_t last_bytes = 0;
+};
+inline thread_local Undecodable undecodable_on_this_thread;
+
 template <class Generated>
 class SafeTypeSupport : public Generated {
  public:
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    bool ok = false;
     try {
-      return Generated::deserialize(payload, data);
+      ok = Generated::deserialize(payload, data);
     } catch (const eprosima::fastcdr::exception::Exception&) {
-      return false;
     } catch (const std::bad_alloc&) {
-      return false;
     }
+    if (!ok) {
+      ++undecodable_on_this_thread.count;
+      undecodable_on_this_thread.last_bytes = payload->length;
+    }
+    return ok;
   }
 };
 

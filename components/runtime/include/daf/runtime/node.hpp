@@ -23,11 +23,14 @@ struct NodeOptions {
   std::string name = "daf";
   int domain_id = 0;
   std::string topic_prefix;        // prepended to every relative topic name
-  std::string transport = "loopback";  // loopback | lan
+  std::string transport = "loopback";  // loopback | udp (loopback UDP, no shared memory) | lan
   std::string qos_file;            // empty: default_qos_file()
+  std::string security_dir;        // DDS-Security files (security.hpp); empty: none
+  std::string security_identity;   // whose identity in security_dir; empty: name
 
-  // Defaults overridden by DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT and
-  // DAF_QOS_FILE; a bad value is a ConfigError naming the variable.
+  // Defaults overridden by DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT,
+  // DAF_QOS_FILE, DAF_SECURITY_DIR and DAF_SECURITY_IDENTITY; a bad value is
+  // a ConfigError naming the variable.
   static NodeOptions from_environment(const std::string& name);
   void validate() const;
 };

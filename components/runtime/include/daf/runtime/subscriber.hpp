@@ -84,9 +84,22 @@ class Subscriber : public Endpoint {
 
  private:
   // Takes samples until one is valid data that passes validation.
+  // A sample the type support could not decode is reported too.
   bool take_valid() {
     eprosima::fastdds::dds::SampleInfo info;
-    while (reader_->take_next_sample(sample_.get(), &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    for (;;) {
+      const auto undecodable = undecodable_on_this_thread.count;
+      const auto rc = reader_->take_next_sample(sample_.get(), &info);
+      // Fast DDS 2.9 passes over the samples it cannot decode within one
+      // take and returns the next good one, if any, decoded in full.
+      const auto failed = undecodable_on_this_thread.count - undecodable;
+      if (failed > 0) {
+        rejected_ += failed;
+        const std::string bytes = std::to_string(undecodable_on_this_thread.last_bytes) + " bytes";
+        invalid_((failed == 1 ? "a sample of " + bytes : std::to_string(failed) + " samples (the last of " + bytes + ")") +
+                 " could not be decoded as " + MessageTraits<T>::type_name);
+      }
+      if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) break;
       if (!info.valid_data) continue;
       const std::string reason = validate_message(*sample_);
       if (reason.empty()) return true;
