@@ -57,6 +57,9 @@ for name in sorted({r["component"] for r in rows}):
     ok &= flat
     print(f"{name:18} {len(pids) - 1:8d} {rss0:21.0f} {rss1:11.0f} {100 * change:+6.1f}% {fd0:4d}->{fd1:<4d} {'' if flat else 'NOT FLAT'}")
 shm = [int(r["shm_files"]) for r in rows if int(r["t_s"]) >= 0.1 * end]
-print(f"Fast DDS files in /dev/shm during the run: {min(shm)} to {max(shm)} after warm-up")
+shm_flat = shm[-1] <= shm[0]
+ok &= shm_flat
+print(f"Fast DDS files in /dev/shm after warm-up: {shm[0]} at first, {min(shm)} to {max(shm)}, {shm[-1]} at the end"
+      f"{'' if shm_flat else ' GREW'}")
 print("verdict:", "flat" if ok else "NOT flat")
 PY

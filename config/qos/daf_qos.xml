@@ -7,6 +7,7 @@
   Participants:  daf_loopback (default: UDP on 127.0.0.1 + shared memory)
                  daf_udp      (UDP on 127.0.0.1 only: what a capture on lo sees)
                  daf_lan      (UDP on every interface + shared memory)
+                 daf_lan_udp  (UDP on every interface only)
   Endpoints (use the name without _writer/_reader in code):
     stream   sensor streams (frames, poses, maps): reliable, volatile,
              KEEP_ALL; the writer keeps at most 16 samples unacknowledged
@@ -86,6 +87,17 @@
         </builtin>
         <userTransports>
           <transport_id>daf_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- UDP on every interface only: hosts that share /dev/shm but not a
+         network (namespaces, containers) must not try shared memory. -->
+    <participant profile_name="daf_lan_udp">
+      <rtps>
+        <userTransports>
+          <transport_id>daf_udp_lan</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

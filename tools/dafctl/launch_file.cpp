@@ -5,9 +5,11 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "daf/runtime/config.hpp"
@@ -178,7 +180,16 @@ ComponentSpec parse_component(const Config& c, const fs::path& base, const std::
   s.required = c.get_or<bool>("required", s.required);
   s.shutdown_on_exit = c.get_or<bool>("shutdown_on_exit", s.shutdown_on_exit);
   s.host = c.get_or<std::string>("host", "");
+  if (!s.host.empty() && !valid_name(s.host)) c.fail("host", "'" + s.host + "' must match [A-Za-z0-9_-]+");
   return s;
+}
+
+// "a.b.c.d:port", as ROS_DISCOVERY_SERVER takes it.
+bool valid_server(const std::string& text) {
+  unsigned a, b, c, d, port;
+  char tail;
+  return std::sscanf(text.c_str(), "%u.%u.%u.%u:%u%c", &a, &b, &c, &d, &port, &tail) == 5 && a < 256 && b < 256 && c < 256 &&
+         d < 256 && port > 0 && port < 65536;
 }
 
 // The file wins over DAF_DOMAIN_ID, which wins over 0.
@@ -207,15 +218,18 @@ LaunchSpec load_launch_file(const std::string& file, const std::vector<std::stri
 }
 
 LaunchSpec parse_launch(const Config& root, const std::string& file, const std::vector<std::string>& search_dirs) {
-  root.require_only({"domain_id", "topic_prefix", "transport", "security", "stop_timeout", "components"});
+  root.require_only({"domain_id", "topic_prefix", "transport", "security", "discovery_server", "stop_timeout", "components"});
   LaunchSpec spec;
   spec.file = file;
   spec.domain_id = parse_domain_id(root);
   spec.topic_prefix = root.get_or<std::string>("topic_prefix", "");
   if (const char* t = std::getenv("DAF_TRANSPORT"); t && *t) spec.transport = t;  // dafctl --transport
   spec.transport = root.get_or<std::string>("transport", spec.transport);
-  if (spec.transport != "loopback" && spec.transport != "udp" && spec.transport != "lan")
-    root.fail("transport", "expected one of loopback, udp, lan, got '" + spec.transport + "'");
+  if (spec.transport != "loopback" && spec.transport != "udp" && spec.transport != "lan" && spec.transport != "lan_udp")
+    root.fail("transport", "expected one of loopback, udp, lan, lan_udp, got '" + spec.transport + "'");
+  spec.discovery_server = root.get_or<std::string>("discovery_server", "");
+  if (!spec.discovery_server.empty() && !valid_server(spec.discovery_server))
+    root.fail("discovery_server", "expected IPV4:PORT, got '" + spec.discovery_server + "'");
   const fs::path base = absolute_normal(file).parent_path();
   if (const char* d = std::getenv("DAF_SECURITY_DIR"); d && *d) spec.security_dir = absolute_normal(d).string();  // dafctl --security
   if (root.has("security")) spec.security_dir = (base / root.get<std::string>("security")).lexically_normal().string();
@@ -237,6 +251,21 @@ LaunchSpec parse_launch(const Config& root, const std::string& file, const std::
     spec.components.push_back(std::move(c));
   }
   return spec;
+}
+
+void select_host(LaunchSpec& spec, const std::string& host) {
+  std::set<std::string> hosts;
+  for (const auto& c : spec.components)
+    if (!c.host.empty()) hosts.insert(c.host);
+  std::vector<ComponentSpec> mine;
+  for (auto& c : spec.components)
+    if (c.host == host) mine.push_back(std::move(c));
+  if (mine.empty()) {
+    std::string names;
+    for (const auto& h : hosts) names += (names.empty() ? "" : ", ") + h;
+    throw runtime::ConfigError(spec.file + ": no component names host '" + host + "' (hosts: " + (names.empty() ? "none" : names) + ")");
+  }
+  spec.components = std::move(mine);
 }
 
 std::string executable_dir() {

@@ -18,7 +18,7 @@ struct ComponentSpec {
   std::string name;
   std::string executable;   // resolved absolute path
   std::string config_file;  // absolute, or empty
-  std::string host;         // kept for a later distributed launch; unused now
+  std::string host;         // which host runs it (dafctl launch --host); empty: the only host
   KeyValues params;         // flattened dotted keys -> YAML flow text
   KeyValues remap;          // role -> topic
   KeyValues env;            // extra environment
@@ -34,7 +34,8 @@ struct LaunchSpec {
   std::string file;  // as given, for messages
   int domain_id = 0;
   std::string topic_prefix;
-  std::string transport = "loopback";  // loopback | udp | lan
+  std::string transport = "loopback";  // loopback | udp | lan | lan_udp
+  std::string discovery_server;        // "IP:PORT" of a fastdds discovery server; empty: multicast discovery
   std::string security_dir;            // DDS-Security files (dafctl security init); empty: off
   double stop_timeout_s = 5.0;
   std::vector<ComponentSpec> components;
@@ -47,6 +48,11 @@ inline constexpr int kMaxDomainId = 232;
 LaunchSpec load_launch_file(const std::string& file, const std::vector<std::string>& search_dirs);
 // The same for a parsed file (relative paths are taken from `file`'s directory).
 LaunchSpec parse_launch(const runtime::Config& root, const std::string& file, const std::vector<std::string>& search_dirs);
+
+// Keeps the components of `host` (a distributed launch: each host runs
+// dafctl launch FILE --host NAME). Throws a ConfigError naming the hosts
+// the file has when none of its components names `host`.
+void select_host(LaunchSpec& spec, const std::string& host);
 
 // The directory of the running executable (where dafctl's sibling processes are built).
 std::string executable_dir();

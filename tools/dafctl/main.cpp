@@ -42,7 +42,9 @@ void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
   auto* cmd = app.add_subcommand("launch", "Start and supervise the components of a launch file");
   static std::string file;
   static bool no_shm_clean = false;
+  static std::string host;
   cmd->add_option("file", file, "launch file (YAML, see config/launch/)")->required();
+  cmd->add_option("--host", host, "start only the components that name this host (a stack spread over hosts)");
   cmd->add_flag("--no-shm-clean", no_shm_clean, "do not run 'fastdds shm clean' after the stack stops");
   cmd->footer(
       "Each component runs as its own process with its parameters and remaps; its output is\n"
@@ -52,6 +54,7 @@ void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
     action = [&g] {
       g.export_options();  // the launch file reads DAF_TRANSPORT and DAF_SECURITY_DIR
       auto spec = launch::load_launch_file(file, {launch::executable_dir()});
+      if (!host.empty()) launch::select_host(spec, host);
       if (!g.domain.empty()) spec.domain_id = g.node_options().domain_id;
       if (!g.prefix.empty()) spec.topic_prefix = g.prefix;
       if (!g.transport.empty()) spec.transport = g.transport;
@@ -154,7 +157,7 @@ int main(int argc, char** argv) {
   Globals g;
   app.add_option("--domain", g.domain, "DDS domain id 0..232 (default $DAF_DOMAIN_ID or 0)");
   app.add_option("--prefix", g.prefix, "topic prefix (default $DAF_TOPIC_PREFIX)");
-  app.add_option("--transport", g.transport, "loopback | udp | lan (default $DAF_TRANSPORT or loopback)");
+  app.add_option("--transport", g.transport, "loopback | udp | lan | lan_udp (default $DAF_TRANSPORT or loopback)");
   app.add_option("--security", g.security,
                  "DDS-Security files made by 'dafctl security init DIR' (default $DAF_SECURITY_DIR; none: off)");
   std::function<int()> action;

@@ -23,7 +23,9 @@ struct NodeOptions {
   std::string name = "daf";
   int domain_id = 0;
   std::string topic_prefix;        // prepended to every relative topic name
-  std::string transport = "loopback";  // loopback | udp (loopback UDP, no shared memory) | lan
+  // loopback | udp (loopback UDP, no shared memory) | lan (UDP on every
+  // interface + shared memory) | lan_udp (UDP on every interface only)
+  std::string transport = "loopback";
   std::string qos_file;            // empty: default_qos_file()
   std::string security_dir;        // DDS-Security files (security.hpp); empty: none
   std::string security_identity;   // whose identity in security_dir; empty: name
