@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "support/process.hpp"
+#include "support/stack_yaml.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -30,20 +31,15 @@ const std::string kBin = DAF_BIN_DIR;
 const std::string kIp = "/usr/sbin/ip";
 
 std::string stack(const fs::path& records, const std::string& discovery_server = "") {
-  std::ostringstream y;
-  y << "transport: lan_udp\n";
-  if (!discovery_server.empty()) y << "discovery_server: " << discovery_server << "\n";
-  y
-    << "components:\n"
-    << "  - {name: sim_bridge, host: robot, executable: daf_sim_bridge, config: " << DAF_SOURCE_DIR << "/config/sim/serve.yaml,\n"
-    << "     params: {episodes: 2, seed: 4, max_steps: 60, records: " << records.string() << ", labels: false}, shutdown_on_exit: true}\n"
-    << "  - {name: vision_mapper, host: robot, executable: daf_vision_mapper, params: {segmentation: model, threads: 1}}\n"
-    << "  - {name: agent, host: robot, executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true}}\n"
-    << "  - {name: sound_perception, host: base, executable: daf_sound_perception, params: {threads: 1}}\n"
-    << "  - {name: modular_predictor, host: base, executable: daf_sound_perception,\n"
-    << "     params: {model: " << DAF_SOURCE_DIR << "/models/modular_predictor, threads: 1},\n"
-    << "     remap: {inference: modular_inference, loss_map: modular/loss_map}}\n";
-  return y.str();
+  daf::test::StackYaml s;
+  s.episodes = 2;
+  s.seed = 4;
+  s.max_steps = 60;
+  s.records = records.string();
+  s.header = "transport: lan_udp\n";
+  if (!discovery_server.empty()) s.header += "discovery_server: " + discovery_server + "\n";
+  s.hosts = {{"sim_bridge", "robot"}, {"vision_mapper", "robot"}, {"agent", "robot"}, {"sound_perception", "base"}, {"modular_predictor", "base"}};
+  return stack_yaml(s);
 }
 
 // Two namespaces joined by a veth pair, removed when it goes.

@@ -17,6 +17,7 @@
 
 #include "daf/runtime/node.hpp"
 #include "support/process.hpp"
+#include "support/stack_yaml.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -26,19 +27,12 @@ namespace fs = std::filesystem;
 const std::string kBin = DAF_BIN_DIR;
 
 std::string stack(const fs::path& dir) {
-  const std::string restart = ", restart: on-failure, max_restarts: 2, backoff: 0.2}\n";
-  std::ostringstream y;
-  y << "components:\n"
-    << "  - {name: sim_bridge, executable: daf_sim_bridge, config: " << DAF_SOURCE_DIR << "/config/sim/serve.yaml,\n"
-    << "     params: {episodes: 2, seed: 9, records: " << (dir / "episodes.jsonl").string() << ", labels: false},\n"
-    << "     shutdown_on_exit: true" << restart
-    << "  - {name: sound_perception, executable: daf_sound_perception, params: {threads: 1}" << restart
-    << "  - {name: modular_predictor, executable: daf_sound_perception,\n"
-    << "     params: {model: " << DAF_SOURCE_DIR << "/models/modular_predictor, threads: 1},\n"
-    << "     remap: {inference: modular_inference, loss_map: modular/loss_map}" << restart
-    << "  - {name: vision_mapper, executable: daf_vision_mapper, params: {segmentation: model, threads: 1}" << restart
-    << "  - {name: agent, executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true}" << restart;
-  return y.str();
+  daf::test::StackYaml s;
+  s.episodes = 2;
+  s.seed = 9;
+  s.records = (dir / "episodes.jsonl").string();
+  s.per_component = ", restart: on-failure, max_restarts: 2, backoff: 0.2";
+  return stack_yaml(s);
 }
 
 // The pid of this test's component `name` (the supervisor names each child in its environment).

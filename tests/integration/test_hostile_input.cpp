@@ -19,6 +19,7 @@
 
 #include "daf/runtime/node.hpp"
 #include "support/process.hpp"
+#include "support/stack_yaml.hpp"
 #include "support/raw_writer.hpp"
 #include "support/test_domain.hpp"
 
@@ -30,17 +31,11 @@ using namespace std::chrono_literals;
 const std::string kBin = DAF_BIN_DIR;
 
 std::string stack(const fs::path& records) {
-  std::ostringstream y;
-  y << "components:\n"
-    << "  - {name: sim_bridge, executable: daf_sim_bridge, config: " << DAF_SOURCE_DIR << "/config/sim/serve.yaml,\n"
-    << "     params: {episodes: 30, seed: 11, records: " << records.string() << ", labels: false}, shutdown_on_exit: true}\n"
-    << "  - {name: sound_perception, executable: daf_sound_perception, params: {threads: 1}}\n"
-    << "  - {name: modular_predictor, executable: daf_sound_perception,\n"
-    << "     params: {model: " << DAF_SOURCE_DIR << "/models/modular_predictor, threads: 1},\n"
-    << "     remap: {inference: modular_inference, loss_map: modular/loss_map}}\n"
-    << "  - {name: vision_mapper, executable: daf_vision_mapper, params: {segmentation: model, threads: 1}}\n"
-    << "  - {name: agent, executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true}}\n";
-  return y.str();
+  daf::test::StackYaml s;
+  s.episodes = 30;
+  s.seed = 11;
+  s.records = records.string();
+  return stack_yaml(s);
 }
 
 struct Launch {

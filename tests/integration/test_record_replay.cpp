@@ -16,6 +16,7 @@
 #include "bag_file.hpp"
 #include "daf/runtime/messages.hpp"
 #include "support/process.hpp"
+#include "support/stack_yaml.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -62,18 +63,16 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string launch = (dir / "stack.yaml").string();
-  std::ofstream(launch) << "components:\n"
-                        << "  - {name: sim_bridge, executable: daf_sim_bridge, config: " << DAF_SOURCE_DIR << "/config/sim/serve.yaml,\n"
-                        << "     params: {episodes: 1, seed: 5, records: " << (dir / "episodes.jsonl").string()
-                        << ", labels: false, start_timeout: 60}, shutdown_on_exit: true}\n"
-                        << "  - {name: sound_perception, executable: daf_sound_perception, params: {threads: 1}}\n"
-                        << "  - {name: modular_predictor, executable: daf_sound_perception,\n"
-                        << "     params: {model: " << DAF_SOURCE_DIR << "/models/modular_predictor, threads: 1},\n"
-                        << "     remap: {inference: modular_inference, loss_map: modular/loss_map}}\n"
-                        << "  - {name: vision_mapper, executable: daf_vision_mapper, params: {segmentation: model, threads: 1}}\n"
-                        << "  - {name: agent, executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true}}\n";
+  daf::test::StackYaml stack;
+  stack.seed = 5;
+  stack.records = (dir / "episodes.jsonl").string();
+  stack.sim_params = ", start_timeout: 60";
+  std::ofstream(launch) << stack_yaml(stack);
   std::string inputs;
-  for (const char* t : {"episode_start", "pose", "occupancy", "candidates", "inference", "modular_inference", "loss_map"})
+  // What the full agent decides on. Not modular_inference: the full agent
+  // does not wait for it, and on a loaded machine the modular predictor
+  // could still be loading when a short episode had ended (seen twice).
+  for (const char* t : {"episode_start", "pose", "occupancy", "candidates", "inference", "loss_map"})
     inputs += (inputs.empty() ? "" : ",") + prefix + t;
   const std::string live = (dir / "live.db3").string(), replayed = (dir / "replayed.db3").string();
 

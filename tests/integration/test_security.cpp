@@ -21,6 +21,7 @@
 
 #include "daf/runtime/node.hpp"
 #include "support/process.hpp"
+#include "support/stack_yaml.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -39,17 +40,11 @@ std::string read_all(const fs::path& file) {
 }
 
 std::string stack(const fs::path& records) {
-  std::ostringstream y;
-  y << "components:\n"
-    << "  - {name: sim_bridge, executable: daf_sim_bridge, config: " << DAF_SOURCE_DIR << "/config/sim/serve.yaml,\n"
-    << "     params: {episodes: 1, seed: 5, max_steps: 40, records: " << records.string() << ", labels: false}, shutdown_on_exit: true}\n"
-    << "  - {name: sound_perception, executable: daf_sound_perception, params: {threads: 1}}\n"
-    << "  - {name: modular_predictor, executable: daf_sound_perception,\n"
-    << "     params: {model: " << DAF_SOURCE_DIR << "/models/modular_predictor, threads: 1},\n"
-    << "     remap: {inference: modular_inference, loss_map: modular/loss_map}}\n"
-    << "  - {name: vision_mapper, executable: daf_vision_mapper, params: {segmentation: model, threads: 1}}\n"
-    << "  - {name: agent, executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true}}\n";
-  return y.str();
+  daf::test::StackYaml s;
+  s.seed = 5;
+  s.max_steps = 40;
+  s.records = records.string();
+  return stack_yaml(s);
 }
 
 daf::runtime::NodeOptions options_as(daf::runtime::NodeOptions o, const std::string& name, const std::string& security_dir) {

@@ -262,7 +262,7 @@ TEST_F(LaunchFileTest, OtherBadValues) {
   EXPECT_THAT(error("components: [{executable: sh}]"), HasSubstr(f() + ": components[0].name: missing required key"));
   EXPECT_THAT(error("components: [{name: a}]"), HasSubstr(f() + ": components[0].executable: missing required key"));
   EXPECT_THAT(error("transport: tcp\ncomponents: [{name: a, executable: sh}]"),
-              HasSubstr(f() + ": transport: expected one of loopback, udp, lan, got 'tcp'"));
+              HasSubstr(f() + ": transport: expected one of loopback, udp, lan, lan_udp, got 'tcp'"));
   EXPECT_THAT(error("components: [{name: a, executable: sh, max_restarts: lots}]"),
               HasSubstr(f() + ": components[0].max_restarts: expected an integer, got 'lots'"));
   EXPECT_THAT(error("components: [{name: a, executable: sh, backoff: -1}]"),

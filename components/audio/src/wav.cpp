@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 namespace daf::audio {
 namespace {
@@ -31,8 +32,9 @@ void put(std::string& out, T v) {
 Audio read_wav(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw AudioError(path + ": cannot open");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_wav(bytes, path);
+  std::ostringstream bytes;  // (GCC 12 warns of a null dereference inside istreambuf_iterator)
+  bytes << in.rdbuf();
+  return parse_wav(bytes.str(), path);
 }
 
 Audio parse_wav(std::string_view b, const std::string& path) {
