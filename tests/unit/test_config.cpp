@@ -47,6 +47,15 @@ TEST(Config, RequireOnlyCatchesMistypedKeys) {
   EXPECT_EQ(error_of([&] { Config::parse("rate_hz: 3\n", "c.yaml").require_only({"rate_hz"}); }), "no error");
 }
 
+// Found by tests/fuzz/fuzz_config: a list or map as a key made keys() throw
+// yaml-cpp's own exception, which no caller expects.
+TEST(Config, AKeyThatIsNotAPlainNameIsAConfigError) {
+  const auto c = Config::parse("? [a, b]\n: 1\n", "k.yaml");
+  const auto msg = error_of([&] { c.require_only({"a"}); });
+  EXPECT_EQ(msg.rfind("k.yaml", 0), 0u) << msg;
+  EXPECT_NE(msg.find("a key that is not a plain name"), std::string::npos) << msg;
+}
+
 TEST(Config, MalformedYamlNamesTheLine) {
   const auto msg = error_of([] { Config::parse("a: 1\nb: [1, 2\n", "bad.yaml"); });
   EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << msg;

@@ -83,7 +83,12 @@ std::vector<Config> Config::elements() const {
 std::vector<std::string> Config::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) {
+    // YAML allows a map or a list as a key ("? [a, b]: 1"); no config has one
+    // (found by tests/fuzz: as<std::string> threw past every handler).
+    if (!kv.first.IsScalar()) throw ConfigError(where() + ": a key that is not a plain name (a list or map used as a key)");
+    out.push_back(kv.first.Scalar());
+  }
   return out;
 }
 
