@@ -36,13 +36,12 @@ void AgentNode::on_start() {
   action_out_ = output<daf_msgs::AgentAction>("action", "command");
   // Each latched input goes through its EpisodeSlot: a stale step or another
   // episode's message never replaces the current one (episode_slot.hpp).
-  auto keep = [this](auto& slot, auto& view, const std::string& what) {
-    return [this, &slot, &view, what](const auto& m) {
+  auto keep = [this](auto& slot, const std::string& what) {
+    return [this, &slot, what](const auto& m) {
       std::string why;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         why = slot.offer(m);
-        view = slot.get();
       }
       if (!why.empty()) report_error(what + ": " + why);
       changed_.notify_all();
@@ -51,33 +50,19 @@ void AgentNode::on_start() {
   start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
   start_in_->on_message([this](const daf_msgs::EpisodeStart& m) { on_episode_start(m); });
   pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
-  pose_in_->on_message(keep(pose_slot_, pose_, "pose"));
+  pose_in_->on_message(keep(pose_, "pose"));
   occupancy_in_ = input<daf_msgs::OccupancyGrid>("occupancy", "latched");
-  occupancy_in_->on_message(keep(occupancy_slot_, occupancy_, "occupancy"));
+  occupancy_in_->on_message(keep(occupancy_, "occupancy"));
   candidates_in_ = input<daf_msgs::ObjectCandidates>("candidates", "latched");
-  candidates_in_->on_message(keep(candidates_slot_, candidates_, "candidates"));
+  candidates_in_->on_message(keep(candidates_, "candidates"));
   loss_in_ = input<daf_msgs::LossMap>("loss_map", "latched");
-  loss_in_->on_message(keep(loss_slot_, loss_map_, "loss_map"));
-  auto sound = [this](const std::string& source) {
-    return [this, source](const daf_msgs::SoundInference& m) {
-      std::string why;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        auto& slot = inference_slots_[source];
-        if (start_) slot.start(start_->header().episode_id());
-        why = slot.offer(m);
-        if (slot.get()) inference_[source] = *slot.get();
-      }
-      if (!why.empty()) report_error(source + " inference: " + why);
-      changed_.notify_all();
-    };
-  };
+  loss_in_->on_message(keep(loss_map_, "loss_map"));
   daf_in_ = input<daf_msgs::SoundInference>("inference", "latched");
-  daf_in_->on_message(sound("daf"));
+  daf_in_->on_message(keep(inference_.at("daf"), "daf inference"));
   modular_in_ = input<daf_msgs::SoundInference>("modular_inference", "latched");
-  modular_in_->on_message(sound("modular"));
+  modular_in_->on_message(keep(inference_.at("modular"), "modular inference"));
   truth_in_ = input<daf_msgs::SoundInference>("truth", "latched");
-  truth_in_->on_message(sound("truth"));
+  truth_in_->on_message(keep(inference_.at("truth"), "truth inference"));
   worker_ = std::thread([this] { decide_loop(); });
   spdlog::info("{}: position from {}, categories from {}, loss map {}, planner {}{}", name(), position_source_, category_source_,
                policy_config_.use_loss_map ? "on" : "off", policy_config_.planner, policy_config_.random ? ", random" : "");
@@ -88,7 +73,7 @@ void AgentNode::on_episode_start(const daf_msgs::EpisodeStart& m) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto id = m.header().episode_id();
-    if (auto why = runtime::refuse_episode_start(pose_slot_.episode(), id); !why.empty()) {
+    if (auto why = runtime::refuse_episode_start(pose_.episode(), id); !why.empty()) {
       dropped.push_back(why);
     } else {
       start_ = m;
@@ -101,20 +86,14 @@ void AgentNode::on_episode_start(const daf_msgs::EpisodeStart& m) {
 
 // Under mutex_: every slot moves to episode `id`; messages held for it become current.
 void AgentNode::restart_slots(std::uint64_t id, std::vector<std::string>& dropped) {
-  const auto restart = [&](auto& slot, auto& view, const std::string& what) {
+  const auto restart = [&](auto& slot, const std::string& what) {
     if (auto why = slot.start(id); !why.empty()) dropped.push_back(what + ": " + why);
-    view = slot.get();
   };
-  restart(pose_slot_, pose_, "pose");
-  restart(occupancy_slot_, occupancy_, "occupancy");
-  restart(candidates_slot_, candidates_, "candidates");
-  restart(loss_slot_, loss_map_, "loss_map");
-  for (auto& [source, slot] : inference_slots_) {
-    std::optional<daf_msgs::SoundInference> view;
-    restart(slot, view, source + " inference");
-    if (view) inference_[source] = *view;
-    else inference_.erase(source);
-  }
+  restart(pose_, "pose");
+  restart(occupancy_, "occupancy");
+  restart(candidates_, "candidates");
+  restart(loss_map_, "loss_map");
+  for (auto& [source, slot] : inference_) restart(slot, source + " inference");
 }
 
 void AgentNode::on_stop() {
@@ -138,21 +117,17 @@ bool AgentNode::sound_ready(std::uint64_t episode) const {
   if (policy_config_.random) return true;
   for (const auto& src : {position_source_, category_source_}) {
     if (src == "none") continue;
-    const auto it = inference_.find(src);
-    if (it == inference_.end() || it->second.header().episode_id() != episode) return false;
+    if (!inference_.at(src).of(episode)) return false;
   }
-  return !policy_config_.use_loss_map || (loss_map_ && loss_map_->header().episode_id() == episode);
+  return !policy_config_.use_loss_map || loss_map_.of(episode);
 }
 
 agent::SoundBelief AgentNode::belief(std::uint64_t episode) const {
   agent::SoundBelief b;
   if (policy_config_.random) return b;
-  const auto fresh = [&](const std::string& src) -> const daf_msgs::SoundInference* {
-    const auto it = inference_.find(src);
-    return it != inference_.end() && it->second.header().episode_id() == episode ? &it->second : nullptr;
-  };
-  if (const auto* m = position_source_ != "none" ? fresh(position_source_) : nullptr) b.position = Eigen::Vector2d(m->global_x(), m->global_y());
-  if (const auto* m = category_source_ != "none" ? fresh(category_source_) : nullptr)
+  const auto fresh = [&](const std::string& src) { return src == "none" ? nullptr : inference_.at(src).of(episode); };
+  if (const auto* m = fresh(position_source_)) b.position = Eigen::Vector2d(m->global_x(), m->global_y());
+  if (const auto* m = fresh(category_source_))
     std::copy(m->category_prob().begin(), m->category_prob().end(), b.category_prob.begin());
   return b;
 }
@@ -164,10 +139,11 @@ void AgentNode::decide_loop() {
     std::unique_lock<std::mutex> lock(mutex_);
     // The next step to answer: a pose newer than the last answered one.
     if (!wait(lock, 0.5, [&] {
-          return pose_ && (pose_->header().episode_id() != episode || static_cast<std::int64_t>(pose_->header().seq()) > answered);
+          const auto& p = pose_.get();
+          return p && (p->header().episode_id() != episode || static_cast<std::int64_t>(p->header().seq()) > answered);
         }))
       continue;
-    const auto pose = *pose_;
+    const auto pose = *pose_.get();
     const auto id = pose.header().episode_id();
     const auto step = pose.header().seq();
     if (id != episode) {
@@ -178,8 +154,9 @@ void AgentNode::decide_loop() {
     }
     // This step's maps, and at the first step the sound.
     const bool maps = wait(lock, map_timeout_s_, [&] {
-      return occupancy_ && candidates_ && occupancy_->header().episode_id() == id && occupancy_->header().seq() >= step &&
-             candidates_->header().episode_id() == id && candidates_->header().seq() >= step;
+      const auto* o = occupancy_.of(id);
+      const auto* c = candidates_.of(id);
+      return o && c && o->header().seq() >= step && c->header().seq() >= step;
     });
     if (!maps) report_error("episode " + std::to_string(id) + " step " + std::to_string(step) + ": no maps of this view within " +
                             std::to_string(map_timeout_s_) + " s; acting on older ones");
@@ -187,8 +164,8 @@ void AgentNode::decide_loop() {
       report_error("episode " + std::to_string(id) + ": no sound inference within " + std::to_string(sound_timeout_s_) +
                    " s; searching without it");
     agent::Grid grid;
-    if (occupancy_ && occupancy_->header().episode_id() == id) {
-      const auto& o = *occupancy_;
+    if (const auto* map = occupancy_.of(id)) {
+      const auto& o = *map;
       grid.width = static_cast<int>(o.info().width());
       grid.height = static_cast<int>(o.info().height());
       grid.resolution = o.info().resolution();
@@ -200,15 +177,15 @@ void AgentNode::decide_loop() {
       grid.cells.assign(200 * 200, agent::kUnknown);
     }
     std::vector<agent::CandidateObs> cands;
-    if (candidates_ && candidates_->header().episode_id() == id)
-      for (const auto& c : candidates_->candidates()) {
+    if (const auto* seen = candidates_.of(id))
+      for (const auto& c : seen->candidates()) {
         cands.push_back({{c.x(), c.y()}, c.category(), c.score(), static_cast<int>(c.cells())});
         std::copy(c.category_prob().begin(), c.category_prob().end(), cands.back().category_prob.begin());
       }
     const auto sound = belief(id);
     std::optional<agent::LossField> loss;
-    if (loss_map_ && loss_map_->header().episode_id() == id) {
-      const auto& m = *loss_map_;
+    if (const auto* field = loss_map_.of(id)) {
+      const auto& m = *field;
       loss.emplace();
       loss->resolution = m.info().resolution();
       loss->yaw = m.info().origin_yaw();

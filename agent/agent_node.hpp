@@ -54,17 +54,12 @@ class AgentNode : public runtime::Component {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::optional<daf_msgs::EpisodeStart> start_;
-  std::optional<daf_msgs::Pose2D> pose_;
-  std::optional<daf_msgs::OccupancyGrid> occupancy_;
-  std::optional<daf_msgs::ObjectCandidates> candidates_;
-  std::map<std::string, daf_msgs::SoundInference> inference_;  // by source
-  std::optional<daf_msgs::LossMap> loss_map_;
-  // What the views above are read from (episode_slot.hpp).
-  runtime::EpisodeSlot<daf_msgs::Pose2D> pose_slot_;
-  runtime::EpisodeSlot<daf_msgs::OccupancyGrid> occupancy_slot_;
-  runtime::EpisodeSlot<daf_msgs::ObjectCandidates> candidates_slot_;
-  runtime::EpisodeSlot<daf_msgs::LossMap> loss_slot_;
-  std::map<std::string, runtime::EpisodeSlot<daf_msgs::SoundInference>> inference_slots_;
+  // The latched inputs of the episode being played (episode_slot.hpp).
+  runtime::EpisodeSlot<daf_msgs::Pose2D> pose_;
+  runtime::EpisodeSlot<daf_msgs::OccupancyGrid> occupancy_;
+  runtime::EpisodeSlot<daf_msgs::ObjectCandidates> candidates_;
+  runtime::EpisodeSlot<daf_msgs::LossMap> loss_map_;
+  std::map<std::string, runtime::EpisodeSlot<daf_msgs::SoundInference>> inference_{{"daf", {}}, {"modular", {}}, {"truth", {}}};
 
   std::unique_ptr<runtime::Publisher<daf_msgs::AgentAction>> action_out_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::EpisodeStart>> start_in_;

@@ -109,13 +109,12 @@ std::optional<model::AgentPose> SoundPerception::pose_for_listening(std::uint64_
     const bool late = std::chrono::steady_clock::now() >= deadline || shutdown_requested();
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const auto& start = start_pose_.get();
-      const auto& latest = latest_pose_.get();
       const auto pose = [](const daf_msgs::Pose2D& p) { return model::AgentPose{p.x(), p.y(), p.yaw()}; };
+      const auto& latest = latest_pose_.get();
       if (episode == 0 && latest) return pose(*latest);
-      if (episode != 0 && start && start->header().episode_id() == episode) return pose(*start);
+      if (const auto* start = episode != 0 ? start_pose_.of(episode) : nullptr) return pose(*start);
       if (late) {
-        if (episode != 0 && latest && latest->header().episode_id() == episode) {
+        if (episode != 0 && latest_pose_.of(episode)) {
           spdlog::warn("{}: episode {}: no step-0 pose, using the latest one", name(), episode);
           return pose(*latest);
         }

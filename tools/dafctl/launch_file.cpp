@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "daf/runtime/config.hpp"
+#include "daf/runtime/node.hpp"
 #include "daf/runtime/errors.hpp"
 
 namespace daf::launch {
@@ -225,8 +226,8 @@ LaunchSpec parse_launch(const Config& root, const std::string& file, const std::
   spec.topic_prefix = root.get_or<std::string>("topic_prefix", "");
   if (const char* t = std::getenv("DAF_TRANSPORT"); t && *t) spec.transport = t;  // dafctl --transport
   spec.transport = root.get_or<std::string>("transport", spec.transport);
-  if (spec.transport != "loopback" && spec.transport != "udp" && spec.transport != "lan" && spec.transport != "lan_udp")
-    root.fail("transport", "expected one of loopback, udp, lan, lan_udp, got '" + spec.transport + "'");
+  if (!runtime::is_transport(spec.transport))
+    root.fail("transport", std::string("expected one of ") + runtime::kTransports + ", got '" + spec.transport + "'");
   spec.discovery_server = root.get_or<std::string>("discovery_server", "");
   if (!spec.discovery_server.empty() && !valid_server(spec.discovery_server))
     root.fail("discovery_server", "expected IPV4:PORT, got '" + spec.discovery_server + "'");

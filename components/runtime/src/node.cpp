@@ -54,8 +54,11 @@ void NodeOptions::validate() const {
   if (domain_id < 0 || domain_id > kMaxDomainId)
     throw ConfigError("domain id " + std::to_string(domain_id) + " is out of range 0.." +
                       std::to_string(kMaxDomainId));
-  if (transport != "loopback" && transport != "udp" && transport != "lan" && transport != "lan_udp")
-    throw ConfigError("transport '" + transport + "' is not one of loopback, udp, lan, lan_udp");
+  if (!is_transport(transport)) throw ConfigError("transport '" + transport + "' is not one of " + kTransports);
+}
+
+bool is_transport(const std::string& name) {
+  return name == "loopback" || name == "udp" || name == "lan" || name == "lan_udp";
 }
 
 std::string default_qos_file() {

@@ -1,9 +1,9 @@
 #pragma once
 // The latest message of one latched input, for the episode being played.
-// Latched topics keep one sample, so a message that merely replaced the
-// good one would lose it for good: a stale step, or a message naming
-// another episode (a hostile or confused publisher), must never take its
-// place. A message of another episode is held aside instead, because the
+// A component acts on one current message per input, so a message that
+// merely replaced the good one would lose it for good: a stale step, or a
+// message naming another episode (a hostile or confused publisher), must
+// never take its place. A message of another episode is held aside instead, because the
 // next episode's first messages may arrive before its EpisodeStart; it
 // becomes current if that episode starts, and is dropped (and said so)
 // otherwise. Any message type with header().episode_id() and seq().
@@ -58,13 +58,18 @@ class EpisodeSlot {
       if (pending_->header().episode_id() == episode) {
         current_ = pending_;
         ++version_;
+      } else {
+        why = "dropped a message of episode " + std::to_string(pending_->header().episode_id()) + ", which never started";
       }
-      else why = "dropped a message of episode " + std::to_string(pending_->header().episode_id()) + ", which never started";
       pending_.reset();
     }
     return why;
   }
   const std::optional<T>& get() const { return current_; }
+  // The current message if it is of `episode`, else null.
+  const T* of(std::uint64_t episode) const {
+    return current_ && current_->header().episode_id() == episode ? &*current_ : nullptr;
+  }
   // Changes whenever another message becomes current (a resent one too).
   std::uint64_t version() const { return version_; }
   std::optional<std::uint64_t> episode() const { return episode_; }

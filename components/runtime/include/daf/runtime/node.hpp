@@ -37,6 +37,10 @@ struct NodeOptions {
   void validate() const;
 };
 
+// The transports there are a participant profile for (daf_<name> in the QoS file).
+inline constexpr const char* kTransports = "loopback, udp, lan, lan_udp";
+bool is_transport(const std::string& name);
+
 // DAF_QOS_FILE if set, else config/qos/daf_qos.xml of the source tree.
 std::string default_qos_file();
 
