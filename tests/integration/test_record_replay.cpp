@@ -4,6 +4,8 @@
 // its actions are recorded again: they are the same actions, for the same
 // steps, as in the live episode.
 #include <gtest/gtest.h>
+#include <thread>
+#include <sstream>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,6 +50,21 @@ std::vector<std::pair<std::uint32_t, int>> actions_in(const std::string& file) {
   return out;
 }
 
+// dafctl record, its output in `log`, once it says it is subscribing (-1 if it never does).
+int start_recorder(const std::string& out, const std::string& topics, const fs::path& log) {
+  const int pid = spawn_process("/bin/sh", {"-c", "exec '" + kBin + "/dafctl' record --out '" + out + "' --topics '" + topics +
+                                                      "' --wait 60 > '" + log.string() + "' 2>&1"});
+  for (int i = 0; i < 600; ++i) {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str().find("record: subscribing to") != std::string::npos) return pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ADD_FAILURE() << "dafctl record did not start within 30 s";
+  return pid;
+}
+
 // SIGINT, then the exit status (a recorder closes its file on SIGINT).
 int stop(int pid) {
   kill(pid, SIGINT);
@@ -69,15 +86,14 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   stack.sim_params = ", start_timeout: 60";
   std::ofstream(launch) << stack_yaml(stack);
   std::string inputs;
-  // What the full agent decides on. Not modular_inference: the full agent
-  // does not wait for it, and on a loaded machine the modular predictor
-  // could still be loading when a short episode had ended (seen twice).
-  for (const char* t : {"episode_start", "pose", "occupancy", "candidates", "inference", "loss_map"})
+  for (const char* t : {"episode_start", "pose", "occupancy", "candidates", "inference", "modular_inference", "loss_map"})
     inputs += (inputs.empty() ? "" : ",") + prefix + t;
   const std::string live = (dir / "live.db3").string(), replayed = (dir / "replayed.db3").string();
 
   // 1. The live episode, recorded.
-  const int recorder = spawn_process(kBin + "/dafctl", {"record", "--out", live, "--topics", inputs + "," + prefix + "action", "--wait", "60"});
+  // The recorder must be up before the stack: on a loaded machine a short
+  // episode could end before a late recorder saw its writers (seen in CI).
+  const int recorder = start_recorder(live, inputs + "," + prefix + "action", dir / "record_live.log");
   const auto run = run_process({kBin + "/dafctl", "--domain", std::to_string(options.domain_id), "--prefix", prefix, "launch", launch}, 180);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(stop(recorder), 0);
@@ -93,7 +109,7 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   // 2. A fresh agent on a fresh domain, fed the recording.
   setenv("DAF_DOMAIN_ID", std::to_string(1 + (options.domain_id + 97) % 232).c_str(), 1);
   const int agent = spawn_process(kBin + "/daf_agent", {"--set", "position_source=daf", "--set", "category_source=daf", "--set", "use_loss_map=true"});
-  const int recorder2 = spawn_process(kBin + "/dafctl", {"record", "--out", replayed, "--topics", prefix + "action", "--wait", "30"});
+  const int recorder2 = start_recorder(replayed, prefix + "action", dir / "record_replayed.log");
   const auto play = run_process({kBin + "/dafctl", "play", live, "--topics", inputs, "--wait", "10"}, 180);
   EXPECT_EQ(play.exit_code, 0) << play.output;
   sleep(1);  // the last action

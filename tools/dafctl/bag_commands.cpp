@@ -117,6 +117,8 @@ int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ost
   bag::BagWriter bag(r.out);
   TopicDiscovery discovery;
   runtime::Node node(named(options, "dafctl_record"), &discovery);
+  // From here on nothing a writer publishes is missed: scripts and tests wait for this line.
+  out << "record: subscribing to " << r.topics.size() << " topics as their writers appear" << std::endl;
   std::map<std::string, std::unique_ptr<AnyEndpoint>> readers;
   std::map<std::string, std::shared_ptr<std::atomic<long>>> counts;
   const auto t0 = steady_clock::now();
