@@ -217,7 +217,13 @@ TEST(Security, IntrudersCanNeitherReadNorInjectAndNothingIsPlaintext) {
   const std::string bytes = read_all(pcap);
   ASSERT_GT(bytes.size(), 100000u) << "the capture is nearly empty";
   const std::string scene = episode["scene"].get<std::string>();  // the EpisodeStart's scene_id
-  const std::vector<std::string> plaintext{base.topic_prefix + "pose", base.topic_prefix + "rgbd", "daf_msgs::", scene};
+  // The intruder without a certificate announces its own endpoints (pose,
+  // episode_start, health, action) in plaintext, as any unsecured
+  // participant does; what must not be seen is the stack's: topics and
+  // types no intruder uses, and the contents of its messages.
+  const std::vector<std::string> plaintext{base.topic_prefix + "rgbd", base.topic_prefix + "occupancy", base.topic_prefix + "inference",
+                                           "daf_msgs::RgbdFrame", "daf_msgs::OccupancyGrid", "daf_msgs::SoundInference",
+                                           "daf_msgs::LossMap", "head_camera", scene};
   for (const auto& plain : plaintext) EXPECT_EQ(bytes.find(plain), std::string::npos) << "'" << plain << "' is in plaintext on lo";
   fs::remove_all(dir);
 }
