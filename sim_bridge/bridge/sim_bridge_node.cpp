@@ -64,6 +64,10 @@ void SimBridge::play_all() {
     }
   }
   if (!records_path_.empty() && !shutdown_requested()) std::filesystem::remove(records_path_ + ".playing");
+  // Exiting drops what is unacknowledged: the last status, lost once on UDP,
+  // would never be re-sent.
+  if (!status_out_->wait_for_acknowledgments(std::chrono::seconds(5)))
+    spdlog::warn("{}: the last episode status was not acknowledged by every agent within 5 s", name());
   const auto m = sim::aggregate(scores_);
   spdlog::info("{}: {} episodes, SR {:.3f}, SPL {:.3f}, SNA {:.3f} (toolkit SPL {:.3f}, SNA {:.3f})", name(), m.episodes, m.sr,
                m.spl, m.sna, m.spl_toolkit, m.sna_toolkit);

@@ -10,9 +10,10 @@
  * move_forward for step 3, then found until the episode ends. It prints one
  * line per EpisodeStatus received:
  *   status EPISODE_ID steps=N success=0|1 reason=R spl=X
- * and exits 0 after EPISODES statuses, 1 on timeout, 2 on bad usage, a DDS
- * error or a malformed frame. Topics are PREFIX + rgbd, action,
- * episode_status. QoS: frames reliable + transient-local + keep-last-1 (the
+ * It creates its action writer only once its readers are matched (the
+ * simulator starts on that writer). It exits 0 after EPISODES statuses, 1 on
+ * timeout, 2 on bad usage, a DDS error or a malformed frame. Topics are
+ * PREFIX + rgbd, action, episode_status. QoS: frames reliable + transient-local + keep-last-1 (the
  * stack's "latched" profile), action and status reliable + volatile +
  * keep-all ("command"); the writer offers XCDR1, which Fast DDS 2.9 reads.
  */
@@ -57,6 +58,16 @@ static dds_entity_t make_topic(dds_entity_t participant, const dds_topic_descrip
   return t;
 }
 
+/* True once `reader` is matched with at least one writer, false at the deadline. */
+static int wait_matched(dds_entity_t reader, double deadline) {
+  for (;;) {
+    dds_subscription_matched_status_t st;
+    if (dds_get_subscription_matched_status(reader, &st) == DDS_RETCODE_OK && st.current_count > 0) return 1;
+    if (now_s() >= deadline) return 0;
+    dds_sleepfor(DDS_MSECS(10));
+  }
+}
+
 static daf_msgs_ActionType policy(uint32_t step) {
   if (step < 3) return daf_msgs_TURN_LEFT;
   if (step == 3) return daf_msgs_MOVE_FORWARD;
@@ -89,12 +100,23 @@ int main(int argc, char **argv) {
   dds_qos_t *latched = qos_for(1, 0), *command_r = qos_for(0, 0), *command_w = qos_for(0, 1);
   dds_entity_t frames = dds_create_reader(participant, t_rgbd, latched, NULL);
   dds_entity_t statuses = dds_create_reader(participant, t_status, command_r, NULL);
+  if (frames < 0 || statuses < 0) {
+    fprintf(stderr, "cyclone_agent: cannot create the readers\n");
+    return 2;
+  }
+  /* The simulator starts when it sees a writer on action, and the status is
+   * volatile: the readers must be matched first, or a short episode's status
+   * can be sent before the simulator knows this agent listens. */
+  if (!wait_matched(frames, deadline) || !wait_matched(statuses, deadline)) {
+    fprintf(stderr, "cyclone_agent: timeout: the simulator's rgbd or episode_status writer was not discovered\n");
+    return 1;
+  }
   dds_entity_t actions = dds_create_writer(participant, t_action, command_w, NULL);
   dds_delete_qos(latched);
   dds_delete_qos(command_r);
   dds_delete_qos(command_w);
-  if (frames < 0 || statuses < 0 || actions < 0) {
-    fprintf(stderr, "cyclone_agent: cannot create the endpoints\n");
+  if (actions < 0) {
+    fprintf(stderr, "cyclone_agent: cannot create the action writer: %s\n", dds_strretcode(actions));
     return 2;
   }
   dds_entity_t waitset = dds_create_waitset(participant);
