@@ -57,10 +57,6 @@ void NodeOptions::validate() const {
   if (!is_transport(transport)) throw ConfigError("transport '" + transport + "' is not one of " + kTransports);
 }
 
-bool is_transport(const std::string& name) {
-  return name == "loopback" || name == "udp" || name == "lan" || name == "lan_udp";
-}
-
 std::string default_qos_file() {
   if (const char* q = env("DAF_QOS_FILE")) return q;
   return DAF_DEFAULT_QOS_FILE;

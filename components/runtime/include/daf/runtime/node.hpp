@@ -38,8 +38,11 @@ struct NodeOptions {
 };
 
 // The transports there are a participant profile for (daf_<name> in the QoS file).
+// Inline: the launch-file parser (and its fuzz target) use it without a Node.
 inline constexpr const char* kTransports = "loopback, udp, lan, lan_udp";
-bool is_transport(const std::string& name);
+inline bool is_transport(const std::string& name) {
+  return name == "loopback" || name == "udp" || name == "lan" || name == "lan_udp";
+}
 
 // DAF_QOS_FILE if set, else config/qos/daf_qos.xml of the source tree.
 std::string default_qos_file();
