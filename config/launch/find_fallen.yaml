@@ -20,7 +20,7 @@ components:
     restart: on-failure
   - name: vision_mapper
     executable: daf_vision_mapper
-    params: {segmentation: model, threads: 1}
+    params: {segmentation: model, threads: 2}   # the step waits for it: both cores
     restart: on-failure
   - name: agent
     executable: daf_agent

@@ -80,7 +80,7 @@ Episode::Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::ui
 }
 
 void Episode::observe() {
-  renderer_->render(config_.camera, camera(), view_);
+  renderer_->render(config_.camera, camera(), view_, config_.render_threads);
   result_.final_distance = target_distance(pose_, target());
   if (first_possible_step_ < 0 && claim_succeeds(config_.success, pose_, target(), view_)) {
     first_possible_step_ = result_.actions;

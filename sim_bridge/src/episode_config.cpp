@@ -35,8 +35,10 @@ EpisodeConfig episode_config_from(const runtime::Config& c) {
   e.max_found_claims = c.get_or<int>("max_found_claims", e.max_found_claims);
   e.success.min_pixels = c.get_or<int>("min_target_pixels", e.success.min_pixels);
   e.success.distance = c.get_or<double>("success_distance", e.success.distance);
-  if (e.max_steps < 1 || e.max_found_claims < 1 || e.success.min_pixels < 1 || !(e.success.distance > 0))
-    throw runtime::ConfigError(c.where() + ": max_steps, max_found_claims, min_target_pixels and success_distance must be positive");
+  e.render_threads = c.get_or<int>("render_threads", e.render_threads);
+  if (e.max_steps < 1 || e.max_found_claims < 1 || e.success.min_pixels < 1 || !(e.success.distance > 0) || e.render_threads < 1)
+    throw runtime::ConfigError(c.where() +
+                               ": max_steps, max_found_claims, min_target_pixels, success_distance and render_threads must be positive");
   return e;
 }
 

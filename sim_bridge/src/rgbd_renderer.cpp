@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace daf::sim {
 namespace {
@@ -165,6 +166,65 @@ struct RgbdRenderer::Impl {
     surfaces[id] = s;
   }
 
+  // Rows [y0, y1) of the image (y0 a multiple of 4), already sized.
+  void render_rows(const CameraModel& camera, const CameraPose& pose, int y0, int y1, RgbdImage& out) const {
+    const int w = camera.width, h = camera.height;
+    y1 = std::min(y1, h);
+    const Eigen::Matrix3f R = pose.rotation.cast<float>();
+    const Eigen::Vector3f org = pose.position.cast<float>();
+    const float fx = static_cast<float>(camera.fx()), fy = static_cast<float>(camera.fy());
+    const float cx = static_cast<float>(camera.cx()), cy = static_cast<float>(camera.cy());
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    for (int ty = y0; ty < y1; ty += 4)
+      for (int tx = 0; tx < w; tx += 4) {
+        for (int k = 0; k < 16; ++k) {
+          const int u = tx + (k & 3), v = ty + (k >> 2);
+          valid[k] = u < w && v < h ? -1 : 0;
+          const Eigen::Vector3f d = R * Eigen::Vector3f(1.0f, (cx - (static_cast<float>(u) + 0.5f)) / fx,
+                                                        (cy - (static_cast<float>(v) + 0.5f)) / fy);
+          rh.ray.org_x[k] = org.x();
+          rh.ray.org_y[k] = org.y();
+          rh.ray.org_z[k] = org.z();
+          rh.ray.dir_x[k] = d.x();
+          rh.ray.dir_y[k] = d.y();
+          rh.ray.dir_z[k] = d.z();
+          rh.ray.tnear[k] = 0.0f;
+          rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+          rh.ray.time[k] = 0.0f;
+          rh.ray.mask[k] = 0xFFFFFFFFu;
+          rh.ray.id[k] = 0;
+          rh.ray.flags[k] = 0;
+          rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, scene, &ctx, &rh);
+        for (int k = 0; k < 16; ++k) {
+          if (!valid[k]) continue;
+          const auto i = static_cast<std::size_t>(ty + (k >> 2)) * static_cast<std::size_t>(w) + static_cast<std::size_t>(tx + (k & 3));
+          const unsigned g = rh.hit.geomID[k];
+          if (g == RTC_INVALID_GEOMETRY_ID) {
+            out.depth[i] = 0;
+            out.category[i] = kLabelBackground;
+            out.instance[i] = kInstanceRoom;
+            out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0;
+            continue;
+          }
+          const float t = rh.ray.tfar[k];
+          const VisibleSurface& s = surfaces[g];
+          const Eigen::Vector3f dir(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+          const Eigen::Vector3f c = shade(s, org + t * dir, {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, dir);
+          out.depth[i] = t;  // the body direction's forward component is 1
+          out.category[i] = s.label;
+          out.instance[i] = s.instance;
+          for (int ch = 0; ch < 3; ++ch) out.rgb[3 * i + static_cast<std::size_t>(ch)] = to_srgb8(c[ch]);
+        }
+      }
+  }
+
   Eigen::Vector3f shade(const VisibleSurface& s, const Eigen::Vector3f& p, Eigen::Vector3f n, const Eigen::Vector3f& dir) const {
     n.normalize();
     if (n.dot(dir) > 0) n = -n;
@@ -241,8 +301,9 @@ RgbdImage RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose
   return img;
 }
 
-void RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out) const {
+void RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out, int threads) const {
   camera.validate();
+  if (threads < 1) throw std::invalid_argument("render: threads must be at least 1, got " + std::to_string(threads));
   const int w = camera.width, h = camera.height;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   out.width = w;
@@ -251,59 +312,15 @@ void RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose, Rgb
   out.depth.resize(n);
   out.category.resize(n);
   out.instance.resize(n);
-  const Eigen::Matrix3f R = pose.rotation.cast<float>();
-  const Eigen::Vector3f org = pose.position.cast<float>();
-  const float fx = static_cast<float>(camera.fx()), fy = static_cast<float>(camera.fy());
-  const float cx = static_cast<float>(camera.cx()), cy = static_cast<float>(camera.cy());
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 rh;
-  alignas(64) int valid[16];
-  for (int ty = 0; ty < h; ty += 4)
-    for (int tx = 0; tx < w; tx += 4) {
-      for (int k = 0; k < 16; ++k) {
-        const int u = tx + (k & 3), v = ty + (k >> 2);
-        valid[k] = u < w && v < h ? -1 : 0;
-        const Eigen::Vector3f d = R * Eigen::Vector3f(1.0f, (cx - (static_cast<float>(u) + 0.5f)) / fx,
-                                                      (cy - (static_cast<float>(v) + 0.5f)) / fy);
-        rh.ray.org_x[k] = org.x();
-        rh.ray.org_y[k] = org.y();
-        rh.ray.org_z[k] = org.z();
-        rh.ray.dir_x[k] = d.x();
-        rh.ray.dir_y[k] = d.y();
-        rh.ray.dir_z[k] = d.z();
-        rh.ray.tnear[k] = 0.0f;
-        rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-        rh.ray.time[k] = 0.0f;
-        rh.ray.mask[k] = 0xFFFFFFFFu;
-        rh.ray.id[k] = 0;
-        rh.ray.flags[k] = 0;
-        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-      }
-      rtcIntersect16(valid, impl_->scene, &ctx, &rh);
-      for (int k = 0; k < 16; ++k) {
-        if (!valid[k]) continue;
-        const auto i = static_cast<std::size_t>(ty + (k >> 2)) * static_cast<std::size_t>(w) + static_cast<std::size_t>(tx + (k & 3));
-        const unsigned g = rh.hit.geomID[k];
-        if (g == RTC_INVALID_GEOMETRY_ID) {
-          out.depth[i] = 0;
-          out.category[i] = kLabelBackground;
-          out.instance[i] = kInstanceRoom;
-          out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0;
-          continue;
-        }
-        const float t = rh.ray.tfar[k];
-        const VisibleSurface& s = impl_->surfaces[g];
-        const Eigen::Vector3f dir(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-        const Eigen::Vector3f c = impl_->shade(s, org + t * dir, {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, dir);
-        out.depth[i] = t;  // the body direction's forward component is 1
-        out.category[i] = s.label;
-        out.instance[i] = s.instance;
-        for (int ch = 0; ch < 3; ++ch) out.rgb[3 * i + static_cast<std::size_t>(ch)] = to_srgb8(c[ch]);
-      }
-    }
+  // Pixels are independent: bands of 4-row tiles, one band a thread, give
+  // the same image for any thread count.
+  const int bands = std::min(threads, (h + 3) / 4);
+  const int tiles_per_band = ((h + 3) / 4 + bands - 1) / bands;
+  std::vector<std::thread> helpers;
+  for (int b = 1; b < bands; ++b)
+    helpers.emplace_back([&, b] { impl_->render_rows(camera, pose, 4 * b * tiles_per_band, 4 * (b + 1) * tiles_per_band, out); });
+  impl_->render_rows(camera, pose, 0, 4 * tiles_per_band, out);
+  for (auto& t : helpers) t.join();
 }
 
 int RgbdRenderer::first_hit(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {

@@ -1,8 +1,9 @@
-// The simulator on one core: the sound path (a binaural RIR of order-3 image
-// sources through the KEMAR HRIRs with a diffuse tail, the modal synthesis
-// of an impact, a whole trial sound at the agent), the RGB-D render of a
-// view (256 x 256 and the benchmark's 300 x 300), an action step, and the
-// set-up of an episode (trial, sound, optimal references).
+// The simulator, on one core unless a benchmark says threads: the sound
+// path (a binaural RIR of order-3 image sources through the KEMAR HRIRs with
+// a diffuse tail, the modal synthesis of an impact, a whole trial sound at
+// the agent), the RGB-D render of a view (256 x 256 on 1 and 2 threads, the
+// benchmark's 300 x 300), an action step, and the set-up of an episode
+// (trial, sound, optimal references).
 #include <benchmark/benchmark.h>
 
 #include "daf/sim/binaural_rir.hpp"
@@ -64,11 +65,12 @@ void BM_RenderView(benchmark::State& state) {
   std::size_t k = 0;
   for (auto _ : state) {
     const auto& e = *eps[k % eps.size()];
-    renderers[k % eps.size()]->render(c.camera, e.camera(), img);
+    renderers[k % eps.size()]->render(c.camera, e.camera(), img, static_cast<int>(state.range(1)));
     benchmark::DoNotOptimize(img.rgb.data());
     ++k;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0) * state.range(0));
+  state.SetLabel(std::to_string(state.range(1)) + " thread(s)");
 }
 
 // One action of an episode: the move and the new view.
@@ -93,7 +95,7 @@ void BM_EpisodeSetup(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_RenderView)->Name("sim/render_rgbd")->Arg(256)->Arg(300)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderView)->Name("sim/render_rgbd_size_threads")->Args({256, 1})->Args({256, 2})->Args({300, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EpisodeStep)->Name("sim/episode_step")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EpisodeSetup)->Name("sim/episode_setup")->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_BinauralRir)->Name("sim/binaural_rir_order3")->Unit(benchmark::kMillisecond);

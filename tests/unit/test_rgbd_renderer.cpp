@@ -164,5 +164,36 @@ TEST(RgbdRenderer, SceneLooksAreStableAndTextured) {
   EXPECT_GT(hi - lo, 20);
 }
 
+// Bands of rows on several threads make the same bytes as one thread, for
+// sizes that do not divide into 4-row tiles or into the bands.
+TEST(RgbdRenderer, ThreadsMakeTheSameImage) {
+  auto scene = empty_room();
+  scene.furniture.push_back({"shelf", {5, 4}, {6, 6}, 2.0});
+  RenderObject ball;
+  ball.category = 12;
+  ball.instance = kInstanceTarget;
+  ball.shape = Shape::Sphere;
+  ball.extent = {0.2, 0.2, 0.2};
+  ball.position = {3.5, 5.2};
+  const RgbdRenderer r(scene, {ball}, scene_look(scene));
+  for (const auto& [w, h] : {std::pair{256, 256}, {101, 37}, {9, 3}}) {
+    CameraModel cam;
+    cam.width = w;
+    cam.height = h;
+    const auto pose = camera_pose(cam, {2.0, 5.0, 0.3});
+    const auto one = r.render(cam, pose);
+    for (int threads : {2, 3, 16}) {
+      RgbdImage many;
+      r.render(cam, pose, many, threads);
+      EXPECT_EQ(many.rgb, one.rgb) << w << " x " << h << ", " << threads << " threads";
+      EXPECT_EQ(many.depth, one.depth) << w << " x " << h << ", " << threads << " threads";
+      EXPECT_EQ(many.instance, one.instance) << w << " x " << h << ", " << threads << " threads";
+      EXPECT_EQ(many.category, one.category) << w << " x " << h << ", " << threads << " threads";
+    }
+  }
+  RgbdImage img;
+  EXPECT_THROW(r.render(CameraModel{}, camera_pose(CameraModel{}, {2, 5, 0}), img, 0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace daf::sim

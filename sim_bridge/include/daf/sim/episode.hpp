@@ -31,6 +31,7 @@ struct EpisodeConfig {
   SuccessRule success;
   int max_steps = 200;         // actions, found claims included
   int max_found_claims = 2;
+  int render_threads = 1;      // for each view; the image does not depend on it
 };
 
 // What every episode shares: the room families, the objects and the HRTF.

@@ -73,8 +73,10 @@ class RgbdRenderer {
   RgbdRenderer& operator=(const RgbdRenderer&) = delete;
 
   RgbdImage render(const CameraModel& camera, const CameraPose& pose) const;
-  // Into `out`, reusing its buffers (no allocation once sized).
-  void render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out) const;
+  // Into `out`, reusing its buffers (no allocation once sized), on `threads`
+  // threads (the caller's and threads - 1 more); the image does not depend
+  // on the count. Throws std::invalid_argument for threads < 1.
+  void render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out, int threads = 1) const;
 
   // Instance id of the first surface on the segment from `from` to `to`
   // (0 < t < 1), or -1 when the segment is clear.
