@@ -40,6 +40,7 @@ void SoundPerception::on_start() {
   audio_in_->on_message([this](const daf_msgs::BinauralAudio& a) { on_audio(a); });
   start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
   start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { on_episode_start(s); });
+  worker_ = std::thread([this] { work(); });
   spdlog::info("{}: {} from {} ({} kB weights)", name(), method_, dir,
                model_->manifest.at("weights").at("bytes").get<std::size_t>() / 1024);
 }
@@ -48,6 +49,23 @@ void SoundPerception::on_stop() {
   start_in_.reset();
   audio_in_.reset();
   pose_in_.reset();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void SoundPerception::work() {
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || (audio_.get() && handled_ != audio_.version()); });
+      if (stopping_) return;
+    }
+    handle_current_audio();
+  }
 }
 
 void SoundPerception::on_pose(const daf_msgs::Pose2D& p) {
@@ -67,7 +85,7 @@ void SoundPerception::on_audio(const daf_msgs::BinauralAudio& a) {
     why = audio_.offer(a);
   }
   if (!why.empty()) report_error("audio: " + why);
-  handle_current_audio();
+  wake_.notify_one();
 }
 
 void SoundPerception::on_episode_start(const daf_msgs::EpisodeStart& s) {
@@ -84,11 +102,10 @@ void SoundPerception::on_episode_start(const daf_msgs::EpisodeStart& s) {
     }
   }
   for (const auto& d : dropped) report_error(d);
-  handle_current_audio();
+  wake_.notify_one();  // a held audio of this episode may have become current
 }
 
 void SoundPerception::handle_current_audio() {
-  std::lock_guard<std::mutex> one(handle_mutex_);
   std::optional<daf_msgs::BinauralAudio> audio;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -109,6 +126,9 @@ std::optional<model::AgentPose> SoundPerception::pose_for_listening(std::uint64_
     const bool late = std::chrono::steady_clock::now() >= deadline || shutdown_requested();
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) return std::nullopt;
+      // Another episode started: this sound is stale, its pose will not come.
+      if (episode != 0 && audio_.episode() && *audio_.episode() != episode) return std::nullopt;
       const auto pose = [](const daf_msgs::Pose2D& p) { return model::AgentPose{p.x(), p.y(), p.yaw()}; };
       const auto& latest = latest_pose_.get();
       if (episode == 0 && latest) return pose(*latest);
@@ -136,8 +156,15 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
   }
   const auto pose = pose_for_listening(msg.header().episode_id());
   if (!pose) {
-    report_error("dropped audio seq " + std::to_string(msg.header().seq()) + ": no agent pose within " +
-                 std::to_string(pose_wait_s_) + " s");
+    if (shutdown_requested()) return;
+    bool superseded = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      superseded = audio_.episode() && *audio_.episode() != msg.header().episode_id();
+    }
+    report_error(fmt::format("dropped audio seq {} of episode {}: {}", msg.header().seq(), msg.header().episode_id(),
+                             superseded ? "another episode started before its pose came"
+                                        : fmt::format("no agent pose within {:g} s", pose_wait_s_)));
     return;
   }
   const auto input = model::make_sound_input(clip, model_->config.input);

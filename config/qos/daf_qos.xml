@@ -55,6 +55,12 @@
     <participant profile_name="daf_loopback">
       <rtps>
         <builtin>
+          <!-- Announce every second, not every 3 s: a process whose first
+               announcements were missed (the stack starts all at once) is
+               otherwise found up to 3 s late, which is episodes late. -->
+          <discovery_config>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
           <!-- Unicast discovery on loopback: lo carries no multicast. -->
           <initialPeersList>
             <locator>
@@ -77,6 +83,12 @@
     <participant profile_name="daf_udp">
       <rtps>
         <builtin>
+          <!-- Announce every second, not every 3 s: a process whose first
+               announcements were missed (the stack starts all at once) is
+               otherwise found up to 3 s late, which is episodes late. -->
+          <discovery_config>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
           <initialPeersList>
             <locator>
               <udpv4>
@@ -163,7 +175,14 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- A late joiner that missed the first heartbeat (it had not yet
+           discovered the writer) gets the latched sample at the next one:
+           3 s by default, longer than a short episode (a modular predictor
+           that started after the simulator missed three episodes). -->
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <!-- A latched reader keeps 8, not 1: with depth 1 a second writer's sample
          (a hostile or confused publisher) arriving before the reader took the

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 #include "daf/frames.hpp"
 #include "daf/model/inference.hpp"
@@ -172,6 +173,76 @@ TEST(SoundPerception, DafAndInversionAnswerASimulatedSoundAndDropBadAudio) {
   health.reset();
   stop(daf_pid);
   stop(inv_pid);
+}
+
+// A sound whose step-0 pose never comes must not hold up the next episode:
+// once that episode starts, the old sound is dropped (and said so) at once,
+// not after pose_wait, and the new one is answered at its own pose.
+TEST(SoundPerception, ANewEpisodeIsNotHeldUpBehindASoundWaitingForItsPose) {
+  const auto options = daf::test::isolated_options();
+  const pid_t pid = spawn("daf_sound_perception", {"--set", "model=" + kModel, "--set", "health_period=0.2", "--set",
+                                                   "pose_wait=60"});
+  daf::runtime::Node node(options);
+  auto health = node.make_subscriber<daf_msgs::ComponentHealth>("health", "latched");
+  auto inference = node.make_subscriber<daf_msgs::SoundInference>("inference", "latched");
+  auto starts = node.make_publisher<daf_msgs::EpisodeStart>("episode_start", "latched");
+  auto audio = node.make_publisher<daf_msgs::BinauralAudio>("audio", "latched");
+  auto poses = node.make_publisher<daf_msgs::Pose2D>("pose", "latched");
+  ASSERT_TRUE(audio->wait_for_subscribers(1, 60s)) << "sound_perception did not come up";
+  ASSERT_TRUE(starts->wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(poses->wait_for_subscribers(1, 10s));
+  auto start = [&](std::uint64_t id) {
+    daf_msgs::EpisodeStart s;
+    s.header().frame_id("world");
+    s.header().episode_id(id);
+    s.scene_id("study_3");
+    s.room_family("study");
+    s.max_steps(200);
+    s.max_found_claims(2);
+    ASSERT_TRUE(starts->publish(s));
+  };
+
+  // Episode 1: its sound, and no pose at all.
+  auto first = simulate(1);
+  start(1);
+  ASSERT_TRUE(audio->publish(first.msg));
+  std::this_thread::sleep_for(500ms);  // the sound is being handled: waiting for its pose
+
+  // Episode 2: start, pose, sound. Answered well before the 60 s pose wait.
+  const auto second = simulate(2);
+  start(2);
+  daf_msgs::Pose2D pose;
+  pose.header().frame_id("world");
+  pose.header().episode_id(2);
+  pose.x(second.trial.agent.x);
+  pose.y(second.trial.agent.y);
+  pose.yaw(second.trial.agent.yaw);
+  ASSERT_TRUE(poses->publish(pose));
+  ASSERT_TRUE(audio->publish(second.msg));
+  std::optional<daf_msgs::SoundInference> answer;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (!answer && std::chrono::steady_clock::now() < deadline) {
+    auto m = inference->take(200ms);
+    if (m && m->header().episode_id() == 2) answer = m;
+    ASSERT_FALSE(m && m->header().episode_id() == 1) << "episode 1's sound was answered without its pose";
+  }
+  ASSERT_TRUE(answer) << "no inference for episode 2 within 30 s (pose_wait is 60 s)";
+  const auto w = daf::ego_to_world({answer->ego_x(), answer->ego_y()}, {pose.x(), pose.y()}, pose.yaw());
+  EXPECT_NEAR(answer->global_x(), w.x(), 1e-4);
+  EXPECT_NEAR(answer->global_y(), w.y(), 1e-4);
+
+  // The dropped sound was reported as such.
+  bool reported = false;
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (!reported && std::chrono::steady_clock::now() < until) {
+    auto h = health->take(500ms);
+    reported = h && h->last_error().find("episode 1: another episode started before its pose came") != std::string::npos;
+  }
+  EXPECT_TRUE(reported) << "no health error for episode 1's dropped sound";
+
+  inference.reset();
+  health.reset();
+  stop(pid);
 }
 
 }  // namespace
