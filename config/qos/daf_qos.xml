@@ -177,8 +177,9 @@
       </qos>
       <!-- A late joiner that missed the first heartbeat (it had not yet
            discovered the writer) gets the latched sample at the next one:
-           3 s by default, longer than a short episode (a modular predictor
-           that started after the simulator missed three episodes). -->
+           3 s by default, longer than a short episode. Alone this did not
+           cure the late modular predictor (the 1 s announcement above did;
+           docs/reliability.md has both runs); it bounds this one wait. -->
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
