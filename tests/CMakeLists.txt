@@ -54,13 +54,16 @@ daf_unit_test(test_supervisor unit/test_supervisor.cpp)
 add_library(daf_test_support support/process.cpp)
 target_include_directories(daf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_test_support PUBLIC daf_runtime GTest::gtest PRIVATE daf_warnings)
+# The main() of every multi-process test: a private /dev/shm per test process.
+add_library(daf_isolated_main OBJECT support/isolated_main.cpp)
+target_link_libraries(daf_isolated_main PRIVATE daf_test_support daf_warnings)
 
 # Multi-process tests: they start the built processes (DEPENDS), found in
 # DAF_BIN_DIR; each test case may take up to TIMEOUT seconds.
 function(daf_integration_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "DEPENDS;LIBS" ${ARGN})
   add_executable(${name} integration/${name}.cpp)
-  target_link_libraries(${name} PRIVATE daf_test_support GTest::gtest_main nlohmann_json::nlohmann_json daf_warnings ${T_LIBS})
+  target_link_libraries(${name} PRIVATE daf_isolated_main daf_test_support nlohmann_json::nlohmann_json daf_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
   add_dependencies(${name} ${T_DEPENDS})
   gtest_discover_tests(${name} PROPERTIES LABELS integration TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 30)
@@ -68,6 +71,7 @@ endfunction()
 
 daf_integration_test(test_launch_pipeline TIMEOUT 400 DEPENDS dafctl daf_probe_source daf_probe_relay daf_probe_sink)
 daf_integration_test(test_topic_tools TIMEOUT 120 DEPENDS dafctl daf_probe_source)
+daf_integration_test(test_dafctl_flags TIMEOUT 180 DEPENDS dafctl LIBS daf_runtime)
 daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
 daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
 daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -53,21 +54,40 @@ void SimBridge::on_stop() {
   action_in_.reset();
 }
 
+// Waits in slices of kWaitSlice so that SIGTERM or SIGINT ends any wait within it.
+constexpr std::chrono::milliseconds kWaitSlice{100};
+
+bool SimBridge::wait_until(const std::function<bool(std::chrono::milliseconds)>& ready, double timeout_s) const {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!shutdown_requested()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    if (ready(std::min(left, kWaitSlice))) return true;
+  }
+  return false;
+}
+
 void SimBridge::play_all() {
-  if (!action_in_->wait_for_publishers(1, std::chrono::milliseconds(static_cast<long>(wait_for_agent_s_ * 1000))))
+  if (!wait_until([this](auto slice) { return action_in_->wait_for_publishers(1, slice); }, wait_for_agent_s_) &&
+      !shutdown_requested())
     spdlog::warn("{}: no agent joined within {} s; playing anyway", name(), wait_for_agent_s_);
+  std::optional<std::pair<std::size_t, std::uint64_t>> last;  // the last episode recorded: index, id
   for (std::size_t i = recover_interrupted(); i < episodes_ && !shutdown_requested(); ++i) {
     try {
-      play(i);
+      last = {i, play(i)};
     } catch (const std::exception& e) {
       report_error("episode " + std::to_string(i) + " could not be played: " + e.what());
     }
   }
+  // Stopped mid-run: the note says so, and a next run goes on after the last episode recorded.
+  if (shutdown_requested() && last) write_note(last->first, last->second, "stopped");
   if (!records_path_.empty() && !shutdown_requested()) std::filesystem::remove(records_path_ + ".playing");
   // Exiting drops what is unacknowledged: the last status, lost once on UDP,
-  // would never be re-sent.
-  if (!status_out_->wait_for_acknowledgments(std::chrono::seconds(5)))
-    spdlog::warn("{}: the last episode status was not acknowledged by every agent within 5 s", name());
+  // would never be re-sent. A stop request leaves it half a second.
+  const bool acknowledged = shutdown_requested()
+                                ? status_out_->wait_for_acknowledgments(std::chrono::milliseconds(500))
+                                : wait_until([this](auto slice) { return status_out_->wait_for_acknowledgments(slice); }, 5.0);
+  if (!acknowledged) spdlog::warn("{}: the last episode status was not acknowledged by every agent in time", name());
   const auto m = sim::aggregate(scores_);
   spdlog::info("{}: {} episodes, SR {:.3f}, SPL {:.3f}, SNA {:.3f} (toolkit SPL {:.3f}, SNA {:.3f})", name(), m.episodes, m.sr,
                m.spl, m.sna, m.spl_toolkit, m.sna_toolkit);
@@ -83,21 +103,65 @@ daf_msgs::MessageHeader SimBridge::header(const sim::Episode& ep, std::uint32_t 
   return h;
 }
 
+namespace {
+
+// What identifies a records file: its size and the episode id of its last line.
+nlohmann::json records_identity(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::uint64_t last_id = 0;
+  try {
+    if (!last.empty()) last_id = nlohmann::json::parse(last).value("episode_id", std::uint64_t{0});
+  } catch (const nlohmann::json::exception&) {
+  }
+  return {{"records_bytes", ec ? 0 : size}, {"last_episode_id", last_id}};
+}
+
+}  // namespace
+
+void SimBridge::write_note(std::size_t index, std::uint64_t episode_id, const char* state) {
+  if (records_path_.empty()) return;
+  records_.flush();
+  auto note = records_identity(records_path_);
+  note.update({{"state", state}, {"index", index}, {"episode_id", episode_id}, {"seed", seed_}, {"episodes", episodes_}});
+  audio::write_file_atomically(records_path_ + ".playing", note.dump());
+}
+
 std::size_t SimBridge::recover_interrupted() {
   if (records_path_.empty()) return 0;
-  std::ifstream in(records_path_ + ".playing");
+  const std::string note_path = records_path_ + ".playing";
+  std::ifstream in(note_path);
   if (!in) return 0;
   nlohmann::json note;
   try {
     in >> note;
   } catch (const nlohmann::json::exception&) {
-    report_error(records_path_ + ".playing is unreadable; starting from episode 0");
+    report_error(note_path + " is unreadable: ignored; starting from episode 0");
     return 0;
   }
   const auto index = note.value("index", std::size_t{0});
   if (note.value("seed", seed_ + 1) != seed_ || note.value("episodes", std::size_t{0}) != episodes_ || index >= episodes_) {
-    spdlog::warn("{}: {}.playing belongs to another run; starting from episode 0", name(), records_path_);
+    report_error(note_path + " belongs to another run (seed or episode count differ): ignored; starting from episode 0");
     return 0;
+  }
+  // The note must describe the records file as it is now: a file deleted,
+  // truncated or written by another run since makes the note worthless.
+  const auto now = records_identity(records_path_);
+  if (note.value("records_bytes", std::uintmax_t{0}) != now["records_bytes"].get<std::uintmax_t>() ||
+      note.value("last_episode_id", std::uint64_t{0}) != now["last_episode_id"].get<std::uint64_t>()) {
+    report_error(fmt::format("{} does not match {} (the note expects {} bytes ending with episode {}, the file has {} bytes "
+                             "ending with episode {}): ignored; starting from episode 0",
+                             note_path, records_path_, note.value("records_bytes", 0), note.value("last_episode_id", 0),
+                             now["records_bytes"].get<std::uintmax_t>(), now["last_episode_id"].get<std::uint64_t>()));
+    return 0;
+  }
+  if (note.value("state", std::string("playing")) == "stopped") {
+    spdlog::info("{}: the last run was stopped after episode {}; going on with episode {}", name(), index, index + 1);
+    return index + 1;
   }
   sim::Episode ep(*world_, episode_config_, seed_, index);
   ep.abort("interrupted: the simulator restarted mid-episode");
@@ -109,13 +173,10 @@ std::size_t SimBridge::recover_interrupted() {
   return index + 1;
 }
 
-void SimBridge::play(std::size_t index) {
+std::uint64_t SimBridge::play(std::size_t index) {
   const auto t0 = std::chrono::steady_clock::now();
   sim::Episode ep(*world_, episode_config_, seed_, index);
-  if (!records_path_.empty())
-    audio::write_file_atomically(records_path_ + ".playing",
-                                 nlohmann::json{{"index", index}, {"episode_id", ep.plan().episode_id}, {"seed", seed_}, {"episodes", episodes_}}
-                                     .dump());
+  write_note(index, ep.plan().episode_id, "playing");
   invalid_actions_ = 0;
   daf_msgs::EpisodeStart start;
   start.header(header(ep, static_cast<std::uint32_t>(index), "world"));
@@ -175,6 +236,7 @@ void SimBridge::play(std::size_t index) {
   const auto& r = ep.result();
   spdlog::info("{}: episode {} {} ({}) after {} actions, {:.2f} m walked, SPL {:.3f}, SNA {:.3f}", name(), index,
                r.success ? "succeeded" : "failed", r.reason, r.actions, r.path_length, r.score.spl, r.score.sna);
+  return ep.plan().episode_id;
 }
 
 std::optional<sim::Action> SimBridge::wait_for_action(sim::Episode& ep, double timeout_s) {
@@ -184,7 +246,7 @@ std::optional<sim::Action> SimBridge::wait_for_action(sim::Episode& ep, double t
   while (!shutdown_requested()) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return std::nullopt;
-    const auto msg = action_in_->take(std::min(left, std::chrono::milliseconds(200)));
+    const auto msg = action_in_->take(std::min(left, kWaitSlice));
     if (!msg) continue;
     const auto got_id = msg->header().episode_id();
     const auto got_step = msg->step();

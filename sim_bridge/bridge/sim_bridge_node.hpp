@@ -14,13 +14,19 @@
 // ignored with a warning and counted; an agent that stays silent for
 // step_timeout seconds ends the episode as a failure and the next one starts.
 //
-// With `records` set, the episode being played is noted in RECORDS.playing.
+// With `records` set, the episode being played is noted in RECORDS.playing,
+// with the size and last episode id of RECORDS when the note was written.
 // A sim_bridge restarted after a crash (kill -9) finds the note, records
 // that episode as failed ("interrupted: ..."), and goes on with the next
-// one; the note is removed when every episode has been played.
+// one; after SIGTERM the stopped episode is recorded ("shutdown") and the
+// note says so, so a next run goes on after it. A note that does not match
+// its records file is reported and ignored. The note is removed when every
+// episode has been played. SIGTERM/SIGINT end every wait within 100 ms.
 #include <atomic>
 #include <cstdint>
 #include <fstream>
+#include <functional>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <thread>
@@ -44,7 +50,12 @@ class SimBridge : public runtime::Component {
   void play_all();
   // After a crash mid-episode: the index to go on from (0 without one).
   std::size_t recover_interrupted();
-  void play(std::size_t index);
+  // RECORDS.playing: episode `index` is "playing", or the run "stopped" after it.
+  void write_note(std::size_t index, std::uint64_t episode_id, const char* state);
+  // Polls `ready(slice)` until it is true (true), `timeout_s` passes or a stop is requested (false).
+  bool wait_until(const std::function<bool(std::chrono::milliseconds)>& ready, double timeout_s) const;
+  // Plays and records episode `index`; returns its episode id.
+  std::uint64_t play(std::size_t index);
   void publish_step(const sim::Episode& ep);
   void publish_status(const sim::Episode& ep);
   // The action answering the current step, or nothing on timeout.

@@ -45,11 +45,12 @@ std::string stack(const fs::path& records, const std::string& discovery_server =
 // Two namespaces joined by a veth pair, removed when it goes.
 class TwoHosts {
  public:
-  explicit TwoHosts(bool multicast) {
-    const auto id = std::to_string(getpid() % 100000);
+  // Named after the test's domain, which no other running test holds.
+  TwoHosts(bool multicast, int domain) {
+    const auto id = std::to_string(domain);
     ns_ = {"daf_robot_" + id, "daf_base_" + id};
     veth_ = {"dvr" + id, "dvb" + id};
-    const std::string net = "10.201." + std::to_string(getpid() % 250) + ".";
+    const std::string net = "10.201." + id + ".";
     address_ = {net + "1", net + "2"};
     for (const auto& ns : ns_) ok_ &= ip({"netns", "add", ns});
     ok_ &= ip({"link", "add", veth_[0], "type", "veth", "peer", "name", veth_[1]});
@@ -101,7 +102,7 @@ class Distributed : public ::testing::TestWithParam<std::string> {};
 TEST_P(Distributed, AStackSplitOverTwoHostsPlaysItsEpisodesOverUdp) {
   const bool multicast = GetParam() == "multicast";
   const auto options = daf::test::isolated_options();
-  TwoHosts hosts(multicast);
+  TwoHosts hosts(multicast, options.domain_id);
   ASSERT_TRUE(hosts.ok()) << "could not make the two network namespaces (root and iproute2 needed): " << hosts.error();
   const fs::path dir = fs::temp_directory_path() / ("distributed_" + GetParam() + std::to_string(getpid()));
   fs::remove_all(dir);

@@ -18,9 +18,9 @@
 #include <thread>
 
 #include "daf/runtime/node.hpp"
+#include "daf/runtime/raw_writer.hpp"
 #include "support/process.hpp"
 #include "support/stack_yaml.hpp"
-#include "support/raw_writer.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -186,15 +186,15 @@ TEST(HostileInput, EveryBadMessageIsReportedAndTheEpisodesAreUnharmed) {
   auto audio = node.make_publisher<daf_msgs::BinauralAudio>("audio", "latched");
   auto rgbd = node.make_publisher<daf_msgs::RgbdFrame>("rgbd", "latched");
   auto action = node.make_publisher<daf_msgs::AgentAction>("action", "command");
-  daf::test::RawWriter raw_start(raw_node, "episode_start", "daf_msgs::EpisodeStart", "latched");
-  daf::test::RawWriter raw_pose(raw_node, "pose", "daf_msgs::Pose2D", "latched");
-  daf::test::RawWriter raw_occupancy(raw_node, "occupancy", "daf_msgs::OccupancyGrid", "latched");
-  daf::test::RawWriter raw_candidates(raw_node, "candidates", "daf_msgs::ObjectCandidates", "latched");
-  daf::test::RawWriter raw_loss(raw_node, "loss_map", "daf_msgs::LossMap", "latched");
-  daf::test::RawWriter raw_inference(raw_node, "inference", "daf_msgs::SoundInference", "latched");
-  daf::test::RawWriter raw_audio(raw_node, "audio", "daf_msgs::BinauralAudio", "latched");
-  daf::test::RawWriter raw_rgbd(raw_node, "rgbd", "daf_msgs::RgbdFrame", "latched");
-  daf::test::RawWriter raw_action(raw_node, "action", "daf_msgs::AgentAction", "command");
+  daf::runtime::RawWriter raw_start(raw_node, "episode_start", "daf_msgs::EpisodeStart", "latched");
+  daf::runtime::RawWriter raw_pose(raw_node, "pose", "daf_msgs::Pose2D", "latched");
+  daf::runtime::RawWriter raw_occupancy(raw_node, "occupancy", "daf_msgs::OccupancyGrid", "latched");
+  daf::runtime::RawWriter raw_candidates(raw_node, "candidates", "daf_msgs::ObjectCandidates", "latched");
+  daf::runtime::RawWriter raw_loss(raw_node, "loss_map", "daf_msgs::LossMap", "latched");
+  daf::runtime::RawWriter raw_inference(raw_node, "inference", "daf_msgs::SoundInference", "latched");
+  daf::runtime::RawWriter raw_audio(raw_node, "audio", "daf_msgs::BinauralAudio", "latched");
+  daf::runtime::RawWriter raw_rgbd(raw_node, "rgbd", "daf_msgs::RgbdFrame", "latched");
+  daf::runtime::RawWriter raw_action(raw_node, "action", "daf_msgs::AgentAction", "command");
   // Every writer matched with every reader of the stack before anything is sent.
   ASSERT_TRUE(start->wait_for_subscribers(4, 10s) && raw_start.wait_for_readers(4, 10s));
   ASSERT_TRUE(pose->wait_for_subscribers(3, 10s) && raw_pose.wait_for_readers(3, 10s));
@@ -213,9 +213,9 @@ TEST(HostileInput, EveryBadMessageIsReportedAndTheEpisodesAreUnharmed) {
   const auto huge_sequence = [](std::size_t fixed_bytes) {
     std::vector<unsigned char> body(fixed_bytes, 0);
     for (unsigned char c : {0x00, 0x00, 0x00, 0x80}) body.push_back(c);
-    return daf::test::cdr_le(body);
+    return daf::runtime::cdr_le(body);
   };
-  const std::vector<unsigned char> truncated = daf::test::cdr_le({1, 2, 3, 4, 5});
+  const std::vector<unsigned char> truncated = daf::runtime::cdr_le({1, 2, 3, 4, 5});
   const std::string undecodable = "could not be decoded";
 
   std::vector<Case> cases = {

@@ -3,9 +3,9 @@
 // them, plays an episode over loopback UDP while two intruders (a
 // participant with no certificate, and one whose certificate comes from
 // another CA) can neither read any topic nor inject into one; and a packet
-// capture of the loopback interface (tshark) holds none of the stack's
-// plaintext, where the same capture does hold a control message sent
-// without security.
+// capture of the test's domain on the loopback interface (tshark) holds none
+// of the stack's plaintext, where the same capture does hold a control
+// message sent without security.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -81,11 +81,16 @@ struct Intruder {
   std::atomic<int> received{0};
 };
 
-// tshark capturing every UDP datagram on lo into `file`, until destroyed.
+// tshark capturing into `file`, until destroyed, every UDP datagram on lo
+// sent to a port of `domain`: RTPS gives domain d the 250 ports from
+// 7400 + 250 d (discovery and user data, multicast and unicast), so the
+// traffic of tests on other domains beside this one is not in the capture.
 class Capture {
  public:
-  explicit Capture(const fs::path& file) : file_(file) {
-    pid_ = daf::test::spawn_process("/usr/bin/tshark", {"-i", "lo", "-f", "udp", "-w", file.string(), "-q"});
+  Capture(const fs::path& file, int domain) : file_(file) {
+    const int first = 7400 + 250 * domain;
+    const std::string filter = "udp dst portrange " + std::to_string(first) + "-" + std::to_string(first + 249);
+    pid_ = daf::test::spawn_process("/usr/bin/tshark", {"-i", "lo", "-f", filter, "-w", file.string(), "-q"});
     for (int i = 0; i < 100 && !fs::exists(file); ++i) std::this_thread::sleep_for(100ms);
     EXPECT_TRUE(fs::exists(file)) << "tshark did not start capturing";
     std::this_thread::sleep_for(500ms);
@@ -153,7 +158,7 @@ TEST(Security, IntrudersCanNeitherReadNorInjectAndNothingIsPlaintext) {
   // is seen, type names and all.
   const std::string marker = "plaintext-marker-" + std::to_string(getpid());
   {
-    Capture control(dir / "control.pcap");
+    Capture control(dir / "control.pcap", base.domain_id);
     daf::runtime::Node plain_a(options_as(base, "plain_a", "")), plain_b(options_as(base, "plain_b", ""));
     auto pub = plain_a.make_publisher<daf_msgs::Pose2D>("control", "latched");
     auto sub = plain_b.make_subscriber<daf_msgs::Pose2D>("control", "latched");
@@ -168,9 +173,9 @@ TEST(Security, IntrudersCanNeitherReadNorInjectAndNothingIsPlaintext) {
   EXPECT_NE(control.find(marker), std::string::npos) << "the control message is not in its capture: the check below proves nothing";
   EXPECT_NE(control.find("daf_msgs::Pose2D"), std::string::npos) << "the control's type name is not in its capture";
 
-  // The capture of the secure run: every UDP datagram on lo.
+  // The capture of the secure run: every UDP datagram of this domain on lo.
   const fs::path pcap = dir / "lo.pcap";
-  auto capture = std::make_unique<Capture>(pcap);
+  auto capture = std::make_unique<Capture>(pcap, base.domain_id);
   Intruder no_certificate(options_as(base, "observer", ""));
   Intruder other_ca(options_as(base, "observer", (dir / "other").string()));
   daf::runtime::Node observer(options_as(base, "observer", (dir / "pki").string()));

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "daf/runtime/messages.hpp"
 #include "daf/runtime/node.hpp"
@@ -159,3 +160,113 @@ TEST(SimBridge, PlaysLockstepEpisodesWithAScriptedAgent) {
 }
 
 }  // namespace
+
+namespace {
+
+// One episode line per record.
+std::vector<nlohmann::json> read_records(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<nlohmann::json> out;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+// The simulator with `records`, 3 episodes of seed 6 and a 30 s wait for an agent.
+pid_t start_sim(const fs::path& records, const std::string& log) {
+  return daf::test::spawn_process("/bin/sh", {"-c", "exec " + std::string(DAF_BIN_DIR) + "/daf_sim_bridge --config " + DAF_SOURCE_DIR +
+                                                        "/config/sim/serve.yaml --set episodes=3 --set seed=6 --set step_timeout=30 "
+                                                        "--set start_timeout=30 --set wait_for_agent=30 --set records=" +
+                                                        records.string() + " >" + log + " 2>&1"});
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+TEST(SimBridgeStop, SigtermEndsTheWaitForAnAgentWithinOneSecond) {
+  (void)daf::test::isolated_options();
+  const auto dir = fs::temp_directory_path() / ("sim_stop_wait_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const pid_t sim = start_sim(dir / "r.jsonl", (dir / "log").string());
+  std::this_thread::sleep_for(4s);  // loaded, waiting for an agent (30 s)
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(sim, SIGTERM);  // the shell exec'd the simulator: this is its pid
+  const int code = wait_exit(sim, 10s);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(code, 0) << read_text(dir / "log");
+  EXPECT_LT(took, 1.0) << "SIGTERM took " << took << " s to end the wait for an agent\n" << read_text(dir / "log");
+  fs::remove_all(dir);
+}
+
+TEST(SimBridgeStop, SigtermMidEpisodeRecordsItAndTheNextRunGoesOnAfterIt) {
+  const auto options = daf::test::isolated_options();
+  const auto dir = fs::temp_directory_path() / ("sim_stop_mid_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto records = dir / "r.jsonl";
+  daf::runtime::Node node(options);
+  auto poses = node.make_subscriber<daf_msgs::Pose2D>("pose", "latched");
+  auto actions = node.make_publisher<daf_msgs::AgentAction>("action", "command");
+  pid_t sim = start_sim(records, (dir / "log1").string());
+  // Episode 0 played to its end by two found claims, then two steps of episode 1.
+  std::uint64_t first = 0;
+  int answered = 0;
+  for (const auto deadline = std::chrono::steady_clock::now() + 60s; std::chrono::steady_clock::now() < deadline && answered < 4;) {
+    const auto p = poses->take(200ms);
+    if (!p) continue;
+    if (!first) first = p->header().episode_id();
+    const bool second_episode = p->header().episode_id() != first;
+    actions->publish(action(p->header().episode_id(), p->header().seq(), second_episode ? daf_msgs::TURN_LEFT : daf_msgs::FOUND));
+    answered += second_episode;
+  }
+  ASSERT_EQ(answered, 4) << read_text(dir / "log1");
+  std::this_thread::sleep_for(300ms);
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(sim, SIGTERM);
+  ASSERT_EQ(wait_exit(sim, 10s), 0) << read_text(dir / "log1");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1500ms) << read_text(dir / "log1");
+  auto recs = read_records(records);
+  ASSERT_EQ(recs.size(), 2u) << read_text(dir / "log1");
+  EXPECT_EQ(recs[1]["outcome"]["reason"], "shutdown");
+  const auto note = nlohmann::json::parse(read_text(records.string() + ".playing"));
+  EXPECT_EQ(note["state"], "stopped");
+  EXPECT_EQ(note["index"], 1);
+  EXPECT_EQ(note["records_bytes"].get<std::uintmax_t>(), fs::file_size(records));
+
+  // The next run goes on with episode 2: nothing recorded twice, nothing skipped.
+  sim = start_sim(records, (dir / "log2").string());
+  for (const auto deadline = std::chrono::steady_clock::now() + 60s; std::chrono::steady_clock::now() < deadline;) {
+    const auto p = poses->take(200ms);
+    if (p && p->header().episode_id() != first && p->header().episode_id() != first + 1)
+      actions->publish(action(p->header().episode_id(), p->header().seq(), daf_msgs::FOUND));
+    if (waitpid(sim, nullptr, WNOHANG) == sim) break;
+  }
+  recs = read_records(records);
+  ASSERT_EQ(recs.size(), 3u) << read_text(dir / "log2");
+  EXPECT_EQ(recs[2]["episode_id"].get<std::uint64_t>(), first + 2);
+  EXPECT_FALSE(fs::exists(records.string() + ".playing")) << "the note outlived a complete run";
+  EXPECT_NE(read_text(dir / "log2").find("stopped after episode 1; going on with episode 2"), std::string::npos) << read_text(dir / "log2");
+  fs::remove_all(dir);
+}
+
+TEST(SimBridgeStop, ANoteThatDoesNotMatchItsRecordsIsIgnored) {
+  (void)daf::test::isolated_options();
+  const auto dir = fs::temp_directory_path() / ("sim_stale_note_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto records = dir / "r.jsonl";
+  // A note of this very run (seed 6, 3 episodes) at episode 1, whose records file was deleted.
+  std::ofstream(records.string() + ".playing")
+      << R"({"state":"playing","index":1,"episode_id":600002,"seed":6,"episodes":3,"records_bytes":5210,"last_episode_id":600001})";
+  const pid_t sim = start_sim(records, (dir / "log").string());
+  std::this_thread::sleep_for(4s);
+  kill(sim, SIGTERM);
+  ASSERT_EQ(wait_exit(sim, 10s), 0) << read_text(dir / "log");
+  const auto log = read_text(dir / "log");
+  EXPECT_NE(log.find("does not match"), std::string::npos) << log;
+  EXPECT_NE(log.find("ignored; starting from episode 0"), std::string::npos) << log;
+  EXPECT_EQ(log.find("interrupted by a restart"), std::string::npos) << "a stale note skipped an episode:\n" << log;
+  fs::remove_all(dir);
+}

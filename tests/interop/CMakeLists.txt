@@ -24,14 +24,24 @@ target_compile_options(cyclone_agent PRIVATE -Wall -Wextra)
 target_link_libraries(cyclone_agent PRIVATE daf_msgs_cyclone CycloneDDS::ddsc)
 
 add_executable(test_cyclone_interop test_cyclone_interop.cpp)
-target_link_libraries(test_cyclone_interop PRIVATE GTest::gtest_main daf_runtime daf_probe_pattern nlohmann_json::nlohmann_json daf_warnings)
+target_link_libraries(test_cyclone_interop PRIVATE daf_isolated_main daf_test_support daf_runtime daf_probe_pattern nlohmann_json::nlohmann_json daf_warnings)
 target_compile_definitions(test_cyclone_interop PRIVATE
   DAF_BIN_DIR="$<TARGET_FILE_DIR:daf_probe_source>"
   CYCLONE_PEER_PATH="$<TARGET_FILE:cyclone_peer>"
   CYCLONE_AGENT_PATH="$<TARGET_FILE:cyclone_agent>"
   SIM_BRIDGE_PATH="$<TARGET_FILE:daf_sim_bridge>"
   DAF_SOURCE_DIR="${DAF_SOURCE_DIR}"
-  INTEROP_XML="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml")
+  INTEROP_XML="${CMAKE_SOURCE_DIR}/config/qos/cyclone_loopback.xml")
 # The processes the tests start must be built with them.
 add_dependencies(test_cyclone_interop cyclone_peer cyclone_agent daf_probe_source daf_sim_bridge)
 gtest_discover_tests(test_cyclone_interop PROPERTIES LABELS interop TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+
+# The conformance kit (dafctl sim conform) against the Cyclone agent and the stack's agent side.
+add_executable(test_conformance test_conformance.cpp)
+target_link_libraries(test_conformance PRIVATE daf_isolated_main daf_test_support daf_warnings)
+target_compile_definitions(test_conformance PRIVATE
+  DAF_BIN_DIR="$<TARGET_FILE_DIR:dafctl>"
+  CYCLONE_AGENT_PATH="$<TARGET_FILE:cyclone_agent>"
+  DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
+add_dependencies(test_conformance dafctl cyclone_agent daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent)
+gtest_discover_tests(test_conformance PROPERTIES LABELS interop TIMEOUT 600 DISCOVERY_TIMEOUT 30)

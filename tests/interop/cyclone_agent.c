@@ -74,6 +74,15 @@ static daf_msgs_ActionType policy(uint32_t step) {
   return daf_msgs_FOUND;
 }
 
+static int wait_writer_matched(dds_entity_t writer, double deadline) {
+  while (now_s() < deadline) {
+    dds_publication_matched_status_t st;
+    if (dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0) return 1;
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  return 0;
+}
+
 int main(int argc, char **argv) {
   if (argc < 4 || argc > 5) {
     fprintf(stderr, "usage: cyclone_agent DOMAIN PREFIX EPISODES [TIMEOUT_S]\n");
@@ -118,6 +127,13 @@ int main(int argc, char **argv) {
   if (actions < 0) {
     fprintf(stderr, "cyclone_agent: cannot create the action writer: %s\n", dds_strretcode(actions));
     return 2;
+  }
+  /* Joining mid-episode, the latched frame of the current step comes at once:
+   * an answer written before the simulator's action reader has matched this
+   * writer is lost (the action is volatile). */
+  if (!wait_writer_matched(actions, deadline)) {
+    fprintf(stderr, "cyclone_agent: timeout: the simulator's action reader was not discovered\n");
+    return 1;
   }
   dds_entity_t waitset = dds_create_waitset(participant);
   dds_entity_t c_frames = dds_create_readcondition(frames, DDS_ANY_STATE);

@@ -18,7 +18,7 @@
  *
  * TIMEOUT_S (default 30) bounds the whole run. Exit 2: bad usage or a DDS
  * error. Progress goes to stderr. The network configuration comes from
- * CYCLONEDDS_URI (tests/interop/cyclone_loopback.xml).
+ * CYCLONEDDS_URI (config/qos/cyclone_loopback.xml).
  *
  * QoS: RELIABLE + VOLATILE + KEEP_ALL on both endpoints, which is what the
  * stack's "stream" profile uses (config/qos/daf_qos.xml). The writer offers

@@ -9,8 +9,8 @@
 //     Subscriber<BinauralAudio> (profile "stream") takes; each message must
 //     equal the same pattern with frame_id "cyclone_head".
 //
-// Each test runs on its own domain (from the pid) with its own topic prefix,
-// so it can run in parallel with any other test. Child output goes to files
+// Each test runs on a domain no other test holds (support/test_domain.hpp)
+// with its own topic prefix, so it can run in parallel with any other test. Child output goes to files
 // that are printed when a test fails.
 #include <gtest/gtest.h>
 
@@ -39,6 +39,7 @@
 
 #include "daf/runtime/node.hpp"
 #include "probe_pattern.hpp"
+#include "support/test_domain.hpp"
 
 extern char** environ;
 
@@ -209,8 +210,7 @@ class CycloneInterop : public ::testing::Test {
     const int pid = static_cast<int>(getpid());
     const std::size_t seed = std::hash<std::string>{}(test) ^ (static_cast<std::size_t>(pid) * 2654435761u) ^
                              static_cast<std::size_t>(::testing::UnitTest::GetInstance()->random_seed());
-    // 1..232: never 0, the default of everything started by hand.
-    domain_ = 1 + static_cast<int>(seed % daf::runtime::kMaxDomainId);
+    domain_ = daf::test::test_domain();  // held by no other test on this machine
     // Topic names of both vendors allow letters, digits, '_' and '/'.
     prefix_ = "cyclone_interop_" + std::to_string(pid) + "_" + std::to_string(seed % 1000000) + "/";
     topic_ = prefix_ + "interop/audio";

@@ -131,6 +131,11 @@ std::vector<std::string> unmapped_shm_files(double since) {
 
 }  // namespace
 
+bool& shm_is_private() {
+  static bool is_private = false;
+  return is_private;
+}
+
 std::vector<std::string> leaked_shm_files(double since) {
   // Files of tests running in parallel may appear between the two scans of
   // one pass: only a file unmapped in two passes apart counts as leaked.

@@ -21,6 +21,9 @@ std::vector<int> processes_with_env(const std::string& needle);
 // (seconds since the epoch) and that no live process maps: leaked files.
 std::vector<std::string> leaked_shm_files(double since);
 
+// True once this process runs on a /dev/shm of its own (support/isolated_main.cpp).
+bool& shm_is_private();
+
 double now_epoch_s();
 
 // Starts `executable` with `args` (inheriting the environment, so the test's

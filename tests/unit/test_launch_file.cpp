@@ -188,6 +188,17 @@ TEST_F(LaunchFileTest, DomainIdFromEnvironment) {
   EXPECT_EQ(load("domain_id: 3\ncomponents: [{name: a, executable: sh}]").domain_id, 3);  // the file wins
 }
 
+TEST_F(LaunchFileTest, TopicPrefixFromEnvironment) {
+  ScopedEnv env("DAF_TOPIC_PREFIX", "run7/");
+  EXPECT_EQ(load("components: [{name: a, executable: sh}]").topic_prefix, "run7/");
+  EXPECT_EQ(load("topic_prefix: ff/\ncomponents: [{name: a, executable: sh}]").topic_prefix, "ff/");  // the file wins
+}
+
+TEST_F(LaunchFileTest, TopicPrefixThatNoDdsVendorTakes) {
+  EXPECT_EQ(error("topic_prefix: \"a b/\"\ncomponents: [{name: a, executable: sh}]"),
+            f() + ": topic_prefix: 'a b/' holds ' ': DDS topic names take only letters, digits, '_' and '/'");
+}
+
 TEST_F(LaunchFileTest, DomainIdOutOfRangeFromEnvironment) {
   ScopedEnv env("DAF_DOMAIN_ID", "300");
   EXPECT_EQ(error("components: [{name: a, executable: sh}]"),

@@ -8,7 +8,7 @@
 
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/node.hpp"
-#include "support/raw_writer.hpp"
+#include "daf/runtime/raw_writer.hpp"
 #include "support/test_domain.hpp"
 
 namespace {
@@ -118,18 +118,18 @@ TEST(PubSub, InvalidMessagesAreDroppedAndReported) {
 TEST(PubSub, UndecodableSamplesAreDroppedAndReported) {
   const auto o = daf::test::isolated_options();
   Node hostile(o), a(o), b(o);
-  daf::test::RawWriter raw(hostile, "poses", "daf_msgs::Pose2D", "stream");
+  daf::runtime::RawWriter raw(hostile, "poses", "daf_msgs::Pose2D", "stream");
   auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "stream");
   auto sub = b.make_subscriber<daf_msgs::Pose2D>("poses", "stream");
   std::vector<std::string> reasons;
   sub->on_invalid([&](const std::string& r) { reasons.push_back(r); });
   ASSERT_TRUE(raw.wait_for_readers(1, 10s));
   ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
-  ASSERT_TRUE(raw.write(daf::test::cdr_le({1, 2, 3})));                     // truncated
+  ASSERT_TRUE(raw.write(daf::runtime::cdr_le({1, 2, 3})));                     // truncated
   ASSERT_TRUE(raw.write({0x7f, 0x7f, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8}));       // unknown encapsulation
   std::vector<unsigned char> huge(8, 0);                                    // stamp
   for (unsigned char c : {0xff, 0xff, 0xff, 0x7f}) huge.push_back(c);       // frame_id of 2 GB
-  ASSERT_TRUE(raw.write(daf::test::cdr_le(huge)));
+  ASSERT_TRUE(raw.write(daf::runtime::cdr_le(huge)));
   std::this_thread::sleep_for(300ms);  // the raw samples first (two writers: no order between them)
   ASSERT_TRUE(pub->publish(pose(1, 1.0)));
   auto m = sub->take(5s);
@@ -146,12 +146,12 @@ TEST(PubSub, UndecodableSamplesAreDroppedAndReported) {
 TEST(PubSub, UndecodableSamplesAreReportedByTake) {
   const auto o = daf::test::isolated_options();
   Node hostile(o), b(o);
-  daf::test::RawWriter raw(hostile, "action", "daf_msgs::AgentAction", "command");
+  daf::runtime::RawWriter raw(hostile, "action", "daf_msgs::AgentAction", "command");
   auto sub = b.make_subscriber<daf_msgs::AgentAction>("action", "command");
   std::vector<std::string> reasons;
   sub->on_invalid([&](const std::string& r) { reasons.push_back(r); });
   ASSERT_TRUE(raw.wait_for_readers(1, 10s));
-  ASSERT_TRUE(raw.write(daf::test::cdr_le({1, 2, 3, 4, 5})));
+  ASSERT_TRUE(raw.write(daf::runtime::cdr_le({1, 2, 3, 4, 5})));
   EXPECT_FALSE(sub->take(1s).has_value());
   ASSERT_EQ(reasons.size(), 1u);
   EXPECT_EQ(reasons[0], "a sample of 12 bytes could not be decoded as daf_msgs::AgentAction");  // padded to 4 bytes
@@ -163,14 +163,14 @@ TEST(PubSub, UndecodableSamplesAreReportedByTake) {
 TEST(PubSub, AGoodSampleTakenPastAnUndecodableOneIsKept) {
   const auto o = daf::test::isolated_options();
   Node hostile(o), a(o), b(o);
-  daf::test::RawWriter raw(hostile, "poses", "daf_msgs::Pose2D", "latched");
+  daf::runtime::RawWriter raw(hostile, "poses", "daf_msgs::Pose2D", "latched");
   auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "latched");
   auto sub = b.make_subscriber<daf_msgs::Pose2D>("poses", "latched");
   std::vector<std::string> reasons;
   sub->on_invalid([&](const std::string& r) { reasons.push_back(r); });
   ASSERT_TRUE(raw.wait_for_readers(1, 10s));
   ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
-  ASSERT_TRUE(raw.write(daf::test::cdr_le({1, 2, 3})));
+  ASSERT_TRUE(raw.write(daf::runtime::cdr_le({1, 2, 3})));
   std::this_thread::sleep_for(100ms);
   ASSERT_TRUE(pub->publish(pose(4, 2.0)));
   std::this_thread::sleep_for(300ms);  // both wait in the reader

@@ -1,5 +1,5 @@
 # The launcher library (no DDS), the topic tools, and the dafctl executable.
-add_library(daf_launch launch_file.cpp supervisor.cpp shm_cleanup.cpp)
+add_library(daf_launch launch_file.cpp supervisor.cpp shm_cleanup.cpp dds_flags.cpp)
 target_include_directories(daf_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_launch PUBLIC daf_runtime PRIVATE daf_warnings)
 
@@ -44,5 +44,9 @@ target_include_directories(daf_security_commands PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(daf_security_commands PUBLIC CLI11::CLI11 PRIVATE daf_launch daf_runtime daf_warnings)
 target_compile_definitions(daf_security_commands PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 
+add_library(daf_conform_commands conform_commands.cpp)
+target_include_directories(daf_conform_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_conform_commands PUBLIC CLI11::CLI11 PRIVATE daf_launch daf_runtime nlohmann_json::nlohmann_json daf_warnings)
+
 add_executable(dafctl main.cpp)
-target_link_libraries(dafctl PRIVATE daf_security_commands daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands daf_bag_commands daf_runtime CLI11::CLI11 daf_warnings)
+target_link_libraries(dafctl PRIVATE daf_conform_commands daf_security_commands daf_launch daf_topic_tools daf_sim_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands daf_bag_commands daf_runtime CLI11::CLI11 daf_warnings)

@@ -223,7 +223,11 @@ LaunchSpec parse_launch(const Config& root, const std::string& file, const std::
   LaunchSpec spec;
   spec.file = file;
   spec.domain_id = parse_domain_id(root);
-  spec.topic_prefix = root.get_or<std::string>("topic_prefix", "");
+  if (const char* p = std::getenv("DAF_TOPIC_PREFIX"); p && *p) spec.topic_prefix = p;  // the file wins over the environment
+  spec.topic_prefix = root.get_or<std::string>("topic_prefix", spec.topic_prefix);
+  if (const char c = runtime::bad_prefix_char(spec.topic_prefix))
+    root.fail("topic_prefix", "'" + spec.topic_prefix + "' holds '" + std::string(1, c) +
+                                  "': DDS topic names take only letters, digits, '_' and '/'");
   if (const char* t = std::getenv("DAF_TRANSPORT"); t && *t) spec.transport = t;  // dafctl --transport
   spec.transport = root.get_or<std::string>("transport", spec.transport);
   if (!runtime::is_transport(spec.transport))

@@ -4,12 +4,15 @@
 
 #include <climits>
 #include <iostream>
+#include <set>
 
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/node.hpp"
+#include "dds_flags.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
 #include "audio_commands.hpp"
+#include "conform_commands.hpp"
 #include "bag_commands.hpp"
 #include "security_commands.hpp"
 #include "model_commands.hpp"
@@ -22,20 +25,10 @@ namespace {
 
 using namespace daf;
 
-// Directory of this executable: component binaries are built beside it.
+// The flags of this run, exported before any command runs (dds_flags.hpp).
 struct Globals {
-  std::string domain, prefix, transport, security;
-  // Command-line values win over the environment, as for every component.
-  runtime::NodeOptions node_options() const {
-    export_options();
-    return runtime::NodeOptions::from_environment("dafctl");
-  }
-  void export_options() const {
-    if (!domain.empty()) setenv("DAF_DOMAIN_ID", domain.c_str(), 1);
-    if (!prefix.empty()) setenv("DAF_TOPIC_PREFIX", prefix.c_str(), 1);
-    if (!transport.empty()) setenv("DAF_TRANSPORT", transport.c_str(), 1);
-    if (!security.empty()) setenv("DAF_SECURITY_DIR", security.c_str(), 1);
-  }
+  dafctl::DdsFlags& flags = dafctl::dds_flags();
+  runtime::NodeOptions node_options() const { return runtime::NodeOptions::from_environment("dafctl"); }
 };
 
 void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
@@ -52,12 +45,9 @@ void add_launch(CLI::App& app, Globals& g, std::function<int()>& action) {
       "required component fails for good. --domain/--prefix/--transport override the file.");
   cmd->callback([&g, &action] {
     action = [&g] {
-      g.export_options();  // the launch file reads DAF_TRANSPORT and DAF_SECURITY_DIR
       auto spec = launch::load_launch_file(file, {launch::executable_dir()});
       if (!host.empty()) launch::select_host(spec, host);
-      if (!g.domain.empty()) spec.domain_id = g.node_options().domain_id;
-      if (!g.prefix.empty()) spec.topic_prefix = g.prefix;
-      if (!g.transport.empty()) spec.transport = g.transport;
+      g.flags.override_spec(spec);
       launch::SupervisorOptions options;
       if (no_shm_clean) options.shm_clean_command.clear();
       options.color = isatty(STDOUT_FILENO);
@@ -137,6 +127,30 @@ void add_topic(CLI::App& app, Globals& g, std::function<int()>& action) {
   hz->callback([&] { action = [&] { return dafctl::topic_hz(g.node_options(), hz_name, window_s, hz_timeout, std::cout); }; });
 }
 
+// The commands that join a DDS domain, themselves or through the processes they start.
+const std::set<std::string> kDdsCommands{"launch", "topic list", "topic echo", "topic hz", "record", "play", "sim serve", "sim conform", "eval-nav"};
+
+std::string command_path(const CLI::App& app) {
+  std::string path;
+  for (const CLI::App* at = &app; !at->get_subcommands().empty();) {
+    at = at->get_subcommands().front();
+    path += (path.empty() ? "" : " ") + at->get_name();
+  }
+  return path;
+}
+
+// A DDS flag on a command without DDS is an error, not silently dropped;
+// every value is checked (flags and environment) before anything starts.
+void check_dds_flags(const CLI::App& app, const dafctl::DdsFlags& flags) {
+  const std::string command = command_path(app);
+  if (!kDdsCommands.count(command)) {
+    if (flags.any()) throw runtime::ConfigError(flags.given() + ": 'dafctl " + command + "' does not use DDS");
+    return;
+  }
+  flags.apply();
+  (void)runtime::NodeOptions::from_environment("dafctl");  // a bad $DAF_* is named now
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,9 +158,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // global options may also follow the subcommand
   app.footer(
-      "Environment: DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT, DAF_QOS_FILE (QoS profile XML,\n"
-      "default config/qos/daf_qos.xml), DAF_SECURITY_DIR, DAF_SECURITY_IDENTITY (default: the\n"
-      "component's name; dafctl's own is 'dafctl'). Examples:\n"
+      "--domain, --prefix, --transport and --security go before or after the subcommand and reach\n"
+      "every process dafctl starts: the flag wins, then a launch file's value, then the environment\n"
+      "(DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT, DAF_SECURITY_DIR), then the default. They are\n"
+      "refused by commands that do not use DDS. Environment also: DAF_QOS_FILE (QoS profile XML,\n"
+      "default config/qos/daf_qos.xml), DAF_SECURITY_IDENTITY (default: the component's name;\n"
+      "dafctl's own is 'dafctl'). Examples:\n"
       "  dafctl launch config/launch/demo.yaml\n"
       "  dafctl --domain 42 topic list\n"
       "  dafctl topic echo demo/relayed/poses --json --count 3\n"
@@ -155,17 +172,18 @@ int main(int argc, char** argv) {
       "      --source 1,1,1.2 --listener 4,3,1.6,90 --binaural --out rir.wav\n"
       "See docs/dafctl.md.");
   Globals g;
-  app.add_option("--domain", g.domain, "DDS domain id 0..232 (default $DAF_DOMAIN_ID or 0)");
-  app.add_option("--prefix", g.prefix, "topic prefix (default $DAF_TOPIC_PREFIX)");
-  app.add_option("--transport", g.transport, "loopback | udp | lan | lan_udp (default $DAF_TRANSPORT or loopback)");
-  app.add_option("--security", g.security,
-                 "DDS-Security files made by 'dafctl security init DIR' (default $DAF_SECURITY_DIR; none: off)");
+  app.add_option("--domain", g.flags.domain, "DDS domain id 0..232 (flag, else $DAF_DOMAIN_ID, else 0)");
+  app.add_option("--prefix", g.flags.prefix, "topic prefix: letters, digits, _ and / (flag, else $DAF_TOPIC_PREFIX)");
+  app.add_option("--transport", g.flags.transport, "loopback | udp | lan | lan_udp (flag, else $DAF_TRANSPORT, else loopback)");
+  app.add_option("--security", g.flags.security,
+                 "DDS-Security files made by 'dafctl security init DIR' (flag, else $DAF_SECURITY_DIR; none: off)");
   std::function<int()> action;
   add_launch(app, g, action);
   add_topic(app, g, action);
   add_bag(app, g, action);
   dafctl::add_security_commands(app, action);
   dafctl::add_sim_commands(app, action);
+  dafctl::add_conform_command(*app.get_subcommand("sim"), action);
   dafctl::add_audio_commands(app, action);
   dafctl::add_model_commands(app, action);
   dafctl::add_vision_commands(app, action);
@@ -176,6 +194,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    check_dds_flags(app, g.flags);
     return action ? action() : 0;
   } catch (const runtime::ConfigError& e) {
     std::cerr << "dafctl: " << e.what() << "\n";

@@ -23,6 +23,7 @@
 #include "daf/runtime/messages.hpp"
 #include "daf/runtime/node.hpp"
 #include "daf/runtime/subscriber.hpp"
+#include "dds_flags.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
 
@@ -203,8 +204,13 @@ int run_eval_nav(const NavArgs& a) {
     const auto setup = split_setup(split);
     for (const auto& variant : variants) {
       auto spec = launch::load_launch_file(a.launch, {launch::executable_dir()});
-      spec.domain_id = 1 + static_cast<int>((static_cast<unsigned>(getpid()) * 7919u + std::hash<std::string>{}(split + variant)) % 232u);
-      spec.topic_prefix = "evalnav" + std::to_string(getpid()) + "/";
+      // Each run on a domain of its own unless --domain or $DAF_DOMAIN_ID names one.
+      const auto env = runtime::NodeOptions::from_environment("eval-nav");
+      spec.domain_id = std::getenv("DAF_DOMAIN_ID") ? env.domain_id
+                                                    : 1 + static_cast<int>((static_cast<unsigned>(getpid()) * 7919u +
+                                                                            std::hash<std::string>{}(split + variant)) % 232u);
+      spec.topic_prefix = std::getenv("DAF_TOPIC_PREFIX") ? env.topic_prefix : "evalnav" + std::to_string(getpid()) + "/";
+      dafctl::dds_flags().override_spec(spec);
       const std::string stem = a.out + "/" + split + "_" + variant;
       fs::remove(stem + ".jsonl");
       for (auto& c : spec.components) {

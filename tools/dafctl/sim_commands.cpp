@@ -189,7 +189,7 @@ struct ServeArgs {
   std::uint64_t seed = 0;
   bool seed_given = false;
   std::string records;
-  std::vector<std::string> extras;  // passed to the component: --domain, --prefix, --remap, --set
+  std::vector<std::string> sets, remaps;  // passed to the component as --set KEY=VALUE, --remap ROLE=TOPIC
 };
 
 int run_serve(const ServeArgs& a) {
@@ -197,7 +197,8 @@ int run_serve(const ServeArgs& a) {
   if (a.episodes) args.insert(args.end(), {"--set", "episodes=" + std::to_string(a.episodes)});
   if (a.seed_given) args.insert(args.end(), {"--set", "seed=" + std::to_string(a.seed)});
   if (!a.records.empty()) args.insert(args.end(), {"--set", "records=" + a.records});
-  args.insert(args.end(), a.extras.begin(), a.extras.end());
+  for (const auto& kv : a.sets) args.insert(args.end(), {"--set", kv});
+  for (const auto& r : a.remaps) args.insert(args.end(), {"--remap", r});
   std::vector<char*> argv;
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -304,10 +305,10 @@ void add_sim_commands(CLI::App& app, std::function<int()>& action) {
   serve->add_option("--episodes", sv.episodes, "episodes to play (default: the config's)");
   serve->add_option("--seed", sv.seed, "seed of the episodes (default: the config's)")->each([](const std::string&) { sv.seed_given = true; });
   serve->add_option("--records", sv.records, "append one JSON line per episode here");
-  serve->allow_extras();
-  serve->footer("Other flags (--domain, --prefix, --remap ROLE=TOPIC, --set KEY=VALUE) go to the sim_bridge component.");
-  serve->callback([&action, serve] {
-    sv.extras = serve->remaining();
+  serve->add_option("--set", sv.sets, "a simulator setting KEY=VALUE (config/sim/serve.yaml's keys), repeatable");
+  serve->add_option("--remap", sv.remaps, "a topic ROLE=TOPIC, repeatable");
+  serve->footer("--domain, --prefix, --transport and --security (before or after 'sim serve') reach the simulator.");
+  serve->callback([&action] {
     action = as_command([] { return run_serve(sv); });
   });
 

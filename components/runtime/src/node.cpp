@@ -55,6 +55,9 @@ void NodeOptions::validate() const {
     throw ConfigError("domain id " + std::to_string(domain_id) + " is out of range 0.." +
                       std::to_string(kMaxDomainId));
   if (!is_transport(transport)) throw ConfigError("transport '" + transport + "' is not one of " + kTransports);
+  if (const char c = bad_prefix_char(topic_prefix))
+    throw ConfigError("topic prefix '" + topic_prefix + "' holds '" + std::string(1, c) +
+                      "': DDS topic names take only letters, digits, '_' and '/'");
 }
 
 std::string default_qos_file() {

@@ -44,6 +44,15 @@ inline bool is_transport(const std::string& name) {
   return name == "loopback" || name == "udp" || name == "lan" || name == "lan_udp";
 }
 
+// Topic prefixes hold what every DDS vendor accepts in a topic name (Cyclone
+// is the strictest): letters, digits, '_' and '/'. Returns the first
+// character that is not one of those, or '\0' when the prefix is good.
+inline char bad_prefix_char(const std::string& prefix) {
+  for (const char c : prefix)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '/')) return c;
+  return '\0';
+}
+
 // DAF_QOS_FILE if set, else config/qos/daf_qos.xml of the source tree.
 std::string default_qos_file();
 

@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  Cyclone DDS 0.10 configuration of the interop peer (tests/interop), the
+  Cyclone DDS 0.10 configuration of a peer of the stack on this host (the
+  interop tests, or any Cyclone agent or simulator: docs/simulator-contract.md), the
   counterpart of the daf_loopback participant profile of config/qos/daf_qos.xml:
   UDP on 127.0.0.1 only, no multicast (lo has none), unicast discovery.
 

@@ -1,8 +1,9 @@
 #pragma once
 // A DataWriter that puts arbitrary bytes on a topic of the stack, under the
-// type name of a real message, so tests can send what no typed publisher
-// can: truncated CDR, sequence lengths larger than the payload, unknown
-// encapsulations. Use its own Node: a participant knows one type per name.
+// type name of a real message, so tests and the conformance kit (dafctl sim
+// conform) can send what no typed publisher can: truncated CDR, sequence
+// lengths larger than the payload, unknown encapsulations, enum values out
+// of range. Use its own Node: a participant knows one type per name.
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
@@ -16,7 +17,7 @@
 #include "daf/runtime/node.hpp"
 #include "daf/runtime/publisher.hpp"
 
-namespace daf::test {
+namespace daf::runtime {
 
 struct RawSample {
   std::vector<unsigned char> bytes;  // the whole payload, encapsulation included
@@ -47,12 +48,12 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
 
 class RawWriter {
  public:
-  RawWriter(runtime::Node& node, const std::string& topic, const std::string& type_name, const std::string& profile)
+  RawWriter(Node& node, const std::string& topic, const std::string& type_name, const std::string& profile)
       : node_(node),
         topic_(node.acquire_topic(node.resolve(topic), eprosima::fastdds::dds::TypeSupport(new RawType(type_name)))),
-        writer_(runtime::create_writer(node, topic_, profile)) {}
+        writer_(create_writer(node, topic_, profile)) {}
   ~RawWriter() {
-    runtime::delete_writer(node_, writer_);
+    delete_writer(node_, writer_);
     node_.release_topic(topic_);
   }
   bool write(std::vector<unsigned char> bytes) {
@@ -71,7 +72,7 @@ class RawWriter {
   }
 
  private:
-  runtime::Node& node_;
+  Node& node_;
   eprosima::fastdds::dds::Topic* topic_;
   eprosima::fastdds::dds::DataWriter* writer_;
 };
@@ -83,4 +84,4 @@ inline std::vector<unsigned char> cdr_le(std::vector<unsigned char> body) {
   return out;
 }
 
-}  // namespace daf::test
+}  // namespace daf::runtime
