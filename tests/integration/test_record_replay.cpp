@@ -106,11 +106,14 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
     EXPECT_EQ(nlohmann::json::parse(line)["actions"].size(), original.size()) << "the recording missed actions";
   }
 
-  // 2. A fresh agent on a fresh domain, fed the recording.
-  setenv("DAF_DOMAIN_ID", std::to_string(1 + (options.domain_id + 97) % 232).c_str(), 1);
+  // 2. A fresh agent on a fresh domain (claimed like the first), fed the
+  // recording at a fifth of its speed: live, the simulator waits for the
+  // agent; a replay does not, and an agent starved of CPU by the tests
+  // beside it would answer only the newest of several steps.
+  setenv("DAF_DOMAIN_ID", std::to_string(daf::test::claim_domain(daf::test::test_seed() + 97)).c_str(), 1);
   const int agent = spawn_process(kBin + "/daf_agent", {"--set", "position_source=daf", "--set", "category_source=daf", "--set", "use_loss_map=true"});
   const int recorder2 = start_recorder(replayed, prefix + "action", dir / "record_replayed.log");
-  const auto play = run_process({kBin + "/dafctl", "play", live, "--topics", inputs, "--wait", "10"}, 180);
+  const auto play = run_process({kBin + "/dafctl", "play", live, "--topics", inputs, "--wait", "10", "--rate", "0.2"}, 180);
   EXPECT_EQ(play.exit_code, 0) << play.output;
   sleep(1);  // the last action
   EXPECT_EQ(stop(recorder2), 0);

@@ -186,7 +186,7 @@ TEST(PubSub, PrefixesAndDomainsIsolateStacks) {
   auto other_prefix = o;
   other_prefix.topic_prefix += "other/";
   auto other_domain = o;
-  other_domain.domain_id = o.domain_id % 232 + 1;
+  other_domain.domain_id = daf::test::claim_domain(daf::test::test_seed() + 1);  // held by no other test either
   Node a(o), b(other_prefix), c(other_domain);
   auto pub = a.make_publisher<daf_msgs::Pose2D>("poses", "stream");
   auto sub_b = b.make_subscriber<daf_msgs::Pose2D>("poses", "stream");
