@@ -204,6 +204,11 @@ void AgentNode::decide_loop() {
     a.header().seq(step);
     a.step(step);
     a.action(static_cast<daf_msgs::ActionType>(static_cast<int>(d.move)));
+    // A restarted agent hears the latched step at once: an answer written
+    // before the simulator's action reader matched would be lost (volatile).
+    if (action_out_->matched() == 0 && !action_out_->wait_for_subscribers(1, std::chrono::seconds(5)))
+      report_error("no simulator reads the actions (none matched within 5 s); sending the action for step " +
+                   std::to_string(step) + " anyway");
     if (!action_out_->publish(a)) report_error("could not publish the action for step " + std::to_string(step));
     answered = step;
     spdlog::debug("{}: episode {} step {}: {} ({})", name(), id, step, static_cast<int>(d.move), d.reason);

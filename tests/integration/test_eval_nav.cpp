@@ -10,12 +10,14 @@
 #include <nlohmann/json.hpp>
 
 #include "support/process.hpp"
+#include "support/test_domain.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 TEST(EvalNav, ThreeEpisodesOfTheFullAgentEndToEnd) {
+  (void)daf::test::isolated_options();  // eval-nav runs on the test's claimed domain (DAF_DOMAIN_ID)
   const fs::path dir = fs::temp_directory_path() / ("eval_nav_" + std::to_string(getpid()));
   fs::remove_all(dir);
   const auto r = daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "3", "--seed", "2",

@@ -10,7 +10,9 @@
 #include <sys/mount.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <iostream>
 
 #include "support/process.hpp"
@@ -28,7 +30,11 @@ bool enter_private_shm() {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  if (!daf::test::enter_private_shm())
+  // DAF_TEST_SHARED_SHM=1: the machine's /dev/shm, for the ablation of this
+  // isolation in the flakiness benchmark (tools/flakiness.sh --shared-shm).
+  if (const char* shared = std::getenv("DAF_TEST_SHARED_SHM"); shared && std::string(shared) == "1")
+    std::cerr << "DAF_TEST_SHARED_SHM=1: on the machine's /dev/shm\n";
+  else if (!daf::test::enter_private_shm())
     std::cerr << "warning: no private /dev/shm for this test (" << std::strerror(errno)
               << "; root is needed): shared-memory checks may see other tests' files\n";
   else

@@ -95,15 +95,17 @@ struct Watcher {
   std::unique_ptr<runtime::Subscriber<daf_msgs::SemanticGrid>> sem_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occ_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in;
+  // Reliable and latched: best effort lost every map of a short first
+  // episode on a loaded machine, and a late match still gets the latest.
   Watcher(int domain, const std::string& prefix) {
     runtime::NodeOptions o;
     o.name = "eval_nav";
     o.domain_id = domain;
     o.topic_prefix = prefix;
     node = std::make_unique<runtime::Node>(o);
-    sem_in = node->make_subscriber<daf_msgs::SemanticGrid>("semantic", "sensor");
+    sem_in = node->make_subscriber<daf_msgs::SemanticGrid>("semantic", "latched");
     sem_in->on_message([this](const daf_msgs::SemanticGrid& m) { std::lock_guard<std::mutex> l(mutex); semantic[m.header().episode_id()] = m; });
-    occ_in = node->make_subscriber<daf_msgs::OccupancyGrid>("occupancy", "sensor");
+    occ_in = node->make_subscriber<daf_msgs::OccupancyGrid>("occupancy", "latched");
     occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
     loss_in = node->make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
     loss_in->on_message([this](const daf_msgs::LossMap& m) { std::lock_guard<std::mutex> l(mutex); loss[m.header().episode_id()] = m; });
@@ -116,7 +118,11 @@ struct Watcher {
 void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file) {
   const std::uint64_t id = rec["episode_id"];
   std::lock_guard<std::mutex> lock(w.mutex);
-  if (!w.occupancy.count(id)) return;
+  if (!w.occupancy.count(id)) {
+    std::fprintf(stderr, "eval-nav: no occupancy map of episode %llu was seen: no figure %s\n",
+                 static_cast<unsigned long long>(id), file.c_str());
+    return;
+  }
   const auto& occ = w.occupancy[id];
   const int n = static_cast<int>(occ.info().width());
   const double res = occ.info().resolution();
