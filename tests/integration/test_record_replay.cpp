@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <iostream>
+#include <set>
 
 #include "bag_file.hpp"
 #include "daf/runtime/messages.hpp"
@@ -48,6 +50,46 @@ std::vector<std::pair<std::uint32_t, int>> actions_in(const std::string& file) {
     return true;
   });
   return out;
+}
+
+// header.seq of a stack message from its CDR bytes: every type starts with
+// MessageHeader {int64 stamp_ns, string frame_id, uint64 episode_id, uint32 seq}.
+std::uint32_t header_seq(const std::vector<std::uint8_t>& cdr) {
+  const auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (int i = 3; i >= 0; --i) v = (v << 8) | cdr.at(4 + at + static_cast<std::size_t>(i));
+    return v;
+  };
+  std::size_t at = 8 + 4 + u32(8);  // past stamp_ns and frame_id (length, then chars with the NUL)
+  at = (at + 7) / 8 * 8 + 8;        // episode_id, aligned to 8
+  return u32(at);
+}
+
+// What the live recording lacks for the replay to be the same episode: a
+// per-step topic without every step from 0 to its last, or a topic with no
+// message. (A recorder that discovers a latched writer late gets only its
+// newest sample, so on a loaded machine the first steps can be missing.)
+std::string incomplete(const std::string& file, const std::vector<std::string>& topics) {
+  const daf::bag::BagReader bag(file);
+  std::string missing;
+  for (const auto& name : topics) {
+    std::int64_t id = -1;
+    for (const auto& t : bag.topics())
+      if (t.name == name) id = t.id;
+    std::set<std::uint32_t> seqs;
+    if (id >= 0)
+      bag.for_each({id}, [&](const daf::bag::MessageRecord& m) {
+        seqs.insert(header_seq(m.data));
+        return true;
+      });
+    const bool per_step = name.find("pose") != std::string::npos || name.find("occupancy") != std::string::npos ||
+                          name.find("candidates") != std::string::npos;
+    if (seqs.empty()) missing += " " + name + " (none)";
+    else if (per_step && (*seqs.begin() != 0 || *seqs.rbegin() + 1 != seqs.size()))
+      missing += " " + name + " (steps " + std::to_string(*seqs.begin()) + ".." + std::to_string(*seqs.rbegin()) + ", " +
+                 std::to_string(seqs.size()) + " of them)";
+  }
+  return missing;
 }
 
 // dafctl record, its output in `log`, once it says it is subscribing (-1 if it never does).
@@ -93,10 +135,27 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   // 1. The live episode, recorded.
   // The recorder must be up before the stack: on a loaded machine a short
   // episode could end before a late recorder saw its writers (seen in CI).
-  const int recorder = start_recorder(live, inputs + "," + prefix + "action", dir / "record_live.log");
-  const auto run = run_process({kBin + "/dafctl", "--domain", std::to_string(options.domain_id), "--prefix", prefix, "launch", launch}, 180);
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_EQ(stop(recorder), 0);
+  // A recording that still lacks a step (see incomplete) is made again, up
+  // to 3 times: the replay can only repeat what was recorded.
+  std::vector<std::string> input_topics;
+  for (std::size_t a = 0, b; a < inputs.size(); a = b + 1) {
+    b = std::min(inputs.find(',', a), inputs.size());
+    input_topics.push_back(inputs.substr(a, b - a));
+  }
+  std::string missing;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    fs::remove(live);
+    fs::remove(dir / "episodes.jsonl");
+    const int recorder = start_recorder(live, inputs + "," + prefix + "action", dir / "record_live.log");
+    const auto run =
+        run_process({kBin + "/dafctl", "--domain", std::to_string(options.domain_id), "--prefix", prefix, "launch", launch}, 180);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_EQ(stop(recorder), 0);
+    missing = incomplete(live, input_topics);
+    if (missing.empty()) break;
+    std::cout << "live recording " << attempt << " lacks:" << missing << "; recording again\n";
+  }
+  ASSERT_TRUE(missing.empty()) << "3 live recordings lacked:" << missing;
   const auto original = actions_in(live);
   ASSERT_GE(original.size(), 3u) << "the live episode sent too few actions";
   {

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <iostream>
 #include <regex>
 #include <string>
 
@@ -24,10 +25,15 @@ constexpr int kClauses = 11;
 struct Kit {
   daf::test::ProcessResult result;
   int passed = 0, failed = 0;
+  fs::path out;  // the kit's logs and records: kept when the test fails
+  ~Kit() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(out);
+    else std::cout << "the kit's logs are kept in " << out.string() << std::endl;
+  }
 };
 
-Kit run_kit(const std::string& tag, const std::vector<std::string>& agent, const std::vector<std::string>& env = {},
-            const std::vector<std::string>& kit_options = {}) {
+void run_kit(Kit& k, const std::string& tag, const std::vector<std::string>& agent, const std::vector<std::string>& env = {},
+             const std::vector<std::string>& kit_options = {}) {
   const auto o = daf::test::isolated_options();
   const fs::path out = fs::temp_directory_path() / ("conform_" + tag + "_" + std::to_string(getpid()));
   fs::remove_all(out);
@@ -38,25 +44,25 @@ Kit run_kit(const std::string& tag, const std::vector<std::string>& agent, const
   argv.insert(argv.end(), kit_options.begin(), kit_options.end());
   argv.push_back("--");
   argv.insert(argv.end(), agent.begin(), agent.end());
-  Kit k;
+  k.out = out;
   k.result = daf::test::run_process(argv, 600, env);
   const std::regex pass("(^|\n)pass  "), fail("(^|\n)FAIL  ");
   k.passed = static_cast<int>(std::distance(std::sregex_iterator(k.result.output.begin(), k.result.output.end(), pass), {}));
   k.failed = static_cast<int>(std::distance(std::sregex_iterator(k.result.output.begin(), k.result.output.end(), fail), {}));
-  if (!::testing::Test::HasFailure()) fs::remove_all(out);
-  return k;
 }
 
 TEST(Conformance, TheCycloneAgentPassesEveryClause) {
-  const auto k = run_kit("cyclone", {CYCLONE_AGENT_PATH, "{domain}", "{prefix}", "1", "120"},
-                         {"CYCLONEDDS_URI=file://" DAF_SOURCE_DIR "/config/qos/cyclone_loopback.xml"});
+  Kit k;
+  run_kit(k, "cyclone", {CYCLONE_AGENT_PATH, "{domain}", "{prefix}", "1", "120"},
+             {"CYCLONEDDS_URI=file://" DAF_SOURCE_DIR "/config/qos/cyclone_loopback.xml"});
   EXPECT_EQ(k.result.exit_code, 0) << k.result.output;
   EXPECT_EQ(k.passed, kClauses) << k.result.output;
   EXPECT_EQ(k.failed, 0) << k.result.output;
 }
 
 TEST(Conformance, TheStacksAgentSidePassesEveryClause) {
-  const auto k = run_kit("stack", {kDafctl, "launch", DAF_SOURCE_DIR "/config/launch/agent_side.yaml"});
+  Kit k;
+  run_kit(k, "stack", {kDafctl, "launch", DAF_SOURCE_DIR "/config/launch/agent_side.yaml"});
   EXPECT_EQ(k.result.exit_code, 0) << k.result.output;
   EXPECT_EQ(k.passed, kClauses) << k.result.output;
   EXPECT_EQ(k.failed, 0) << k.result.output;
@@ -64,8 +70,9 @@ TEST(Conformance, TheStacksAgentSidePassesEveryClause) {
 
 TEST(Conformance, AnAgentThatNeverAnswersFails) {
   // `sleep` joins no domain: every episode times out.
-  const auto k = run_kit("silent", {"/bin/sleep", "600"}, {},
-                         {"--wait-for-agent", "1", "--start-timeout", "2", "--step-timeout", "2", "--join-delay", "1"});
+  Kit k;
+  run_kit(k, "silent", {"/bin/sleep", "600"}, {},
+             {"--wait-for-agent", "1", "--start-timeout", "2", "--step-timeout", "2", "--join-delay", "1"});
   EXPECT_EQ(k.result.exit_code, 1) << k.result.output;
   EXPECT_GT(k.failed, 0) << k.result.output;
 }
