@@ -50,7 +50,7 @@ if [ "$cleaner" = 1 ]; then
   echo "flakiness: 'fastdds shm clean' every 0.2 s (pid $!)"
 fi
 
-declare -A failures
+declare -A failures=()
 failed_runs=0
 start=$(date +%s)
 for ((k = 1; k <= runs; k++)); do
