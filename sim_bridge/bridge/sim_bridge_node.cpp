@@ -1,5 +1,6 @@
 #include "sim_bridge_node.hpp"
 
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,7 +17,7 @@ SimBridge::SimBridge(int argc, char** argv) : Component("sim_bridge", argc, argv
 
 void SimBridge::on_start() {
   allow_config_keys({"episodes", "seed", "split", "families", "camera", "body", "max_steps", "max_found_claims",
-                     "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent",
+                     "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent", "start_delay",
                      "records", "labels", "publish_truth", "sim_config_dir", "render_threads"});
   const auto& c = config();
   episode_config_ = sim::episode_config_from(c);
@@ -25,6 +26,8 @@ void SimBridge::on_start() {
   step_timeout_s_ = c.get_or<double>("step_timeout", step_timeout_s_);
   start_timeout_s_ = c.get_or<double>("start_timeout", start_timeout_s_);
   wait_for_agent_s_ = c.get_or<double>("wait_for_agent", wait_for_agent_s_);
+  start_delay_s_ = c.get_or<double>("start_delay", start_delay_s_);
+  if (!(start_delay_s_ >= 0)) throw runtime::ConfigError("start_delay must be >= 0 s, got " + std::to_string(start_delay_s_));
   publish_labels_ = c.get_or<bool>("labels", true);
   publish_truth_ = c.get_or<bool>("publish_truth", false);
   records_path_ = c.get_or<std::string>("records", "");
@@ -71,6 +74,17 @@ void SimBridge::play_all() {
   if (!wait_until([this](auto slice) { return action_in_->wait_for_publishers(1, slice); }, wait_for_agent_s_) &&
       !shutdown_requested())
     spdlog::warn("{}: no agent joined within {} s; playing anyway", name(), wait_for_agent_s_);
+  // Observers that joined with the stack (a recorder, a viewer) find every
+  // writer before the first episode, so they get its messages live rather
+  // than as late joiners (late-joiner delivery of latched samples is not
+  // reliable in Fast DDS 2.9: eProsima/Fast-DDS#3822).
+  if (start_delay_s_ > 0)
+    wait_until(
+        [](auto slice) {
+          std::this_thread::sleep_for(slice);
+          return false;
+        },
+        start_delay_s_);
   std::optional<std::pair<std::size_t, std::uint64_t>> last;  // the last episode recorded: index, id
   for (std::size_t i = recover_interrupted(); i < episodes_ && !shutdown_requested(); ++i) {
     try {

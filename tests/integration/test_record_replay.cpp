@@ -125,7 +125,11 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   daf::test::StackYaml stack;
   stack.seed = 5;
   stack.records = (dir / "episodes.jsonl").string();
-  stack.sim_params = ", start_timeout: 60";
+  // The recorder must have found every writer before the episode: the
+  // modular predictor's one latched sample, published at once, was missed
+  // by late-joining recorders in about half of the recordings (the recorder
+  // subscribed 0.7 to 1.5 s after the start, with nothing delivered).
+  stack.sim_params = ", start_timeout: 60, start_delay: 3";
   std::ofstream(launch) << stack_yaml(stack);
   std::string inputs;
   for (const char* t : {"episode_start", "pose", "occupancy", "candidates", "inference", "modular_inference", "loss_map"})
@@ -136,14 +140,15 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   // The recorder must be up before the stack: on a loaded machine a short
   // episode could end before a late recorder saw its writers (seen in CI).
   // A recording that still lacks a step (see incomplete) is made again, up
-  // to 3 times: the replay can only repeat what was recorded.
+  // to 5 times: the replay can only repeat what was recorded. (In one loaded
+  // run the first two lacked the modular predictor's one latched sample.)
   std::vector<std::string> input_topics;
   for (std::size_t a = 0, b; a < inputs.size(); a = b + 1) {
     b = std::min(inputs.find(',', a), inputs.size());
     input_topics.push_back(inputs.substr(a, b - a));
   }
   std::string missing;
-  for (int attempt = 1; attempt <= 3; ++attempt) {
+  for (int attempt = 1; attempt <= 5; ++attempt) {
     fs::remove(live);
     fs::remove(dir / "episodes.jsonl");
     const int recorder = start_recorder(live, inputs + "," + prefix + "action", dir / "record_live.log");
@@ -153,9 +158,10 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
     EXPECT_EQ(stop(recorder), 0);
     missing = incomplete(live, input_topics);
     if (missing.empty()) break;
-    std::cout << "live recording " << attempt << " lacks:" << missing << "; recording again\n";
+    std::ifstream log(dir / "record_live.log");
+    std::cout << "live recording " << attempt << " lacks:" << missing << "; recording again. The recorder said:\n" << log.rdbuf();
   }
-  ASSERT_TRUE(missing.empty()) << "3 live recordings lacked:" << missing;
+  ASSERT_TRUE(missing.empty()) << "5 live recordings lacked:" << missing;
   const auto original = actions_in(live);
   ASSERT_GE(original.size(), 3u) << "the live episode sent too few actions";
   {
@@ -166,19 +172,30 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   }
 
   // 2. A fresh agent on a fresh domain (claimed like the first), fed the
-  // recording at a fifth of its speed: live, the simulator waits for the
-  // agent; a replay does not, and an agent starved of CPU by the tests
-  // beside it would answer only the newest of several steps.
+  // recording in lockstep: each recorded action is a wait for the agent's
+  // own, as the simulator waits live. (Played by the clock instead, even at a
+  // fifth of the speed, an agent starved of CPU by the tests beside it
+  // answered only the newest of several steps: seen in a flakiness run.)
   setenv("DAF_DOMAIN_ID", std::to_string(daf::test::claim_domain(daf::test::test_seed() + 97)).c_str(), 1);
   const int agent = spawn_process(kBin + "/daf_agent", {"--set", "position_source=daf", "--set", "category_source=daf", "--set", "use_loss_map=true"});
   const int recorder2 = start_recorder(replayed, prefix + "action", dir / "record_replayed.log");
-  const auto play = run_process({kBin + "/dafctl", "play", live, "--topics", inputs, "--wait", "10", "--rate", "0.2"}, 180);
+  const auto play = run_process({kBin + "/dafctl", "play", live, "--topics", inputs, "--wait", "10", "--lockstep", prefix + "action",
+                                  "--lockstep-timeout", "20"},
+                                 180);
   EXPECT_EQ(play.exit_code, 0) << play.output;
   sleep(1);  // the last action
   EXPECT_EQ(stop(recorder2), 0);
   stop(agent);
   const auto again = actions_in(replayed);
   EXPECT_EQ(again, original) << again.size() << " replayed actions against " << original.size() << " live ones";
+
+  // Bad input: a lockstep topic that does not hold actions, or was not recorded.
+  const auto wrong = run_process({kBin + "/dafctl", "play", live, "--lockstep", prefix + "pose"}, 30);
+  EXPECT_EQ(wrong.exit_code, 2) << wrong.output;
+  EXPECT_NE(wrong.output.find("holds daf_msgs::Pose2D, not daf_msgs::AgentAction"), std::string::npos) << wrong.output;
+  const auto absent = run_process({kBin + "/dafctl", "play", live, "--lockstep", prefix + "nosuch"}, 30);
+  EXPECT_EQ(absent.exit_code, 2) << absent.output;
+  EXPECT_NE(absent.output.find("no topic '" + prefix + "nosuch' was recorded (--lockstep)"), std::string::npos) << absent.output;
   fs::remove_all(dir);
 }
 

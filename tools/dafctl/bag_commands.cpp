@@ -2,10 +2,14 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <iomanip>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <ostream>
+#include <set>
 #include <thread>
 
 #include "bag_file.hpp"
@@ -121,6 +125,7 @@ int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ost
   out << "record: subscribing to " << r.topics.size() << " topics as their writers appear" << std::endl;
   std::map<std::string, std::unique_ptr<AnyEndpoint>> readers;
   std::map<std::string, std::shared_ptr<std::atomic<long>>> counts;
+  std::map<std::string, double> subscribed_at;
   const auto t0 = steady_clock::now();
   const auto elapsed = [&] { return duration<double>(steady_clock::now() - t0).count(); };
   // Topics are subscribed as their writers appear, so recording can start before the stack.
@@ -142,18 +147,67 @@ int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ost
       });
       if (!reader) throw runtime::ConfigError("record: '" + name + "' has type " + info.type + ", unknown to dafctl");
       readers[name] = std::move(reader);
+      subscribed_at[name] = elapsed();
     }
     std::this_thread::sleep_for(milliseconds(20));
   }
   readers.clear();  // no callback runs after this
   bag.close();
-  for (const auto& name : r.topics) out << name << ": " << (counts.count(name) ? counts[name]->load() : 0) << " messages\n";
+  for (const auto& name : r.topics) {
+    out << name << ": " << (counts.count(name) ? counts[name]->load() : 0) << " messages";
+    if (subscribed_at.count(name)) out << " (subscribed " << std::fixed << std::setprecision(2) << subscribed_at[name] << " s after the start)";
+    else out << " (no writer seen)";
+    out << "\n";
+  }
   out << "recorded to " << r.out << "\n";
   return 0;
 }
 
+// episode_id and seq of a stack message from its CDR bytes: every type
+// starts with MessageHeader {int64 stamp_ns, string frame_id, uint64
+// episode_id, uint32 seq} (little-endian, as Fast DDS writes on x86).
+std::pair<std::uint64_t, std::uint32_t> header_of(const std::vector<std::uint8_t>& cdr) {
+  const auto le = [&](std::size_t at, int bytes) {
+    std::uint64_t v = 0;
+    for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | cdr.at(4 + at + static_cast<std::size_t>(i));
+    return v;
+  };
+  std::size_t at = 8 + 4 + static_cast<std::size_t>(le(8, 4));  // past stamp_ns and frame_id
+  at = (at + 7) / 8 * 8;
+  return {le(at, 8), static_cast<std::uint32_t>(le(at + 8, 4))};
+}
+
+// The contract's per-step types: their header.seq is the step they belong
+// to (docs/simulator-contract.md), so step k's go out once step k - 1 is answered.
+bool is_per_step(const std::string& type) {
+  return type == "daf_msgs::Pose2D" || type == "daf_msgs::RgbdFrame" || type == "daf_msgs::OccupancyGrid" ||
+         type == "daf_msgs::SemanticMap" || type == "daf_msgs::ObjectCandidates";
+}
+
+// The newest step the agent under test has answered (lockstep play).
+class AnsweredSteps {
+ public:
+  void answer(std::uint64_t episode, std::uint32_t step) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      answered_.insert({episode, step});
+    }
+    cv_.notify_all();
+  }
+  bool wait(std::uint64_t episode, std::uint32_t step, duration<double> limit) {
+    std::unique_lock<std::mutex> lock(m_);
+    return cv_.wait_for(lock, limit, [&] { return answered_.count({episode, step}) > 0 || g_stop.load(); }) && !g_stop.load();
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::set<std::pair<std::uint64_t, std::uint32_t>> answered_;
+};
+
 int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream& out) {
   if (!(p.rate > 0)) throw runtime::ConfigError("play: --rate must be > 0");
+  if (!(p.lockstep_timeout_s > 0)) throw runtime::ConfigError("play: --lockstep-timeout must be > 0");
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -161,7 +215,15 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
   runtime::Node node(named(options, "dafctl_play"));
   std::map<std::int64_t, std::unique_ptr<AnyEndpoint>> writers;
   std::vector<std::int64_t> ids;
+  std::int64_t lockstep_id = -1;
   for (const auto& t : bag.topics()) {
+    if (!p.lockstep.empty() && t.name == p.lockstep) {
+      if (t.type != runtime::MessageTraits<daf_msgs::AgentAction>::type_name)
+        throw runtime::ConfigError(p.file + ": --lockstep topic '" + t.name + "' holds " + t.type + ", not daf_msgs::AgentAction");
+      lockstep_id = t.id;
+      ids.push_back(t.id);
+      continue;
+    }
     if (!p.topics.empty() && std::find(p.topics.begin(), p.topics.end(), t.name) == p.topics.end()) continue;
     auto w = make_writer(node, t.type, t.name, t.qos_profile.empty() ? "stream" : t.qos_profile);
     if (!w) throw runtime::ConfigError(p.file + ": topic '" + t.name + "' has type " + t.type + ", unknown to dafctl");
@@ -171,26 +233,77 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
   for (const auto& name : p.topics)
     if (std::none_of(bag.topics().begin(), bag.topics().end(), [&](const bag::TopicRecord& t) { return t.name == name; }))
       throw runtime::ConfigError(p.file + ": no topic '" + name + "' was recorded");
+  if (!p.lockstep.empty() && lockstep_id < 0) throw runtime::ConfigError(p.file + ": no topic '" + p.lockstep + "' was recorded (--lockstep)");
+  AnsweredSteps answered;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> actions;
+  if (lockstep_id >= 0) {
+    actions = node.make_subscriber<daf_msgs::AgentAction>("/" + p.lockstep, "command");
+    actions->on_message([&answered](const daf_msgs::AgentAction& a) { answered.answer(a.header().episode_id(), a.step()); });
+  }
   // Readers first: a volatile reader that matches late misses what came before.
   const auto deadline = steady_clock::now() + duration<double>(p.wait_s);
+  // In lockstep, the agent's action writer too: an action sent before it
+  // matched would be lost.
   while (!g_stop && steady_clock::now() < deadline &&
-         std::any_of(writers.begin(), writers.end(), [](const auto& w) { return w.second->matched() == 0; }))
+         (std::any_of(writers.begin(), writers.end(), [](const auto& w) { return w.second->matched() == 0; }) ||
+          (actions && actions->matched() == 0)))
     std::this_thread::sleep_for(milliseconds(10));
-  long sent = 0, failed = 0;
+  long sent = 0, failed = 0, unanswered = 0;
+  // Lockstep. The recorder's stamps do not order causes before effects (its
+  // callbacks run on several threads, and a 0.4 MB map arrives later than a
+  // small action: seen, step k's maps recorded after step k's action), so
+  // the recorded actions are not barriers. Instead a message of episode E
+  // waits for the last recorded step of the episode before E to be answered,
+  // and a per-step message of step k for the answer to k - 1.
+  std::set<std::pair<std::uint64_t, std::uint32_t>> recorded_steps, unanswered_steps;
+  std::map<std::uint64_t, std::pair<std::uint64_t, std::uint32_t>> after;  // episode -> the previous one's last step
+  std::map<std::int64_t, bool> per_step;
+  for (const auto& t : bag.topics()) per_step[t.id] = is_per_step(t.type);
+  std::pair<std::uint64_t, std::uint32_t> last{0, 0};
+  bool any = false;
+  if (lockstep_id >= 0)
+    bag.for_each({lockstep_id}, [&](const bag::MessageRecord& m) {
+      daf_msgs::AgentAction a;
+      if (!from_cdr(m.data, a)) throw runtime::ConfigError(p.file + ": an AgentAction on '" + p.lockstep + "' does not deserialize");
+      const std::pair<std::uint64_t, std::uint32_t> step{a.header().episode_id(), a.step()};
+      if (any && step.first != last.first && !after.count(step.first)) after[step.first] = last;
+      recorded_steps.insert(step);
+      last = step;
+      any = true;
+      return true;
+    });
+  const auto await = [&](std::pair<std::uint64_t, std::uint32_t> step) {
+    if (!recorded_steps.count(step) || unanswered_steps.count(step)) return;
+    if (answered.wait(step.first, step.second, duration<double>(p.lockstep_timeout_s)) || g_stop) return;
+    unanswered_steps.insert(step);
+    ++unanswered;
+    out << "play: no action for episode " << step.first << " step " << step.second << " within " << p.lockstep_timeout_s << " s\n";
+  };
   std::int64_t first = -1;
   const auto start = steady_clock::now();
   bag.for_each(ids, [&](const bag::MessageRecord& m) {
+    if (m.topic_id == lockstep_id) return true;  // the agent under test answers instead
+    if (lockstep_id >= 0) {
+      const auto [episode, step] = header_of(m.data);
+      if (const auto it = after.find(episode); it != after.end()) await(it->second);
+      if (per_step[m.topic_id] && step > 0) await({episode, step - 1});
+    }
     if (first < 0) first = m.timestamp_ns;
-    std::this_thread::sleep_until(start + nanoseconds(static_cast<std::int64_t>(static_cast<double>(m.timestamp_ns - first) / p.rate)));
+    if (lockstep_id < 0)
+      std::this_thread::sleep_until(start + nanoseconds(static_cast<std::int64_t>(static_cast<double>(m.timestamp_ns - first) / p.rate)));
     if (writers[m.topic_id]->publish(m.data)) ++sent;
     else ++failed;
     return !g_stop.load();
   });
+  if (any && !g_stop) await(last);  // the agent's answer to the last step
   std::this_thread::sleep_for(milliseconds(200));  // let reliable writers deliver the last samples
-  out << "played " << sent << " messages from " << p.file << " at rate " << p.rate;
+  out << "played " << sent << " messages from " << p.file;
+  if (lockstep_id >= 0) out << " in lockstep with " << p.lockstep;
+  else out << " at rate " << p.rate;
   if (failed) out << "; " << failed << " could not be published";
+  if (unanswered) out << "; " << unanswered << " steps were not answered";
   out << "\n";
-  return failed ? 1 : 0;
+  return failed || unanswered ? 1 : 0;
 }
 
 }  // namespace daf::dafctl

@@ -21,11 +21,19 @@ struct PlayOptions {
   std::vector<std::string> topics;  // empty: every recorded topic
   double rate = 1.0;                // 2: twice as fast
   double wait_s = 5;                // for readers to match before the first message
+  // Closed-loop replay: the recorded AgentActions on this topic are not
+  // played; each is a wait, of up to lockstep_timeout_s, for the agent under
+  // test to send its own action for the same step, and the messages after it
+  // go out only then. Timing then follows the agent, not the recording.
+  std::string lockstep;
+  double lockstep_timeout_s = 10;
 };
 
 // Records until stopped; prints per-topic counts. 0 on success.
 int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ostream& out);
-// Publishes the recorded messages in timestamp order, spaced as recorded / rate.
+// Publishes the recorded messages in timestamp order, spaced as recorded /
+// rate (or, with `lockstep`, as the agent answers). 1 when a message could
+// not be published or the agent did not answer a step in time.
 int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream& out);
 
 }  // namespace daf::dafctl

@@ -91,6 +91,10 @@ void add_bag(CLI::App& app, Globals& g, std::function<int()>& action) {
   play->add_option("--rate", p.rate, "speed factor (2: twice as fast)")->capture_default_str();
   play->add_option("--topics", play_topics, "comma-separated topics to play (default: all)");
   play->add_option("--wait", p.wait_s, "seconds to wait for readers of every topic first")->capture_default_str();
+  play->add_option("--lockstep", p.lockstep,
+                   "an AgentAction topic of the recording: instead of playing it, wait for the agent under test to answer each "
+                   "recorded step before playing on (a closed-loop replay, paced by the agent)");
+  play->add_option("--lockstep-timeout", p.lockstep_timeout_s, "seconds to wait for each step's action")->capture_default_str();
   play->callback([&] {
     action = [&] {
       p.topics = split_commas(play_topics);
