@@ -27,6 +27,7 @@ daf_unit_test(test_scene_trial unit/test_scene_trial.cpp)
 target_link_libraries(test_scene_trial PRIVATE daf_config)
 target_compile_definitions(test_scene_trial PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 daf_unit_test(test_rgbd_renderer unit/test_rgbd_renderer.cpp)
+daf_unit_test(test_object_shape unit/test_object_shape.cpp)
 daf_unit_test(test_episode unit/test_episode.cpp)
 target_compile_definitions(test_episode PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 

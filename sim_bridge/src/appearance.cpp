@@ -114,6 +114,24 @@ SurfaceLook object_look(const std::string& m, std::mt19937_64& rng) {
   return s;
 }
 
+SurfaceLook tone_look(const SurfaceLook& body, Tone tone) {
+  if (tone == Tone::Body) return body;
+  std::mt19937_64 rng(body.seed ^ 0xACCE5700ull ^ static_cast<std::uint64_t>(tone));
+  SurfaceLook s;
+  s.seed = static_cast<std::uint32_t>(rng());
+  if (tone == Tone::Accent) {
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.6f, uniform(rng, 0.2f, 0.7f), 0, 0.3f, 0.1f);
+    s.shininess = 0.3f;
+  } else if (tone == Tone::Dark) {
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.1f, 0.06f, 0, 0.1f, 0.03f);
+    s.shininess = 0.5f;
+  } else {
+    s.base = jittered(rng, uniform(rng, 0, 1), 0.06f, 0.85f, 0, 0.05f, 0.08f);
+    s.shininess = 0.2f;
+  }
+  return s;
+}
+
 SurfaceLook floor_look(const std::string& f, std::mt19937_64& rng) {
   SurfaceLook s;
   s.seed = static_cast<std::uint32_t>(rng());

@@ -1,9 +1,11 @@
 #include "daf/sim/object_catalog.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "daf/runtime/config.hpp"
 #include "daf/sim/materials.hpp"
+#include "daf/sim/scene.hpp"
 
 namespace daf::sim {
 
@@ -18,15 +20,6 @@ int material_index(const std::string& name) {
   for (int i = 0; i < kNumMaterials; ++i)
     if (name == kMaterialNames[static_cast<std::size_t>(i)]) return i;
   return -1;
-}
-
-double shape_volume(Shape shape, const Eigen::Vector3d& e) {
-  switch (shape) {
-    case Shape::Box: return e.prod();
-    case Shape::Cylinder: return M_PI / 4 * e.y() * e.z() * e.x();  // elliptic section y x z, length x
-    case Shape::Sphere: return M_PI / 6 * e.prod();
-  }
-  return e.prod();
 }
 
 int size_bucket(double s) {
@@ -49,22 +42,15 @@ ObjectCatalog ObjectCatalog::load(const std::string& yaml_file) {
                            m.get<double>("amp")};
   }
   for (const auto& item : c.child("categories").elements()) {
-    item.require_only({"name", "shape", "size", "dims", "fill", "materials"});
+    item.require_only({"name", "shape", "size", "materials"});
     Category k;
     k.name = item.get<std::string>("name");
-    const auto shape = item.get<std::string>("shape");
-    if (shape == "box") k.shape = Shape::Box;
-    else if (shape == "cylinder") k.shape = Shape::Cylinder;
-    else if (shape == "sphere") k.shape = Shape::Sphere;
-    else item.fail("shape", "expected box, cylinder or sphere, got '" + shape + "'");
+    k.form = item.get<std::string>("shape");
+    if (!is_shape_form(k.form)) item.fail("shape", "no shape builder named '" + k.form + "'");
     const auto size = item.get<std::vector<double>>("size");
     if (size.size() != 2 || !(size[0] > 0) || size[1] < size[0]) item.fail("size", "expected [min, max] metres");
     k.size_min = size[0];
     k.size_max = size[1];
-    const auto dims = item.get<std::vector<double>>("dims");
-    if (dims.size() != 3) item.fail("dims", "expected 3 ratios");
-    k.dims = {dims[0], dims[1], dims[2]};
-    k.fill = item.get<double>("fill");
     k.materials = item.get<std::vector<std::string>>("materials");
     for (const auto& m : k.materials)
       if (!cat.materials.count(m)) item.fail("materials", "material '" + m + "' is not in materials");
@@ -100,9 +86,11 @@ ObjectInstance ObjectCatalog::sample(int category, std::mt19937_64& rng) const {
   o.category = category;
   o.material = k.materials[std::uniform_int_distribution<std::size_t>(0, k.materials.size() - 1)(rng)];
   o.size = std::uniform_real_distribution<double>(k.size_min, k.size_max)(rng);
-  o.extent = k.dims * o.size;
-  o.shape = k.shape;
-  o.mass = material(o.material).density * shape_volume(k.shape, o.extent) * k.fill;
+  std::uint64_t size_bits = 0;
+  std::memcpy(&size_bits, &o.size, sizeof size_bits);
+  o.shape = std::make_shared<const ObjectShape>(build_shape(k.form, o.size, stable_seed("shape:" + k.name + ":" + o.material, size_bits)));
+  o.extent = o.shape->extent();
+  o.mass = material(o.material).density * o.shape->volume();
   o.size_bucket = size_bucket(o.size);
   return o;
 }

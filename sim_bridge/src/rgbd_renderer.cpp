@@ -25,76 +25,6 @@ RTCDevice device() {
   return d;
 }
 
-struct Mesh {
-  std::vector<Eigen::Vector3f> vertices;
-  std::vector<std::array<unsigned, 3>> triangles;
-
-  void quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, const Eigen::Vector3f& d) {
-    const auto n = static_cast<unsigned>(vertices.size());
-    vertices.insert(vertices.end(), {a, b, c, d});
-    triangles.push_back({n, n + 1, n + 2});
-    triangles.push_back({n, n + 2, n + 3});
-  }
-};
-
-// An axis-aligned box (lo, hi) in its own frame.
-Mesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  Mesh m;
-  auto v = [&](int i) { return Eigen::Vector3f(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()); };
-  static const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) m.quad(v(f[0]), v(f[1]), v(f[2]), v(f[3]));
-  return m;
-}
-
-// A cylinder filling the box of half-sizes h, its axis along `axis` (0 or 2).
-Mesh cylinder_mesh(const Eigen::Vector3f& h, int axis, int segments = 20) {
-  Mesh m;
-  const int a = axis, b = (axis + 1) % 3, c = (axis + 2) % 3;
-  auto point = [&](float along, int k) {
-    const float phi = 2.0f * static_cast<float>(M_PI) * static_cast<float>(k) / static_cast<float>(segments);
-    Eigen::Vector3f p;
-    p[a] = along;
-    p[b] = h[b] * std::cos(phi);
-    p[c] = h[c] * std::sin(phi);
-    return p;
-  };
-  for (int k = 0; k < segments; ++k) {
-    m.quad(point(-h[a], k), point(-h[a], k + 1), point(h[a], k + 1), point(h[a], k));
-    Eigen::Vector3f e0 = Eigen::Vector3f::Zero(), e1 = Eigen::Vector3f::Zero();
-    e0[a] = -h[a];
-    e1[a] = h[a];
-    const auto n = static_cast<unsigned>(m.vertices.size());
-    m.vertices.insert(m.vertices.end(), {e0, point(-h[a], k), point(-h[a], k + 1), e1, point(h[a], k), point(h[a], k + 1)});
-    m.triangles.push_back({n, n + 2, n + 1});
-    m.triangles.push_back({n + 3, n + 4, n + 5});
-  }
-  return m;
-}
-
-// An ellipsoid filling the box of half-sizes h.
-Mesh ellipsoid_mesh(const Eigen::Vector3f& h, int rings = 10, int segments = 16) {
-  Mesh m;
-  auto point = [&](int i, int k) {
-    const float th = static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(rings);
-    const float phi = 2.0f * static_cast<float>(M_PI) * static_cast<float>(k) / static_cast<float>(segments);
-    return Eigen::Vector3f(h.x() * std::sin(th) * std::cos(phi), h.y() * std::sin(th) * std::sin(phi), h.z() * std::cos(th));
-  };
-  for (int i = 0; i < rings; ++i)
-    for (int k = 0; k < segments; ++k) m.quad(point(i, k), point(i + 1, k), point(i + 1, k + 1), point(i, k + 1));
-  return m;
-}
-
-Mesh object_mesh(const RenderObject& o) {
-  const Eigen::Vector3f h = (0.5 * o.extent).cast<float>();
-  const auto close = [](float p, float q) { return std::abs(p - q) <= 1e-6f * std::max(p, q); };
-  switch (o.shape) {
-    case Shape::Box: return box_mesh(-h, h);
-    case Shape::Sphere: return ellipsoid_mesh(h);
-    case Shape::Cylinder: return cylinder_mesh(h, !close(h.y(), h.z()) && close(h.x(), h.y()) ? 2 : 0);
-  }
-  return box_mesh(-h, h);
-}
-
 struct VisibleSurface {
   std::uint8_t label = kLabelBackground;
   std::uint16_t instance = kInstanceRoom;
@@ -145,7 +75,7 @@ struct RgbdRenderer::Impl {
   std::vector<VisibleSurface> surfaces;  // by geometry id
   Lighting lighting;
 
-  void add(const Mesh& mesh, const Eigen::Matrix3f& rot, const Eigen::Vector3f& centre, VisibleSurface s) {
+  void add(const TriangleMesh& mesh, const Eigen::Matrix3f& rot, const Eigen::Vector3f& centre, VisibleSurface s) {
     RTCGeometry g = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                           mesh.vertices.size()));
@@ -257,13 +187,19 @@ RgbdRenderer::RgbdRenderer(const Scene& scene, const std::vector<RenderObject>& 
     s.look = l;
     return s;
   };
-  Mesh floor, ceiling, walls;
-  floor.quad({0, 0, 0}, {size.x(), 0, 0}, {size.x(), size.y(), 0}, {0, size.y(), 0});
-  ceiling.quad({0, 0, size.z()}, {0, size.y(), size.z()}, {size.x(), size.y(), size.z()}, {size.x(), 0, size.z()});
-  walls.quad({0, 0, 0}, {0, 0, size.z()}, {size.x(), 0, size.z()}, {size.x(), 0, 0});
-  walls.quad({0, size.y(), 0}, {size.x(), size.y(), 0}, {size.x(), size.y(), size.z()}, {0, size.y(), size.z()});
-  walls.quad({0, 0, 0}, {0, size.y(), 0}, {0, size.y(), size.z()}, {0, 0, size.z()});
-  walls.quad({size.x(), 0, 0}, {size.x(), 0, size.z()}, {size.x(), size.y(), size.z()}, {size.x(), size.y(), 0});
+  TriangleMesh floor, ceiling, walls;
+  auto quad = [](TriangleMesh& m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, const Eigen::Vector3f& d) {
+    const auto n = static_cast<unsigned>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), {a, b, c, d});
+    m.triangles.push_back({n, n + 1, n + 2});
+    m.triangles.push_back({n, n + 2, n + 3});
+  };
+  quad(floor, {0, 0, 0}, {size.x(), 0, 0}, {size.x(), size.y(), 0}, {0, size.y(), 0});
+  quad(ceiling, {0, 0, size.z()}, {0, size.y(), size.z()}, {size.x(), size.y(), size.z()}, {size.x(), 0, size.z()});
+  quad(walls, {0, 0, 0}, {0, 0, size.z()}, {size.x(), 0, size.z()}, {size.x(), 0, 0});
+  quad(walls, {0, size.y(), 0}, {size.x(), size.y(), 0}, {size.x(), size.y(), size.z()}, {0, size.y(), size.z()});
+  quad(walls, {0, 0, 0}, {0, size.y(), 0}, {0, size.y(), size.z()}, {0, 0, size.z()});
+  quad(walls, {size.x(), 0, 0}, {size.x(), 0, size.z()}, {size.x(), size.y(), size.z()}, {size.x(), size.y(), 0});
   impl_->add(floor, I, o, room_surface(look.floor));
   impl_->add(ceiling, I, o, room_surface(look.ceiling));
   impl_->add(walls, I, o, room_surface(look.walls));
@@ -282,9 +218,18 @@ RgbdRenderer::RgbdRenderer(const Scene& scene, const std::vector<RenderObject>& 
     VisibleSurface s;
     s.label = static_cast<std::uint8_t>(kLabelFirstCategory + obj.category);
     s.instance = obj.instance;
-    s.look = obj.look;
     const Eigen::Matrix3f rot = Eigen::AngleAxisf(static_cast<float>(obj.yaw), Eigen::Vector3f::UnitZ()).toRotationMatrix();
-    impl_->add(object_mesh(obj), rot, obj.centre().cast<float>(), s);
+    const Eigen::Vector3f at(static_cast<float>(obj.position.x()), static_cast<float>(obj.position.y()), 0);
+    const ObjectShape shape = obj.shape ? *obj.shape : primitive_shape(Shape::Box, obj.extent);
+    // One geometry per tone: a brush's forty tufts are one mesh to Embree.
+    for (const Tone tone : {Tone::Body, Tone::Accent, Tone::Dark, Tone::Light}) {
+      TriangleMesh merged;
+      for (const auto& part : shape.parts)
+        if (part.tone == tone) merged.append(part.mesh);
+      if (merged.triangles.empty()) continue;
+      s.look = tone_look(obj.look, tone);
+      impl_->add(merged, rot, at, s);
+    }
   }
   rtcCommitScene(impl_->scene);
   if (const auto err = rtcGetDeviceError(device()); err != RTC_ERROR_NONE)

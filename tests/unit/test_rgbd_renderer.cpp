@@ -113,8 +113,8 @@ TEST(RgbdRenderer, ObjectsCarryTheirLabelsAndColoursVary) {
   RenderObject ball = box;
   ball.category = 12;  // golf ball
   ball.instance = 2;
-  ball.shape = Shape::Sphere;
   ball.extent = {0.043, 0.043, 0.043};
+  ball.shape = std::make_shared<const ObjectShape>(primitive_shape(Shape::Sphere, ball.extent));
   ball.position = {6.0, 4.0};
   const RgbdRenderer r(scene, {box, ball}, plain_look(scene));
   CameraModel cam;
@@ -172,8 +172,8 @@ TEST(RgbdRenderer, ThreadsMakeTheSameImage) {
   RenderObject ball;
   ball.category = 12;
   ball.instance = kInstanceTarget;
-  ball.shape = Shape::Sphere;
   ball.extent = {0.2, 0.2, 0.2};
+  ball.shape = std::make_shared<const ObjectShape>(primitive_shape(Shape::Sphere, ball.extent));
   ball.position = {3.5, 5.2};
   const RgbdRenderer r(scene, {ball}, scene_look(scene));
   for (const auto& [w, h] : {std::pair{256, 256}, {101, 37}, {9, 3}}) {

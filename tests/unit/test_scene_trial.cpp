@@ -1,6 +1,7 @@
 // Rooms, objects, falls and the trial sound of the embedded simulator.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -91,21 +92,57 @@ TEST(Scenes, BadFamilyFileNamesTheKey) {
   }
 }
 
-TEST(Objects, ThirtyCategoriesWithMassFromDensity) {
+TEST(Objects, ThirtyCategoriesWithMassFromTheirMeshes) {
   const auto& c = catalog();
   ASSERT_EQ(c.categories.size(), 30u);
   EXPECT_EQ(c.categories[12].name, "golf ball");
   std::mt19937_64 rng(3);
   const auto can = c.sample(22, rng);  // soda can: metal
   EXPECT_EQ(can.material, "metal");
-  EXPECT_EQ(can.shape, Shape::Cylinder);
-  EXPECT_NEAR(can.mass, 8450 * M_PI / 4 * can.extent.prod() * 0.04, 1e-12);
+  ASSERT_TRUE(can.shape);
+  EXPECT_NEAR(can.mass, 8450 * can.shape->volume(), 1e-12);
+  EXPECT_EQ(can.extent, can.shape->extent());
+  EXPECT_NEAR(can.extent.maxCoeff(), can.size, 1e-6);
   const auto ball = c.sample(12, rng);
-  EXPECT_EQ(ball.shape, Shape::Sphere);
-  EXPECT_NEAR(ball.mass, 0.0459, 0.003);  // a real golf ball: 45.9 g
+  EXPECT_NEAR(ball.mass, 0.0459, 0.003);  // a real golf ball: at most 45.93 g (R&A and USGA rules)
   EXPECT_EQ(size_bucket(0.04), 0);
   EXPECT_EQ(size_bucket(0.12), 2);
   EXPECT_EQ(size_bucket(0.6), 5);
+  // Drawing an object takes the same two draws whatever its shape, so a
+  // trial's other draws do not depend on how shapes are built.
+  std::mt19937_64 a(9), b(9);
+  c.sample(9, a);
+  b();
+  b();
+  EXPECT_EQ(a(), b());
+}
+
+// Median masses of hollow things against everyday objects weighed on a
+// kitchen scale (ranges, not fits): a ceramic mug 250-400 g, a 750 ml glass
+// wine bottle 400-900 g, a glass wineglass 120-250 g, a cardboard box of
+// 10-30 cm 50-400 g. The mesh's walls, not a fill factor, make them light.
+TEST(Objects, HollowThingsWeighWhatTheirRealCounterpartsDo) {
+  const auto& c = catalog();
+  auto median_mass = [&](int category, const std::string& material, double min_size) {
+    std::mt19937_64 rng(11);
+    std::vector<double> m;
+    while (m.size() < 41) {
+      const auto o = c.sample(category, rng);
+      if (o.material == material && o.size >= min_size) m.push_back(o.mass);
+    }
+    std::nth_element(m.begin(), m.begin() + 20, m.end());
+    return m[20];
+  };
+  const double mug = median_mass(9, "ceramic", 0.1), bottle = median_mass(1, "glass", 0.29);
+  const double glass = median_mass(29, "glass", 0.19), box = median_mass(4, "cardboard", 0.1);
+  EXPECT_GT(mug, 0.15);
+  EXPECT_LT(mug, 0.45);
+  EXPECT_GT(bottle, 0.35);
+  EXPECT_LT(bottle, 0.9);
+  EXPECT_GT(glass, 0.1);
+  EXPECT_LT(glass, 0.3);
+  EXPECT_GT(box, 0.05);
+  EXPECT_LT(box, 0.4);
 }
 
 TEST(Fall, BouncesFollowFreeFallAndRestitution) {

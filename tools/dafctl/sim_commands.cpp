@@ -1,6 +1,8 @@
 #include "sim_commands.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 
@@ -16,6 +18,7 @@
 #include <thread>
 #include "daf/sim/trial.hpp"
 #include "daf/sim/episode_config.hpp"
+#include "daf/sim/rgbd_renderer.hpp"
 #include "sim_bridge_node.hpp"
 
 #include <fstream>
@@ -254,6 +257,91 @@ int run_view(const ViewArgs& a) {
   return 0;
 }
 
+struct ShapesArgs {
+  std::string config_dir = DAF_SIM_CONFIG_DIR;
+  std::uint64_t seed = 1;
+  int per_category = 4;
+  int tile = 96;
+  std::string out;
+};
+
+// A camera at `distance` from `target`, `elevation` above the floor plane,
+// from the direction `azimuth` (world frame).
+sim::CameraPose looking_at(const Eigen::Vector3d& target, double distance, double elevation, double azimuth) {
+  sim::CameraPose p;
+  const Eigen::Vector3d from(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+  p.position = target + distance * from;
+  const Eigen::Vector3d forward = -from, left = Eigen::Vector3d::UnitZ().cross(forward).normalized();
+  p.rotation.col(0) = forward;
+  p.rotation.col(1) = left;
+  p.rotation.col(2) = forward.cross(left);
+  return p;
+}
+
+// A gallery of the catalog's shapes: per category, `per_category` instances
+// drawn as trials draw them (material, size, shape), each alone on a grey
+// floor, seen from 35 degrees above, framed to one and a half times its size.
+int run_shapes(const ShapesArgs& a) {
+  if (a.per_category < 1 || a.per_category > 12) throw ConfigError("--per-category must be 1..12, got " + std::to_string(a.per_category));
+  if (a.tile < 32 || a.tile > 512) throw ConfigError("--tile must be 32..512 pixels, got " + std::to_string(a.tile));
+  const auto catalog = sim::ObjectCatalog::load(a.config_dir + "/objects.yaml");
+  const int groups = 3, cols = groups * a.per_category, rows = (sim::kNumCategories + groups - 1) / groups;
+  cv::Mat gallery(rows * a.tile, cols * a.tile, CV_8UC3, cv::Scalar(255, 255, 255));
+  sim::Scene scene;
+  scene.id = "gallery";
+  scene.room.size = {6, 6, 3};
+  sim::SceneLook look;
+  look.lighting.light = {2.6f, 1.6f, 2.8f};
+  sim::CameraModel cam;
+  cam.width = cam.height = a.tile;
+  cam.horizontal_fov = 40.0 * M_PI / 180.0;
+  for (int c = 0; c < sim::kNumCategories; ++c) {
+    std::mt19937_64 rng(sim::stable_seed("gallery", a.seed * 100 + static_cast<std::uint64_t>(c)));
+    for (int k = 0; k < a.per_category; ++k) {
+      const auto o = catalog.sample(c, rng);
+      sim::RenderObject r;
+      r.category = c;
+      r.shape = o.shape;
+      r.extent = o.extent;
+      r.position = {3, 3};
+      r.yaw = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
+      r.look = sim::object_look(o.material, rng);
+      const sim::RgbdRenderer renderer(scene, {r}, look);
+      const auto pose = looking_at(r.centre(), 0.75 * o.size / std::tan(0.5 * cam.horizontal_fov), 35.0 * M_PI / 180.0, -2.4);
+      const auto v = renderer.render(cam, pose);
+      cv::Mat rgb(v.height, v.width, CV_8UC3, const_cast<std::uint8_t*>(v.rgb.data())), bgr;
+      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+      const int row = c / groups, col = (c % groups) * a.per_category + k;
+      bgr.copyTo(gallery(cv::Rect(col * a.tile, row * a.tile, a.tile, a.tile)));
+    }
+    const int row = c / groups, col = (c % groups) * a.per_category;
+    cv::putText(gallery, catalog.categories[static_cast<std::size_t>(c)].name, {col * a.tile + 3, row * a.tile + 12},
+                cv::FONT_HERSHEY_SIMPLEX, 0.38, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
+  for (int g = 1; g < groups; ++g)
+    cv::line(gallery, {g * a.per_category * a.tile, 0}, {g * a.per_category * a.tile, gallery.rows}, cv::Scalar(255, 255, 255), 2);
+  if (!cv::imwrite(a.out, gallery)) throw ConfigError(a.out + ": cannot write the PNG file");
+  std::cout << a.out << ": " << sim::kNumCategories << " categories x " << a.per_category << " instances\n";
+  // Masses as trials draw them (every material of the category), 200 each.
+  std::cout << "category               mass g: p10   median      p90   parts\n";
+  for (int c = 0; c < sim::kNumCategories; ++c) {
+    std::mt19937_64 rng(sim::stable_seed("gallery-mass", a.seed * 100 + static_cast<std::uint64_t>(c)));
+    std::vector<double> grams;
+    std::size_t parts = 0;
+    for (int k = 0; k < 200; ++k) {
+      const auto o = catalog.sample(c, rng);
+      grams.push_back(1000 * o.mass);
+      parts += o.shape->parts.size();
+    }
+    std::sort(grams.begin(), grams.end());
+    char line[160];
+    std::snprintf(line, sizeof line, "%-22s %12.1f %8.1f %8.1f %7.1f\n", catalog.categories[static_cast<std::size_t>(c)].name.c_str(),
+                  grams[20], grams[100], grams[180], static_cast<double>(parts) / 200);
+    std::cout << line;
+  }
+  return 0;
+}
+
 // Library errors of these commands are bad input: exit code 2 with their message.
 template <class F>
 std::function<int()> as_command(F f) {
@@ -320,6 +408,15 @@ void add_sim_commands(CLI::App& app, std::function<int()>& action) {
   view->add_option("--actions", vw.actions, "actions before the view: letters f (forward), l (left), r (right)");
   view->add_option("--out", vw.out, "output directory")->required();
   view->callback([&action] { action = as_command([] { return run_view(vw); }); });
+
+  static ShapesArgs sh;
+  auto* shapes = sim->add_subcommand("shapes", "Render a gallery of the object shapes, several instances per category, to a PNG file");
+  shapes->add_option("--config-dir", sh.config_dir, "directory of objects.yaml")->capture_default_str();
+  shapes->add_option("--seed", sh.seed, "seed of the instances")->capture_default_str();
+  shapes->add_option("--per-category", sh.per_category, "instances per category (1..12)")->capture_default_str();
+  shapes->add_option("--tile", sh.tile, "pixels per instance (32..512)")->capture_default_str();
+  shapes->add_option("--out", sh.out, "output PNG")->required();
+  shapes->callback([&action] { action = as_command([] { return run_shapes(sh); }); });
 
   static DatasetArgs d;
   auto* ds = app.add_subcommand("dataset", "Generate a dataset of trial sounds (parallel, resumable)");

@@ -33,6 +33,15 @@ struct SurfaceLook {
 Rgb albedo(const SurfaceLook& look, const Eigen::Vector3f& local);
 
 SurfaceLook object_look(const std::string& audio_material, std::mt19937_64& rng);
+
+// How a part of an object is coloured, from the object's look: its body,
+// an accent (a knife's handle, a watch's strap, a pen's cap), dark (a
+// calculator's display, a wick, ear cushions) or light (bristles, a watch
+// face, a battery's terminal).
+enum class Tone { Body, Accent, Dark, Light };
+// The look of a part of that tone, drawn from the body look's seed (the same
+// object gets the same accent every time).
+SurfaceLook tone_look(const SurfaceLook& body, Tone tone);
 SurfaceLook floor_look(const std::string& floor_material, std::mt19937_64& rng);
 SurfaceLook wall_look(std::mt19937_64& rng);
 SurfaceLook ceiling_look(std::mt19937_64& rng);

@@ -5,9 +5,12 @@
 
 #include <array>
 #include <map>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
+
+#include "daf/sim/object_shape.hpp"
 
 namespace daf::sim {
 
@@ -21,14 +24,10 @@ struct MaterialProps {
   double density = 1000, restitution = 0.5, resonance = 0.5, amp = 0.3;
 };
 
-enum class Shape { Box, Cylinder, Sphere };
-
 struct Category {
   std::string name;
-  Shape shape = Shape::Box;
+  std::string form;  // the builder of its shape (object_shape.hpp)
   double size_min = 0, size_max = 0;
-  Eigen::Vector3d dims{1, 1, 1};
-  double fill = 1;
   std::vector<std::string> materials;
 };
 
@@ -38,16 +37,13 @@ struct FloorProps {
   double hardness = 1;
 };
 
-// Volume of a shape that fills a bounding box of `extent`.
-double shape_volume(Shape shape, const Eigen::Vector3d& extent);
-
 struct ObjectInstance {
   int category = 0;
-  Shape shape = Shape::Box;
+  std::shared_ptr<const ObjectShape> shape;  // in its resting pose
   std::string material;
   double size = 0;                 // largest dimension, m
-  Eigen::Vector3d extent{0, 0, 0}; // bounding box, m
-  double mass = 0;                 // kg
+  Eigen::Vector3d extent{0, 0, 0}; // bounding box of the shape, m
+  double mass = 0;                 // kg: density times the shape's volume
   int size_bucket = 0;             // of the mode tables
 };
 
@@ -60,6 +56,9 @@ struct ObjectCatalog {
   static ObjectCatalog load(const std::string& yaml_file);
   const MaterialProps& material(const std::string& name) const;
   const FloorProps& floor(const std::string& acoustic_material) const;
+  // Draws the material and size from `rng` (two draws); the shape's seed
+  // is derived from them, so the stream of draws does not depend on how a
+  // shape is built.
   ObjectInstance sample(int category, std::mt19937_64& rng) const;
 };
 

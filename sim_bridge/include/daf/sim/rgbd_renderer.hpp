@@ -20,6 +20,7 @@
 #include "daf/sim/appearance.hpp"
 #include "daf/sim/camera.hpp"
 #include "daf/sim/object_catalog.hpp"
+#include "daf/sim/object_shape.hpp"
 #include "daf/sim/scene.hpp"
 
 namespace daf::sim {
@@ -32,11 +33,12 @@ constexpr std::uint16_t kInstanceRoom = 0;
 constexpr std::uint16_t kInstanceTarget = 1;
 constexpr std::uint16_t kInstanceFirstFurniture = 1000;
 
-// An object on the floor as the camera sees it.
+// An object on the floor as the camera sees it: each part of its shape is
+// drawn in its tone of the object's look, all with the object's labels.
 struct RenderObject {
   int category = 0;
   std::uint16_t instance = kInstanceTarget;
-  Shape shape = Shape::Box;
+  std::shared_ptr<const ObjectShape> shape;  // null: a box filling `extent`
   Eigen::Vector3d extent{0.1, 0.1, 0.1};  // bounding box: length, depth, height (m)
   Eigen::Vector2d position{0, 0};         // centre on the floor, world frame
   double yaw = 0;                         // of the length axis, rad
