@@ -64,7 +64,7 @@ std::vector<std::string> words(const std::string& text, const char* flag, std::s
 
 struct RirArgs {
   std::string room, absorption, materials, source, listener, out, sofa = sim::kDefaultSofaFile;
-  bool binaural = false;
+  bool binaural = false, no_tail = false;
   int order = 3;
   unsigned long long seed = 1;
   double duration = 0;
@@ -87,9 +87,10 @@ int run_rir(const RirArgs& a) {
   const auto s = numbers(a.source, "--source", 3);
   const auto l = numbers(a.listener, "--listener", 3, 4);
   const double yaw = l.size() == 4 ? l[3] * M_PI / 180 : 0.0;
-  if (a.order < 0 || a.order > 60) throw ConfigError("--order " + std::to_string(a.order) + ": must be in 0..60");
+  if (a.order < 0 || a.order > 150) throw ConfigError("--order " + std::to_string(a.order) + ": must be in 0..150");
   sim::RirOptions o;
   o.order = a.order;
+  o.late_tail = !a.no_tail;
   o.seed = a.seed;
   o.duration_s = a.duration;
   const Eigen::Vector3d src(s[0], s[1], s[2]), lis(l[0], l[1], l[2]);
@@ -323,20 +324,21 @@ int run_shapes(const ShapesArgs& a) {
   if (!cv::imwrite(a.out, gallery)) throw ConfigError(a.out + ": cannot write the PNG file");
   std::cout << a.out << ": " << sim::kNumCategories << " categories x " << a.per_category << " instances\n";
   // Masses as trials draw them (every material of the category), 200 each.
-  std::cout << "category               mass g: p10   median      p90   parts\n";
+  std::cout << "category               mass g: p10   median      p90   parts  triangles\n";
   for (int c = 0; c < sim::kNumCategories; ++c) {
     std::mt19937_64 rng(sim::stable_seed("gallery-mass", a.seed * 100 + static_cast<std::uint64_t>(c)));
     std::vector<double> grams;
-    std::size_t parts = 0;
+    std::size_t parts = 0, triangles = 0;
     for (int k = 0; k < 200; ++k) {
       const auto o = catalog.sample(c, rng);
       grams.push_back(1000 * o.mass);
       parts += o.shape->parts.size();
+      for (const auto& p : o.shape->parts) triangles += p.mesh.triangles.size();
     }
     std::sort(grams.begin(), grams.end());
     char line[160];
-    std::snprintf(line, sizeof line, "%-22s %12.1f %8.1f %8.1f %7.1f\n", catalog.categories[static_cast<std::size_t>(c)].name.c_str(),
-                  grams[20], grams[100], grams[180], static_cast<double>(parts) / 200);
+    std::snprintf(line, sizeof line, "%-22s %12.1f %8.1f %8.1f %7.1f %10.0f\n", catalog.categories[static_cast<std::size_t>(c)].name.c_str(),
+                  grams[20], grams[100], grams[180], static_cast<double>(parts) / 200, static_cast<double>(triangles) / 200);
     std::cout << line;
   }
   return 0;
@@ -370,7 +372,8 @@ void add_sim_commands(CLI::App& app, std::function<int()>& action) {
   rir->add_option("--listener", a.listener, "X,Y,Z[,YAW_DEG]: position and head yaw (counter-clockwise from +x)")->required();
   rir->add_flag("--binaural", a.binaural, "two channels through the measured HRTF (MIT KEMAR)");
   rir->add_option("--sofa", a.sofa, "SOFA HRTF file for --binaural")->capture_default_str();
-  rir->add_option("--order", a.order, "image-source reflection order")->capture_default_str();
+  rir->add_option("--order", a.order, "image-source reflection order (0..150)")->capture_default_str();
+  rir->add_flag("--no-tail", a.no_tail, "image sources only, every one up to --order (no statistical late tail)");
   rir->add_option("--seed", a.seed, "seed of the late tail's noise")->capture_default_str();
   rir->add_option("--duration", a.duration, "seconds (0: 1.2 x the longest T60, at most 3 s)");
   rir->add_option("--out", a.out, "output WAV (float32)")->required();
