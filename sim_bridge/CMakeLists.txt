@@ -29,10 +29,17 @@ add_library(daf_sim
   src/optimal_reference.cpp
   src/episode_metrics.cpp
   src/episode.cpp
-  src/episode_config.cpp)
+  src/episode_config.cpp
+  src/parallel_jobs.cpp
+  src/frame_dataset.cpp)
 target_include_directories(daf_sim PUBLIC include)
-target_link_libraries(daf_sim PUBLIC Eigen3::Eigen daf_geometry daf_config nlohmann_json::nlohmann_json PRIVATE embree daf_audio fftw3 fftw3f mysofa nlohmann_json::nlohmann_json daf_warnings)
+target_link_libraries(daf_sim PUBLIC Eigen3::Eigen daf_geometry daf_config nlohmann_json::nlohmann_json PRIVATE embree daf_audio daf_frame_files fftw3 fftw3f mysofa nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs daf_warnings)
 target_compile_definitions(daf_sim PRIVATE DAF_MODE_TABLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pyimpact_modes")
+
+# The files of a rendered frame set: a format, header-only, that the vision
+# library reads without linking the simulator.
+add_library(daf_frame_files INTERFACE)
+target_include_directories(daf_frame_files INTERFACE formats/include)
 
 # The DDS process: episodes in lockstep with any agent (bridge/).
 add_library(daf_sim_bridge_node bridge/sim_bridge_node.cpp)

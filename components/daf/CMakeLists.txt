@@ -5,10 +5,10 @@ target_include_directories(daf_sound PUBLIC include)
 target_link_libraries(daf_sound PUBLIC daf_audio nlohmann_json::nlohmann_json PRIVATE daf_warnings)
 set_source_files_properties(src/sound_input.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 
-add_library(daf_model src/model_file.cpp src/daf_model.cpp src/inference.cpp src/training.cpp src/loss_map.cpp src/loss_map_image.cpp
+add_library(daf_model src/daf_model.cpp src/inference.cpp src/training.cpp src/loss_map.cpp src/loss_map_image.cpp
   src/inversion.cpp src/sound_evaluation.cpp)
 # Torch's headers are not ours to warn about.
 target_include_directories(daf_model PUBLIC include)
 target_include_directories(daf_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
-target_link_libraries(daf_model PUBLIC daf_sound daf_config daf_geometry ${TORCH_LIBRARIES}
+target_link_libraries(daf_model PUBLIC daf_model_file daf_sound daf_config daf_geometry ${TORCH_LIBRARIES}
   PRIVATE daf_audio Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs daf_warnings)

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "daf/model/daf_model.hpp"
+#include "daf/model/torch_threads.hpp"
 
 namespace daf::vision_mapper {
 

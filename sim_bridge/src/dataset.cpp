@@ -16,6 +16,7 @@
 #include "daf/audio/atomic_file.hpp"
 #include "daf/audio/wav.hpp"
 #include "daf/runtime/config.hpp"
+#include "daf/sim/parallel_jobs.hpp"
 #include "daf/sim/trial.hpp"
 
 namespace daf::sim {
@@ -114,53 +115,31 @@ std::size_t generate_dataset(const DatasetConfig& config, const std::string& out
   std::ofstream index(index_file, std::ios::app);
   if (!index) throw ConfigError(index_file + ": cannot write");
   std::mutex index_mutex;
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
-    const Hrtf hrtf;  // one per thread: libmysofa lookups are serialised per handle
-    for (std::size_t i; (i = next++) < todo.size();) {
-      try {
-        const auto item = plan_item(config, families, todo[i]);
-        const auto& family = *std::find_if(families.begin(), families.end(), [&](const RoomFamily& f) { return f.name == item.family; });
-        const auto scene = make_scene(family, item.room);
-        const auto trial = sample_trial(scene, catalog, item.trial_seed);
-        const auto sound = render_trial_sound(trial, scene, catalog, hrtf);
-        auto meta = trial_metadata(trial, scene, catalog, sound);
-        const std::string wav = "audio/" + item_name(item.index) + ".wav";
-        // The WAV is in place before its line: a line always has its file.
-        audio::write_wav(out_dir + "/" + wav, audio::Audio{sound.sample_rate, 2, sound.interleaved});
-        meta["index"] = item.index;
-        meta["split"] = item.split;
-        meta["wav"] = wav;
-        const std::string line = meta.dump() + "\n";
-        std::lock_guard<std::mutex> lock(index_mutex);
-        index << line;
-        index.flush();
-        ++progress.done;
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = todo.size();
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
-  std::atomic<bool> finished{false};
-  std::thread reporter;
-  if (report)
-    reporter = std::thread([&] {
-      while (!finished) {
-        report();
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      }
-    });
-  for (auto& t : threads) t.join();
-  finished = true;
-  if (reporter.joinable()) reporter.join();
-  if (report) report();
-  if (failure) std::rethrow_exception(failure);
+  run_parallel(
+      todo.size(), jobs,
+      [&] {
+        auto hrtf = std::make_shared<const Hrtf>();  // one per thread: libmysofa lookups are serialised per handle
+        return std::function<void(std::size_t)>([&, hrtf](std::size_t i) {
+          const auto item = plan_item(config, families, todo[i]);
+          const auto& family = *std::find_if(families.begin(), families.end(), [&](const RoomFamily& f) { return f.name == item.family; });
+          const auto scene = make_scene(family, item.room);
+          const auto trial = sample_trial(scene, catalog, item.trial_seed);
+          const auto sound = render_trial_sound(trial, scene, catalog, *hrtf);
+          auto meta = trial_metadata(trial, scene, catalog, sound);
+          const std::string wav = "audio/" + item_name(item.index) + ".wav";
+          // The WAV is in place before its line: a line always has its file.
+          audio::write_wav(out_dir + "/" + wav, audio::Audio{sound.sample_rate, 2, sound.interleaved});
+          meta["index"] = item.index;
+          meta["split"] = item.split;
+          meta["wav"] = wav;
+          const std::string line = meta.dump() + "\n";
+          std::lock_guard<std::mutex> lock(index_mutex);
+          index << line;
+          index.flush();
+          ++progress.done;
+        });
+      },
+      report);
   return progress.done;
 }
 

@@ -10,7 +10,8 @@
 #include "daf/model/daf_model.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/sim/object_catalog.hpp"
-#include "daf/vision/frame_dataset.hpp"
+#include "daf/sim/frame_dataset.hpp"
+#include "daf/vision/frame_set.hpp"
 #include "daf/vision/seg_training.hpp"
 #include "progress_bar.hpp"
 
@@ -25,13 +26,13 @@ struct FramesArgs {
 };
 
 int run_frames(const FramesArgs& a) {
-  const auto cfg = vision::FrameDatasetConfig::load(a.config, a.sim_config_dir);
+  const auto cfg = sim::FrameDatasetConfig::load(a.config, a.sim_config_dir);
   const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  vision::FrameProgress progress;
+  sim::FrameProgress progress;
   std::unique_ptr<ProgressBar> bar;
   std::mutex m;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto made = vision::generate_frames(cfg, a.out, jobs, progress, [&] {
+  const auto made = sim::generate_frames(cfg, a.out, jobs, progress, [&] {
     std::lock_guard<std::mutex> lock(m);
     if (!bar) bar = std::make_unique<ProgressBar>("frames", progress.total, progress.already);
     bar->update(progress.done, progress.already + progress.done == progress.total);

@@ -6,7 +6,8 @@
 #include <thread>
 
 #include "daf/audio/atomic_file.hpp"
-#include "daf/model/daf_model.hpp"
+#include "daf/model/model_file.hpp"
+#include "daf/model/torch_threads.hpp"
 
 namespace daf::vision {
 

@@ -9,6 +9,7 @@
 #include <torch/torch.h>
 
 #include "daf/model/model_file.hpp"
+#include "daf/model/torch_threads.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -129,11 +130,5 @@ struct DafModel {
   static DafModel load(const std::string& dir);
 };
 
-// Every entry point calls this first. LibTorch starts with one thread, so
-// the count is set explicitly; and glibc would hand each tensor above its
-// mmap threshold back to the kernel when freed, so the next one page-faults
-// its memory in again (measured: 3x slower training, two thirds of it in
-// the kernel): tensors up to 32 MB stay in the heap.
-void configure_torch(int threads);
 
 }  // namespace daf::model

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "daf/runtime/config.hpp"
-#include "daf/vision/frame_dataset.hpp"
+#include "daf/vision/frame_set.hpp"
 #include "daf/vision/segmenter.hpp"
 
 namespace daf::vision {

@@ -3,11 +3,7 @@
 // in the rooms of each split, as the agent would see them. Most views are
 // aimed at one of the objects on the floor from 0.5 to 3 m (an agent looks
 // where it searches; a random view rarely holds a small object), the rest
-// are random poses in free space.
-//   DIR/<split>/NNNNNN_rgb.png    8-bit RGB
-//   DIR/<split>/NNNNNN_depth.png  16-bit depth in mm (0 = no return)
-//   DIR/<split>/NNNNNN_label.png  8-bit labels (0 background, 1 furniture, 2 + c)
-//   DIR/frames.json               what made them
+// are random poses in free space. The files: daf/formats/frame_files.hpp.
 // Generation is parallel and resumable: a frame whose three files exist is
 // kept, files are renamed into place when complete.
 #include <atomic>
@@ -19,13 +15,13 @@
 
 #include "daf/sim/camera.hpp"
 
-namespace daf::vision {
+namespace daf::sim {
 
 struct FrameDatasetConfig {
   std::vector<std::string> families{"kitchen", "study"};
   std::map<std::string, std::size_t> counts{{"train", 4000}, {"val", 300}, {"test", 600}};
   std::uint64_t seed = 1;
-  sim::CameraModel camera;
+  CameraModel camera;
   double aimed_share = 0.7;
   std::string sim_config_dir;
   std::string source;
@@ -41,15 +37,4 @@ struct FrameProgress {
 std::size_t generate_frames(const FrameDatasetConfig& config, const std::string& out_dir, int jobs, FrameProgress& progress,
                             const std::function<void()>& report = {});
 
-// A split's frames in memory.
-struct FrameSet {
-  int width = 0, height = 0;
-  std::size_t count = 0;
-  std::vector<std::uint8_t> rgb;     // count * h * w * 3
-  std::vector<float> depth;          // count * h * w, m
-  std::vector<std::uint8_t> labels;  // count * h * w
-};
-// Throws std::runtime_error naming the file that is missing or unreadable.
-FrameSet load_frames(const std::string& dir, const std::string& split);
-
-}  // namespace daf::vision
+}  // namespace daf::sim
