@@ -238,6 +238,14 @@ struct TailCase {
   ShoeboxRoom room;
 };
 
+// Two uniform rooms and two of the families' kind, the tail's test rooms.
+std::vector<TailCase> tail_cases() {
+  return {{"uniform 0.15", ShoeboxRoom::uniform_absorption({4, 3.5, 2.6}, 0.15)},
+          {"uniform 0.30", ShoeboxRoom::uniform_absorption({6, 4.5, 2.8}, 0.30)},
+          {"kitchen-like", ShoeboxRoom::from_materials({5, 4, 2.7}, "PolishedConcreteOrTile", "PlasterSmooth", "AcousticCeilingTiles")},
+          {"study-like", ShoeboxRoom::from_materials({4.5, 3.5, 2.6}, "Carpet", "WoodPanel", "PlasterSmooth")}};
+}
+
 }  // namespace
 
 // The hybrid response (image sources to order 3, then the statistical
@@ -261,12 +269,7 @@ struct TailCase {
 // a specular ray keeps the direction that meets the absorber least
 // (docs/simulator.md, "The late tail").
 TEST(RoomImpulseResponse, TailStartsAtTheLevelOfTheImageSources) {
-  const std::vector<TailCase> cases = {
-      {"uniform 0.15", ShoeboxRoom::uniform_absorption({4, 3.5, 2.6}, 0.15)},
-      {"uniform 0.30", ShoeboxRoom::uniform_absorption({6, 4.5, 2.8}, 0.30)},
-      {"kitchen-like", ShoeboxRoom::from_materials({5, 4, 2.7}, "PolishedConcreteOrTile", "PlasterSmooth", "AcousticCeilingTiles")},
-      {"study-like", ShoeboxRoom::from_materials({4.5, 3.5, 2.6}, "Carpet", "WoodPanel", "PlasterSmooth")},
-  };
+  const auto cases = tail_cases();
   const double c = kSpeedOfSound, fs = 44100, length = 0.25;
   for (const auto& tc : cases) {
     const Vector3d size = tc.room.size;
@@ -403,12 +406,7 @@ BandValues traced_decay_db_per_s(const ShoeboxRoom& room, const Vector3d& source
 // uniform rooms (within 3 %; measured 3 % and 7 % above Eyring, as it
 // predicts).
 TEST(RoomImpulseResponse, TailDecaysAsTheTracedDiffuseField) {
-  const std::vector<TailCase> cases = {
-      {"uniform 0.15", ShoeboxRoom::uniform_absorption({4, 3.5, 2.6}, 0.15)},
-      {"uniform 0.30", ShoeboxRoom::uniform_absorption({6, 4.5, 2.8}, 0.30)},
-      {"kitchen-like", ShoeboxRoom::from_materials({5, 4, 2.7}, "PolishedConcreteOrTile", "PlasterSmooth", "AcousticCeilingTiles")},
-      {"study-like", ShoeboxRoom::from_materials({4.5, 3.5, 2.6}, "Carpet", "WoodPanel", "PlasterSmooth")},
-  };
+  const auto cases = tail_cases();
   for (const auto& tc : cases) {
     const auto eyring = eyring_rt60(tc.room, true);
     const Vector3d source = tc.room.size.cwiseProduct(Vector3d(0.3, 0.4, 0.5));
