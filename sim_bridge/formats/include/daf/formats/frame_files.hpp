@@ -16,7 +16,7 @@ namespace daf::formats {
 
 // DIR/<split>/NNNNNN, the stem of frame k's three files.
 inline std::string frame_stem(const std::string& dir, const std::string& split, std::size_t k) {
-  char buf[16];
+  char buf[24];
   std::snprintf(buf, sizeof buf, "%06zu", k);
   return dir + "/" + split + "/" + buf;
 }
