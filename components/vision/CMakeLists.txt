@@ -9,4 +9,4 @@ set_source_files_properties(src/back_projection.cpp src/top_down_map.cpp PROPERT
 add_library(daf_vision src/segmenter.cpp src/frame_set.cpp src/seg_training.cpp)
 target_include_directories(daf_vision PUBLIC include)
 target_include_directories(daf_vision SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
-target_link_libraries(daf_vision PUBLIC daf_vision_maps daf_model_file ${TORCH_LIBRARIES} PRIVATE daf_frame_files daf_audio opencv_core opencv_imgproc opencv_imgcodecs daf_warnings)
+target_link_libraries(daf_vision PUBLIC daf_vision_maps daf_model_file daf_config ${TORCH_LIBRARIES} PRIVATE daf_frame_files daf_audio opencv_core opencv_imgproc opencv_imgcodecs daf_warnings)
