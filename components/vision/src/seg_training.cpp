@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
+#include <random>
 #include <thread>
 
 #include "daf/audio/atomic_file.hpp"
