@@ -7,7 +7,8 @@
 
 #include <filesystem>
 
-#include "daf/model/daf_model.hpp"
+#include "daf/model/model_file.hpp"
+#include "daf/model/torch_threads.hpp"
 #include "daf/sim/episode.hpp"
 #include "daf/vision/segmenter.hpp"
 #include "daf/vision/top_down_map.hpp"

@@ -6,7 +6,8 @@
 
 #include <cmath>
 
-#include "daf/model/daf_model.hpp"
+#include "daf/model/model_file.hpp"
+#include "daf/model/torch_threads.hpp"
 #include "daf/sim/agent_body.hpp"
 #include "daf/sim/episode.hpp"
 #include "daf/sim/rgbd_renderer.hpp"

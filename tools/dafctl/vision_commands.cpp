@@ -7,7 +7,8 @@
 #include <thread>
 
 #include "daf/audio/atomic_file.hpp"
-#include "daf/model/daf_model.hpp"
+#include "daf/model/model_file.hpp"
+#include "daf/model/torch_threads.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/sim/object_catalog.hpp"
 #include "daf/sim/frame_dataset.hpp"
