@@ -73,6 +73,12 @@ void VisionMapper::map_current() {
   const auto& f = frames_.get();
   if (!f || mapped_ == frames_.version()) return;  // none, or mapped already
   mapped_ = frames_.version();
+  // The simulator sends a step again while nobody answers it (its
+  // repeat_period): the view is in the maps already, so the maps go out
+  // again for a late joiner, and the evidence is not counted twice.
+  const std::pair<std::uint64_t, std::uint32_t> step{f->header().episode_id(), f->header().seq()};
+  if (mapped_step_ == step) return publish(f->header());
+  mapped_step_ = step;
   handle(*f);
 }
 

@@ -59,6 +59,7 @@ class VisionMapper : public runtime::Component {
   std::mutex mutex_;
   runtime::EpisodeSlot<daf_msgs::RgbdFrame> frames_;
   std::optional<std::uint64_t> mapped_;  // frames_.version() of the last frame mapped
+  std::optional<std::pair<std::uint64_t, std::uint32_t>> mapped_step_;  // its episode and step
 };
 
 }  // namespace daf::vision_mapper

@@ -23,6 +23,7 @@ step_timeout: 10            # s without an action for the current step: the epis
 start_timeout: 60           # s for the first action of an episode (components load models)
 wait_for_agent: 30          # s to wait for an agent before the first episode
 start_delay: 0              # s more before it, for observers (recorders, viewers) to find every writer
+repeat_period: 2            # s: while no action answers a step, its pose and frame go out again (0: never)
 labels: true                # publish the category and instance label images
 records: ""                 # append one JSON line per episode to this file ("" = none)
 publish_truth: false        # publish the true target on "truth" (only for the oracle bound)

@@ -17,7 +17,7 @@ SimBridge::SimBridge(int argc, char** argv) : Component("sim_bridge", argc, argv
 
 void SimBridge::on_start() {
   allow_config_keys({"episodes", "seed", "split", "families", "camera", "body", "max_steps", "max_found_claims",
-                     "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent", "start_delay",
+                     "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent", "start_delay", "repeat_period",
                      "records", "labels", "publish_truth", "sim_config_dir", "render_threads"});
   const auto& c = config();
   episode_config_ = sim::episode_config_from(c);
@@ -27,6 +27,8 @@ void SimBridge::on_start() {
   start_timeout_s_ = c.get_or<double>("start_timeout", start_timeout_s_);
   wait_for_agent_s_ = c.get_or<double>("wait_for_agent", wait_for_agent_s_);
   start_delay_s_ = c.get_or<double>("start_delay", start_delay_s_);
+  repeat_period_s_ = c.get_or<double>("repeat_period", repeat_period_s_);
+  if (!(repeat_period_s_ >= 0)) throw runtime::ConfigError("repeat_period must be >= 0 s (0: never), got " + std::to_string(repeat_period_s_));
   if (!(start_delay_s_ >= 0)) throw runtime::ConfigError("start_delay must be >= 0 s, got " + std::to_string(start_delay_s_));
   publish_labels_ = c.get_or<bool>("labels", true);
   publish_truth_ = c.get_or<bool>("publish_truth", false);
@@ -257,9 +259,19 @@ std::optional<sim::Action> SimBridge::wait_for_action(sim::Episode& ep, double t
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   const auto id = ep.plan().episode_id;
   const auto step = static_cast<std::uint32_t>(ep.step());
+  auto next_repeat = std::chrono::steady_clock::now() + std::chrono::duration<double>(repeat_period_s_);
   while (!shutdown_requested()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto now = std::chrono::steady_clock::now();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
     if (left.count() <= 0) return std::nullopt;
+    // An agent that joined late may never get the latched step (late-joiner
+    // delivery is intermittent in Fast DDS 2.9, eProsima/Fast-DDS#3822: seen,
+    // a restarted agent waiting 20 s for step 1): while nothing answers, the
+    // step goes out again, the same messages, every repeat period.
+    if (repeat_period_s_ > 0 && now >= next_repeat) {
+      publish_step(ep);
+      next_repeat = now + std::chrono::duration<double>(repeat_period_s_);
+    }
     const auto msg = action_in_->take(std::min(left, kWaitSlice));
     if (!msg) continue;
     const auto got_id = msg->header().episode_id();

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <optional>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -173,10 +174,10 @@ std::vector<nlohmann::json> read_records(const fs::path& file) {
 }
 
 // The simulator with `records`, 3 episodes of seed 6 and a 30 s wait for an agent.
-pid_t start_sim(const fs::path& records, const std::string& log) {
+pid_t start_sim(const fs::path& records, const std::string& log, const std::string& more = "") {
   return daf::test::spawn_process("/bin/sh", {"-c", "exec " + std::string(DAF_BIN_DIR) + "/daf_sim_bridge --config " + DAF_SOURCE_DIR +
                                                         "/config/sim/serve.yaml --set episodes=3 --set seed=6 --set step_timeout=30 "
-                                                        "--set start_timeout=30 --set wait_for_agent=30 --set records=" +
+                                                        "--set start_timeout=30 --set wait_for_agent=30 " + more + " --set records=" +
                                                         records.string() + " >" + log + " 2>&1"});
 }
 
@@ -270,3 +271,45 @@ TEST(SimBridgeStop, ANoteThatDoesNotMatchItsRecordsIsIgnored) {
   EXPECT_EQ(log.find("interrupted by a restart"), std::string::npos) << "a stale note skipped an episode:\n" << log;
   fs::remove_all(dir);
 }
+
+// While nothing answers a step, the simulator sends it again every
+// repeat_period, with the same episode and seq (a late joiner that missed
+// the latched sample gets it live); an answer moves it on.
+TEST(SimBridgeStop, AnUnansweredStepIsSentAgain) {
+  const auto options = daf::test::isolated_options();
+  const auto dir = fs::temp_directory_path() / ("sim_repeat_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  daf::runtime::Node node(options);
+  auto poses = node.make_subscriber<daf_msgs::Pose2D>("pose", "latched");
+  auto frames = node.make_subscriber<daf_msgs::RgbdFrame>("rgbd", "latched");
+  auto actions = node.make_publisher<daf_msgs::AgentAction>("action", "command");
+  const pid_t sim = start_sim(dir / "r.jsonl", (dir / "log").string(), "--set repeat_period=0.5");
+  std::optional<daf_msgs::Pose2D> first;
+  for (const auto deadline = std::chrono::steady_clock::now() + 60s; !first && std::chrono::steady_clock::now() < deadline;)
+    first = poses->take(200ms);
+  ASSERT_TRUE(first) << read_text(dir / "log");
+  int repeats = 0, repeated_frames = 0;
+  for (const auto until = std::chrono::steady_clock::now() + 3s; std::chrono::steady_clock::now() < until;) {
+    if (const auto p = poses->take(50ms)) {
+      EXPECT_EQ(p->header().episode_id(), first->header().episode_id());
+      EXPECT_EQ(p->header().seq(), 0u);
+      EXPECT_EQ(p->x(), first->x());
+      ++repeats;
+    }
+    while (const auto f = frames->take(1ms)) repeated_frames += f->header().seq() == 0;
+  }
+  EXPECT_GE(repeats, 3) << "3 s of silence at 0.5 s a repeat\n" << read_text(dir / "log");
+  EXPECT_GE(repeated_frames, 3);
+  actions->publish(action(first->header().episode_id(), 0, daf_msgs::TURN_LEFT));
+  std::optional<daf_msgs::Pose2D> next;
+  for (const auto deadline = std::chrono::steady_clock::now() + 10s; std::chrono::steady_clock::now() < deadline;)
+    if (const auto p = poses->take(200ms); p && p->header().seq() == 1) {
+      next = p;
+      break;
+    }
+  EXPECT_TRUE(next) << "the answer did not move it on\n" << read_text(dir / "log");
+  kill(sim, SIGTERM);
+  EXPECT_EQ(wait_exit(sim, 10s), 0) << read_text(dir / "log");
+  fs::remove_all(dir);
+}
+
