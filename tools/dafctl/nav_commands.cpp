@@ -228,6 +228,10 @@ int run_eval_nav(const NavArgs& a) {
           set(c, "records", stem + ".jsonl");
           set(c, "publish_truth", variant == "oracle" ? "true" : "false");
           set(c, "labels", a.segmentation == "oracle" ? "true" : "false");
+          // The figure watcher must have found the mapper's and the
+          // perception's writers before episode 0: a late match gets only
+          // the latest map, of a later episode (seen: no figure of episode 0).
+          if (!a.figures.empty()) set(c, "start_delay", "2");
         } else if (c.name == "sound_perception") {
           set(c, "model", setup.daf_model);
         } else if (c.name == "modular_predictor") {
