@@ -180,8 +180,12 @@ std::pair<std::uint64_t, std::uint32_t> header_of(const std::vector<std::uint8_t
 // The contract's per-step types: their header.seq is the step they belong
 // to (docs/simulator-contract.md), so step k's go out once step k - 1 is answered.
 bool is_per_step(const std::string& type) {
-  return type == "daf_msgs::Pose2D" || type == "daf_msgs::RgbdFrame" || type == "daf_msgs::OccupancyGrid" ||
-         type == "daf_msgs::SemanticMap" || type == "daf_msgs::ObjectCandidates";
+  using runtime::MessageTraits;
+  for (const std::string name : {MessageTraits<daf_msgs::Pose2D>::type_name, MessageTraits<daf_msgs::RgbdFrame>::type_name,
+                                 MessageTraits<daf_msgs::OccupancyGrid>::type_name, MessageTraits<daf_msgs::SemanticGrid>::type_name,
+                                 MessageTraits<daf_msgs::ObjectCandidates>::type_name})
+    if (type == name) return true;
+  return false;
 }
 
 // The newest step the agent under test has answered (lockstep play).
