@@ -36,6 +36,10 @@ daf_unit_test(test_vision_maps unit/test_vision_maps.cpp)
 target_compile_definitions(test_vision_maps PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 set(DAF_TEST_LIBS daf_vision daf_sim)
 daf_unit_test(test_segmenter unit/test_segmenter.cpp)
+daf_unit_test(test_object_classifier unit/test_object_classifier.cpp)
+daf_unit_test(test_seg_accuracy unit/test_seg_accuracy.cpp)
+target_compile_definitions(test_seg_accuracy PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim" DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models"
+                           DAF_DOCS_DIR="${DAF_SOURCE_DIR}/docs" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 target_compile_definitions(test_segmenter PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim" DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
 
 set(DAF_TEST_LIBS daf_agent_lib)

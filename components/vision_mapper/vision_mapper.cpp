@@ -78,8 +78,11 @@ void VisionMapper::map_current() {
   // again for a late joiner, and the evidence is not counted twice.
   const std::pair<std::uint64_t, std::uint32_t> step{f->header().episode_id(), f->header().seq()};
   if (mapped_step_ == step) return publish(f->header());
+  const bool first = !mapped_step_.has_value();
   mapped_step_ = step;
   handle(*f);
+  // After a (re)start, the first view mapped says the frames reach this process.
+  if (first) spdlog::info("{}: first view mapped: episode {} step {}", name(), step.first, step.second);
 }
 
 void VisionMapper::handle(const daf_msgs::RgbdFrame& f) {
@@ -100,7 +103,7 @@ void VisionMapper::handle(const daf_msgs::RgbdFrame& f) {
   if (oracle_) {
     map_->integrate(view, k, pose, f.category().data());
   } else {
-    const auto seg = segmenter_->segment(f.rgb().data(), f.depth().data(), w, h, seg_scale_);
+    const auto seg = segmenter_->segment(f.rgb().data(), f.depth().data(), w, h, seg_scale_, static_cast<float>(k.fx));
     const vision::PixelProbabilities probs{seg.object_prob.data(), seg.category_prob.data(), seg.scale};
     map_->integrate(view, k, pose, nullptr, &probs);
   }

@@ -62,6 +62,28 @@ void print_metrics(const char* what, const vision::SegMetrics& m) {
   }
 }
 
+// The reliability tables and the detector model, as eval-seg prints them.
+void print_calibration(const vision::SegMetrics& m) {
+  std::printf("reliability (bin: pixels, mean predicted, observed)   objectness ECE %.3f, category ECE %.3f\n",
+              vision::calibration_error(m.objectness_reliability), vision::calibration_error(m.category_reliability));
+  for (std::size_t k = 0; k < 10; ++k) {
+    const auto& o = m.objectness_reliability[k];
+    const auto& c = m.category_reliability[k];
+    const auto mean = [](double v, std::uint64_t n) { return n ? v / static_cast<double>(n) : 0.0; };
+    std::printf("  %.1f-%.1f  P(object): %9llu %.3f %.3f   top P(c|object): %8llu %.3f %.3f\n", 0.1 * k, 0.1 * (k + 1),
+                static_cast<unsigned long long>(o.count), mean(o.predicted, o.count), mean(o.observed, o.count),
+                static_cast<unsigned long long>(c.count), mean(c.predicted, c.count), mean(c.observed, c.count));
+  }
+  const auto j = vision::to_json(m).at("detector");
+  std::printf("detector (objects, P(detected), P(detected and categorised))\n");
+  for (const auto& r : j.at("by_range"))
+    std::printf("  range < %4.0f m: %5llu %.3f %.3f\n", std::min(99.0, r.at("range_max_m").get<double>()),
+                r.at("objects").get<unsigned long long>(), r.at("p_detected").get<double>(), r.at("p_categorised").get<double>());
+  for (const auto& r : j.at("by_size"))
+    std::printf("  size < %6.0f px: %5llu %.3f %.3f\n", std::min(1e5, r.at("size_max_px").get<double>()),
+                r.at("objects").get<unsigned long long>(), r.at("p_detected").get<double>(), r.at("p_categorised").get<double>());
+}
+
 int run_train_seg(const TrainSegArgs& a) {
   auto yaml = runtime::Config::load_file(a.config);
   for (const auto& s : a.sets) {
@@ -95,6 +117,14 @@ int run_train_seg(const TrainSegArgs& a) {
                 loss, v.mean_iou, v.mean_object_iou, v.pixel_accuracy);
     std::fflush(stdout);
   };
+  cb.regions = [](const char* split, std::size_t n, const std::array<std::size_t, vision::kRegionClasses>& per_class) {
+    std::printf("object classifier: %zu %s regions, %zu of them no object\n", n, split, per_class[vision::kNoObject]);
+    std::fflush(stdout);
+  };
+  cb.classifier_epoch = [](int epoch, int epochs, double secs, double loss, double acc) {
+    std::printf("object classifier epoch %d/%d %.1f s | loss %.4f | val accuracy %.3f\n", epoch, epochs, secs, loss, acc);
+    std::fflush(stdout);
+  };
   try {
     auto seg = vision::train_segmenter(train, val, cfg, a.out, a.data, cb);
     print_metrics("val", vision::evaluate_segmenter(seg, val));
@@ -108,25 +138,37 @@ int run_train_seg(const TrainSegArgs& a) {
 struct EvalSegArgs {
   std::string model = "models/seg", data, split = "test", json;
   int threads = 0;
+  bool no_classifier = false, store_detector = false;
 };
 
 int run_eval_seg(const EvalSegArgs& a) {
   model::configure_torch(a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   try {
     auto seg = vision::Segmenter::load(a.model);
+    if (a.store_detector && a.no_classifier) throw ConfigError("eval-seg: --store-detector measures the model as it runs, not with --no-classifier");
+    seg.use_classifier = !a.no_classifier;
     const auto frames = vision::load_frames(a.data, a.split);
     const auto t0 = std::chrono::steady_clock::now();
     const auto m = vision::evaluate_segmenter(seg, frames);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames.count;
     print_metrics(a.split.c_str(), m);
-    std::printf("%.1f ms per frame\n", ms);
+    print_calibration(m);
+    std::printf("%.1f ms per frame%s\n", ms, seg.has_classifier() && seg.use_classifier ? " (with the object classifier)" : "");
     if (!a.json.empty()) {
       auto j = vision::to_json(m);
       j["model"] = a.model;
       j["data"] = a.data;
       j["split"] = a.split;
       j["ms_per_frame"] = ms;
+      j["object_classifier"] = seg.has_classifier() && seg.use_classifier;
+      j["weights"] = seg.manifest.value("weights", nlohmann::json());  // which model these figures are of (test_seg_accuracy)
       audio::write_file_atomically(a.json, j.dump(2) + "\n");
+    }
+    if (a.store_detector) {  // the planner's detector model (docs/vision.md), kept with the model it describes
+      seg.manifest["detector"] = vision::to_json(m).at("detector");
+      seg.manifest["detector"]["measured_on"] = {{"data", a.data}, {"split", a.split}, {"frames", m.frames}};
+      seg.save(a.model);
+      std::printf("detector model stored in %s/manifest.json\n", a.model.c_str());
     }
   } catch (const model::ModelError& e) {
     throw ConfigError(e.what());
@@ -162,6 +204,8 @@ void add_vision_commands(CLI::App& app, std::function<int()>& action) {
   ev->add_option("--split", e.split, "train | val | test")->capture_default_str();
   ev->add_option("--json", e.json, "write the metrics here");
   ev->add_option("--threads", e.threads, "LibTorch threads (default: all cores)");
+  ev->add_flag("--no-classifier", e.no_classifier, "the pixel network alone, without the object classifier (an ablation)");
+  ev->add_flag("--store-detector", e.store_detector, "store the detector model (detection by range and size) in the model's manifest");
   ev->callback([&action] { action = [] { return run_eval_seg(e); }; });
 }
 

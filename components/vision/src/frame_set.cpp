@@ -3,7 +3,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+#include <fstream>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 #include "daf/formats/frame_files.hpp"
 
@@ -32,6 +36,11 @@ FrameSet load_frames(const std::string& dir, const std::string& split) {
     ++f.count;
   }
   if (f.count == 0) throw std::runtime_error(dir + "/" + split + ": no frames (run dafctl frames first)");
+  if (std::ifstream in(dir + "/frames.json"); in) {
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_object() && j.contains("camera") && j["camera"].contains("fov_deg"))
+      f.fx = 0.5f * static_cast<float>(f.width) / static_cast<float>(std::tan(0.5 * j["camera"]["fov_deg"].get<double>() * M_PI / 180));
+  }
   return f;
 }
 

@@ -15,12 +15,39 @@ namespace daf::vision {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+ClassifierTrainConfig classifier_train_config(const runtime::Config& c) {
+  c.require_only({"enabled", "crop", "channels", "hidden", "margin", "epochs", "batch_size", "learning_rate", "copies"});
+  ClassifierTrainConfig t;
+  t.enabled = c.get_or<bool>("enabled", t.enabled);
+  t.model.crop = c.get_or<int>("crop", t.model.crop);
+  if (c.has("channels")) {
+    t.model.channels.clear();
+    for (double v : c.get<std::vector<double>>("channels")) t.model.channels.push_back(static_cast<int>(v));
+  }
+  t.model.hidden = c.get_or<int>("hidden", t.model.hidden);
+  t.model.margin = static_cast<float>(c.get_or<double>("margin", t.model.margin));
+  t.epochs = c.get_or<int>("epochs", t.epochs);
+  t.batch_size = c.get_or<int>("batch_size", t.batch_size);
+  t.learning_rate = c.get_or<double>("learning_rate", t.learning_rate);
+  t.copies = c.get_or<int>("copies", t.copies);
+  if (t.model.channels.size() != 3) c.fail("channels", "expected 3 widths");
+  if (t.model.crop < 8 || t.model.crop % 4 != 0) c.fail("crop", "a multiple of 4, at least 8");
+  if (t.epochs < 1 || t.batch_size < 1 || t.copies < 1) c.fail("epochs", "epochs, batch_size and copies >= 1");
+  return t;
+}
+
+}  // namespace
+
 SegTrainConfig SegTrainConfig::from(const runtime::Config& c) {
-  c.require_only({"model", "epochs", "batch_size", "crop", "learning_rate", "final_learning_rate_fraction", "weight_decay",
-                  "class_weight_power", "seed", "threads"});
+  c.require_only({"model", "classifier", "epochs", "batch_size", "crop", "learning_rate", "final_learning_rate_fraction",
+                  "weight_decay", "class_weight_power", "seed", "threads"});
   SegTrainConfig t;
   const auto m = c.child_or_empty("model");
-  m.require_only({"channels", "decoder_channels", "use_depth", "depth_scale"});
+  m.require_only({"channels", "decoder_channels", "use_depth", "depth_scale", "split_heads"});
+  t.model.split_heads = m.get_or<bool>("split_heads", t.model.split_heads);
+  t.classifier = classifier_train_config(c.child_or_empty("classifier"));
   if (m.has("channels")) {
     t.model.channels.clear();
     for (double v : m.get<std::vector<double>>("channels")) t.model.channels.push_back(static_cast<int>(v));
@@ -43,10 +70,70 @@ SegTrainConfig SegTrainConfig::from(const runtime::Config& c) {
 }
 
 nlohmann::json SegTrainConfig::to_json() const {
-  return {{"model", vision::to_json(model)}, {"epochs", epochs}, {"batch_size", batch_size}, {"crop", crop},
+  nlohmann::json cl = {{"enabled", classifier.enabled}};
+  if (classifier.enabled)
+    cl.update({{"model", vision::to_json(classifier.model)}, {"epochs", classifier.epochs}, {"batch_size", classifier.batch_size},
+               {"learning_rate", classifier.learning_rate}, {"copies", classifier.copies}});
+  return {{"model", vision::to_json(model)}, {"classifier", cl}, {"epochs", epochs}, {"batch_size", batch_size}, {"crop", crop},
           {"learning_rate", learning_rate}, {"final_learning_rate_fraction", final_learning_rate_fraction},
           {"weight_decay", weight_decay}, {"class_weight_power", class_weight_power}, {"seed", seed}};
 }
+
+double calibration_error(const std::array<SegMetrics::Bin, 10>& bins) {
+  double total = 0, err = 0;
+  for (const auto& b : bins) {
+    total += static_cast<double>(b.count);
+    err += std::abs(b.predicted - b.observed);
+  }
+  return total > 0 ? err / total : 0;
+}
+
+namespace {
+
+nlohmann::json reliability_json(const std::array<SegMetrics::Bin, 10>& bins) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t k = 0; k < bins.size(); ++k) {
+    const auto& b = bins[k];
+    const double n = static_cast<double>(b.count);
+    rows.push_back({{"bin", {0.1 * static_cast<double>(k), 0.1 * static_cast<double>(k + 1)}}, {"count", b.count},
+                    {"mean_predicted", n > 0 ? b.predicted / n : 0.0}, {"observed", n > 0 ? b.observed / n : 0.0}});
+  }
+  return rows;
+}
+
+nlohmann::json detection_json(const SegMetrics& m) {
+  const auto rate = [](std::uint64_t a, std::uint64_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
+  const auto row = [&](const SegMetrics::Detection& d, const char* key, double value) {
+    return nlohmann::json{{key, value}, {"objects", d.objects}, {"p_detected", rate(d.detected, d.objects)},
+                          {"p_categorised", rate(d.categorised, d.objects)}};
+  };
+  nlohmann::json cells = nlohmann::json::array(), by_range = nlohmann::json::array(), by_size = nlohmann::json::array();
+  for (std::size_t r = 0; r < 5; ++r) {
+    SegMetrics::Detection sum;
+    for (std::size_t z = 0; z < 5; ++z) {
+      const auto& d = m.detection[r][z];
+      sum.objects += d.objects, sum.detected += d.detected, sum.categorised += d.categorised;
+      auto cell = row(d, "range_max_m", SegMetrics::kRangeEdges[r]);
+      cell["size_max_px"] = SegMetrics::kSizeEdges[z];
+      cells.push_back(cell);
+    }
+    by_range.push_back(row(sum, "range_max_m", SegMetrics::kRangeEdges[r]));
+  }
+  for (std::size_t z = 0; z < 5; ++z) {
+    SegMetrics::Detection sum;
+    for (std::size_t r = 0; r < 5; ++r) {
+      const auto& d = m.detection[r][z];
+      sum.objects += d.objects, sum.detected += d.detected, sum.categorised += d.categorised;
+    }
+    by_size.push_back(row(sum, "size_max_px", SegMetrics::kSizeEdges[z]));
+  }
+  return {{"range_edges_m", SegMetrics::kRangeEdges}, {"size_edges_px", SegMetrics::kSizeEdges}, {"by_range", by_range},
+          {"by_size", by_size}, {"cells", cells},
+          {"rule", "an object is detected when at least half its pixels have P(object) >= 0.5, categorised when the mean "
+                   "P(c | object) of those pixels ranks its category first"}};
+}
+
+}  // namespace
 
 nlohmann::json to_json(const SegMetrics& m) {
   nlohmann::json iou = nlohmann::json::object();
@@ -55,16 +142,85 @@ nlohmann::json to_json(const SegMetrics& m) {
   return {{"mean_iou", m.mean_iou}, {"mean_object_iou", m.mean_object_iou}, {"pixel_accuracy", m.pixel_accuracy}, {"any_object_iou", m.any_object_iou},
           {"objectness_iou", m.objectness_iou}, {"object_recall", m.object_recall}, {"object_precision", m.object_precision},
           {"category_top1_given_object", m.category_top1}, {"category_top3_given_object", m.category_top3},
-          {"frames", m.frames}, {"iou_by_label", iou}};
+          {"frames", m.frames}, {"iou_by_label", iou},
+          {"objectness_calibration_error", calibration_error(m.objectness_reliability)},
+          {"category_calibration_error", calibration_error(m.category_reliability)},
+          {"reliability", {{"objectness", reliability_json(m.objectness_reliability)}, {"category", reliability_json(m.category_reliability)}}},
+          {"detector", detection_json(m)}};
 }
 
+namespace {
+
+std::size_t bin_of(double v, const std::array<double, 5>& edges) {
+  std::size_t k = 0;
+  while (k + 1 < edges.size() && v >= edges[k]) ++k;
+  return k;
+}
+
+void add_reliability(std::array<SegMetrics::Bin, 10>& bins, float p, bool truth) {
+  auto& b = bins[static_cast<std::size_t>(std::clamp(static_cast<int>(p * 10), 0, 9))];
+  ++b.count;
+  b.predicted += p;
+  b.observed += truth;
+}
+
+// The true objects of one frame (8-connected pixels of one category label),
+// each scored against the segmentation into the detector table.
+void score_objects(const std::uint8_t* labels, const float* depth, int w, int h, const Segmentation& seg, SegMetrics& m) {
+  const auto px = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  std::vector<char> seen(px, 0);
+  std::vector<std::size_t> stack, pixels;
+  std::vector<float> depths;
+  for (std::size_t start = 0; start < px; ++start) {
+    const int label = labels[start];
+    if (seen[start] || label < kLabelFirstCategory) continue;
+    seen[start] = 1;
+    stack.assign(1, start);
+    pixels.clear();
+    depths.clear();
+    while (!stack.empty()) {
+      const std::size_t p = stack.back();
+      stack.pop_back();
+      pixels.push_back(p);
+      if (depth[p] > 0) depths.push_back(depth[p]);
+      const int x = static_cast<int>(p % static_cast<std::size_t>(w)), y = static_cast<int>(p / static_cast<std::size_t>(w));
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          const auto q = static_cast<std::size_t>(ny * w + nx);
+          if (!seen[q] && labels[q] == label) seen[q] = 1, stack.push_back(q);
+        }
+    }
+    if (depths.empty()) continue;
+    std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+    auto& cell = m.detection[bin_of(depths[depths.size() / 2], SegMetrics::kRangeEdges)][bin_of(static_cast<double>(pixels.size()), SegMetrics::kSizeEdges)];
+    ++cell.objects;
+    std::array<double, kCategories> mean{};
+    std::size_t found = 0;
+    for (auto p : pixels) {
+      if (seg.object_prob[p] < 0.5f) continue;
+      ++found;
+      for (int k = 0; k < kCategories; ++k) mean[static_cast<std::size_t>(k)] += seg.category_prob[static_cast<std::size_t>(k) * px + p];
+    }
+    if (2 * found < pixels.size()) continue;
+    ++cell.detected;
+    const auto truth = static_cast<std::size_t>(label - kLabelFirstCategory);
+    cell.categorised += std::max_element(mean.begin(), mean.end()) - mean.begin() == static_cast<std::ptrdiff_t>(truth);
+  }
+}
+
+}  // namespace
+
 SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
+  SegMetrics m;
   std::array<std::uint64_t, kSegClasses> inter{}, uni{}, support{};
   std::uint64_t correct = 0, total = 0, obj_inter = 0, obj_union = 0;
   std::uint64_t soft_inter = 0, soft_true = 0, soft_pred = 0, top1 = 0, top3 = 0;
   const auto px = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
   for (std::size_t i = 0; i < f.count; ++i) {
-    const auto seg = s.segment(&f.rgb[i * px * 3], &f.depth[i * px], f.width, f.height);
+    const auto seg = s.segment(&f.rgb[i * px * 3], &f.depth[i * px], f.width, f.height, 1, f.fx);
+    score_objects(&f.labels[i * px], &f.depth[i * px], f.width, f.height, seg, m);
     for (std::size_t p = 0; p < px; ++p) {
       const int t = f.labels[i * px + p], y = seg.labels[p];
       ++support[static_cast<std::size_t>(t)];
@@ -76,12 +232,19 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
       soft_inter += to && so;
       soft_true += to;
       soft_pred += so;
+      add_reliability(m.objectness_reliability, seg.object_prob[p], to);
       if (to) {  // the rank of the true category in P(c | object)
         const float pt = seg.category_prob[static_cast<std::size_t>(t - kLabelFirstCategory) * px + p];
         int above = 0;
-        for (int k = 0; k < kCategories; ++k) above += seg.category_prob[static_cast<std::size_t>(k) * px + p] > pt;
+        float top = 0;
+        for (int k = 0; k < kCategories; ++k) {
+          const float v = seg.category_prob[static_cast<std::size_t>(k) * px + p];
+          above += v > pt;
+          top = std::max(top, v);
+        }
         top1 += above == 0;
         top3 += above < 3;
+        add_reliability(m.category_reliability, top, above == 0);
       }
       ++total;
       if (t == y) {
@@ -93,7 +256,6 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
       }
     }
   }
-  SegMetrics m;
   m.frames = f.count;
   m.support = support;
   int present = 0, objects = 0;
@@ -123,17 +285,27 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
 
 namespace {
 
-// Class weights from the training labels: (frequency / max frequency)^-power, capped at 50.
-torch::Tensor class_weights(const FrameSet& f, double power) {
-  std::array<double, kSegClasses> count{};
-  for (auto l : f.labels) ++count[l];
+// Class weights from the training labels: (frequency / max frequency)^-power,
+// capped at 50: over the 32 labels, or (split heads) over background,
+// furniture and object, then over the categories among the objects.
+torch::Tensor weights_of(const std::vector<double>& count, double power) {
   const double mx = *std::max_element(count.begin(), count.end());
-  std::vector<float> w(kSegClasses);
-  for (int k = 0; k < kSegClasses; ++k)
-    w[static_cast<std::size_t>(k)] = count[static_cast<std::size_t>(k)] > 0
-                                         ? static_cast<float>(std::min(50.0, std::pow(count[static_cast<std::size_t>(k)] / mx, -power)))
-                                         : 0.0f;
+  std::vector<float> w(count.size());
+  for (std::size_t k = 0; k < count.size(); ++k)
+    w[k] = count[k] > 0 ? static_cast<float>(std::min(50.0, std::pow(count[k] / mx, -power))) : 0.0f;
   return torch::tensor(w);
+}
+
+struct ClassWeights {
+  torch::Tensor labels, stuff, categories;
+};
+
+ClassWeights class_weights(const FrameSet& f, double power) {
+  std::vector<double> count(kSegClasses, 0.0);
+  for (auto l : f.labels) ++count[l];
+  std::vector<double> stuff{count[0], count[1], 0.0}, categories(count.begin() + kLabelFirstCategory, count.end());
+  for (double c : categories) stuff[2] += c;
+  return {weights_of(count, power), weights_of(stuff, power), weights_of(categories, power)};
 }
 
 // A batch of random crops (and flips) of random frames.
@@ -158,6 +330,22 @@ std::pair<torch::Tensor, torch::Tensor> batch(const FrameSet& f, const SegConfig
   auto x = seg_input(rgb.data(), dep.data(), n, crop, crop, mc);
   auto y = torch::from_blob(lab.data(), {n, crop, crop}, torch::kUInt8).to(torch::kLong);
   return {x, y};
+}
+
+// The joint head: cross-entropy over the 32 labels with their weights.
+// Split heads: the stuff head over background, furniture and object, and
+// the category head over the object pixels, each with its own weights.
+torch::Tensor seg_loss(const torch::Tensor& logits, const torch::Tensor& y, const ClassWeights& weights, bool split) {
+  namespace F = torch::nn::functional;
+  if (!split) return F::cross_entropy(logits, y, F::CrossEntropyFuncOptions().weight(weights.labels));
+  const auto stuff = F::cross_entropy(logits.narrow(1, 0, 3), y.clamp_max(kLabelFirstCategory),
+                                      F::CrossEntropyFuncOptions().weight(weights.stuff));
+  const auto is_object = y >= kLabelFirstCategory;
+  if (!is_object.any().item<bool>()) return stuff;
+  const auto category_target = torch::where(is_object, y - kLabelFirstCategory, torch::full_like(y, -100));
+  const auto category = F::cross_entropy(logits.narrow(1, 3, kCategories), category_target,
+                                         F::CrossEntropyFuncOptions().weight(weights.categories).ignore_index(-100));
+  return stuff + category;
 }
 
 }  // namespace
@@ -202,8 +390,7 @@ Segmenter train_segmenter(const FrameSet& train, const FrameSet& val, const SegT
     for (std::size_t b = 0; b < batches; ++b) {
       auto [x, y] = batch(train, cfg.model, cfg.batch_size, cfg.crop, rng);
       opt.zero_grad();
-      auto loss = torch::nn::functional::cross_entropy(seg.net->forward(x), y,
-                                                       torch::nn::functional::CrossEntropyFuncOptions().weight(weights));
+      auto loss = seg_loss(seg.net->forward(x), y, weights, cfg.model.split_heads);
       loss.backward();
       opt.step();
       sum += loss.item<double>();
@@ -221,11 +408,13 @@ Segmenter train_segmenter(const FrameSet& train, const FrameSet& val, const SegT
         nlohmann::json{{"run_key", key}, {"epochs_done", epoch + 1}, {"seconds", elapsed}, {"history", history}}.dump() + "\n");
     if (cb.epoch) cb.epoch(epoch + 1, cfg.epochs, secs, sum / static_cast<double>(batches), val_metrics);
   }
+  nlohmann::json classifier_history;
+  if (cfg.classifier.enabled) classifier_history = train_object_classifier(seg, train, val, cfg.classifier, cfg.seed, cb);
   seg.manifest = {{"run_key", key},
                   {"training", {{"config", cfg.to_json()}, {"data", data_dir}, {"frames", {{"train", train.count}, {"val", val.count}}},
                                 {"generated_by", model::read_json_or_null(data_dir + "/frames.json")},
                                 {"seconds", elapsed}, {"threads", threads}, {"machine", model::machine_description()},
-                                {"history", history}}}};
+                                {"history", history}, {"classifier", classifier_history}}}};
   if (val.count) seg.manifest["metrics"]["val"] = to_json(evaluate_segmenter(seg, val));
   seg.save(out_dir);
   fs::remove_all(ckpt);

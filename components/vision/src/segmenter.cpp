@@ -1,5 +1,8 @@
 #include "daf/vision/segmenter.hpp"
 
+#include <algorithm>
+#include <optional>
+
 namespace daf::vision {
 namespace {
 
@@ -18,7 +21,7 @@ torch::Tensor up_to(const torch::Tensor& x, const torch::Tensor& like) {
 
 nlohmann::json to_json(const SegConfig& c) {
   return {{"channels", c.channels}, {"decoder_channels", c.decoder_channels}, {"use_depth", c.use_depth},
-          {"depth_scale", c.depth_scale}};
+          {"depth_scale", c.depth_scale}, {"split_heads", c.split_heads}};
 }
 
 SegConfig seg_config_from_json(const nlohmann::json& j) {
@@ -27,11 +30,15 @@ SegConfig seg_config_from_json(const nlohmann::json& j) {
   c.decoder_channels = j.value("decoder_channels", c.decoder_channels);
   c.use_depth = j.value("use_depth", c.use_depth);
   c.depth_scale = j.value("depth_scale", c.depth_scale);
+  c.split_heads = j.value("split_heads", c.split_heads);  // absent in the models made before the heads were split
   if (c.channels.size() != 3 || c.decoder_channels < 1) throw model::ModelError("segmenter: channels needs 3 widths");
   return c;
 }
 
-SegNetImpl::SegNetImpl(const SegConfig& c) {
+// The split heads' logits: 3 stuff classes (background, furniture, object), then the 30 categories.
+constexpr int kStuffClasses = 3;
+
+SegNetImpl::SegNetImpl(const SegConfig& c) : split_heads(c.split_heads) {
   const int c0 = c.channels[0], c1 = c.channels[1], c2 = c.channels[2], d = c.decoder_channels;
   stem = register_module("stem", conv_bn(c.use_depth ? 4 : 3, c0, 2));
   down1 = register_module("down1", conv_bn(c0, c1, 2));
@@ -40,7 +47,15 @@ SegNetImpl::SegNetImpl(const SegConfig& c) {
   up1 = register_module("up1", conv_bn(c2 + c1, d, 1));
   up2 = register_module("up2", torch::nn::Sequential(torch::nn::Conv2d(torch::nn::Conv2dOptions(d + c0, c0, 1).bias(false)),
                                                        torch::nn::BatchNorm2d(c0), torch::nn::ReLU(torch::nn::ReLUOptions().inplace(true))));
-  classifier = register_module("classifier", torch::nn::Conv2d(torch::nn::Conv2dOptions(c0, kSegClasses, 1)));
+  const int outputs = c.split_heads ? kStuffClasses + kCategories : kSegClasses;
+  classifier = register_module("classifier", torch::nn::Conv2d(torch::nn::Conv2dOptions(c0, outputs, 1)));
+}
+
+torch::Tensor SegNetImpl::probabilities(const torch::Tensor& logits) const {
+  if (!split_heads) return torch::softmax(logits, 1);
+  const auto stuff = torch::softmax(logits.narrow(1, 0, kStuffClasses), 1);
+  const auto category = torch::softmax(logits.narrow(1, kStuffClasses, kCategories), 1);
+  return torch::cat({stuff.narrow(1, 0, 2), category * stuff.narrow(1, 2, 1)}, 1);
 }
 
 torch::Tensor SegNetImpl::forward(const torch::Tensor& x, bool full_resolution) {
@@ -76,50 +91,117 @@ void Segmenter::save(const std::string& dir) const {
   nlohmann::json m = manifest;
   m["kind"] = "segmenter";
   m["model"] = to_json(config);
+  if (has_classifier()) {
+    model::append_state(state, "classifier.", *classifier);
+    m["model"]["classifier"] = to_json(classifier_config);
+  } else {
+    m["model"].erase("classifier");
+  }
   model::write_model_files(dir, state, m);
 }
 
 Segmenter Segmenter::load(const std::string& dir) {
   const auto m = model::read_manifest(dir);
   SegConfig c;
+  std::optional<ClassifierConfig> cc;
   try {
     if (m.value("kind", std::string()) != "segmenter")
       throw model::ModelError("kind is '" + m.value("kind", std::string()) + "', not 'segmenter'");
     c = seg_config_from_json(m.at("model"));
+    if (m.at("model").contains("classifier")) cc = classifier_config_from_json(m.at("model").at("classifier"));
   } catch (const std::exception& e) {
     throw model::ModelError(dir + "/manifest.json: " + e.what());
   }
   Segmenter s(c);
   s.manifest = m;
+  if (cc) s.set_classifier(*cc, ObjectClassifier(*cc));
   model::NamedTensors state;
   model::append_state(state, "net.", *s.net);
+  if (cc) model::append_state(state, "classifier.", *s.classifier);
   model::read_weights(dir, m, state);
   s.net->eval();
+  if (cc) s.classifier->eval();
   return s;
 }
 
-Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale) {
+void Segmenter::set_classifier(const ClassifierConfig& c, ObjectClassifier n) {
+  classifier_config = c;
+  classifier = std::move(n);
+}
+
+namespace {
+
+// Replaces the pixel network's answer on each object region by the object
+// classifier's: P(object) of the region, P(c | object) from its categories;
+// the non-object mass is split between background and furniture as the
+// pixel network split it.
+void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const FrameView& f, int w, int h, int scale,
+                      std::vector<float>& probs) {
+  const auto px = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  std::vector<float> object(px);
+  for (std::size_t p = 0; p < px; ++p) object[p] = 1 - probs[p] - probs[px + p];
+  const auto regions = object_regions(object, w, h, scale, f.depth, f.width);
+  if (regions.empty()) return;
+  std::vector<int> id(px, -1);
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    for (auto p : regions[r].pixels) id[p] = static_cast<int>(r);
+  const auto n = static_cast<std::int64_t>(regions.size());
+  auto crops = torch::empty({n, kRegionChannels, c.crop, c.crop});
+  auto scalars = torch::empty({n, kRegionScalars});
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    region_input(f, regions[r], static_cast<int>(r), id, w, scale, c, crops[static_cast<std::int64_t>(r)].data_ptr<float>(),
+                 scalars[static_cast<std::int64_t>(r)].data_ptr<float>());
+  const auto p = torch::softmax(net->forward(crops, scalars) / c.temperature, 1).contiguous();
+  const float* q = p.data_ptr<float>();
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const float* pr = q + r * kRegionClasses;
+    const float none = pr[kNoObject];
+    for (auto i : regions[r].pixels) {
+      const float bg = probs[i], furniture = probs[px + i], rest = bg + furniture;
+      probs[i] = rest > 0 ? none * bg / rest : none;
+      probs[px + i] = rest > 0 ? none * furniture / rest : 0;
+      for (int k = 0; k < kCategories; ++k) probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + i] = pr[k];
+    }
+  }
+}
+
+}  // namespace
+
+Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale, float fx) {
   if (scale != 1 && scale != 2) throw std::invalid_argument("segment: scale must be 1 or 2, not " + std::to_string(scale));
   torch::NoGradGuard no_grad;
   net->eval();
-  const auto probs = torch::softmax(net->forward(seg_input(rgb, depth, 1, height, width, config), scale == 1), 1)[0];  // classes x h x w
-  const auto [conf, label] = probs.max(0);
-  const auto objects = probs.narrow(0, kLabelFirstCategory, kCategories);
-  const auto object = objects.sum(0);
-  const auto category = (objects / object.clamp_min(1e-12f)).contiguous();
-  const auto copy = [](const torch::Tensor& t, auto& out) {
-    const auto c = t.contiguous();
-    using T = typename std::decay_t<decltype(out)>::value_type;
-    out.assign(c.template data_ptr<T>(), c.template data_ptr<T>() + c.numel());
-  };
+  const auto t = net->probabilities(net->forward(seg_input(rgb, depth, 1, height, width, config), scale == 1))[0].contiguous();
   Segmentation s;
-  s.width = static_cast<int>(probs.size(2));
-  s.height = static_cast<int>(probs.size(1));
+  s.width = static_cast<int>(t.size(2));
+  s.height = static_cast<int>(t.size(1));
   s.scale = scale;
-  copy(label.to(torch::kUInt8), s.labels);
-  copy(conf, s.confidence);
-  copy(object, s.object_prob);
-  copy(category, s.category_prob);
+  std::vector<float> probs(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());  // classes x h x w
+  if (has_classifier() && use_classifier) {
+    classifier->eval();
+    const FrameView f{rgb, depth, width, height, fx > 0 ? fx : 0.5f * static_cast<float>(width)};
+    classify_regions(classifier, classifier_config, f, s.width, s.height, scale, probs);
+  }
+  const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
+  s.labels.resize(px);
+  s.confidence.resize(px);
+  s.object_prob.resize(px);
+  s.category_prob.resize(px * kCategories);
+  for (std::size_t p = 0; p < px; ++p) {
+    int best = 0;
+    float object = 0;
+    for (int k = 0; k < kSegClasses; ++k) {
+      const float v = probs[static_cast<std::size_t>(k) * px + p];
+      if (v > probs[static_cast<std::size_t>(best) * px + p]) best = k;
+      if (k >= kLabelFirstCategory) object += v;
+    }
+    s.labels[p] = static_cast<std::uint8_t>(best);
+    s.confidence[p] = probs[static_cast<std::size_t>(best) * px + p];
+    s.object_prob[p] = object;
+    for (int k = 0; k < kCategories; ++k)
+      s.category_prob[static_cast<std::size_t>(k) * px + p] =
+          probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + p] / std::max(object, 1e-12f);
+  }
   return s;
 }
 

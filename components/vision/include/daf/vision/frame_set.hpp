@@ -11,6 +11,7 @@ namespace daf::vision {
 // A split's frames in memory.
 struct FrameSet {
   int width = 0, height = 0;
+  float fx = 0;                      // focal length, px, from frames.json's camera (0: unknown)
   std::size_t count = 0;
   std::vector<std::uint8_t> rgb;     // count * h * w * 3
   std::vector<float> depth;          // count * h * w, m

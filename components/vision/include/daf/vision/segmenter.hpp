@@ -6,7 +6,11 @@
 // stride-2 3x3 convolutions (to 1/8) and a dilated context convolution;
 // decoder: two 2x upsamplings with skip connections, a 1x1 classifier at
 // 1/2 resolution, bilinear upsampling of the logits to full resolution.
-// Classes: the frame labels (0 background, 1 furniture, 2 + c objects).
+// Classes: the frame labels (0 background, 1 furniture, 2 + c objects),
+// either from one classifier over all 32 (`split_heads` false) or from two
+// heads: background / furniture / object, and the category given an object.
+// An optional second stage (object_classifier.hpp) classifies each object
+// region as a whole and may call it no object.
 #include <torch/torch.h>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +21,7 @@
 
 #include "daf/model/model_file.hpp"
 #include "daf/vision/labels.hpp"
+#include "daf/vision/object_classifier.hpp"
 
 namespace daf::vision {
 
@@ -25,6 +30,7 @@ struct SegConfig {
   int decoder_channels = 32;              // at 1/4; the 1/2 stage uses channels[0]
   bool use_depth = true;
   float depth_scale = 5.0f;               // m: depth / scale - 0.5 is the input
+  bool split_heads = false;               // the stuff head (3) and the category head (30)
 };
 nlohmann::json to_json(const SegConfig& c);
 SegConfig seg_config_from_json(const nlohmann::json& j);
@@ -34,6 +40,9 @@ struct SegNetImpl : torch::nn::Module {
   // N x 4 x H x W -> N x classes x H x W logits, or at the classifier's own
   // 1/2 resolution (ceil(H/2) x ceil(W/2)) when `full_resolution` is false.
   torch::Tensor forward(const torch::Tensor& x, bool full_resolution = true);
+  // Logits -> the probabilities of the kSegClasses frame labels, per pixel.
+  torch::Tensor probabilities(const torch::Tensor& logits) const;
+  bool split_heads = false;
 
   torch::nn::Sequential stem{nullptr}, down1{nullptr}, down2{nullptr}, context{nullptr};
   torch::nn::Sequential up1{nullptr}, up2{nullptr};
@@ -62,11 +71,18 @@ class Segmenter {
 
   // `scale` 1: at the frame's resolution; 2: at the network's 1/2-resolution
   // classifier output, four times fewer pixels to turn into probabilities
-  // (the maps sample every second pixel anyway).
-  Segmentation segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale = 1);
+  // (the maps sample every second pixel anyway). `fx`: the focal length in
+  // pixels, for the object classifier's sizes in metres (0: a 90-degree view).
+  Segmentation segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale = 1, float fx = 0);
+
+  bool has_classifier() const { return !classifier.is_empty(); }
+  void set_classifier(const ClassifierConfig& c, ObjectClassifier net);
 
   SegConfig config;
   SegNet net;
+  ClassifierConfig classifier_config;
+  ObjectClassifier classifier{nullptr};
+  bool use_classifier = true;  // false: the pixel network alone (an ablation)
   nlohmann::json manifest;
 };
 

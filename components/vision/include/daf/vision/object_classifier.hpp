@@ -1,0 +1,71 @@
+#pragma once
+// The second stage of segmentation: each connected region of object pixels
+// (P(object) >= 0.5 in the pixel network's output) is classified as a whole,
+// as the region heads of two-stage detectors (Mask R-CNN) do. A region shows
+// what one pixel cannot: its whole outline and, with depth, its size in
+// metres, which tells a cup from a candle of the same colour. It can also
+// say that a region is no object at all (a floor seam, a furniture edge).
+#include <torch/torch.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "daf/vision/labels.hpp"
+
+namespace daf::vision {
+
+constexpr int kNoObject = kCategories;              // the classifier's last class
+constexpr int kRegionClasses = kCategories + 1;     // the categories and "no object"
+constexpr int kRegionChannels = 5;                  // RGB, depth about the region's, the region's mask
+constexpr int kRegionScalars = 5;                   // sizes in metres, depth, pixel count
+
+struct ClassifierConfig {
+  int crop = 32;                        // px of the resampled window
+  std::vector<int> channels{16, 32, 64};
+  int hidden = 64;
+  float margin = 0.5f;                  // the window is the box grown by this fraction of its side, each side
+  float temperature = 1.0f;             // logits / T; fitted on the validation regions
+};
+nlohmann::json to_json(const ClassifierConfig& c);
+ClassifierConfig classifier_config_from_json(const nlohmann::json& j);
+
+// 8-connected object pixels of a segmentation plane (w x h at `scale` frame
+// pixels per pixel), with their box in frame pixels and median depth.
+struct ObjectRegion {
+  std::vector<std::size_t> pixels;  // indices into the plane
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // inclusive box, frame pixels
+  float depth = 0;                   // m; regions without a depth return are not listed
+};
+std::vector<ObjectRegion> object_regions(const std::vector<float>& object_prob, int width, int height, int scale,
+                                         const float* depth, int frame_width, float threshold = 0.5f);
+
+// A frame as the classifier reads it: RGB bytes and depth in metres at full
+// resolution, and the focal length in pixels (for sizes in metres).
+struct FrameView {
+  const std::uint8_t* rgb;
+  const float* depth;
+  int width, height;
+  float fx;
+};
+
+// Writes one region's inputs: crop x crop x kRegionChannels floats (channel
+// planes) and kRegionScalars floats. `region_id` marks the region's pixels in
+// a plane of ids (w x h at `scale`, -1 elsewhere) for the mask channel. With
+// `jitter`, the window is moved and resized at random (training).
+void region_input(const FrameView& f, const ObjectRegion& r, int id, const std::vector<int>& region_id, int plane_width,
+                  int scale, const ClassifierConfig& c, float* crop, float* scalars, std::mt19937_64* jitter = nullptr);
+
+struct ObjectClassifierImpl : torch::nn::Module {
+  explicit ObjectClassifierImpl(const ClassifierConfig& c);
+  // N x 5 x crop x crop, N x 5 -> N x kRegionClasses logits.
+  torch::Tensor forward(const torch::Tensor& crops, const torch::Tensor& scalars);
+  torch::nn::Sequential features{nullptr};
+  torch::nn::Sequential head{nullptr};
+};
+TORCH_MODULE(ObjectClassifier);
+
+}  // namespace daf::vision

@@ -1,0 +1,162 @@
+// The segmenter's second stage (object_classifier.hpp) against hand-worked
+// cases: regions as 8-connected components with their box and median depth,
+// the inputs (mask, relative depth, sizes in metres), the split heads'
+// probabilities, and what a classifier's answer does to a region's pixels.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include <unistd.h>
+
+#include "daf/model/torch_threads.hpp"
+#include "daf/vision/segmenter.hpp"
+
+namespace daf::vision {
+namespace {
+
+TEST(ObjectRegions, AreEightConnectedWithBoxAndMedianDepth) {
+  const int w = 8, h = 6, scale = 2, fw = 16, fh = 12;
+  std::vector<float> object(static_cast<std::size_t>(w * h), 0.1f);
+  std::vector<float> depth(static_cast<std::size_t>(fw * fh), 2.0f);
+  const auto at = [&](int x, int y) -> float& { return object[static_cast<std::size_t>(y * w + x)]; };
+  at(1, 1) = at(2, 2) = 0.9f;  // touching by a corner: one region
+  at(6, 4) = at(6, 5) = 0.6f;
+  at(4, 0) = 0.7f;             // no depth return under it: not listed
+  depth[static_cast<std::size_t>(0 * fw + 8)] = 0;
+  depth[static_cast<std::size_t>(4 * fw + 4)] = 1.0f;  // under (2, 2)
+  depth[static_cast<std::size_t>(8 * fw + 12)] = 3.0f; // under (6, 4)
+  const auto r = object_regions(object, w, h, scale, depth.data(), fw);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].pixels.size(), 2u);
+  EXPECT_EQ(r[0].x0, 2);
+  EXPECT_EQ(r[0].y0, 2);
+  EXPECT_EQ(r[0].x1, 5);
+  EXPECT_EQ(r[0].y1, 5);
+  EXPECT_FLOAT_EQ(r[0].depth, 2.0f);  // the upper median of {2, 1}
+  EXPECT_EQ(r[1].x0, 12);
+  EXPECT_EQ(r[1].y0, 8);
+  EXPECT_EQ(r[1].x1, 13);
+  EXPECT_EQ(r[1].y1, 11);
+  EXPECT_FLOAT_EQ(r[1].depth, 3.0f);
+}
+
+TEST(RegionInput, CarriesTheMaskReliefAndSizesInMetres) {
+  const int fw = 64, fh = 64;
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(fw * fh * 3), 128);
+  std::vector<float> depth(static_cast<std::size_t>(fw * fh), 2.5f);
+  std::vector<float> object(static_cast<std::size_t>(fw * fh), 0);
+  for (int y = 30; y < 36; ++y)
+    for (int x = 27; x < 37; ++x) {  // 10 x 6 px at 2 m
+      object[static_cast<std::size_t>(y * fw + x)] = 1;
+      depth[static_cast<std::size_t>(y * fw + x)] = 2.0f;
+    }
+  const auto regions = object_regions(object, fw, fh, 1, depth.data(), fw);
+  ASSERT_EQ(regions.size(), 1u);
+  std::vector<int> id(object.size(), -1);
+  for (auto p : regions[0].pixels) id[p] = 0;
+  ClassifierConfig c;  // 32 px crop, margin 0.5: a 20 px window
+  const FrameView f{rgb.data(), depth.data(), fw, fh, 32.0f};
+  std::vector<float> crop(static_cast<std::size_t>(kRegionChannels * c.crop * c.crop)), s(kRegionScalars);
+  region_input(f, regions[0], 0, id, fw, 1, c, crop.data(), s.data());
+  const auto plane = static_cast<std::size_t>(c.crop * c.crop);
+  const auto px = [&](int channel, int u, int v) { return crop[static_cast<std::size_t>(channel) * plane + static_cast<std::size_t>(v * c.crop + u)]; };
+  EXPECT_FLOAT_EQ(px(4, 16, 16), 1.0f);  // the centre is the region
+  EXPECT_FLOAT_EQ(px(4, 0, 0), 0.0f);    // the corner is the floor around it
+  EXPECT_FLOAT_EQ(px(3, 16, 16), 0.0f);  // at the region's depth
+  EXPECT_FLOAT_EQ(px(3, 0, 0), 2.0f);    // 0.5 m behind it, in 0.25 m units
+  EXPECT_NEAR(px(0, 5, 5), 128 / 255.0f - 0.5f, 1e-6);
+  // 2 m / 32 px = 1/16 m per pixel: 0.625 m x 0.375 m, 60 px = 0.234 m^2.
+  EXPECT_NEAR(s[0], std::log(0.625 / 0.1), 1e-5);
+  EXPECT_NEAR(s[1], std::log(0.375 / 0.1), 1e-5);
+  EXPECT_NEAR(s[2], 0.5 * std::log(60.0 / 256.0 / 0.01), 1e-5);
+  EXPECT_NEAR(s[3], 2.0 / 5.0 - 0.5, 1e-6);
+  EXPECT_NEAR(s[4], std::log(60.0) / 5.0, 1e-5);
+}
+
+TEST(SplitHeads, GiveTheObjectShareTimesTheCategoryDistribution) {
+  SegConfig c;
+  c.split_heads = true;
+  SegNet net(c);
+  torch::manual_seed(3);
+  const auto logits = torch::randn({2, 3 + kCategories, 4, 5});
+  const auto p = net->probabilities(logits);
+  ASSERT_EQ(p.size(1), kSegClasses);
+  EXPECT_TRUE(torch::allclose(p.sum(1), torch::ones({2, 4, 5}), 1e-5, 1e-5));
+  // By hand at one pixel.
+  const auto l = logits.index({1, torch::indexing::Slice(), 2, 3});
+  const auto stuff = torch::softmax(l.narrow(0, 0, 3), 0), category = torch::softmax(l.narrow(0, 3, kCategories), 0);
+  const auto q = p.index({1, torch::indexing::Slice(), 2, 3});
+  EXPECT_NEAR(q[0].item<float>(), stuff[0].item<float>(), 1e-6);
+  EXPECT_NEAR(q[1].item<float>(), stuff[1].item<float>(), 1e-6);
+  for (int k = 0; k < kCategories; ++k)
+    EXPECT_NEAR(q[kLabelFirstCategory + k].item<float>(), stuff[2].item<float>() * category[k].item<float>(), 1e-6);
+}
+
+// A segmenter whose pixel network calls every pixel an object (P = e^5 / (2 + e^5)),
+// with an object classifier whose only answer is `answer` (a bias of 20).
+Segmenter fixed_segmenter(int answer) {
+  SegConfig c;
+  c.split_heads = true;
+  Segmenter s(c);
+  torch::NoGradGuard no_grad;
+  s.net->classifier->weight.zero_();
+  s.net->classifier->bias.zero_();
+  s.net->classifier->bias[2] = 5;
+  ClassifierConfig cc;
+  ObjectClassifier k(cc);
+  auto last = k->head->ptr<torch::nn::LinearImpl>(2);
+  last->weight.zero_();
+  last->bias.zero_();
+  last->bias[answer] = 20;
+  s.set_classifier(cc, k);
+  return s;
+}
+
+struct Flat : ::testing::Test {
+  static void SetUpTestSuite() { model::configure_torch(1); }
+  static constexpr int kSide = 32;
+  std::vector<std::uint8_t> rgb = std::vector<std::uint8_t>(kSide * kSide * 3, 90);
+  std::vector<float> depth = std::vector<float>(kSide * kSide, 1.5f);
+};
+
+TEST_F(Flat, NoObjectFromTheClassifierClearsTheRegion) {
+  auto s = fixed_segmenter(kNoObject);
+  s.use_classifier = false;
+  const auto alone = s.segment(rgb.data(), depth.data(), kSide, kSide, 2);
+  EXPECT_NEAR(alone.object_prob[0], std::exp(5.0) / (2 + std::exp(5.0)), 1e-5);
+  s.use_classifier = true;
+  const auto both = s.segment(rgb.data(), depth.data(), kSide, kSide, 2);
+  for (std::size_t p = 0; p < both.object_prob.size(); ++p) {
+    ASSERT_LT(both.object_prob[p], 1e-6f);
+    ASSERT_LT(both.labels[p], kLabelFirstCategory);
+    ASSERT_NEAR(both.confidence[p], 0.5f, 1e-5);  // background and furniture split as the pixel network split them
+  }
+}
+
+TEST_F(Flat, ACategoryFromTheClassifierRelabelsTheRegion) {
+  auto s = fixed_segmenter(7);
+  const auto out = s.segment(rgb.data(), depth.data(), kSide, kSide, 1);
+  const auto px = static_cast<std::size_t>(kSide * kSide);
+  for (std::size_t p = 0; p < px; ++p) {
+    ASSERT_GT(out.object_prob[p], 1 - 1e-6f);
+    ASSERT_GT(out.category_prob[7 * px + p], 1 - 1e-6f);
+    ASSERT_EQ(out.labels[p], kLabelFirstCategory + 7);
+  }
+}
+
+TEST_F(Flat, SaveAndLoadKeepTheClassifier) {
+  auto s = fixed_segmenter(7);
+  const auto dir = (std::filesystem::temp_directory_path() / ("daf_seg_" + std::to_string(::getpid()))).string();
+  s.save(dir);
+  auto back = Segmenter::load(dir);
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(back.has_classifier());
+  EXPECT_TRUE(back.config.split_heads);
+  const auto a = s.segment(rgb.data(), depth.data(), kSide, kSide, 2), b = back.segment(rgb.data(), depth.data(), kSide, kSide, 2);
+  EXPECT_EQ(a.labels, b.labels);
+  EXPECT_EQ(a.category_prob, b.category_prob);
+}
+
+}  // namespace
+}  // namespace daf::vision
