@@ -82,6 +82,10 @@ Episode::Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::ui
 void Episode::observe() {
   renderer_->render(config_.camera, camera(), view_, config_.render_threads);
   result_.final_distance = target_distance(pose_, target());
+  close_view_pixels_.resize(objects_.size(), 0);
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+    if (target_distance(pose_, objects_[i]) <= kCloseViewRange)
+      close_view_pixels_[i] = std::max(close_view_pixels_[i], view_.count(objects_[i].instance));
   if (first_possible_step_ < 0 && claim_succeeds(config_.success, pose_, target(), view_)) {
     first_possible_step_ = result_.actions;
     first_possible_path_ = walked_;
@@ -146,6 +150,11 @@ nlohmann::json Episode::record() const {
   for (const auto& p : path_) path.push_back({p.x, p.y, p.yaw});
   const auto& t = target();
   const auto& r = result_;
+  nlohmann::json objects = nlohmann::json::array();  // the target first, then the distractors
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+    objects.push_back({{"category", objects_[i].category},
+                       {"position", {objects_[i].position.x(), objects_[i].position.y()}},
+                       {"close_view_pixels", close_view_pixels_[i]}});
   return {{"episode_id", plan_.episode_id},
           {"scene", scene_.id},
           {"family", plan_.family},
@@ -156,6 +165,8 @@ nlohmann::json Episode::record() const {
                       {"material", trial_.target.material},
                       {"position", {t.position.x(), t.position.y()}}}},
           {"start", {trial_.agent.x, trial_.agent.y, trial_.agent.yaw}},
+          {"objects", objects},
+          {"close_view_range", kCloseViewRange},
           {"actions", actions_},
           {"path", path},
           {"found_claims", claims_},

@@ -172,6 +172,12 @@ TEST_F(Episodes, TheLeastActionsAreAchievable) {
   const int least = ep.reference().least_actions;
   const RgbdRenderer r(ep.scene(), ep.objects(), scene_look(ep.scene()));
   const SuccessOracle o(r, c.camera, ep.target(), c.success);
+  // The record's objects: the target first; not yet seen from within 2 m.
+  const auto start = ep.record()["objects"];
+  ASSERT_EQ(start.size(), ep.objects().size());
+  EXPECT_EQ(start[0]["category"], ep.target().category);
+  EXPECT_EQ(start[0]["position"][0], ep.target().position.x());
+  EXPECT_EQ(start[0]["close_view_pixels"], 0u);
   int guard = 0;
   while (!ep.done() && guard++ < 250) {
     // Greedy on the remaining least actions: the action whose successor needs one fewer.
@@ -196,6 +202,13 @@ TEST_F(Episodes, TheLeastActionsAreAchievable) {
   EXPECT_LE(ep.result().actions, least + 2);  // bins merge poses: within a move or two
   EXPECT_GT(ep.result().score.sna, 0.9);
   EXPECT_GT(ep.result().score.spl_toolkit, 0.0);
+  // Found from at most 2 m (the success rule's distance, the record's close
+  // range) with the target in view: its most pixels seen close are at least
+  // those of the last view.
+  ASSERT_LE(c.success.distance, kCloseViewRange);
+  const std::size_t last = ep.view().count(ep.target().instance);
+  EXPECT_GT(last, 0u);
+  EXPECT_GE(ep.record()["objects"][0]["close_view_pixels"].get<std::size_t>(), last);
 }
 
 }  // namespace

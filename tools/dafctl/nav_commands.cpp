@@ -84,17 +84,19 @@ void set(launch::ComponentSpec& c, const std::string& key, const std::string& va
   c.params.emplace_back(key, value);
 }
 
-// What the figures need, kept from the live topics: each episode's last
-// semantic and occupancy maps and its loss map.
+// What the figures and the fusion count need, kept from the live topics:
+// each episode's last semantic and occupancy maps, loss map and candidates.
 struct Watcher {
   std::mutex mutex;
   std::map<std::uint64_t, daf_msgs::SemanticGrid> semantic;
   std::map<std::uint64_t, daf_msgs::OccupancyGrid> occupancy;
   std::map<std::uint64_t, daf_msgs::LossMap> loss;
+  std::map<std::uint64_t, daf_msgs::ObjectCandidates> candidates;
   std::unique_ptr<runtime::Node> node;
   std::unique_ptr<runtime::Subscriber<daf_msgs::SemanticGrid>> sem_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occ_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::ObjectCandidates>> cand_in;
   // Reliable and latched: best effort lost every map of a short first
   // episode on a loaded machine, and a late match still gets the latest.
   Watcher(int domain, const std::string& prefix) {
@@ -109,8 +111,43 @@ struct Watcher {
     occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
     loss_in = node->make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
     loss_in->on_message([this](const daf_msgs::LossMap& m) { std::lock_guard<std::mutex> l(mutex); loss[m.header().episode_id()] = m; });
+    cand_in = node->make_subscriber<daf_msgs::ObjectCandidates>("candidates", "latched");
+    cand_in->on_message([this](const daf_msgs::ObjectCandidates& m) { std::lock_guard<std::mutex> l(mutex); candidates[m.header().episode_id()] = m; });
   }
 };
+
+// Fusion over views, measured on episodes (docs/vision.md): of the objects
+// seen close (at least kSeenPixels in one view within the record's
+// close_view_range), those with a candidate within kMatchRadius on the
+// episode's last candidates, and those whose candidate's likeliest category
+// is theirs.
+double ratio(std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
+
+struct FusionCount {
+  std::size_t seen = 0, found = 0, right = 0;
+};
+constexpr std::size_t kSeenPixels = 50;
+constexpr double kMatchRadius = 0.3;  // m
+
+void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
+  std::lock_guard<std::mutex> lock(w.mutex);
+  const auto it = w.candidates.find(rec["episode_id"].get<std::uint64_t>());
+  for (const auto& o : rec.value("objects", nlohmann::json::array())) {
+    if (o["close_view_pixels"].get<std::size_t>() < kSeenPixels) continue;
+    ++n.seen;
+    if (it == w.candidates.end()) continue;
+    const Eigen::Vector2d at(o["position"][0].get<double>(), o["position"][1].get<double>());
+    const daf_msgs::ObjectCandidate* nearest = nullptr;
+    double best = kMatchRadius;
+    for (const auto& c : it->second.candidates()) {
+      const double d = (Eigen::Vector2d(c.x(), c.y()) - at).norm();
+      if (d <= best) best = d, nearest = &c;
+    }
+    if (!nearest) continue;
+    ++n.found;
+    n.right += nearest->category() == o["category"].get<int>();
+  }
+}
 
 // The paper's figure 5: the loss map as a heat map (left) and the semantic
 // map over the occupancy (right), the path walked, the start (circle) and
@@ -228,10 +265,10 @@ int run_eval_nav(const NavArgs& a) {
           set(c, "records", stem + ".jsonl");
           set(c, "publish_truth", variant == "oracle" ? "true" : "false");
           set(c, "labels", a.segmentation == "oracle" ? "true" : "false");
-          // The figure watcher must have found the mapper's and the
-          // perception's writers before episode 0: a late match gets only
-          // the latest map, of a later episode (seen: no figure of episode 0).
-          if (!a.figures.empty()) set(c, "start_delay", "2");
+          // The watcher must have found the mapper's and the perception's
+          // writers before episode 0: a late match gets only the latest map,
+          // of a later episode (seen: no figure of episode 0).
+          set(c, "start_delay", "2");
         } else if (c.name == "sound_perception") {
           set(c, "model", setup.daf_model);
         } else if (c.name == "modular_predictor") {
@@ -244,8 +281,7 @@ int run_eval_nav(const NavArgs& a) {
           set(c, "seed", std::to_string(a.seed));
         }
       }
-      std::unique_ptr<Watcher> watcher;
-      if (!a.figures.empty()) watcher = std::make_unique<Watcher>(spec.domain_id, spec.topic_prefix);
+      auto watcher = std::make_unique<Watcher>(spec.domain_id, spec.topic_prefix);
       const int log = ::open((stem + ".log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (log < 0) throw ConfigError(stem + ".log: cannot write");
       launch::SupervisorOptions opts;
@@ -263,7 +299,9 @@ int run_eval_nav(const NavArgs& a) {
                           std::to_string(records.size()) + " of " + std::to_string(a.episodes) + " episodes (see " + stem + ".log)");
       double sr = 0, spl = 0, sna = 0, splt = 0, snat = 0, wall = 0, wall_full = 0;
       std::size_t full = 0;  // episodes that used every action (200)
+      FusionCount fusion;
       for (const auto& r : records) {
+        count_fusion(r, *watcher, fusion);
         const auto& o = r["outcome"];
         wall += r.value("wall_seconds", 0.0);
         if (o["reason"].get<std::string>() == "max_steps") {
@@ -281,12 +319,17 @@ int run_eval_nav(const NavArgs& a) {
                                           {"sna_toolkit", snat / n}, {"episodes", records.size()}, {"seconds", secs},
                                           {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
                                           {"full_length_episode_seconds_mean", full ? wall_full / static_cast<double>(full) : 0.0},
-                                          {"records", stem + ".jsonl"}};
+                                          {"records", stem + ".jsonl"},
+                                          {"objects_seen_within_2m", fusion.seen},
+                                          {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
+                                          {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};
       const std::string full_text =
           full ? fmt::format("; {} used every action, {:.2f} s each", full, wall_full / static_cast<double>(full)) : std::string();
       std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode%s)\n", split.c_str(),
                    variant.c_str(), sr / n, spl / n, sna / n, secs, wall / n, full_text.c_str());
-      if (watcher)
+      std::fprintf(stderr, "eval-nav: %s / %s: %zu objects seen within 2 m, %.3f with a candidate, %.3f with one of their category\n",
+                   split.c_str(), variant.c_str(), fusion.seen, ratio(fusion.found, fusion.seen), ratio(fusion.right, fusion.seen));
+      if (!a.figures.empty())
         for (std::size_t k = 0; k < std::min(a.figure_episodes, records.size()); ++k)
           draw_figure(records[k], *watcher, a.figures + "/" + split + "_" + variant + "_" + std::to_string(k) + ".png");
     }

@@ -61,6 +61,9 @@ struct EpisodeResult {
   int actions = 0, min_actions = 0, collisions = 0, found_claims = 0;
 };
 
+// The range within which an object counts as seen close (m), for the records.
+constexpr double kCloseViewRange = 2.0;
+
 class Episode {
  public:
   // Throws AcousticsError when no solvable trial is found in the room.
@@ -118,6 +121,10 @@ class Episode {
   double first_possible_path_ = 0;
   std::vector<std::string> actions_;
   std::vector<AgentPose> path_;
+  // Per object (objects_ order): the most pixels it had in one view taken
+  // within kCloseViewRange of it (the record's "objects": what fusion over
+  // views is measured on, docs/vision.md).
+  std::vector<std::size_t> close_view_pixels_;
   nlohmann::json claims_ = nlohmann::json::array();
   std::map<std::string, int> ignored_;
 };
