@@ -158,8 +158,13 @@ void AgentNode::decide_loop() {
       const auto* c = candidates_.of(id);
       return o && c && o->header().seq() >= step && c->header().seq() >= step;
     });
-    if (!maps) report_error("episode " + std::to_string(id) + " step " + std::to_string(step) + ": no maps of this view within " +
-                            std::to_string(map_timeout_s_) + " s; acting on older ones");
+    if (!maps) {
+      // Which map is late, and how late, tells a slow mapper from one never matched.
+      const auto seen = [&](const auto* m) { return m ? "step " + std::to_string(m->header().seq()) : std::string("none"); };
+      report_error("episode " + std::to_string(id) + " step " + std::to_string(step) + ": no maps of this view within " +
+                   std::to_string(map_timeout_s_) + " s (latest occupancy: " + seen(occupancy_.of(id)) +
+                   ", candidates: " + seen(candidates_.of(id)) + "); acting on older ones");
+    }
     if (step == 0 && !wait(lock, sound_timeout_s_, [&] { return sound_ready(id); }))
       report_error("episode " + std::to_string(id) + ": no sound inference within " + std::to_string(sound_timeout_s_) +
                    " s; searching without it");

@@ -236,3 +236,33 @@ TEST(NodeOptions, UnknownQosProfileAndBadQosFileAreErrors) {
 }
 
 }  // namespace
+
+// A process that replaces a dead one (DAF_RESTARTED=1, the supervisor's restart) takes a
+// participant id whose shared-memory port files do not exist: the lowest free
+// id is the dead one's, whose port lock a kill -9 can leave taken
+// (docs/reliability.md). Two replacements skip the left files and each
+// other's, and still talk.
+TEST(PubSub, AReplacementAvoidsThePortFilesOfTheDead) {
+  auto o = daf::test::isolated_options();
+  const int first = 7410 + 250 * o.domain_id;  // ids 0 and 1: unicast ports first .. first + 3
+  std::vector<std::string> left;
+  for (int port = first; port < first + 4; ++port) {
+    left.push_back("/dev/shm/fastrtps_port" + std::to_string(port));
+    std::ofstream(left.back()) << "";
+  }
+  ::setenv("DAF_RESTARTED", "1", 1);  // as the supervisor sets it for a restarted component
+  {
+    Node b(o), c(o);
+    EXPECT_EQ(b.participant().get_qos().wire_protocol().participant_id, 2);
+    EXPECT_EQ(c.participant().get_qos().wire_protocol().participant_id, 3);
+    auto pub = b.make_publisher<daf_msgs::Pose2D>("poses", "latched");
+    auto sub = c.make_subscriber<daf_msgs::Pose2D>("poses", "latched");
+    ASSERT_TRUE(pub->wait_for_subscribers(1, 10s));
+    ASSERT_TRUE(pub->publish(pose(7, 1.5)));
+    const auto m = sub->take(10s);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_EQ(m->header().seq(), 7u);
+  }
+  ::unsetenv("DAF_RESTARTED");
+  for (const auto& f : left) std::remove(f.c_str());
+}

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 
 #include "daf/runtime/errors.hpp"
@@ -33,6 +34,22 @@ int parse_domain(const std::string& text, const std::string& where) {
   if (used != text.size() || value < 0 || value > kMaxDomainId)
     throw ConfigError(where + ": domain id '" + text + "' is not an integer in 0.." + std::to_string(kMaxDomainId));
   return value;
+}
+
+// The first participant id of `domain` whose shared-memory port files (Fast
+// DDS names them by the RTPS unicast ports, 7410 + 250 * domain + 2 * id and
+// one more) do not exist; -1 when every id the peers probe (40, the QoS
+// file's maxInitialPeersRange) is taken. A process killed inside a port's
+// critical section leaves its lock, a named semaphore, taken: whoever opens
+// that port again waits on it for ever.
+int participant_id_without_port_files(int domain) {
+  namespace fs = std::filesystem;
+  for (int id = 0; id < 40; ++id) {
+    const int port = 7410 + 250 * domain + 2 * id;
+    if (!fs::exists("/dev/shm/fastrtps_port" + std::to_string(port)) && !fs::exists("/dev/shm/fastrtps_port" + std::to_string(port + 1)))
+      return id;
+  }
+  return -1;
 }
 
 }  // namespace
@@ -85,6 +102,12 @@ Node::Node(NodeOptions options, eprosima::fastdds::dds::DomainParticipantListene
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw ConfigError("QoS file has no participant profile '" + profile + "'");
   qos.name(options_.name);
+  // DAF_RESTARTED=1 (set by the supervisor when it restarts a component that
+  // died): take a participant id whose shared-memory port files do not exist,
+  // not the lowest free one, which is the dead process's (docs/reliability.md).
+  const char* restarted = env("DAF_RESTARTED");
+  if (restarted && std::string(restarted) == "1" && options_.transport != "udp" && options_.transport != "lan_udp")
+    if (const int id = participant_id_without_port_files(options_.domain_id); id >= 0) qos.wire_protocol().participant_id = id;
   if (!options_.security_dir.empty())
     enable_security(qos, security_files(options_.security_dir,
                                         options_.security_identity.empty() ? options_.name : options_.security_identity));
