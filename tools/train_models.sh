@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces every shipped model from the project's own simulated data:
 # the four datasets, then the DAF, the modular predictor, the ablation
-# variants and the cross-family models; then the frames and the two
-# segmenters. Each step resumes where an
+# variants and the cross-family models; then the frames and the
+# segmenter. Each step resumes where an
 # interrupted run stopped, and a finished one is skipped.
 #   tools/train_models.sh [DATA_DIR=data] [MODELS_DIR=models]
 set -euo pipefail
@@ -32,11 +32,10 @@ train modular_kitchen kitchen_all --set model.generator=false
 train daf_study study_all
 train modular_study study_all --set model.generator=false
 
-# The segmenter (docs/vision.md): rendered frames, then the network.
-for set in frames_large frames; do
-  "$DAFCTL" frames --config "config/vision/$set.yaml" --out "$DATA/$set"
-done
+# The segmenter (docs/vision.md): rendered frames, the two stages, then its
+# detector model measured on the test frames and stored in its manifest.
+"$DAFCTL" frames --config config/vision/frames_large.yaml --out "$DATA/frames_large"
 echo "== seg (on frames_large)"
 "$DAFCTL" train-seg --config config/train/seg.yaml --data "$DATA/frames_large" --out "$MODELS/seg"
-echo "== seg_4k (on frames)"
-"$DAFCTL" train-seg --config config/train/seg.yaml --data "$DATA/frames" --out "$MODELS/seg_4k" --set epochs=20
+"$DAFCTL" eval-seg --model "$MODELS/seg" --data "$DATA/frames_large" --split test --store-detector
+"$DAFCTL" eval-seg --model "$MODELS/seg" --data "$DATA/frames_large" --split test --json docs/eval/eval_seg_test.json
