@@ -51,6 +51,7 @@ daf_unit_test(test_bag_file unit/test_bag_file.cpp)
 set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)
 daf_unit_test(test_sound_input unit/test_sound_input.cpp)
+daf_unit_test(test_belief unit/test_belief.cpp)
 
 set(DAF_TEST_LIBS daf_launch)
 daf_unit_test(test_launch_file unit/test_launch_file.cpp)

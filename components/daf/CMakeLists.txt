@@ -5,7 +5,8 @@ target_include_directories(daf_sound PUBLIC include)
 target_link_libraries(daf_sound PUBLIC daf_audio nlohmann_json::nlohmann_json PRIVATE daf_warnings)
 set_source_files_properties(src/sound_input.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 
-add_library(daf_model src/daf_model.cpp src/inference.cpp src/training.cpp src/loss_map.cpp src/loss_map_image.cpp
+add_library(daf_model src/daf_model.cpp src/position_mixture.cpp src/inference.cpp src/training.cpp src/loss_map.cpp
+  src/loss_map_image.cpp src/belief_calibration.cpp src/belief.cpp src/belief_renderer.cpp src/belief_fit.cpp
   src/inversion.cpp src/sound_evaluation.cpp)
 # Torch's headers are not ours to warn about.
 target_include_directories(daf_model PUBLIC include)

@@ -24,7 +24,13 @@ void SoundPerception::on_start() {
     model_ = std::make_unique<model::DafModel>(model::DafModel::load(dir));
     // The modular predictor has no generator: it answers with an inference
     // and no loss map (the baseline plans without one).
-    if (model_->generator) renderer_ = std::make_unique<model::LossMapRenderer>(*model_);
+    if (model_->generator) {
+      // The belief is published beside the loss map: a DAF without its calibration cannot serve.
+      if (!model_->belief || !model_->belief->has(model::published_recipe(*model_)))
+        throw model::ModelError(dir + "/manifest.json: no belief calibration with a '" + model::published_recipe(*model_) +
+                                "' recipe (train the model again, or run dafctl calibrate)");
+      renderer_ = std::make_unique<model::BeliefRenderer>(*model_);
+    }
     if (!model_->generator && method_ != "daf")
       throw runtime::ConfigError(dir + ": gradient inversion needs a model with a generator");
   } catch (const model::ModelError& e) {
@@ -199,13 +205,24 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
   for (float lv : inf.logvar) stdev.push_back(std::exp(0.5f * lv));
   out.latent_std(stdev);
 
+  // The belief is checked before anything is published: a sound yields both messages or neither.
+  model::LossMap map;
+  model::Belief belief;
+  if (renderer_) {
+    try {
+      belief = renderer_->render(inf, input.psd, *pose, model::published_recipe(*model_), &map);
+      model::check_belief(belief.probability, map.values.size());
+    } catch (const model::ModelError& e) {
+      report_error(fmt::format("dropped audio seq {}: its belief: {}", msg.header().seq(), e.what()));
+      return;
+    }
+  }
   if (!inference_out_->publish(out)) report_error("could not publish the inference");
   if (!renderer_) {
     spdlog::info("{}: audio seq {} -> ({:.2f}, {:.2f}) in {:.1f} ms (no generator: no loss map)", name(), msg.header().seq(), world.x(),
                  world.y(), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
     return;
   }
-  const auto map = renderer_->render(inf, input.psd, *pose);
   daf_msgs::LossMap lm;
   lm.header(header);
   const auto origin = map.origin_world();
@@ -223,6 +240,10 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
     mm.value(m.value);
     lm.minima().push_back(mm);
   }
+  lm.probability(belief.probability);
+  const auto point = ego_to_world({belief.point[0], belief.point[1]}, {pose->x, pose->y}, pose->yaw);
+  lm.belief_x(point.x());
+  lm.belief_y(point.y());
   if (!loss_map_out_->publish(lm)) report_error("could not publish the loss map");
   spdlog::info("{}: audio seq {} -> ({:.2f}, {:.2f}) in {:.1f} ms", name(), msg.header().seq(), world.x(), world.y(),
                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());

@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "daf/model/daf_model.hpp"
-#include "daf/model/loss_map.hpp"
+#include "daf/model/belief_renderer.hpp"
 #include "daf/runtime/component.hpp"
 #include "daf/runtime/episode_slot.hpp"
 #include "daf/runtime/messages.hpp"
@@ -37,7 +37,7 @@ class SoundPerception : public runtime::Component {
 
   std::string method_;
   std::unique_ptr<model::DafModel> model_;
-  std::unique_ptr<model::LossMapRenderer> renderer_;
+  std::unique_ptr<model::BeliefRenderer> renderer_;  // a DAF's loss map and belief
   std::unique_ptr<runtime::Publisher<daf_msgs::SoundInference>> inference_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::LossMap>> loss_map_out_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in_;

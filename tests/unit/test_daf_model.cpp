@@ -9,6 +9,7 @@
 #include <fstream>
 #include <random>
 
+#include "daf/model/belief_renderer.hpp"
 #include "daf/model/inference.hpp"
 #include "daf/model/loss_map.hpp"
 #include "daf/model/sound_metrics.hpp"
@@ -203,9 +204,44 @@ SoundDataset synthetic_dataset(std::size_t n, const InputSpec& spec) {
         for (int f = 0; f < spec.frames; ++f)
           d.spec_data.push_back(noise(rng) + (b / 4 == band_group && c == ear && f / 4 == frame_group ? 3.0f : 0.0f));
     for (int k = 0; k < spec.xcorr_size(); ++k) d.xcorr_data.push_back(k == 3 ? l.ego[1] / 3 : noise(rng));
-    for (int k = 0; k < 258; ++k) d.psd_data.push_back(1e-6f * (1 + static_cast<float>((k + l.material) % 9)));
+    for (int k = 0; k < spec.spectra_size(); ++k) d.psd_data.push_back(1e-6f * (1 + static_cast<float>((k + l.material) % 9)));
   }
   return d;
+}
+
+TEST(Training, TheMixtureHeadLearnsAndTheBeliefIsCalibrated) {
+  auto cfg = TrainConfig{};
+  cfg.model = small_config();
+  cfg.model.input.onset_windows = {512, 1024};
+  cfg.model.target = "psd+onset";
+  cfg.model.range_cue_bands = 8;
+  cfg.model.position_mixture = 2;
+  cfg.weights.position_nll = 1.0;
+  cfg.epochs = 8;
+  cfg.learning_rate = 3e-3;
+  cfg.batch_size = 16;
+  cfg.threads = 1;
+  const auto data = synthetic_dataset(800, cfg.model.input);
+  const auto dir = temp_dir("train_mixture");
+  auto m = train_model(data, cfg, dir.string());
+  const auto& hist = m.manifest["training"]["history"];
+  EXPECT_LT(hist[7]["train_loss"]["position_nll"].get<double>(), hist[0]["train_loss"]["position_nll"].get<double>() - 0.5);
+  ASSERT_TRUE(m.belief);
+  for (const char* r : {"encoder", "loss_map", "posterior"}) EXPECT_TRUE(m.belief->has(r)) << r;
+  EXPECT_EQ(m.belief->gaussian_sigma_m, 0.0);  // the model has its head
+  // The belief survives the manifest, and a sound's belief is a distribution.
+  auto back = DafModel::load(dir.string());
+  ASSERT_TRUE(back.belief);
+  EXPECT_EQ(back.belief->to_json(), m.belief->to_json());
+  const BeliefRenderer renderer(back);
+  const auto inf = infer(back, data, {6});
+  LossMap map;
+  const auto b = renderer.render(inf[0], data.spectra_of(6), {1, 2, 0.3}, "posterior", &map);
+  EXPECT_NO_THROW(check_belief(b.probability, 10000));
+  EXPECT_EQ(map.values.size(), 10000u);
+  EXPECT_EQ(map.agent.x, 1);
+  EXPECT_THROW(renderer.render(inf[0], std::vector<float>(258, 1e-6f), {}), ModelError);  // the onset's PSD is missing
+  fs::remove_all(dir);
 }
 
 TEST(Training, LearnsIsDeterministicAndResumesToTheSameModel) {

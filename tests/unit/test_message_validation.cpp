@@ -116,6 +116,26 @@ TEST(MessageJson, SummarisesLongArraysAndNamesEnums) {
   EXPECT_NE(yaml.find("step: 3"), std::string::npos) << yaml;
 }
 
+TEST(Validation, LossMapBeliefMustBeADistributionOnTheGrid) {
+  daf_msgs::LossMap m;
+  m.info().resolution(0.1);
+  m.info().width(2);
+  m.info().height(2);
+  m.values({0.1f, 0.2f, 0.3f, 0.4f});
+  EXPECT_EQ(validate_message(m), "");  // no belief: the loss map alone
+  m.probability({0.25f, 0.25f, 0.25f, 0.25f});
+  EXPECT_EQ(validate_message(m), "");
+  m.probability({0.25f, 0.25f, 0.25f});
+  EXPECT_EQ(validate_message(m), "probability has 3 elements, expected 4");
+  m.probability({0.5f, 0.5f, 0.5f, 0.5f});
+  EXPECT_EQ(validate_message(m), "probability sums to 2.000000, not 1");
+  m.probability({0.5f, std::nanf(""), 0.25f, 0.25f});
+  EXPECT_EQ(validate_message(m), "probability holds a negative or non-finite value");
+  m.probability({0.25f, 0.25f, 0.25f, 0.25f});
+  m.belief_x(INFINITY);
+  EXPECT_EQ(validate_message(m), "belief_x is not finite");
+}
+
 }  // namespace
 
 // A payload with an encapsulation fastcdr does not know: the generated type

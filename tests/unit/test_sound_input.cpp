@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "daf/audio/spectral.hpp"
 #include "daf/model/clip_check.hpp"
 #include "daf/model/sound_input.hpp"
 
@@ -83,6 +84,39 @@ TEST(SoundInput, OnsetAlignedSoStartTimeDoesNotMatter) {
   for (std::size_t k = 0; k < a.xcorr.size(); ++k) EXPECT_NEAR(a.xcorr[k], b.xcorr[k], 1e-5);
   // Before the onset nothing is heard: the input starts with the sound, not with silence.
   EXPECT_GT(a.spec[static_cast<std::size_t>(10 * spec.frames)], std::log(spec.log_floor) + 1);
+}
+
+TEST(SoundInput, OnsetPsdsAreWelchOfTheOnsetAlone) {
+  InputSpec spec;
+  spec.onset_windows = {512, 1024};
+  const std::size_t start = 20000;
+  const auto clip = burst(start, 0);
+  const auto in = make_sound_input(clip, spec);
+  ASSERT_EQ(in.psd.size(), 3 * 258u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    // The onset found within a few samples of the burst's start: the window
+    // from 128 before it is Welch's PSD of those samples, each ear.
+    const auto len = static_cast<std::size_t>(spec.onset_windows[k]);
+    const float* got = in.psd.data() + 258 * (k + 1);
+    std::vector<float> expect_l(129), expect_r(129);
+    double best = 1e300;
+    for (long shift = -8; shift <= 8; ++shift) {  // the onset detector's few samples of slack
+      const std::size_t from = start - 128 + static_cast<std::size_t>(shift);
+      daf::audio::welch_psd_into(clip.samples.data() + 2 * from, len, 2, 44100, expect_l.data());
+      daf::audio::welch_psd_into(clip.samples.data() + 2 * from + 1, len, 2, 44100, expect_r.data());
+      double worst = 0;
+      for (int b = 1; b < 128; ++b)
+        worst = std::max({worst, std::abs(got[b] / expect_l[b] - 1.0), std::abs(got[129 + b] / expect_r[b] - 1.0)});
+      best = std::min(best, worst);
+    }
+    EXPECT_LT(best, 1e-4) << "window " << len;
+    // A decaying burst: its onset is louder than the clip on average, in every band.
+    for (int b = 5; b < 120; b += 10) EXPECT_GT(got[129 + b], 3 * in.psd[129 + b]) << "window " << len << " bin " << b;
+  }
+  // Without the windows the input is unchanged.
+  const auto plain = make_sound_input(clip, InputSpec{});
+  ASSERT_EQ(plain.psd.size(), 258u);
+  for (int k = 0; k < 258; ++k) EXPECT_EQ(plain.psd[k], in.psd[k]);
 }
 
 }  // namespace

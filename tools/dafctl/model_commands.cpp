@@ -9,11 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <iostream>
 #include <thread>
 
 #include "daf/audio/npy.hpp"
+#include "daf/model/belief_fit.hpp"
+#include "daf/model/belief_renderer.hpp"
 #include "daf/model/clip_check.hpp"
 #include "daf/model/inference.hpp"
 #include "daf/model/inversion.hpp"
@@ -52,7 +55,7 @@ struct TrainArgs {
 std::string terms_line(const std::map<std::string, double>& t) {
   std::string s;
   char buf[64];
-  for (const char* k : {"total", "category", "material", "position", "kl", "reconstruction"}) {
+  for (const char* k : {"total", "category", "material", "position", "position_nll", "kl", "reconstruction"}) {
     auto it = t.find(k);
     if (it == t.end()) continue;
     std::snprintf(buf, sizeof buf, " %s %.4g", k, it->second);
@@ -126,6 +129,12 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count, co
   return v;
 }
 
+// The belief beside the loss map: MAP.npy -> MAP_belief.npy.
+std::string belief_npy_path(const std::string& npy) {
+  const auto p = std::filesystem::path(npy);
+  return (p.parent_path() / (p.stem().string() + "_belief" + p.extension().string())).string();
+}
+
 const sim::ObjectCatalog& catalog() {
   static const auto c = sim::ObjectCatalog::load(DAF_SIM_CONFIG_DIR "/objects.yaml");
   return c;
@@ -158,23 +167,34 @@ int run_lossmap(const LossMapArgs& a) {
     model::check_clip(clip);
     const auto input = model::make_sound_input(clip, m.config.input);
     const auto inf = model::infer(m, input);
-    const model::LossMapRenderer renderer(m);
+    const model::BeliefRenderer renderer(m);
+    if (!renderer.has_loss_map()) throw runtime::ConfigError(a.model + ": a loss map needs a DAF (a generator with a PSD target)");
     const model::AgentPose agent{pose[0], pose[1], pose[2] * M_PI / 180};
     const auto t2 = std::chrono::steady_clock::now();
-    const auto map = renderer.render(inf, input.psd, agent);
+    model::LossMap map;
+    const auto belief = m.belief ? std::optional(renderer.render(inf, input.psd, agent, "posterior", &map)) : std::nullopt;
+    if (!belief) map = model::LossMapRenderer(m).render(inf, input.psd, agent);
     const auto t3 = std::chrono::steady_clock::now();
     const auto ms = [](auto a0, auto a1) { return std::chrono::duration<double, std::milli>(a1 - a0).count(); };
     const auto world = ego_to_world_array(inf.estimate.ego, agent);
-    std::printf("%s: model %s loaded in %.0f ms; loss map %d x %d in %.1f ms\n", a.audio.c_str(), a.model.c_str(),
-                ms(t0, t1), map.grid.cells, map.grid.cells, ms(t2, t3));
+    std::printf("%s: model %s loaded in %.0f ms; loss map %d x %d%s in %.1f ms\n", a.audio.c_str(), a.model.c_str(),
+                ms(t0, t1), map.grid.cells, map.grid.cells, belief ? " and belief" : "", ms(t2, t3));
+    if (!belief) std::fprintf(stderr, "%s: no belief calibration in the manifest (dafctl calibrate adds one); loss map only\n", a.model.c_str());
     std::printf("position: ego (%.2f, %.2f) m, world (%.2f, %.2f) m\n", inf.estimate.ego[0], inf.estimate.ego[1], world[0], world[1]);
     print_classes(inf.estimate);
     for (std::size_t k = 0; k < map.minima.size(); ++k)
       std::printf("minimum %zu: world (%.2f, %.2f) m, ego (%.2f, %.2f) m, loss %.4f\n", k + 1, map.minima[k].world[0],
                   map.minima[k].world[1], map.minima[k].ego[0], map.minima[k].ego[1], map.minima[k].value);
+    if (belief) {
+      const auto w = ego_to_world_array({static_cast<float>(belief->point[0]), static_cast<float>(belief->point[1])}, agent);
+      std::printf("belief: point ego (%.2f, %.2f) m, world (%.2f, %.2f) m; the most probable cell holds %.4f\n",
+                  belief->point[0], belief->point[1], w[0], w[1],
+                  *std::max_element(belief->probability.begin(), belief->probability.end()));
+    }
     if (!a.npy.empty()) {
       const auto n = static_cast<std::size_t>(map.grid.cells);
       audio::write_npy(a.npy, {{n, n}, map.values});
+      if (belief) audio::write_npy(belief_npy_path(a.npy), {{n, n}, belief->probability});
     }
     if (!a.png.empty()) {
       std::optional<std::array<double, 2>> truth;
@@ -183,13 +203,41 @@ int run_lossmap(const LossMapArgs& a) {
         const auto e = ego_to_world_array({static_cast<float>(t[0]), static_cast<float>(t[1])}, agent, true);
         truth = e;
       }
-      model::write_loss_map_png(map, a.png, truth);
+      model::write_loss_map_png(map, a.png, truth, 5, belief ? &*belief : nullptr);
     }
   } catch (const model::ModelError& e) {
     throw runtime::ConfigError(e.what());
   } catch (const model::ClipError& e) {
     throw runtime::ConfigError(a.audio + ": " + e.what());
   } catch (const audio::AudioError& e) {
+    throw runtime::ConfigError(e.what());
+  }
+  return 0;
+}
+
+// ---- calibrate ----
+
+struct CalibrateArgs {
+  std::string model, data, split = "val";
+  int threads = 0;
+};
+
+// Fits the belief of an existing model (training does it too) and writes it into its manifest.
+int run_calibrate(const CalibrateArgs& a) {
+  model::configure_torch(a.threads > 0 ? a.threads : cores());
+  try {
+    auto m = model::DafModel::load(a.model);
+    const auto data = load_dataset(a.data, m.config.input);
+    const auto idx = data.indices(a.split);
+    if (idx.empty()) throw runtime::ConfigError(a.data + ": no instances in split '" + a.split + "'");
+    if (a.split == "test") std::fprintf(stderr, "warning: calibrating on the test split; report figures of other rooms\n");
+    const auto t0 = std::chrono::steady_clock::now();
+    m.belief = model::fit_belief(m, data, idx);
+    m.save(a.model);
+    std::printf("%s: belief fitted on %zu %s sounds in %.1f s\n%s\n", a.model.c_str(),
+                m.belief->fit.at("sounds").get<std::size_t>(), a.split.c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.belief->to_json().dump(2).c_str());
+  } catch (const model::ModelError& e) {
     throw runtime::ConfigError(e.what());
   }
   return 0;
@@ -256,15 +304,30 @@ nlohmann::json evaluate_split(const std::string& name, const std::string& daf_di
   const auto idx = data.indices(a.split);
   if (idx.empty()) throw runtime::ConfigError(data.dir + ": no instances in split '" + a.split + "'");
   auto record = [&](const std::string& method, const std::vector<model::SoundEstimate>& est,
-                    const std::vector<std::size_t>& which) {
+                    const std::vector<std::size_t>& which) -> nlohmann::json& {
     const auto m = model::score(est, data, which);
     if (predictions) write_predictions(*predictions, name, method, est, data, which);
     print_row(name, method, m);
     out[method] = model::to_json(m);
+    return out[method];
+  };
+  std::vector<std::pair<std::string, model::BeliefMetrics>> beliefs;  // printed after the table
+  auto record_belief = [&](const std::string& method, const model::BeliefEvaluation& ev) {
+    const auto m = model::aggregate(ev.scores);
+    model::add_to_json(m, out[method]);
+    beliefs.emplace_back(method, m);
+  };
+  auto uncalibrated = [&](const std::string& dir) {
+    std::fprintf(stderr, "%s: %s has no belief calibration (dafctl calibrate --model %s --data DIR): no belief figures\n",
+                 name.c_str(), dir.c_str(), dir.c_str());
   };
   if (std::filesystem::exists(modular_dir + "/manifest.json")) {
     auto mp = model::DafModel::load(modular_dir);
     record("modular_predictor", model::encoder_estimates(mp, data, idx), idx);
+    if (mp.belief)
+      record_belief("modular_predictor", model::belief_evaluations(mp, data, idx, {"encoder"}).at("encoder"));
+    else
+      uncalibrated(modular_dir);
   } else {
     std::fprintf(stderr, "%s: no modular predictor at %s, skipped\n", name.c_str(), modular_dir.c_str());
   }
@@ -274,20 +337,27 @@ nlohmann::json evaluate_split(const std::string& name, const std::string& daf_di
   record("gradient_inversion",
          model::inversion_estimates(daf, data, sub, {}, [&](std::size_t d, std::size_t t) { inv_bar.update(d, d == t); }), sub);
   record("daf", model::encoder_estimates(daf, data, idx), idx);
+  if (daf.belief) {
+    ProgressBar bel_bar("beliefs", idx.size());
+    const auto ev = model::belief_evaluations(daf, data, idx, {"loss_map", "posterior", "encoder"},
+                                              [&](std::size_t d, std::size_t t) { bel_bar.update(d, d == t); });
+    record_belief("daf", ev.at("loss_map"));  // the paper's loss map, read as a belief
+    record("daf_posterior", ev.at("posterior").estimates, idx);
+    record_belief("daf_posterior", ev.at("posterior"));
+    record("daf_encoder_posterior", ev.at("encoder").estimates, idx);  // the encoder's density alone
+    record_belief("daf_encoder_posterior", ev.at("encoder"));
+  } else {
+    uncalibrated(daf_dir);
+  }
   ProgressBar ref_bar("refinement", idx.size());
   record("daf_refined",
          model::refined_estimates(daf, data, idx, {}, [&](std::size_t d, std::size_t t) { ref_bar.update(d, d == t); }), idx);
   record("daf_loss_map_minimum", model::loss_map_estimates(daf, data, idx), idx);
-  auto pct = model::true_cell_percentiles(daf, data, idx);
-  if (!pct.empty()) {
-    double mean = 0;
-    for (double v : pct) mean += v / static_cast<double>(pct.size());
-    std::nth_element(pct.begin(), pct.begin() + static_cast<long>(pct.size() / 2), pct.end());
-    out["daf_loss_map_minimum"]["true_cell_percentile_mean"] = mean;
-    out["daf_loss_map_minimum"]["true_cell_percentile_median"] = pct[pct.size() / 2];
-    std::printf("%-18s loss map: the true cell beats %.1f %% of cells on average (median %.1f %%; chance 50 %%)\n",
-                name.c_str(), 100 * (1 - mean), 100 * (1 - pct[pct.size() / 2]));
-  }
+  std::printf("%-18s %-22s %8s %8s %8s %8s %9s %8s\n", "beliefs", "method", "pct mean", "off map", "hpd50", "hpd90",
+              "hpd90 m2", "nll");
+  for (const auto& [method, m] : beliefs)
+    std::printf("%-18s %-22s %8.3f %8zu %8.3f %8.3f %9.2f %8.3f\n", name.c_str(), method.c_str(), m.true_cell_percentile_mean,
+                m.off_map_count, m.hpd50_coverage, m.hpd90_coverage, m.hpd90_area_m2_mean, m.nll_true_cell);
   return out;
 }
 
@@ -324,18 +394,29 @@ int run_eval(const EvalArgs& a) {
         j["target"] = m.config.target;
         j["generator_width"] = m.config.generator_width;
         j["reconstruction_mse"] = model::reconstruction_mse(m, d2, idx);
-        if (m.config.target == "psd") {  // maps cost the generator's width squared: a subset
+        if (m.generator && m.config.psd_target()) {  // maps cost the generator's width squared: a subset
           const auto sub = first_n(idx, a.inversion_count);
           const auto lm = model::score(model::loss_map_estimates(m, d2, sub), d2, sub);
-          auto pct = model::true_cell_percentiles(m, d2, sub);
-          double mean = 0;
-          for (double v : pct) mean += v / static_cast<double>(std::max<std::size_t>(1, pct.size()));
           j["loss_map_count"] = sub.size();
           j["loss_map_minimum_error_mean_m"] = lm.position_error_mean_m;
           j["loss_map_minimum_error_median_m"] = lm.position_error_median_m;
-          j["loss_map_true_cell_percentile_mean"] = mean;
-          std::printf("%-18s %-19s loss map on %zu: minimum %.3f m (median %.3f), true cell beats %.1f %%\n", "ablation",
-                      name.c_str(), sub.size(), lm.position_error_mean_m, lm.position_error_median_m, 100 * (1 - mean));
+          std::printf("%-18s %-19s loss map on %zu: minimum %.3f m (median %.3f)\n", "ablation", name.c_str(), sub.size(),
+                      lm.position_error_mean_m, lm.position_error_median_m);
+        }
+        if (m.belief) {  // the belief it would publish, on the same subset
+          const auto sub = first_n(idx, a.inversion_count);
+          const auto recipe = model::published_recipe(m);
+          const auto ev = model::belief_evaluations(m, d2, sub, {recipe}).at(recipe);
+          const auto bs = model::score(ev.estimates, d2, sub);
+          const auto bm = model::aggregate(ev.scores);
+          nlohmann::json b = {{"recipe", recipe}, {"position_error_mean_m", bs.position_error_mean_m},
+                              {"position_error_median_m", bs.position_error_median_m}};
+          model::add_to_json(bm, b);
+          j["belief"] = b;
+          std::printf("%-18s %-19s belief (%s) on %zu: point %.3f m (median %.3f), percentile %.3f, hpd50 %.3f, hpd90 %.3f"
+                      " (%.1f m2), nll %.3f\n", "ablation", name.c_str(), recipe.c_str(), sub.size(), bs.position_error_mean_m,
+                      bs.position_error_median_m, bm.true_cell_percentile_mean, bm.hpd50_coverage, bm.hpd90_coverage,
+                      bm.hpd90_area_m2_mean, bm.nll_true_cell);
         }
         result["ablations"][name] = j;
       }
@@ -371,11 +452,20 @@ void add_model_commands(CLI::App& app, std::function<int()>& action) {
   lm->add_option("--model", l.model, "DAF model directory")->capture_default_str();
   lm->add_option("--audio", l.audio, "binaural WAV (16-bit PCM or float32, 44.1 kHz)")->required();
   lm->add_option("--pose", l.pose, "the listening pose X,Y,YAW_DEG in the world frame")->capture_default_str();
-  lm->add_option("--npy", l.npy, "write the 100 x 100 map (float32, [row = ego y][col = ego x])");
-  lm->add_option("--png", l.png, "write a heat map with the agent, the minima and --truth marked");
+  lm->add_option("--npy", l.npy,
+                 "write the 100 x 100 map (float32, [row = ego y][col = ego x]) and the belief beside it as NAME_belief.npy");
+  lm->add_option("--png", l.png, "write the loss map and the belief side by side, the agent, minima, point and --truth marked");
   lm->add_option("--truth", l.truth, "the true world position X,Y, starred on the PNG");
   lm->add_option("--threads", l.threads, "LibTorch threads (0: every core)");
   lm->callback([&action] { action = [] { return run_lossmap(l); }; });
+
+  static CalibrateArgs c;
+  auto* cal = app.add_subcommand("calibrate", "Fit a model's belief (temperature and weights) on a split and store it in its manifest");
+  cal->add_option("--model", c.model, "model directory (DAF or modular predictor)")->required();
+  cal->add_option("--data", c.data, "dataset directory")->required();
+  cal->add_option("--split", c.split, "split to fit on (never the one you report)")->capture_default_str();
+  cal->add_option("--threads", c.threads, "LibTorch threads (0: every core)");
+  cal->callback([&action] { action = [] { return run_calibrate(c); }; });
 
   static EvalArgs e;
   auto* ev = app.add_subcommand("eval-sound", "Sound-inference accuracy of every method (the paper's Table II)");

@@ -18,12 +18,14 @@ namespace daf::model {
 nlohmann::json to_json(const ModelConfig& c) {
   const auto& in = c.input;
   return {{"input", {{"bands", in.bands}, {"frames", in.frames}, {"frame_pool", in.frame_pool}, {"onset_db", in.onset_db},
-                     {"xcorr_window", in.xcorr_window}, {"max_lag", in.max_lag}, {"log_floor", in.log_floor}}},
+                     {"xcorr_window", in.xcorr_window}, {"max_lag", in.max_lag}, {"log_floor", in.log_floor},
+                     {"onset_windows", in.onset_windows}}},
           {"latent_dim", c.latent_dim}, {"encoder_channels", c.encoder_channels}, {"encoder_hidden", c.encoder_hidden},
           {"dropout", c.dropout}, {"generator", c.generator}, {"target", c.target},
           {"generator_width", c.generator_width}, {"generator_blocks", c.generator_blocks},
           {"fourier_frequencies", c.fourier_frequencies}, {"fourier_max_wavelength_m", c.fourier_max_wavelength_m},
-          {"fourier_min_wavelength_m", c.fourier_min_wavelength_m}, {"polar_embedding", c.polar_embedding}};
+          {"fourier_min_wavelength_m", c.fourier_min_wavelength_m}, {"polar_embedding", c.polar_embedding},
+          {"range_cue_bands", c.range_cue_bands}, {"position_mixture", c.position_mixture}};
 }
 
 ModelConfig model_config_from_json(const nlohmann::json& j) {
@@ -37,6 +39,7 @@ ModelConfig model_config_from_json(const nlohmann::json& j) {
     c.input.xcorr_window = in.at("xcorr_window");
     c.input.max_lag = in.at("max_lag");
     c.input.log_floor = in.at("log_floor");
+    c.input.onset_windows = in.value("onset_windows", std::vector<int>{});  // the new keys are absent from older manifests
     c.latent_dim = j.at("latent_dim");
     c.encoder_channels = j.at("encoder_channels").get<std::vector<int>>();
     c.encoder_hidden = j.at("encoder_hidden");
@@ -49,12 +52,22 @@ ModelConfig model_config_from_json(const nlohmann::json& j) {
     c.fourier_max_wavelength_m = j.at("fourier_max_wavelength_m");
     c.fourier_min_wavelength_m = j.at("fourier_min_wavelength_m");
     c.polar_embedding = j.at("polar_embedding");
+    c.range_cue_bands = j.value("range_cue_bands", 0);
+    c.position_mixture = j.value("position_mixture", 0);
     if (!(c.fourier_min_wavelength_m > 0) || c.fourier_max_wavelength_m < c.fourier_min_wavelength_m)
       throw ModelError("fourier wavelengths must satisfy 0 < min <= max");
     const int pools = 1 << c.encoder_channels.size();
     if (c.input.bands <= 0 || 256 % c.input.bands || c.input.bands % pools || c.input.frames % pools)
       throw ModelError("input bands must divide 256, and bands and frames must be multiples of 2^(conv layers)");
-    if (c.target != "psd" && c.target != "stft") throw ModelError("target must be psd or stft, got " + c.target);
+    if (c.target != "psd" && c.target != "psd+onset" && c.target != "stft")
+      throw ModelError("target must be psd, psd+onset or stft, got " + c.target);
+    for (const int w : c.input.onset_windows)
+      if (w < 256) throw ModelError("input onset_windows must each be at least 256 samples (one Welch segment)");
+    if ((c.target == "psd+onset" || c.range_cue_bands > 0) && c.input.onset_windows.empty())
+      throw ModelError("target psd+onset and range_cue_bands need input onset_windows");
+    if (c.range_cue_bands < 0 || (c.range_cue_bands > 0 && 128 % c.range_cue_bands))
+      throw ModelError("range_cue_bands must be 0 or divide 128");
+    if (c.position_mixture < 0) throw ModelError("position_mixture must be 0 (none) or a number of components");
     if (c.latent_dim < 1 || c.generator_width < 1 || c.encoder_channels.empty())
       throw ModelError("latent_dim, generator_width and encoder_channels must be positive");
     return c;
@@ -78,7 +91,8 @@ EncoderImpl::EncoderImpl(const ModelConfig& c) {
   }
   register_module("convs", convs);
   const int pools = 1 << c.encoder_channels.size();
-  const int flat = prev * (c.input.bands / pools) * (c.input.frames / pools) + c.input.xcorr_size();
+  const int cues = 2 * c.range_cue_bands * static_cast<int>(c.input.onset_windows.size());
+  const int flat = prev * (c.input.bands / pools) * (c.input.frames / pools) + c.input.xcorr_size() + cues;
   hidden = register_module("hidden", torch::nn::Linear(flat, c.encoder_hidden));
   dropout = register_module("dropout", torch::nn::Dropout(c.dropout));
   position = register_module("position", torch::nn::Linear(c.encoder_hidden, 2));
@@ -86,13 +100,18 @@ EncoderImpl::EncoderImpl(const ModelConfig& c) {
   category = register_module("category", torch::nn::Linear(c.encoder_hidden, kCategories));
   mu = register_module("mu", torch::nn::Linear(c.encoder_hidden, c.latent_dim));
   logvar = register_module("logvar", torch::nn::Linear(c.encoder_hidden, c.latent_dim));
+  mixture_components_ = c.position_mixture;
+  if (mixture_components_ > 0)
+    mixture = register_module("mixture", torch::nn::Linear(c.encoder_hidden, mixture_components_ * kMixtureParams));
 }
 
-EncoderOutput EncoderImpl::forward(const torch::Tensor& spec, const torch::Tensor& xcorr) {
+EncoderOutput EncoderImpl::forward(const torch::Tensor& spec, const torch::Tensor& xcorr, const torch::Tensor& cues) {
   auto h = convs->forward(input_norm->forward(spec)).flatten(1);
-  h = torch::leaky_relu(hidden->forward(torch::cat({h, xcorr}, 1)), 0.1);
+  h = torch::leaky_relu(hidden->forward(cues.defined() ? torch::cat({h, xcorr, cues}, 1) : torch::cat({h, xcorr}, 1)), 0.1);
   h = dropout->forward(h);
-  return {position->forward(h), material->forward(h), category->forward(h), mu->forward(h), logvar->forward(h)};
+  EncoderOutput out{position->forward(h), material->forward(h), category->forward(h), mu->forward(h), logvar->forward(h), {}};
+  if (mixture) out.mixture = mixture->forward(h).view({-1, mixture_components_, kMixtureParams});
+  return out;
 }
 
 // ---- generator ----
@@ -231,6 +250,32 @@ torch::Tensor DafModel::stft_target(const torch::Tensor& spec) const {
 
 namespace {
 
+// The onset PSDs (every window's, one after the other), normalised as the clip's.
+torch::Tensor onset_log_psd(const torch::Tensor& spectra, double p99) {
+  return torch::log(spectra.slice(1, 258) / p99 + 1e-2) - 0.5 * std::log(1e-2);
+}
+
+}  // namespace
+
+torch::Tensor DafModel::spectra_target(const torch::Tensor& spectra) const {
+  const auto whole = psd_target(spectra.slice(1, 0, 258));
+  return config.target == "psd+onset" ? torch::cat({whole, onset_log_psd(spectra, norm.onset_p99)}, 1) : whole;
+}
+
+EncoderOutput DafModel::encode(const torch::Tensor& spec, const torch::Tensor& xcorr, const torch::Tensor& spectra) {
+  torch::Tensor cues;
+  if (config.range_cue_bands > 0) {
+    // Per window and ear, bins 0..127 pooled: the onset's level against the clip's.
+    const long windows = static_cast<long>(config.input.onset_windows.size());
+    const auto whole = psd_target(spectra.slice(1, 0, 258)).view({-1, 1, 258});
+    const auto ratio = (onset_log_psd(spectra, norm.onset_p99).view({-1, windows, 258}) - whole).view({-1, 2 * windows, 129});
+    cues = torch::avg_pool1d(ratio.slice(2, 0, 128), 128 / config.range_cue_bands).flatten(1);
+  }
+  return encoder->forward(spec, xcorr, cues);
+}
+
+namespace {
+
 NamedTensors named_state(const DafModel& m) {
   NamedTensors out;
   append_state(out, "encoder.", *m.encoder);
@@ -243,7 +288,9 @@ NamedTensors named_state(const DafModel& m) {
 void DafModel::save(const std::string& dir) const {
   nlohmann::json m = manifest;
   m["model"] = to_json(config);
-  m["normalisation"] = {{"psd_p99", norm.psd_p99}, {"stft_mean", norm.stft_mean}, {"stft_std", norm.stft_std}};
+  m["normalisation"] = {{"psd_p99", norm.psd_p99}, {"onset_p99", norm.onset_p99}, {"stft_mean", norm.stft_mean},
+                        {"stft_std", norm.stft_std}};
+  if (belief) m["belief"] = belief->to_json();
   write_model_files(dir, named_state(*this), m);
 }
 
@@ -260,9 +307,16 @@ DafModel DafModel::load(const std::string& dir) {
   model.manifest = m;
   try {
     const auto& n = m.at("normalisation");
-    model.norm = {n.at("psd_p99"), n.at("stft_mean"), n.at("stft_std")};
+    model.norm = {n.at("psd_p99"), n.value("onset_p99", 1.0), n.at("stft_mean"), n.at("stft_std")};
   } catch (const nlohmann::json::exception& e) {
     throw ModelError(manifest_file + ": normalisation: " + e.what());
+  }
+  if (m.contains("belief")) {
+    try {
+      model.belief = BeliefCalibration::from_json(m.at("belief"));
+    } catch (const ModelError& e) {
+      throw ModelError(manifest_file + ": " + e.what());
+    }
   }
   read_weights(dir, m, named_state(model));
   model.eval();

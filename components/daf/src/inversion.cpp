@@ -65,10 +65,14 @@ struct Start {
 InversionResult solve(DafModel& model, const std::vector<float>& psd, const std::vector<Start>& starts, bool position_only,
                       const InversionOptions& opt) {
   if (!model.generator) throw ModelError("inversion needs a generator; this model is a modular predictor");
-  if (psd.size() != 258) throw ModelError("inversion: the observed PSD must have 2 x 129 values");
+  const long size = model.config.input.spectra_size();
+  if (!model.config.psd_target()) throw ModelError("inversion compares PSDs; this model's target is " + model.config.target);
+  if (static_cast<long>(psd.size()) != size)
+    throw ModelError("inversion: the observed spectra must have " + std::to_string(size) + " values, got " +
+                     std::to_string(psd.size()));
   torch::NoGradGuard outer;  // gradients only inside the residual, where asked for
   model.eval();
-  const auto target = model.psd_target(torch::tensor(psd)).view({-1});
+  const auto target = model.spectra_target(torch::tensor(psd).view({1, size})).view({-1});
   InversionResult best;
   best.cost = std::numeric_limits<double>::infinity();
   int evaluations = 0;

@@ -14,6 +14,13 @@ std::array<double, 2> LossMapGrid::cell_centre(int col, int row) const {
   return {-half + (col + 0.5) * resolution, -half + (row + 0.5) * resolution};
 }
 
+int LossMapGrid::cell_index(const std::array<double, 2>& ego) const {
+  const double half = cells * resolution / 2;
+  const double col = std::floor((ego[0] + half) / resolution), row = std::floor((ego[1] + half) / resolution);
+  if (!(col >= 0 && row >= 0 && col < cells && row < cells)) return -1;
+  return static_cast<int>(row) * cells + static_cast<int>(col);
+}
+
 std::array<double, 2> LossMap::origin_world() const {
   const double half = grid.cells * grid.resolution / 2;
   const auto w = ego_to_world({-half, -half}, {agent.x, agent.y}, agent.yaw);
@@ -70,7 +77,7 @@ std::vector<LossMinimum> find_minima(const std::vector<float>& v, const LossMapG
 LossMapRenderer::LossMapRenderer(DafModel& model, const LossMapGrid& grid, const MinimaOptions& minima)
     : model_(model), grid_(grid), minima_(minima) {
   if (!model.generator) throw ModelError("a loss map needs a generator; this model is a modular predictor");
-  if (model.config.target != "psd") throw ModelError("a loss map compares PSDs; this model's target is " + model.config.target);
+  if (!model.config.psd_target()) throw ModelError("a loss map compares PSDs; this model's target is " + model.config.target);
   torch::NoGradGuard no_grad;
   model.eval();
   std::vector<float> pos;
@@ -81,7 +88,7 @@ LossMapRenderer::LossMapRenderer(DafModel& model, const LossMapGrid& grid, const
       pos.push_back(static_cast<float>(e[1]));
     }
   position_features_ = model.generator->position_features(torch::tensor(pos).view({-1, 2})).contiguous();
-  const auto w = model.generator->output->weight;  // 258 x width
+  const auto w = model.generator->output->weight;  // target size x width
   gram_ = torch::matmul(w.t().to(torch::kDouble), w.to(torch::kDouble)).to(torch::kFloat);
 }
 
@@ -91,8 +98,11 @@ double LossMapRenderer::flops_per_map() const {
   return 2 * n * (2 * model_.config.generator_blocks * w * w + w * w + 2 * w);
 }
 
-LossMap LossMapRenderer::render(const Inference& inf, const std::vector<float>& observed_psd, const AgentPose& agent) const {
-  if (observed_psd.size() != 258) throw ModelError("loss map: the observed PSD must have 2 x 129 values");
+LossMap LossMapRenderer::render(const Inference& inf, const std::vector<float>& spectra, const AgentPose& agent) const {
+  const long size = model_.config.input.spectra_size(), out = model_.config.target_size();
+  if (static_cast<long>(spectra.size()) != size)
+    throw ModelError("loss map: the observed spectra must have " + std::to_string(size) + " values (2 x 129 per PSD), got " +
+                     std::to_string(spectra.size()));
   torch::NoGradGuard no_grad;
   auto& g = model_.generator;
   const auto logits_m = torch::tensor(std::vector<float>(inf.estimate.material.begin(), inf.estimate.material.end())).view({1, -1});
@@ -100,11 +110,11 @@ LossMap LossMapRenderer::render(const Inference& inf, const std::vector<float>& 
   const auto z = torch::tensor(inf.mu).view({1, -1});
   const auto code = g->code_features(torch::softmax(logits_m, 1), torch::softmax(logits_c, 1), z);
   const auto h = g->trunk(position_features_ + code);  // cells^2 x width
-  const auto y = model_.psd_target(torch::tensor(observed_psd).view({1, 258})) - g->output->bias.view({1, 258});
+  const auto y = model_.spectra_target(torch::tensor(spectra).view({1, size})) - g->output->bias.view({1, out});
   const auto v = torch::matmul(y, g->output->weight);  // 1 x width: W'(y - b)
   const double c = y.pow(2).sum().item<double>();
   const auto quad = (torch::matmul(h, gram_) * h).sum(1) - 2 * torch::matmul(h, v.t()).squeeze(1);
-  const auto mse = ((quad + c) / 258.0).clamp_min(0).contiguous();
+  const auto mse = ((quad + c) / static_cast<double>(out)).clamp_min(0).contiguous();
   LossMap map;
   map.grid = grid_;
   map.agent = agent;

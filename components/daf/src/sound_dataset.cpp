@@ -86,15 +86,16 @@ bool load_cache(SoundDataset& d, const nlohmann::json& key) {
   }
   const std::size_t n = d.size();
   return d.spec_data.size() == n * static_cast<std::size_t>(d.spec.spec_size()) &&
-         d.xcorr_data.size() == n * static_cast<std::size_t>(d.spec.xcorr_size()) && d.psd_data.size() == n * 258;
+         d.xcorr_data.size() == n * static_cast<std::size_t>(d.spec.xcorr_size()) &&
+         d.psd_data.size() == n * static_cast<std::size_t>(d.spec.spectra_size());
 }
 
 void compute_inputs(SoundDataset& d, int threads, const LoadProgress& progress) {
   const std::size_t n = d.size(), ss = static_cast<std::size_t>(d.spec.spec_size()),
-                    xs = static_cast<std::size_t>(d.spec.xcorr_size());
+                    xs = static_cast<std::size_t>(d.spec.xcorr_size()), ps = static_cast<std::size_t>(d.spec.spectra_size());
   d.spec_data.resize(n * ss);
   d.xcorr_data.resize(n * xs);
-  d.psd_data.resize(n * 258);
+  d.psd_data.resize(n * ps);
   std::atomic<std::size_t> next{0}, done{0};
   std::exception_ptr failure;
   std::mutex m;
@@ -107,7 +108,7 @@ void compute_inputs(SoundDataset& d, int threads, const LoadProgress& progress) 
         const auto in = make_sound_input(clip, d.spec);
         std::copy(in.spec.begin(), in.spec.end(), d.spec_data.begin() + static_cast<long>(i * ss));
         std::copy(in.xcorr.begin(), in.xcorr.end(), d.xcorr_data.begin() + static_cast<long>(i * xs));
-        std::copy(in.psd.begin(), in.psd.end(), d.psd_data.begin() + static_cast<long>(i * 258));
+        std::copy(in.psd.begin(), in.psd.end(), d.psd_data.begin() + static_cast<long>(i * ps));
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(m);
         if (!failure) failure = std::make_exception_ptr(std::runtime_error(wav + ": " + e.what()));
@@ -133,7 +134,7 @@ void save_cache(const SoundDataset& d, const nlohmann::json& key) {
   const std::size_t n = d.size();
   audio::write_npy(dir + "/spec.npy", {{n, 2, static_cast<std::size_t>(d.spec.bands), static_cast<std::size_t>(d.spec.frames)}, d.spec_data});
   audio::write_npy(dir + "/xcorr.npy", {{n, static_cast<std::size_t>(d.spec.xcorr_size())}, d.xcorr_data});
-  audio::write_npy(dir + "/psd.npy", {{n, 2, 129}, d.psd_data});
+  audio::write_npy(dir + "/psd.npy", {{n, static_cast<std::size_t>(d.spec.spectra_size() / 129), 129}, d.psd_data});
   audio::write_file_atomically(dir + "/meta.json", key.dump(2) + "\n");  // last: it vouches for the arrays
 }
 

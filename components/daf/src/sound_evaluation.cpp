@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "daf/model/belief_renderer.hpp"
+
 namespace daf::model {
 namespace {
 
-std::vector<float> psd_of(const SoundDataset& d, std::size_t i) { return {d.psd_of(i), d.psd_of(i) + 258}; }
+std::vector<float> psd_of(const SoundDataset& d, std::size_t i) { return d.spectra_of(i); }
 
 void tick(const EvalProgress& p, std::size_t done, std::size_t total) {
   if (p) p(done, total);
@@ -59,21 +61,24 @@ std::vector<SoundEstimate> loss_map_estimates(DafModel& model, const SoundDatase
   return out;
 }
 
-std::vector<double> true_cell_percentiles(DafModel& model, const SoundDataset& data, const std::vector<std::size_t>& idx) {
-  const LossMapRenderer renderer(model);
+std::map<std::string, BeliefEvaluation> belief_evaluations(DafModel& model, const SoundDataset& data,
+                                                           const std::vector<std::size_t>& idx,
+                                                           const std::vector<std::string>& recipes,
+                                                           const EvalProgress& progress) {
+  if (!model.belief) throw ModelError("the model has no belief calibration (train it again, or run dafctl calibrate)");
+  const BeliefRenderer renderer(model);
   const auto inferred = infer(model, data, idx);
-  std::vector<double> out;
+  std::map<std::string, BeliefEvaluation> out;
   for (std::size_t k = 0; k < idx.size(); ++k) {
-    const auto& g = renderer.grid();
-    const auto& truth = data.labels[idx[k]].ego;
-    const double half = g.cells * g.resolution / 2;
-    const int col = static_cast<int>(std::floor((truth[0] + half) / g.resolution));
-    const int row = static_cast<int>(std::floor((truth[1] + half) / g.resolution));
-    if (col < 0 || row < 0 || col >= g.cells || row >= g.cells) continue;
-    const auto map = renderer.render(inferred[k], psd_of(data, idx[k]), {});
-    const float at_truth = map.values[static_cast<std::size_t>(row * g.cells + col)];
-    const auto below = std::count_if(map.values.begin(), map.values.end(), [&](float v) { return v < at_truth; });
-    out.push_back(static_cast<double>(below) / static_cast<double>(map.values.size()));
+    const auto terms = renderer.terms(inferred[k], psd_of(data, idx[k]), model.belief->gaussian_sigma_m);
+    for (const auto& name : recipes) {
+      const auto b = combine(terms, model.belief->recipe(name), renderer.grid(), {});
+      SoundEstimate e = inferred[k].estimate;
+      e.ego = {static_cast<float>(b.point[0]), static_cast<float>(b.point[1])};
+      out[name].estimates.push_back(e);
+      out[name].scores.push_back(score_truth(b, data.labels[idx[k]].ego));
+    }
+    tick(progress, k + 1, idx.size());
   }
   return out;
 }

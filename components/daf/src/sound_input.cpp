@@ -12,6 +12,7 @@ std::string InputSpec::describe() const {
   std::ostringstream os;
   os << "v2 log|STFT| 2x" << bands << "x" << frames << " (pool " << frame_pool << ", onset " << onset_db
      << " dB), xcorr +-" << max_lag << " over " << xcorr_window << ", PSD 2x129";
+  for (const int w : onset_windows) os << ", onset PSD 2x129 over " << w;
   return os.str();
 }
 
@@ -104,11 +105,18 @@ SoundInput make_sound_input(const audio::Audio& a, const InputSpec& s) {
         in.spec[(static_cast<std::size_t>(ch) * s.bands + b) * s.frames + f] =
             static_cast<float>(std::log(sum / (bin_pool * s.frame_pool) + s.log_floor));
       }
+  const std::size_t first = onset_sample(a, s.onset_db);
   in.xcorr.resize(static_cast<std::size_t>(s.xcorr_size()));
-  interaural_xcorr(a, onset_sample(a, s.onset_db), s, in.xcorr.data());
-  in.psd.resize(2 * 129);
+  interaural_xcorr(a, first, s, in.xcorr.data());
+  in.psd.assign(static_cast<std::size_t>(s.spectra_size()), 0.0f);
   for (int ch = 0; ch < 2; ++ch)
     audio::welch_psd_into(a.samples.data() + ch, n, 2, a.sample_rate, in.psd.data() + ch * 129);
+  const std::size_t start = first > 128 ? first - 128 : 0;
+  for (std::size_t k = 0; k < s.onset_windows.size(); ++k) {
+    const std::size_t len = std::min(n - start, static_cast<std::size_t>(s.onset_windows[k]));  // a short clip: zeros
+    float* out = in.psd.data() + 258 * (k + 1);
+    for (int ch = 0; ch < 2; ++ch) audio::welch_psd_into(a.samples.data() + 2 * start + ch, len, 2, a.sample_rate, out + ch * 129);
+  }
   return in;
 }
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "daf/audio/atomic_file.hpp"
+#include "daf/model/belief_fit.hpp"
 #include "daf/model/inference.hpp"
 
 namespace fs = std::filesystem;
@@ -24,16 +25,17 @@ TrainConfig TrainConfig::from(const runtime::Config& c) {
   const auto m = c.child_or_empty("model");
   m.require_only({"input", "latent_dim", "encoder_channels", "encoder_hidden", "dropout", "generator", "target",
                   "generator_width", "generator_blocks", "fourier_frequencies", "fourier_max_wavelength_m",
-                  "fourier_min_wavelength_m", "polar_embedding"});
+                  "fourier_min_wavelength_m", "polar_embedding", "range_cue_bands", "position_mixture"});
   auto& mc = t.model;
   const auto in = m.child_or_empty("input");
-  in.require_only({"bands", "frames", "frame_pool", "onset_db", "xcorr_window", "max_lag"});
+  in.require_only({"bands", "frames", "frame_pool", "onset_db", "xcorr_window", "max_lag", "onset_windows"});
   mc.input.bands = in.get_or("bands", mc.input.bands);
   mc.input.frames = in.get_or("frames", mc.input.frames);
   mc.input.frame_pool = in.get_or("frame_pool", mc.input.frame_pool);
   mc.input.onset_db = in.get_or("onset_db", mc.input.onset_db);
   mc.input.xcorr_window = in.get_or("xcorr_window", mc.input.xcorr_window);
   mc.input.max_lag = in.get_or("max_lag", mc.input.max_lag);
+  mc.input.onset_windows = in.get_or("onset_windows", mc.input.onset_windows);
   mc.latent_dim = m.get_or("latent_dim", mc.latent_dim);
   mc.encoder_channels = m.get_or("encoder_channels", mc.encoder_channels);
   mc.encoder_hidden = m.get_or("encoder_hidden", mc.encoder_hidden);
@@ -46,15 +48,19 @@ TrainConfig TrainConfig::from(const runtime::Config& c) {
   mc.fourier_max_wavelength_m = m.get_or("fourier_max_wavelength_m", mc.fourier_max_wavelength_m);
   mc.fourier_min_wavelength_m = m.get_or("fourier_min_wavelength_m", mc.fourier_min_wavelength_m);
   mc.polar_embedding = m.get_or("polar_embedding", mc.polar_embedding);
+  mc.range_cue_bands = m.get_or("range_cue_bands", mc.range_cue_bands);
+  mc.position_mixture = m.get_or("position_mixture", mc.position_mixture);
   try {
     model_config_from_json(daf::model::to_json(mc));  // the architecture's own checks
   } catch (const ModelError& e) {
     m.fail("", e.what());
   }
   const auto w = c.child_or_empty("loss_weights");
-  w.require_only({"category", "material", "position", "kl", "reconstruction"});
+  w.require_only({"category", "material", "position", "kl", "reconstruction", "position_nll"});
   t.weights = {w.get_or("category", 0.5), w.get_or("material", 0.5), w.get_or("position", 1.0), w.get_or("kl", 1e-2),
-               w.get_or("reconstruction", 10.0)};
+               w.get_or("reconstruction", 10.0), w.get_or("position_nll", 0.0)};
+  if (t.weights.position_nll > 0 && mc.position_mixture == 0)
+    w.fail("position_nll", "needs model.position_mixture (the head whose likelihood it weighs)");
   t.epochs = c.get_or("epochs", t.epochs);
   t.batch_size = c.get_or("batch_size", t.batch_size);
   t.learning_rate = c.get_or("learning_rate", t.learning_rate);
@@ -75,7 +81,8 @@ TrainConfig TrainConfig::from(const runtime::Config& c) {
 nlohmann::json TrainConfig::to_json() const {
   return {{"model", daf::model::to_json(model)},
           {"loss_weights", {{"category", weights.category}, {"material", weights.material}, {"position", weights.position},
-                            {"kl", weights.kl}, {"reconstruction", weights.reconstruction}}},
+                            {"kl", weights.kl}, {"reconstruction", weights.reconstruction},
+                            {"position_nll", weights.position_nll}}},
           {"epochs", epochs}, {"batch_size", batch_size}, {"learning_rate", learning_rate},
           {"final_learning_rate_fraction", final_learning_rate_fraction}, {"position_noise_m", position_noise_m},
           {"weight_decay", weight_decay}, {"augment_mirror", augment_mirror},
@@ -91,6 +98,10 @@ TargetNorm fit_norm(const InputBatch& train) {
   auto psd = train.psd.flatten().contiguous();
   const long k = static_cast<long>(0.99 * static_cast<double>(psd.numel() - 1));
   n.psd_p99 = std::get<0>(psd.kthvalue(k + 1)).item<double>();
+  if (train.psd.size(1) > 258) {  // the onset PSDs, on their own scale
+    auto onset = train.psd.slice(1, 258).flatten().contiguous();
+    n.onset_p99 = std::get<0>(onset.kthvalue(static_cast<long>(0.99 * static_cast<double>(onset.numel() - 1)) + 1)).item<double>();
+  }
   const auto pooled = torch::avg_pool2d(train.spec, 2);
   n.stft_mean = pooled.mean().item<double>();
   n.stft_std = pooled.std().item<double>();
@@ -118,22 +129,25 @@ void set_mode(DafModel& m, bool train) {
 }
 
 // Mirrors a random half of the batch left-right: the ears swap (spec
-// channels, PSD halves), the correlation reverses, ego y changes sign.
-void mirror_half(torch::Tensor& spec, torch::Tensor& xcorr, Labels& y, torch::Tensor& target, const std::string& kind) {
+// channels, each PSD's halves), the correlation reverses, ego y changes sign.
+void mirror_half(torch::Tensor& spec, torch::Tensor& xcorr, torch::Tensor& spectra, Labels& y) {
   const auto flip = torch::rand({spec.size(0)}) < 0.5;
   const auto f4 = flip.view({-1, 1, 1, 1}), f2 = flip.view({-1, 1});
   spec = torch::where(f4, spec.flip({1}), spec);
   xcorr = torch::where(f2, xcorr.flip({1}), xcorr);
+  const long parts = spectra.size(1) / 258;
+  spectra = torch::where(f2, spectra.view({-1, parts, 2, 129}).flip({2}).reshape({-1, spectra.size(1)}), spectra);
   y.position = torch::where(f2, y.position * torch::tensor({1.0f, -1.0f}).view({1, 2}), y.position);
-  const auto swapped = kind == "psd" ? target.view({-1, 2, 129}).flip({1}).reshape({-1, 258})
-                                     : target.view({-1, 2, target.size(1) / 2}).flip({1}).reshape({-1, target.size(1)});
-  target = torch::where(f2, swapped, target);
+}
+
+torch::Tensor generator_target(const DafModel& m, const torch::Tensor& spec, const torch::Tensor& spectra) {
+  return m.config.psd_target() ? m.spectra_target(spectra) : m.stft_target(spec);
 }
 
 // The loss of one batch; the map gets each (weighted-free) term.
 torch::Tensor batch_loss(DafModel& model, const TrainConfig& cfg, const torch::Tensor& spec, const torch::Tensor& xcorr,
-                         const Labels& y, const torch::Tensor& target, std::map<std::string, double>& terms) {
-  const auto out = model.encoder->forward(spec, xcorr);
+                         const torch::Tensor& spectra, const Labels& y, std::map<std::string, double>& terms) {
+  const auto out = model.encode(spec, xcorr, spectra);
   const auto position = y.position + cfg.position_noise_m * torch::randn_like(y.position);
   const auto ce_cat = torch::nn::functional::cross_entropy(out.category, y.category);
   const auto ce_mat = torch::nn::functional::cross_entropy(out.material, y.material);
@@ -142,12 +156,17 @@ torch::Tensor batch_loss(DafModel& model, const TrainConfig& cfg, const torch::T
   terms["category"] += ce_cat.item<double>();
   terms["material"] += ce_mat.item<double>();
   terms["position"] += mse_pos.item<double>();
+  if (out.mixture.defined()) {
+    const auto nll = -mixture_log_density(out.mixture, position.unsqueeze(1)).mean();
+    if (cfg.weights.position_nll > 0) loss = loss + cfg.weights.position_nll * nll;
+    terms["position_nll"] += nll.item<double>();
+  }
   if (model.generator) {
     // Reparameterisation: z = mu + sigma * eps keeps the sample differentiable.
     const auto z = out.mu + torch::exp(0.5 * out.logvar) * torch::randn_like(out.mu);
     const auto kl = -0.5 * torch::sum(1 + out.logvar - out.mu.pow(2) - out.logvar.exp()) / spec.size(0);
     const auto pred = model.generator->forward(position, torch::softmax(out.material, 1), torch::softmax(out.category, 1), z);
-    const auto recon = torch::mse_loss(pred, target);
+    const auto recon = torch::mse_loss(pred, generator_target(model, spec, spectra));
     loss = loss + cfg.weights.kl * kl + cfg.weights.reconstruction * recon;
     terms["kl"] += kl.item<double>();
     terms["reconstruction"] += recon.item<double>();
@@ -180,11 +199,10 @@ double reconstruction_mse(DafModel& model, const SoundDataset& d, const std::vec
                                         idx.begin() + static_cast<long>(std::min(idx.size(), s + 64)));
     const auto b = gather_inputs(d, part);
     const auto y = gather_labels(d, part);
-    const auto out = model.encoder->forward(b.spec, b.xcorr);
+    const auto out = model.encode(b.spec, b.xcorr, b.psd);
     const auto pred = model.generator->forward(y.position, torch::softmax(out.material, 1),
                                                torch::softmax(out.category, 1), out.mu);
-    const auto target = model.config.target == "psd" ? model.psd_target(b.psd) : model.stft_target(b.spec);
-    sum += torch::mse_loss(pred, target).item<double>() * static_cast<double>(part.size());
+    sum += torch::mse_loss(pred, generator_target(model, b.spec, b.psd)).item<double>() * static_cast<double>(part.size());
   }
   return sum / static_cast<double>(idx.size());
 }
@@ -211,7 +229,6 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
   const auto train = gather_inputs(data, train_idx);
   if (!resume) model.norm = fit_norm(train);
   const auto labels = gather_labels(data, train_idx);
-  const auto target = cfg.model.target == "psd" ? model.psd_target(train.psd) : model.stft_target(train.spec);
 
   std::vector<torch::Tensor> params = model.encoder->parameters();
   if (model.generator) {
@@ -246,10 +263,10 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
       Labels y{labels.category.index_select(0, idx), labels.material.index_select(0, idx),
                      labels.position.index_select(0, idx)};
       auto spec = train.spec.index_select(0, idx), xcorr = train.xcorr.index_select(0, idx);
-      auto tgt = target.index_select(0, idx);
-      if (cfg.augment_mirror) mirror_half(spec, xcorr, y, tgt, cfg.model.target);
+      auto spectra = train.psd.index_select(0, idx);
+      if (cfg.augment_mirror) mirror_half(spec, xcorr, spectra, y);
       opt.zero_grad();
-      auto loss = batch_loss(model, cfg, spec, xcorr, y, tgt, terms);
+      auto loss = batch_loss(model, cfg, spec, xcorr, spectra, y, terms);
       loss.backward();
       opt.step();
       if (cb.batch) {
@@ -284,6 +301,8 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
       throw TrainingStopped(ckpt + ": stopped after epoch " + std::to_string(epoch + 1) + "; run again to resume");
   }
 
+  // The belief's calibration, on the validation rooms (belief_fit.hpp).
+  if (!val_idx.empty()) model.belief = fit_belief(model, data, val_idx);
   const auto test_idx = data.indices("test");
   nlohmann::json metrics;
   for (const auto& [name, idx] : {std::pair{std::string("val"), val_idx}, std::pair{std::string("test"), test_idx}}) {

@@ -111,7 +111,8 @@ json to_json(const daf_msgs::ObjectCandidates& m, const JsonOptions&) {
 json to_json(const daf_msgs::LossMap& m, const JsonOptions& o) {
   json minima = json::array();
   for (const auto& mn : m.minima()) minima.push_back({{"x", mn.x()}, {"y", mn.y()}, {"value", mn.value()}});
-  return {{"header", header(m.header())}, {"info", grid(m.info())}, {"values", array(m.values(), o)}, {"minima", minima}};
+  return {{"header", header(m.header())}, {"info", grid(m.info())}, {"values", array(m.values(), o)}, {"minima", minima},
+          {"probability", array(m.probability(), o)}, {"belief", {m.belief_x(), m.belief_y()}}};
 }
 
 json to_json(const daf_msgs::SoundInference& m, const JsonOptions& o) {

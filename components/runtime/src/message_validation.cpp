@@ -140,7 +140,15 @@ std::string validate_message(const daf_msgs::LossMap& m) {
   for (const auto& mn : m.minima())
     if (!std::isfinite(mn.x()) || !std::isfinite(mn.y()) || !std::isfinite(mn.value()))
       return "a minimum is not finite";
-  return {};
+  if (m.probability().empty()) return {};  // no belief
+  if (m.probability().size() != m.values().size()) return sized("probability", m.probability().size(), m.values().size());
+  double sum = 0;
+  for (const float p : m.probability()) {
+    if (!std::isfinite(p) || p < 0) return "probability holds a negative or non-finite value";
+    sum += p;
+  }
+  if (std::abs(sum - 1) > 1e-3) return "probability sums to " + std::to_string(sum) + ", not 1";
+  return first({check_finite("belief_x", m.belief_x()), check_finite("belief_y", m.belief_y())});
 }
 
 std::string validate_message(const daf_msgs::SoundInference& m) {

@@ -4,7 +4,11 @@
 //              10 material logits, 30 category logits, latent mean, log-variance;
 //   generator G: a neural field (Fourier-embedded position, material and
 //              category probabilities, z) -> the normalised log-PSD of both
-//              ears (2 x 129), or a pooled log-STFT in the ablation.
+//              ears (2 x 129), with the onset's beside it ("psd+onset"), or a
+//              pooled log-STFT in the ablation.
+// Beyond the paper, optionally: range cues into the encoder (the onset's
+// PSD against the whole clip's, per band) and a head for the encoder's own
+// predictive distribution of the position (position_mixture.hpp).
 // Without a generator the same encoder is the modular predictor baseline.
 #include <torch/torch.h>
 
@@ -14,10 +18,13 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "daf/model/belief_calibration.hpp"
+#include "daf/model/position_mixture.hpp"
 #include "daf/model/sound_input.hpp"
 
 namespace daf::model {
@@ -33,7 +40,7 @@ struct ModelConfig {
   int encoder_hidden = 256;
   double dropout = 0.2;
   bool generator = true;        // false: the modular predictor (encoder only)
-  std::string target = "psd";   // psd | stft (the paper's output-representation ablation)
+  std::string target = "psd";   // psd | psd+onset | stft (the paper's output-representation ablation)
   int generator_width = 64;
   int generator_blocks = 3;
   int fourier_frequencies = 10;
@@ -44,8 +51,18 @@ struct ModelConfig {
   // differences follow distance and direction, which a per-axis Fourier
   // embedding can only approximate with axis-aligned stripes.
   bool polar_embedding = true;
+  // Encoder inputs beyond the spectrogram and the correlation: per onset
+  // window and ear, the onset's normalised log-PSD minus the whole clip's, in
+  // this many bands (a direct-to-reverberant ratio per band; 0: none; needs
+  // input.onset_windows).
+  int range_cue_bands = 0;
+  // Components of the encoder's position mixture head (0: none).
+  int position_mixture = 0;
   int embedding_size() const { return 2 + (polar_embedding ? 3 : 0) + 4 * fourier_frequencies; }
-  int target_size() const { return target == "psd" ? 258 : 2 * (input.bands / 2) * (input.frames / 2); }
+  bool psd_target() const { return target == "psd" || target == "psd+onset"; }
+  int target_size() const {
+    return target == "psd" ? 258 : target == "psd+onset" ? input.spectra_size() : 2 * (input.bands / 2) * (input.frames / 2);
+  }
 };
 
 nlohmann::json to_json(const ModelConfig& c);
@@ -53,18 +70,22 @@ ModelConfig model_config_from_json(const nlohmann::json& j);  // throws ModelErr
 
 struct EncoderOutput {
   torch::Tensor position, material, category, mu, logvar;
+  torch::Tensor mixture;  // B x K x kMixtureParams raw (undefined without the head)
 };
 
 class EncoderImpl : public torch::nn::Module {
  public:
   explicit EncoderImpl(const ModelConfig& c);
-  // spec: B x 2 x bands x frames, xcorr: B x (2 max_lag + 1).
-  EncoderOutput forward(const torch::Tensor& spec, const torch::Tensor& xcorr);
+  // spec: B x 2 x bands x frames, xcorr: B x (2 max_lag + 1), cues: B x
+  // 2 range_cue_bands (undefined without them); see DafModel::encode.
+  EncoderOutput forward(const torch::Tensor& spec, const torch::Tensor& xcorr, const torch::Tensor& cues = {});
 
  private:
   torch::nn::BatchNorm2d input_norm{nullptr};
   torch::nn::Sequential convs{nullptr};
   torch::nn::Linear hidden{nullptr}, position{nullptr}, material{nullptr}, category{nullptr}, mu{nullptr}, logvar{nullptr};
+  torch::nn::Linear mixture{nullptr};
+  int mixture_components_ = 0;
   torch::nn::Dropout dropout{nullptr};
 };
 TORCH_MODULE(Encoder);
@@ -105,6 +126,7 @@ TORCH_MODULE(Generator);
 // The reconstruction target's normalisation, fixed from the training split.
 struct TargetNorm {
   double psd_p99 = 1.0;                  // the authors' log(psd / p99 + 1e-2) - 0.5 log(1e-2)
+  double onset_p99 = 1.0;                // the same for the onset PSDs (all windows)
   double stft_mean = 0, stft_std = 1;    // the STFT ablation's standardisation
 };
 
@@ -115,6 +137,7 @@ struct DafModel {
   TargetNorm norm;
   Encoder encoder{nullptr};
   Generator generator{nullptr};  // null for the modular predictor
+  std::optional<BeliefCalibration> belief;  // the manifest's "belief" (belief_fit.hpp)
   nlohmann::json manifest;
 
   explicit DafModel(const ModelConfig& c);
@@ -122,6 +145,11 @@ struct DafModel {
   // Normalised target of raw PSDs (N x 258) or specs (N x 2 x bands x frames).
   torch::Tensor psd_target(const torch::Tensor& psd) const;
   torch::Tensor stft_target(const torch::Tensor& spec) const;
+  // The generator's target for a model with a PSD target, from the raw
+  // spectra (N x input.spectra_size(): the clip's PSD, then the onset's).
+  torch::Tensor spectra_target(const torch::Tensor& spectra) const;
+  // The encoder on a batch, its range cues computed from the raw spectra.
+  EncoderOutput encode(const torch::Tensor& spec, const torch::Tensor& xcorr, const torch::Tensor& spectra);
 
   // Writes model.pt and manifest.json (with `manifest` merged in) atomically.
   void save(const std::string& dir) const;

@@ -12,11 +12,12 @@ namespace daf::model {
 struct Inference {
   SoundEstimate estimate;          // position, category and material logits
   std::vector<float> mu, logvar;   // the latent's posterior
+  std::vector<float> mixture;      // K x kMixtureParams raw (position_mixture.hpp); empty without the head
 };
 
 // Tensors of dataset instances (copies, in the order of `indices`).
 struct InputBatch {
-  torch::Tensor spec, xcorr, psd;  // B x 2 x bands x frames, B x lags, B x 258 (raw)
+  torch::Tensor spec, xcorr, psd;  // B x 2 x bands x frames, B x lags, B x spectra_size (raw)
 };
 InputBatch gather_inputs(const SoundDataset& data, const std::vector<std::size_t>& indices);
 InputBatch to_batch(const SoundInput& input, const InputSpec& spec);

@@ -29,7 +29,9 @@ struct InversionResult {
   int evaluations = 0;   // residual evaluations over all starts
 };
 
-// The paper's gradient-inversion baseline: everything from the sound's PSD alone.
+// The paper's gradient-inversion baseline: everything from the sound's PSD
+// alone. `observed_psd` is SoundInput::psd (the onset's PSD after the clip's
+// if the model's input has it).
 InversionResult invert_generator(DafModel& model, const std::vector<float>& observed_psd, const InversionOptions& options = {});
 
 // The encoder's reading with its position refined through the generator,

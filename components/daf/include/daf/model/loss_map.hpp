@@ -21,6 +21,8 @@ struct LossMapGrid {
   double resolution = 0.1;  // m; the grid spans +-cells * resolution / 2 around the agent
   // Egocentric centre of cell (col, row): col along x (forward), row along y (left).
   std::array<double, 2> cell_centre(int col, int row) const;
+  // row * cells + col of the cell holding an egocentric point; -1 off the map.
+  int cell_index(const std::array<double, 2>& ego) const;
 };
 
 struct AgentPose {
@@ -52,9 +54,10 @@ class LossMapRenderer {
  public:
   // The model must have a generator. Precomputes the grid's position features.
   LossMapRenderer(DafModel& model, const LossMapGrid& grid = {}, const MinimaOptions& minima = {});
-  // `observed_psd`: the sound's raw Welch PSD (2 x 129). The encoder's
-  // material and category probabilities and latent mean condition the field.
-  LossMap render(const Inference& inference, const std::vector<float>& observed_psd, const AgentPose& agent) const;
+  // `spectra`: the sound's raw Welch PSD (2 x 129), then the onset's if the
+  // model's input has it (SoundInput::psd). The encoder's material and
+  // category probabilities and latent mean condition the field.
+  LossMap render(const Inference& inference, const std::vector<float>& spectra, const AgentPose& agent) const;
   // Multiply-adds of one map (for achieved GFLOP/s).
   double flops_per_map() const;
   const LossMapGrid& grid() const { return grid_; }

@@ -24,12 +24,13 @@ struct SoundDataset {
   std::string dir;
   InputSpec spec;
   std::vector<SoundLabel> labels;
-  std::vector<float> spec_data, xcorr_data, psd_data;  // N x spec_size, N x xcorr_size, N x 258
+  std::vector<float> spec_data, xcorr_data, psd_data;  // N x spec_size, N x xcorr_size, N x spectra_size
 
   std::size_t size() const { return labels.size(); }
   const float* spec_of(std::size_t i) const { return spec_data.data() + i * static_cast<std::size_t>(spec.spec_size()); }
   const float* xcorr_of(std::size_t i) const { return xcorr_data.data() + i * static_cast<std::size_t>(spec.xcorr_size()); }
-  const float* psd_of(std::size_t i) const { return psd_data.data() + i * 258; }
+  const float* psd_of(std::size_t i) const { return psd_data.data() + i * static_cast<std::size_t>(spec.spectra_size()); }
+  std::vector<float> spectra_of(std::size_t i) const { return {psd_of(i), psd_of(i) + spec.spectra_size()}; }
   // Indices whose split is `split` ("" = all).
   std::vector<std::size_t> indices(const std::string& split) const;
 };

@@ -2,10 +2,13 @@
 // Each method of the paper's Table II, run over dataset instances:
 // the encoder alone (DAF, or the modular predictor), gradient inversion of
 // the generator, and the DAF refined through the generator; plus the loss
-// map's best minimum as a position estimate of its own.
+// map's best minimum as a position estimate of its own, and the beliefs.
 #include <functional>
+#include <map>
+#include <string>
 #include <vector>
 
+#include "daf/model/belief.hpp"
 #include "daf/model/inversion.hpp"
 #include "daf/model/loss_map.hpp"
 #include "daf/model/sound_metrics.hpp"
@@ -29,10 +32,16 @@ std::vector<SoundEstimate> refined_estimates(DafModel& model, const SoundDataset
 std::vector<SoundEstimate> loss_map_estimates(DafModel& model, const SoundDataset& data,
                                               const std::vector<std::size_t>& indices, const EvalProgress& progress = {});
 
-// How informative the loss maps are where it matters: per instance, the
-// fraction of cells whose loss is below the true position's cell (0: the
-// truth is the best cell; 0.5: no better than chance). Instances whose
-// truth is off the map are skipped.
-std::vector<double> true_cell_percentiles(DafModel& model, const SoundDataset& data, const std::vector<std::size_t>& indices);
+// Each sound's belief by each of `recipes` of the model's calibration
+// (belief.hpp): its point estimate, with the encoder's classes, and how it
+// scores the truth. Over every sound: a truth off the map scores 0.
+struct BeliefEvaluation {
+  std::vector<SoundEstimate> estimates;
+  std::vector<TruthScore> scores;
+};
+std::map<std::string, BeliefEvaluation> belief_evaluations(DafModel& model, const SoundDataset& data,
+                                                           const std::vector<std::size_t>& indices,
+                                                           const std::vector<std::string>& recipes,
+                                                           const EvalProgress& progress = {});
 
 }  // namespace daf::model

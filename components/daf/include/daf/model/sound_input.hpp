@@ -6,7 +6,11 @@
 //  - the interaural cross-correlation of the onset (lags +-max_lag samples):
 //    magnitude spectra drop the phase, and with it the interaural time
 //    difference, the main azimuth cue of the direct sound;
-//  - the Welch PSD of each ear (scipy's defaults), the generator's target.
+//  - the Welch PSD of each ear (scipy's defaults), the generator's target;
+//  - optionally the Welch PSDs of the onset alone over a few windows (the
+//    direct sound and first reflections): beside the whole clip's, their
+//    levels tell the direct-to-reverberant ratio per band, a cue of range.
+#include <vector>
 #include <string>
 #include <vector>
 
@@ -24,16 +28,23 @@ struct InputSpec {
                            // direct sound, before reflections blur the delay
   int max_lag = 32;        // +-0.73 ms at 44.1 kHz, beyond the head's largest ITD
   double log_floor = 1e-3; // log(|X| + floor), as the authors
+  // Samples of each onset PSD (none by default; each >= 256), from 128
+  // samples before the onset, so that Welch's Hann windows do not fade out
+  // the direct sound. Measured on data/default (docs/daf.md): 512 and 1024
+  // together predict ln(range) with R^2 0.57, the clip's level alone 0.06.
+  std::vector<int> onset_windows;
 
   int spec_size() const { return 2 * bands * frames; }
   int xcorr_size() const { return 2 * max_lag + 1; }
+  int spectra_size() const { return 258 * (1 + static_cast<int>(onset_windows.size())); }  // SoundInput::psd
   std::string describe() const;  // one line for manifests and errors
 };
 
 struct SoundInput {
   std::vector<float> spec;   // 2 x bands x frames, C order
   std::vector<float> xcorr;  // 2 max_lag + 1, lag = left delay - right delay
-  std::vector<float> psd;    // 2 x 129, raw density (V^2/Hz)
+  std::vector<float> psd;    // 2 x 129, raw density (V^2/Hz); then 2 x 129 per onset
+                             // window (spectra_size() in all)
 };
 
 // Computes all three; the clip must pass check_clip first.

@@ -15,8 +15,8 @@
 
 namespace daf::model {
 
-struct LossWeights {  // the authors' values (REFERENCE section 2)
-  double category = 0.5, material = 0.5, position = 1.0, kl = 1e-2, reconstruction = 10.0;
+struct LossWeights {  // the authors' values; position_nll (the mixture head's) is ours
+  double category = 0.5, material = 0.5, position = 1.0, kl = 1e-2, reconstruction = 10.0, position_nll = 0.0;
 };
 
 struct TrainConfig {
