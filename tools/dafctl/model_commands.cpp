@@ -403,18 +403,17 @@ int run_eval(const EvalArgs& a) {
           std::printf("%-18s %-19s loss map on %zu: minimum %.3f m (median %.3f)\n", "ablation", name.c_str(), sub.size(),
                       lm.position_error_mean_m, lm.position_error_median_m);
         }
-        if (m.belief) {  // the belief it would publish, on the same subset
-          const auto sub = first_n(idx, a.inversion_count);
+        if (m.belief) {  // the belief it would publish, on every sound of the split
           const auto recipe = model::published_recipe(m);
-          const auto ev = model::belief_evaluations(m, d2, sub, {recipe}).at(recipe);
-          const auto bs = model::score(ev.estimates, d2, sub);
+          const auto ev = model::belief_evaluations(m, d2, idx, {recipe}).at(recipe);
+          const auto bs = model::score(ev.estimates, d2, idx);
           const auto bm = model::aggregate(ev.scores);
           nlohmann::json b = {{"recipe", recipe}, {"position_error_mean_m", bs.position_error_mean_m},
                               {"position_error_median_m", bs.position_error_median_m}};
           model::add_to_json(bm, b);
           j["belief"] = b;
           std::printf("%-18s %-19s belief (%s) on %zu: point %.3f m (median %.3f), percentile %.3f, hpd50 %.3f, hpd90 %.3f"
-                      " (%.1f m2), nll %.3f\n", "ablation", name.c_str(), recipe.c_str(), sub.size(), bs.position_error_mean_m,
+                      " (%.1f m2), nll %.3f\n", "ablation", name.c_str(), recipe.c_str(), idx.size(), bs.position_error_mean_m,
                       bs.position_error_median_m, bm.true_cell_percentile_mean, bm.hpd50_coverage, bm.hpd90_coverage,
                       bm.hpd90_area_m2_mean, bm.nll_true_cell);
         }

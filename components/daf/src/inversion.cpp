@@ -62,17 +62,24 @@ struct Start {
   std::vector<double> category, material, z;
 };
 
-InversionResult solve(DafModel& model, const std::vector<float>& psd, const std::vector<Start>& starts, bool position_only,
-                      const InversionOptions& opt) {
+torch::Tensor observed_target(DafModel& model, const std::vector<float>& psd) {
   if (!model.generator) throw ModelError("inversion needs a generator; this model is a modular predictor");
   const long size = model.config.input.spectra_size();
   if (!model.config.psd_target()) throw ModelError("inversion compares PSDs; this model's target is " + model.config.target);
   if (static_cast<long>(psd.size()) != size)
     throw ModelError("inversion: the observed spectra must have " + std::to_string(size) + " values, got " +
                      std::to_string(psd.size()));
+  torch::NoGradGuard no_grad;
+  return model.spectra_target(torch::tensor(psd).view({1, size})).view({-1});
+}
+
+InversionResult solve(DafModel& model, const torch::Tensor& target, const std::vector<Start>& starts, bool position_only,
+                      const InversionOptions& opt) {
+  if (!model.generator) throw ModelError("inversion needs a generator; this model is a modular predictor");
+  if (target.numel() != model.config.target_size())
+    throw ModelError("inversion: the target must have " + std::to_string(model.config.target_size()) + " values");
   torch::NoGradGuard outer;  // gradients only inside the residual, where asked for
   model.eval();
-  const auto target = model.spectra_target(torch::tensor(psd).view({1, size})).view({-1});
   InversionResult best;
   best.cost = std::numeric_limits<double>::infinity();
   int evaluations = 0;
@@ -115,11 +122,15 @@ InversionResult solve(DafModel& model, const std::vector<float>& psd, const std:
 }  // namespace
 
 InversionResult invert_generator(DafModel& model, const std::vector<float>& psd, const InversionOptions& opt) {
+  return invert_target(model, observed_target(model, psd), opt);
+}
+
+InversionResult invert_target(DafModel& model, const torch::Tensor& target, const InversionOptions& opt) {
   std::vector<Start> starts;
   const auto latent = static_cast<std::size_t>(model.config.latent_dim);
   for (const auto& p : opt.starts)  // uniform class beliefs, the prior's mean latent
     starts.push_back({p, std::vector<double>(kCategories, 0.0), std::vector<double>(kMaterials, 0.0), std::vector<double>(latent, 0.0)});
-  return solve(model, psd, starts, false, opt);
+  return solve(model, target.reshape({-1}), starts, false, opt);
 }
 
 InversionResult refine_position(DafModel& model, const Inference& inf, const std::vector<float>& psd,
@@ -129,7 +140,7 @@ InversionResult refine_position(DafModel& model, const Inference& inf, const std
   auto clamp = [&](double v) { return std::clamp(v, -opt.position_bound_m, opt.position_bound_m); };
   std::vector<Start> starts{{{clamp(inf.estimate.ego[0]), clamp(inf.estimate.ego[1])}, c, m, z}};
   for (const auto& mm : minima) starts.push_back({{clamp(mm.ego[0]), clamp(mm.ego[1])}, c, m, z});
-  auto r = solve(model, psd, starts, true, opt);
+  auto r = solve(model, observed_target(model, psd), starts, true, opt);
   r.estimate.category = inf.estimate.category;  // the encoder's, unchanged
   r.estimate.material = inf.estimate.material;
   return r;

@@ -33,6 +33,9 @@ struct InversionResult {
 // alone. `observed_psd` is SoundInput::psd (the onset's PSD after the clip's
 // if the model's input has it).
 InversionResult invert_generator(DafModel& model, const std::vector<float>& observed_psd, const InversionOptions& options = {});
+// The same from the generator's normalised target (model.spectra_target of
+// the spectra; target_size values), e.g. one the generator made itself.
+InversionResult invert_target(DafModel& model, const torch::Tensor& target, const InversionOptions& options = {});
 
 // The encoder's reading with its position refined through the generator,
 // from the encoder's estimate and each of `minima`.

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The acoustic belief's ablation (docs/daf.md): each change alone, trained on
+# data/default's training rooms and scored on its validation rooms (never
+# the test rooms: these choices are tuned here). Resumable: a finished model
+# is skipped, an interrupted one resumes from its checkpoint.
+#   tools/ablate_belief.sh [DATA_DIR=data] [OUT=data/ablation]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DATA=${1:-data}
+OUT=${2:-data/ablation}
+DAFCTL=${DAFCTL:-build/release/bin/dafctl}
+"$DAFCTL" dataset --config config/dataset/default.yaml --out "$DATA/default"
+
+MIX=(--set model.position_mixture=4 --set loss_weights.position_nll=1)
+ONSET=(--set "model.input.onset_windows=[512,1024]")
+CUES=(--set model.range_cue_bands=16)
+TARGET=(--set model.target=psd+onset)
+train() {  # NAME [--set KEY=VALUE ...]
+  local name=$1
+  shift
+  echo "== $name"
+  "$DAFCTL" train --config config/train/daf.yaml --data "$DATA/default" --out "$OUT/$name" "$@"
+}
+train a0_paper --set model.position_mixture=0 --set loss_weights.position_nll=0 --set "model.input.onset_windows=[]" \
+  --set model.range_cue_bands=0 --set model.target=psd
+train a1_mixture "${MIX[@]}" --set "model.input.onset_windows=[]" --set model.range_cue_bands=0 --set model.target=psd
+train a2_mixture_cues "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" --set model.target=psd
+train a3_mixture_target "${MIX[@]}" "${ONSET[@]}" --set model.range_cue_bands=0 "${TARGET[@]}"
+train a4_all "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" "${TARGET[@]}"
+train modular_a2 --set model.generator=false "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" --set model.target=psd
+
+"$DAFCTL" eval-sound --model "$OUT/a4_all" --modular "$OUT/modular_a2" --data "$DATA/default" --split val \
+  --inversion-count 100 --json docs/eval/ablation_belief_val.json \
+  --ablation "a0_paper=$OUT/a0_paper" --ablation "a1_mixture=$OUT/a1_mixture" \
+  --ablation "a2_mixture_cues=$OUT/a2_mixture_cues" --ablation "a3_mixture_target=$OUT/a3_mixture_target" \
+  --ablation "modular_a2=$OUT/modular_a2"
