@@ -29,6 +29,7 @@ train a3_mixture_target "${MIX[@]}" "${ONSET[@]}" --set model.range_cue_bands=0 
 train a4_all "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" "${TARGET[@]}"
 train modular_a2 --set model.generator=false "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" --set model.target=psd
 
+[ "${SKIP_EVAL:-0}" = 1 ] && exit 0  # trainings only
 "$DAFCTL" eval-sound --model "$OUT/a4_all" --modular "$OUT/modular_a2" --data "$DATA/default" --split val \
   --inversion-count 100 --json docs/eval/ablation_belief_val.json \
   --ablation "a0_paper=$OUT/a0_paper" --ablation "a1_mixture=$OUT/a1_mixture" \

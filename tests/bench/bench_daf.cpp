@@ -126,7 +126,7 @@ void BM_Jacobian(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Jacobian)->Name("daf/generator_jacobian_one_point")->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK(BM_LossMap)->Name("daf/loss_map_100x100/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LossMap)->Name("daf/loss_map_80x80/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GeneratorOnGrid)->Name("daf/full_generator_on_grid/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Generator512OnGrid)->Name("daf/generator_512_on_grid/threads")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_Matmul)->Name("torch/mm/threads/rows/inner")->Args({2, 10000, 64})->Args({2, 10000, 512})->Args({2, 1024, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();

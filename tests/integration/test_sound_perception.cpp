@@ -78,23 +78,30 @@ void expect_consistent(const daf_msgs::SoundInference& inf, const daf_msgs::Loss
   const auto w = daf::ego_to_world({inf.ego_x(), inf.ego_y()}, {pose.x(), pose.y()}, pose.yaw());
   EXPECT_NEAR(inf.global_x(), w.x(), 1e-4);
   EXPECT_NEAR(inf.global_y(), w.y(), 1e-4);
-  // The map: 100 x 100 at 0.1 m, its corner 5 m behind-right of the agent, turned with it.
-  EXPECT_EQ(map.info().width(), 100u);
-  EXPECT_EQ(map.info().height(), 100u);
-  EXPECT_DOUBLE_EQ(map.info().resolution(), 0.1);
-  const auto corner = daf::ego_to_world({-5, -5}, {pose.x(), pose.y()}, pose.yaw());
+  // The map: 80 x 80 at 0.2 m, its corner 8 m behind-right of the agent, turned with it.
+  EXPECT_EQ(map.info().width(), 80u);
+  EXPECT_EQ(map.info().height(), 80u);
+  EXPECT_DOUBLE_EQ(map.info().resolution(), 0.2);
+  const auto corner = daf::ego_to_world({-8, -8}, {pose.x(), pose.y()}, pose.yaw());
   EXPECT_NEAR(map.info().origin_x(), corner.x(), 1e-9);
   EXPECT_NEAR(map.info().origin_y(), corner.y(), 1e-9);
   EXPECT_DOUBLE_EQ(map.info().origin_yaw(), pose.yaw());
-  ASSERT_EQ(map.values().size(), 10000u);
+  ASSERT_EQ(map.values().size(), 6400u);
   const float lowest = *std::min_element(map.values().begin(), map.values().end());
   ASSERT_FALSE(map.minima().empty());
   EXPECT_FLOAT_EQ(map.minima()[0].value(), lowest);  // the best minimum is the global one
   for (const auto& m : map.minima()) {
     const auto e = daf::world_to_ego({m.x(), m.y()}, {pose.x(), pose.y()}, pose.yaw());
-    EXPECT_LE(std::abs(e.x()), 5.0);
-    EXPECT_LE(std::abs(e.y()), 5.0);
+    EXPECT_LE(std::abs(e.x()), 8.0);
+    EXPECT_LE(std::abs(e.y()), 8.0);
   }
+  // The belief: a distribution on the same cells, its point on the map.
+  ASSERT_EQ(map.probability().size(), 6400u);
+  EXPECT_NEAR(std::accumulate(map.probability().begin(), map.probability().end(), 0.0), 1.0, 1e-3);
+  EXPECT_GE(*std::min_element(map.probability().begin(), map.probability().end()), 0.0f);
+  const auto b = daf::world_to_ego({map.belief_x(), map.belief_y()}, {pose.x(), pose.y()}, pose.yaw());
+  EXPECT_LE(std::abs(b.x()), 8.0);
+  EXPECT_LE(std::abs(b.y()), 8.0);
 }
 
 TEST(SoundPerception, DafAndInversionAnswerASimulatedSoundAndDropBadAudio) {

@@ -237,8 +237,8 @@ TEST(Training, TheMixtureHeadLearnsAndTheBeliefIsCalibrated) {
   const auto inf = infer(back, data, {6});
   LossMap map;
   const auto b = renderer.render(inf[0], data.spectra_of(6), {1, 2, 0.3}, "posterior", &map);
-  EXPECT_NO_THROW(check_belief(b.probability, 10000));
-  EXPECT_EQ(map.values.size(), 10000u);
+  EXPECT_NO_THROW(check_belief(b.probability, 6400));
+  EXPECT_EQ(map.values.size(), 6400u);
   EXPECT_EQ(map.agent.x, 1);
   EXPECT_THROW(renderer.render(inf[0], std::vector<float>(258, 1e-6f), {}), ModelError);  // the onset's PSD is missing
   fs::remove_all(dir);

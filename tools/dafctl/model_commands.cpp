@@ -452,7 +452,7 @@ void add_model_commands(CLI::App& app, std::function<int()>& action) {
   lm->add_option("--audio", l.audio, "binaural WAV (16-bit PCM or float32, 44.1 kHz)")->required();
   lm->add_option("--pose", l.pose, "the listening pose X,Y,YAW_DEG in the world frame")->capture_default_str();
   lm->add_option("--npy", l.npy,
-                 "write the 100 x 100 map (float32, [row = ego y][col = ego x]) and the belief beside it as NAME_belief.npy");
+                 "write the 80 x 80 map (float32, [row = ego y][col = ego x]) and the belief beside it as NAME_belief.npy");
   lm->add_option("--png", l.png, "write the loss map and the belief side by side, the agent, minima, point and --truth marked");
   lm->add_option("--truth", l.truth, "the true world position X,Y, starred on the PNG");
   lm->add_option("--threads", l.threads, "LibTorch threads (0: every core)");

@@ -18,7 +18,7 @@ namespace daf::model {
 
 struct InversionOptions {
   std::vector<std::array<double, 2>> starts{{2.5, 0}, {0, 2.5}, {-2.5, 0}, {0, -2.5}};  // egocentric, m
-  double position_bound_m = 5.0;  // |x|, |y| at most this: the loss map's extent
+  double position_bound_m = 8.0;  // |x|, |y| at most this: the loss map's extent
   int max_iterations = 50;
 };
 

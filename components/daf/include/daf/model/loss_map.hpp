@@ -17,8 +17,13 @@
 namespace daf::model {
 
 struct LossMapGrid {
-  int cells = 100;          // per side
-  double resolution = 0.1;  // m; the grid spans +-cells * resolution / 2 around the agent
+  // +-8 m around the agent: the rooms are up to 10.5 x 8.5 m, and the truth
+  // lies within 8 m in both egocentric axes for 99.4 % of data/default's
+  // sounds (within 5 m, the first maps' extent, for 87 %: a belief cannot
+  // hold what lies off its map). 0.2 m cells: the belief's regions are
+  // square metres; finer cells would only cost time.
+  int cells = 80;           // per side
+  double resolution = 0.2;  // m; the grid spans +-cells * resolution / 2 around the agent
   // Egocentric centre of cell (col, row): col along x (forward), row along y (left).
   std::array<double, 2> cell_centre(int col, int row) const;
   // row * cells + col of the cell holding an egocentric point; -1 off the map.
