@@ -8,10 +8,15 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "daf/frames.hpp"
+#include "daf/model/belief_renderer.hpp"
 #include "daf/model/inference.hpp"
 #include "daf/runtime/node.hpp"
 #include "daf/sim/hrtf.hpp"
@@ -172,6 +177,18 @@ TEST(SoundPerception, DafAndInversionAnswerASimulatedSoundAndDropBadAudio) {
   EXPECT_NEAR(a->ego_y(), direct.estimate.ego[1], 1e-4);
   ASSERT_EQ(a->latent_mean().size(), direct.mu.size());
   for (std::size_t k = 0; k < direct.mu.size(); ++k) EXPECT_NEAR(a->latent_mean()[k], direct.mu[k], 1e-4);
+  // And the same belief.
+  const daf::model::BeliefRenderer beliefs(model);
+  const auto input = daf::model::make_sound_input(clip, model.config.input);
+  const auto belief = beliefs.render(direct, input.psd, {pose.x(), pose.y(), pose.yaw()});
+  ASSERT_EQ(am->probability().size(), belief.probability.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < belief.probability.size(); ++k)
+    worst = std::max(worst, std::abs(static_cast<double>(am->probability()[k] - belief.probability[k])));
+  EXPECT_LT(worst, 1e-5);
+  const auto point = daf::ego_to_world({belief.point[0], belief.point[1]}, {pose.x(), pose.y()}, pose.yaw());
+  EXPECT_NEAR(am->belief_x(), point.x(), 1e-3);
+  EXPECT_NEAR(am->belief_y(), point.y(), 1e-3);
 
   inf_daf.reset();
   map_daf.reset();
@@ -180,6 +197,25 @@ TEST(SoundPerception, DafAndInversionAnswerASimulatedSoundAndDropBadAudio) {
   health.reset();
   stop(daf_pid);
   stop(inv_pid);
+}
+
+// A DAF without its belief's calibration cannot publish the belief beside
+// its loss map: it refuses to start, naming the file and what is missing.
+TEST(SoundPerception, ADafWithoutItsBeliefCalibrationIsRefusedByName) {
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / ("daf_uncalibrated_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::copy(kModel, dir);
+  {
+    std::ifstream in(dir / "manifest.json");
+    auto j = nlohmann::json::parse(in);
+    j.erase("belief");
+    std::ofstream(dir / "manifest.json") << j.dump();
+  }
+  const auto r = daf::test::run_process({std::string(DAF_BIN_DIR) + "/daf_sound_perception", "--set", "model=" + dir.string()}, 60);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("manifest.json: no belief calibration"), std::string::npos) << r.output;
+  fs::remove_all(dir);
 }
 
 // A sound whose step-0 pose never comes must not hold up the next episode:

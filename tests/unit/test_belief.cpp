@@ -25,7 +25,7 @@ TEST(PositionMixture, DensityIsTheFormula) {
   std::vector<float> flat;
   for (const auto& p : points) flat.insert(flat.end(), {static_cast<float>(p[0]), static_cast<float>(p[1])});
   const auto got = mixture_log_density(torch::tensor(raw).view({1, 2, 6}), torch::tensor(flat).view({1, 3, 2}));
-  const double w0 = std::exp(0.3) / (std::exp(0.3) + std::exp(-0.6));
+  const double w0 = std::exp(0.3) / (std::exp(0.3) + std::exp(-0.4));  // the two logits
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double x = points[i][0], y = points[i][1], r = std::sqrt(x * x + y * y + 0.05 * 0.05);
     const double theta = std::atan2(y, x);

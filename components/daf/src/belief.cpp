@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace daf::model {
@@ -13,11 +14,12 @@ Belief combine(const BeliefTerms& t, const BeliefRecipe& r, const LossMapGrid& g
   if (use_density && t.log_density.size() != n)
     throw ModelError("belief: the recipe needs the encoder's density on " + std::to_string(n) + " cells");
   std::vector<double> s(n, 0.0);
+  double top = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     if (use_loss) s[i] -= r.inverse_temperature * t.loss[i];
     if (use_density) s[i] += r.encoder_weight * t.log_density[i];
+    top = std::max(top, s[i]);
   }
-  const double top = *std::max_element(s.begin(), s.end());
   double sum = 0;
   for (auto& v : s) sum += (v = std::exp(v - top));
   Belief b{grid, agent, std::vector<float>(n), {}};
