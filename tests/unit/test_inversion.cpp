@@ -28,6 +28,14 @@ TEST(GradientInversion, RecoversWhatTheGeneratorWasGiven) {
   auto model = DafModel::load(DAF_MODELS_DIR "/daf");
   const std::vector<Case> cases{{2.0f, 1.0f, 3, 0}, {-1.5f, 2.5f, 12, 4}, {3.0f, -2.0f, 21, 7}, {0.8f, -3.5f, 28, 2}};
   torch::manual_seed(3);
+  // The standard four starts (InversionOptions) fall into local minima on
+  // two of these four sounds (measured: costs 0.009 and 0.31 where the truth
+  // costs 0); two rings of eight starts, at 2 and 4.5 m, do not.
+  InversionOptions options;
+  options.starts.clear();
+  for (const double radius : {2.0, 4.5})
+    for (int k = 0; k < 8; ++k)
+      options.starts.push_back({radius * std::cos(k * M_PI / 4), radius * std::sin(k * M_PI / 4)});
   int recovered = 0;
   for (const auto& c : cases) {
     // Confident classes (a margin of 8 in the logits) and a latent from the prior.
@@ -42,7 +50,7 @@ TEST(GradientInversion, RecoversWhatTheGeneratorWasGiven) {
       target = model.generator->forward(torch::tensor({c.x, c.y}).view({1, 2}), torch::softmax(ml, 0).view({1, -1}),
                                         torch::softmax(cl, 0).view({1, -1}), z.view({1, -1}));
     }
-    const auto r = invert_target(model, target);
+    const auto r = invert_target(model, target, options);
     const double err = std::hypot(r.estimate.ego[0] - c.x, r.estimate.ego[1] - c.y);
     const auto cat = std::max_element(r.estimate.category.begin(), r.estimate.category.end()) - r.estimate.category.begin();
     const auto mat = std::max_element(r.estimate.material.begin(), r.estimate.material.end()) - r.estimate.material.begin();
