@@ -94,22 +94,25 @@ TEST(SoundInput, OnsetPsdsAreWelchOfTheOnsetAlone) {
   const auto in = make_sound_input(clip, spec);
   ASSERT_EQ(in.psd.size(), 3 * 258u);
   for (std::size_t k = 0; k < 2; ++k) {
-    // The onset found within a few samples of the burst's start: the window
-    // from 128 before it is Welch's PSD of those samples, each ear.
+    // The window is Welch's PSD, each ear, of the samples from 128 before
+    // the onset stretch, which begins up to 128 samples before the burst.
     const auto len = static_cast<std::size_t>(spec.onset_windows[k]);
     const float* got = in.psd.data() + 258 * (k + 1);
     std::vector<float> expect_l(129), expect_r(129);
     double best = 1e300;
-    for (long shift = -8; shift <= 8; ++shift) {  // the onset detector's few samples of slack
-      const std::size_t from = start - 128 + static_cast<std::size_t>(shift);
+    long best_shift = 0;
+    for (long shift = -270; shift <= -120; ++shift) {
+      const std::size_t from = static_cast<std::size_t>(static_cast<long>(start) + shift);
       daf::audio::welch_psd_into(clip.samples.data() + 2 * from, len, 2, 44100, expect_l.data());
       daf::audio::welch_psd_into(clip.samples.data() + 2 * from + 1, len, 2, 44100, expect_r.data());
       double worst = 0;
       for (int b = 1; b < 128; ++b)
         worst = std::max({worst, std::abs(got[b] / expect_l[b] - 1.0), std::abs(got[129 + b] / expect_r[b] - 1.0)});
-      best = std::min(best, worst);
+      if (worst < best) best = worst, best_shift = shift;
     }
-    EXPECT_LT(best, 1e-4) << "window " << len;
+    EXPECT_LT(best, 1e-4) << "window " << len << ", best at " << best_shift;
+    EXPECT_GE(best_shift, -256);
+    EXPECT_LE(best_shift, -128);
     // A decaying burst: its onset is louder than the clip on average, in every band.
     for (int b = 5; b < 120; b += 10) EXPECT_GT(got[129 + b], 3 * in.psd[129 + b]) << "window " << len << " bin " << b;
   }

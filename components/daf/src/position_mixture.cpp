@@ -17,8 +17,8 @@ torch::Tensor mixture_log_density(const torch::Tensor& raw, const torch::Tensor&
   const auto kappa = torch::nn::functional::softplus(comp(3)) + 1e-3;
   const auto mean = comp(4) + std::log(3.0);
   const auto spread = torch::nn::functional::softplus(comp(5)) + 0.03;
-  // cos(theta - mu) = (x u_x + y u_y) / (r |u|); ln I0(kappa) = ln i0e(kappa) + kappa.
-  const auto cos_diff = (x * ux + y * uy) / (r * norm);
+  // cos(theta - mu) = (x u_x + y u_y) / (|p| |u|); ln I0(kappa) = ln i0e(kappa) + kappa.
+  const auto cos_diff = (x * ux + y * uy) / (torch::sqrt(x * x + y * y + 1e-12) * norm);
   const auto log_vm = kappa * (cos_diff - 1) - torch::log(torch::special::i0e(kappa)) - std::log(2 * M_PI);
   const auto z = (log_r - mean) / spread;
   const auto log_range = -0.5 * z * z - torch::log(spread) - 0.5 * std::log(2 * M_PI);

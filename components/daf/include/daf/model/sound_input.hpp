@@ -29,8 +29,9 @@ struct InputSpec {
   int max_lag = 32;        // +-0.73 ms at 44.1 kHz, beyond the head's largest ITD
   double log_floor = 1e-3; // log(|X| + floor), as the authors
   // Samples of each onset PSD (none by default; each >= 256), from 128
-  // samples before the onset, so that Welch's Hann windows do not fade out
-  // the direct sound. Measured on data/default (docs/daf.md): 512 and 1024
+  // samples before the onset stretch (the first 128 samples whose energy
+  // comes within onset_db of the loudest; it begins up to 128 samples before
+  // the sound), so that Welch's Hann windows do not fade out the direct sound. Measured on data/default (docs/daf.md): 512 and 1024
   // together predict ln(range) with R^2 0.57, the clip's level alone 0.06.
   std::vector<int> onset_windows;
 
