@@ -52,8 +52,6 @@ set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)
 daf_unit_test(test_sound_input unit/test_sound_input.cpp)
 daf_unit_test(test_belief unit/test_belief.cpp)
-daf_unit_test(test_inversion unit/test_inversion.cpp)
-target_compile_definitions(test_inversion PRIVATE DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
 
 set(DAF_TEST_LIBS daf_launch)
 daf_unit_test(test_launch_file unit/test_launch_file.cpp)

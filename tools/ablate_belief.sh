@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
-# The acoustic belief's ablation (docs/daf.md): each change alone, trained on
+# The acoustic belief's ablation (docs/daf.md): one change at a time (the
+# mixture head, then the range cues into the encoder, then the onset PSDs in
+# the generator's target), and the modular predictor with the same encoder;
+# trained on
 # data/default's training rooms and scored on its validation rooms (never
 # the test rooms: these choices are tuned here). Resumable: a finished model
 # is skipped, an interrupted one resumes from its checkpoint.
@@ -25,7 +28,6 @@ train a0_paper --set model.position_mixture=0 --set loss_weights.position_nll=0 
   --set model.range_cue_bands=0 --set model.target=psd
 train a1_mixture "${MIX[@]}" --set "model.input.onset_windows=[]" --set model.range_cue_bands=0 --set model.target=psd
 train a2_mixture_cues "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" --set model.target=psd
-train a3_mixture_target "${MIX[@]}" "${ONSET[@]}" --set model.range_cue_bands=0 "${TARGET[@]}"
 train a4_all "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" "${TARGET[@]}"
 train modular_a2 --set model.generator=false "${MIX[@]}" "${ONSET[@]}" "${CUES[@]}" --set model.target=psd
 
@@ -33,5 +35,5 @@ train modular_a2 --set model.generator=false "${MIX[@]}" "${ONSET[@]}" "${CUES[@
 "$DAFCTL" eval-sound --model "$OUT/a4_all" --modular "$OUT/modular_a2" --data "$DATA/default" --split val \
   --inversion-count 100 --json docs/eval/ablation_belief_val.json \
   --ablation "a0_paper=$OUT/a0_paper" --ablation "a1_mixture=$OUT/a1_mixture" \
-  --ablation "a2_mixture_cues=$OUT/a2_mixture_cues" --ablation "a3_mixture_target=$OUT/a3_mixture_target" \
+  --ablation "a2_mixture_cues=$OUT/a2_mixture_cues" \
   --ablation "modular_a2=$OUT/modular_a2"

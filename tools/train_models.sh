@@ -21,16 +21,23 @@ train() {  # NAME DATASET [--set KEY=VALUE ...]
   echo "== $name (on $data)"
   "$DAFCTL" train --config config/train/daf.yaml --data "$DATA/$data" --out "$MODELS/$name" "$@"
 }
-train daf large
-train modular_predictor large --set model.generator=false
-train daf_8k default
-train modular_predictor_8k default --set model.generator=false
-train daf_stft_target default --set model.target=stft
-train daf_generator_512 default --set model.generator_width=512
-train daf_kitchen kitchen_all
-train modular_kitchen kitchen_all --set model.generator=false
-train daf_study study_all
-train modular_study study_all --set model.generator=false
+# The shipped pair: data/default (8000 sounds) since 2026-12-17, the belief's
+# first models; the 24000-sound set is the next retraining (docs/daf.md).
+train daf default
+train modular_predictor default --set model.generator=false --set model.target=psd
+# The paper's variants, in the paper's configuration (no belief head, no
+# range cues). Their shipped files predate the object shapes of 2026-12-16:
+# docs/daf.md's older tables; to be retrained on the new sounds.
+PAPER=(--set model.position_mixture=0 --set loss_weights.position_nll=0 --set "model.input.onset_windows=[]"
+       --set model.range_cue_bands=0 --set model.target=psd)
+train daf_8k default "${PAPER[@]}"
+train modular_predictor_8k default "${PAPER[@]}" --set model.generator=false
+train daf_stft_target default "${PAPER[@]}" --set model.target=stft
+train daf_generator_512 default "${PAPER[@]}" --set model.generator_width=512
+train daf_kitchen kitchen_all "${PAPER[@]}"
+train modular_kitchen kitchen_all "${PAPER[@]}" --set model.generator=false
+train daf_study study_all "${PAPER[@]}"
+train modular_study study_all "${PAPER[@]}" --set model.generator=false
 
 # The segmenter (docs/vision.md): rendered frames, the two stages, then its
 # detector model measured on the test frames and stored in its manifest.
