@@ -64,12 +64,12 @@ void write_loss_map_png(const LossMap& map, const std::string& path, const std::
                 map.agent.y, map.agent.yaw * 180 / M_PI);
   caption(image, text);
   if (belief) {
-    std::vector<float> root(belief->probability.size());  // bright = probable: -sqrt(p) under the dark-is-low map
-    for (std::size_t i = 0; i < root.size(); ++i) root[i] = -std::sqrt(belief->probability[i]);
+    std::vector<float> root(belief->probability.size());  // bright = probable, a second lobe still visible
+    for (std::size_t i = 0; i < root.size(); ++i) root[i] = std::sqrt(belief->probability[i]);
     cv::Mat right = panel(belief->grid, root, scale, lo, hi);
     cv::circle(right, pixel(belief->grid, belief->point[0], belief->point[1], scale), 9, cv::Scalar(255, 255, 255), 2);
     star(right);
-    std::snprintf(text, sizeof text, "belief: max %.3g per cell, point (%.2f, %.2f) m ego", lo * lo, belief->point[0],
+    std::snprintf(text, sizeof text, "belief: max %.3g per cell, point (%.2f, %.2f) m ego", hi * hi, belief->point[0],
                   belief->point[1]);
     caption(right, text);
     cv::hconcat(image, right, image);
