@@ -34,6 +34,9 @@ std::string stack(const fs::path& records) {
   daf::test::StackYaml s;
   s.episodes = 30;
   s.seed = 11;
+  // Short episodes, so the run's length does not follow the agent's success
+  // rate (a failed episode plays every action the simulator allows).
+  s.max_steps = 80;
   s.records = records.string();
   return stack_yaml(s);
 }
