@@ -32,10 +32,12 @@ const std::string kBin = DAF_BIN_DIR;
 
 std::string stack(const fs::path& records) {
   daf::test::StackYaml s;
-  s.episodes = 30;
+  // Every case is sent within the first episode or two (measured: all in
+  // episode 0); ten leave a wide margin on a loaded machine. Episodes are
+  // short, so the run's length does not follow the agent's success rate (a
+  // failed episode plays every action the simulator allows).
+  s.episodes = 10;
   s.seed = 11;
-  // Short episodes, so the run's length does not follow the agent's success
-  // rate (a failed episode plays every action the simulator allows).
   s.max_steps = 80;
   s.records = records.string();
   return stack_yaml(s);
@@ -159,7 +161,7 @@ TEST(HostileInput, EveryBadMessageIsReportedAndTheEpisodesAreUnharmed) {
   const auto clean_result = clean.process.get();
   ASSERT_EQ(clean_result.exit_code, 0) << clean_result.output;
   const auto expected = episodes(clean.dir);
-  ASSERT_EQ(expected.size(), 30u);
+  ASSERT_EQ(expected.size(), 10u);
 
   daf::runtime::Node node(options), raw_node(options);
   HealthLog health(node);
