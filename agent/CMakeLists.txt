@@ -1,6 +1,7 @@
 # The agent: cost grid, path planners (grid A*, OMPL), path following, the
 # uncertainty-aware search policy (no DDS), and the agent process.
-add_library(daf_agent_lib src/cost_grid.cpp src/grid_astar.cpp src/ompl_planner.cpp src/path_follower.cpp src/search_policy.cpp)
+add_library(daf_agent_lib src/cost_grid.cpp src/grid_astar.cpp src/ompl_planner.cpp src/path_follower.cpp src/search_policy.cpp src/object_belief.cpp
+            src/belief_search.cpp)
 target_include_directories(daf_agent_lib PUBLIC include)
 target_include_directories(daf_agent_lib SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(daf_agent_lib PUBLIC Eigen3::Eigen PRIVATE ${OMPL_LIBRARIES} opencv_core opencv_imgproc daf_warnings)
@@ -8,5 +9,6 @@ target_link_libraries(daf_agent_lib PUBLIC Eigen3::Eigen PRIVATE ${OMPL_LIBRARIE
 add_library(daf_agent_node agent_node.cpp)
 target_include_directories(daf_agent_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_agent_node PUBLIC daf_runtime daf_agent_lib PRIVATE daf_warnings)
+target_compile_definitions(daf_agent_node PRIVATE DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
 add_executable(daf_agent agent_main.cpp)
 target_link_libraries(daf_agent PRIVATE daf_agent_node daf_warnings)

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace daf::agent_node {
 
@@ -9,7 +11,8 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
-                     "min_target_match", "map_timeout", "sound_timeout", "seed", "radius"});
+                     "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
+                     "claim_threshold", "go_threshold", "view_independence", "floor_mass"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
   category_source_ = c.get_or<std::string>("category_source", category_source_);
@@ -26,6 +29,7 @@ void AgentNode::on_start() {
     throw runtime::ConfigError(c.where() + ": top_k must be 1..30 and min_target_match in [0, 1]");
   policy_config_.seed = c.get_or<std::uint64_t>("seed", 1);
   policy_config_.cost.radius = c.get_or<double>("radius", 0.2);
+  configure_belief_search();
   map_timeout_s_ = c.get_or<double>("map_timeout", map_timeout_s_);
   sound_timeout_s_ = c.get_or<double>("sound_timeout", sound_timeout_s_);
   try {
@@ -64,8 +68,44 @@ void AgentNode::on_start() {
   truth_in_ = input<daf_msgs::SoundInference>("truth", "latched");
   truth_in_->on_message(keep(inference_.at("truth"), "truth inference"));
   worker_ = std::thread([this] { decide_loop(); });
-  spdlog::info("{}: position from {}, categories from {}, loss map {}, planner {}{}", name(), position_source_, category_source_,
-               policy_config_.use_loss_map ? "on" : "off", policy_config_.planner, policy_config_.random ? ", random" : "");
+  spdlog::info("{}: position from {}, categories from {}, loss map {}, planner {}, {}{}", name(), position_source_, category_source_,
+               policy_config_.use_loss_map ? "on" : "off", policy_config_.planner,
+               policy_config_.belief_search ? "belief search" : "the paper's rules", policy_config_.random ? ", random" : "");
+}
+
+// The belief search's settings and the detector model it needs, read from
+// the segmenter's manifest (key `detector`, written by eval-seg --store-detector).
+void AgentNode::configure_belief_search() {
+  const auto& c = config();
+  auto& p = policy_config_;
+  p.belief_search = c.get_or<bool>("belief_search", false);
+  p.sound_sigma = c.get_or<double>("sound_sigma", p.sound_sigma);
+  p.claim_threshold = c.get_or<double>("claim_threshold", p.claim_threshold);
+  p.go_threshold = c.get_or<double>("go_threshold", p.go_threshold);
+  p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
+  p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);
+  const auto in_unit = [](double v) { return v >= 0 && v <= 1; };
+  if (!(p.sound_sigma > 0) || !in_unit(p.claim_threshold) || !in_unit(p.go_threshold) || !in_unit(p.belief.view_independence) ||
+      !(p.belief.floor_mass > 0 && p.belief.floor_mass <= 1))
+    throw runtime::ConfigError(c.where() + ": sound_sigma must be > 0, claim_threshold, go_threshold and view_independence in [0, 1], "
+                               "floor_mass in (0, 1]");
+  if (!p.belief_search) return;
+  const auto path = c.get_or<std::string>("detector", std::string(DAF_MODELS_DIR) + "/seg/manifest.json");
+  std::ifstream in(path);
+  if (!in) throw runtime::ConfigError(c.where("detector") + ": cannot read " + path);
+  try {
+    const auto j = nlohmann::json::parse(in);
+    if (!j.contains("detector")) throw runtime::ConfigError(path + ": no 'detector' (run dafctl eval-seg --store-detector)");
+    for (const auto& bin : j.at("detector").at("by_range")) {
+      p.detection.range_max_m.push_back(bin.at("range_max_m").get<double>());
+      p.detection.p_detected.push_back(bin.at("p_detected").get<double>());
+    }
+    p.detection.check();
+  } catch (const nlohmann::json::exception& e) {
+    throw runtime::ConfigError(path + ": detector model: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw runtime::ConfigError(path + ": " + e.what());
+  }
 }
 
 void AgentNode::on_episode_start(const daf_msgs::EpisodeStart& m) {
@@ -198,6 +238,7 @@ void AgentNode::decide_loop() {
       loss->width = static_cast<int>(m.info().width());
       loss->height = static_cast<int>(m.info().height());
       loss->values = m.values();
+      loss->probability = m.probability();
       loss->prepare();
     }
     lock.unlock();

@@ -38,6 +38,7 @@ class AgentNode : public runtime::Component {
  private:
   void on_start() override;
   void on_stop() override;
+  void configure_belief_search();
   void decide_loop();
   void on_episode_start(const daf_msgs::EpisodeStart& m);
   void restart_slots(std::uint64_t episode, std::vector<std::string>& dropped);

@@ -44,6 +44,7 @@ target_compile_definitions(test_segmenter PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOUR
 
 set(DAF_TEST_LIBS daf_agent_lib)
 daf_unit_test(test_agent_planning unit/test_agent_planning.cpp)
+daf_unit_test(test_object_belief unit/test_object_belief.cpp)
 
 set(DAF_TEST_LIBS daf_bag sqlite3)
 daf_unit_test(test_bag_file unit/test_bag_file.cpp)

@@ -7,14 +7,25 @@
 namespace daf::agent {
 
 double LossField::percentile_at(const Eigen::Vector2d& p) const {
-  if (sorted_.empty()) return 0.5;
+  const auto i = cell_at(p);
+  if (sorted_.empty() || !i) return 0.5;
+  const float v = values[*i];
+  return static_cast<double>(std::lower_bound(sorted_.begin(), sorted_.end(), v) - sorted_.begin()) / static_cast<double>(sorted_.size());
+}
+
+std::optional<std::size_t> LossField::cell_at(const Eigen::Vector2d& p) const {
   const double c = std::cos(yaw), s = std::sin(yaw);
   const Eigen::Vector2d d = p - origin;
-  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();  // into the grid's frame
+  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();
   const int col = static_cast<int>(std::floor(lx / resolution)), row = static_cast<int>(std::floor(ly / resolution));
-  if (col < 0 || row < 0 || col >= width || row >= height) return 0.5;
-  const float v = values[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col)];
-  return static_cast<double>(std::lower_bound(sorted_.begin(), sorted_.end(), v) - sorted_.begin()) / static_cast<double>(sorted_.size());
+  if (col < 0 || row < 0 || col >= width || row >= height) return std::nullopt;
+  return static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col);
+}
+
+double LossField::density_at(const Eigen::Vector2d& p) const {
+  const auto i = cell_at(p);
+  if (!i || probability.size() != values.size()) return 0;
+  return probability[*i] / (resolution * resolution);
 }
 
 bool LossField::contains(const Eigen::Vector2d& p) const {
@@ -44,6 +55,11 @@ double CandidateObs::probability_of(const std::vector<int>& categories) const {
 SearchPolicy::SearchPolicy(const PolicyConfig& c) : config_(c), planner_(make_planner(c.planner, c.ompl_time_limit_s)), rng_(c.seed) {}
 
 void SearchPolicy::reset(int claims) {
+  belief_.reset();
+  view_goal_.reset();
+  view_goal_score_ = 0;
+  looked_.clear();
+  passed_.clear();
   claims_left_ = claims;
   steps_ = 0;
   look_around_left_ = -1;
@@ -126,7 +142,15 @@ Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const 
                               const SoundBelief& sound, const LossField* loss) {
   ++steps_;
   remember(a);
-  auto decision = [&]() -> Decision {
+  const auto decision = config_.belief_search && !config_.random ? decide_belief(a, occupancy, candidates, sound, loss)
+                                                                 : decide_paper(a, occupancy, candidates, sound, loss);
+  last_move_ = decision.move;
+  return decision;
+}
+
+Decision SearchPolicy::decide_paper(const AgentState& a, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
+                                    const SoundBelief& sound, const LossField* loss) {
+  {
     CostGrid grid(occupancy, config_.cost);
     for (const auto& b : bumps_) grid.add_obstacle(b, 0.12);
     const auto wanted = targets(sound);
@@ -222,9 +246,7 @@ Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const 
       explore_goal_.reset();
     }
     return {Move::Left, "nothing to do: turning to look", std::nullopt, std::nullopt};
-  }();
-  last_move_ = decision.move;
-  return decision;
+  }
 }
 
 }  // namespace daf::agent

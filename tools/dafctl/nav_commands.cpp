@@ -33,18 +33,40 @@ namespace {
 namespace fs = std::filesystem;
 using runtime::ConfigError;
 
-const std::vector<std::string> kVariants{"modular_baseline", "loss_map", "daf_position", "daf_category", "full", "oracle", "random"};
+const std::vector<std::string> kVariants{"modular_baseline", "loss_map", "daf_position", "daf_category", "full_paper",
+                                         "modular_belief", "full", "oracle", "random"};
+
+// The Gaussian prior of the modular predictor's belief search: the 2-D
+// isotropic Gaussian whose mean error, sigma sqrt(pi / 2), is the predictor's
+// mean error on the validation rooms (its manifest's belief fit).
+double modular_sigma(const std::string& model_dir) {
+  std::ifstream in(model_dir + "/manifest.json");
+  try {
+    const auto j = nlohmann::json::parse(in);
+    return j.at("belief").at("fit").at("point_error_mean_m").at("encoder").at("median").get<double>() / std::sqrt(M_PI / 2);
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(model_dir + "/manifest.json: no validation error for the modular belief's Gaussian (" + e.what() +
+                      "; run dafctl calibrate)");
+  }
+}
 
 // The agent's settings of a variant (docs/agent.md).
-launch::KeyValues variant_params(const std::string& v) {
+launch::KeyValues variant_params(const std::string& v, const std::string& modular_model = "") {
   if (v == "modular_baseline") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
   if (v == "loss_map") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "true"}};
   if (v == "daf_position") return {{"position_source", "daf"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
   if (v == "daf_category") return {{"position_source", "modular"}, {"category_source", "daf"}, {"use_loss_map", "false"}};
-  if (v == "full") return {{"position_source", "daf"}, {"category_source", "daf"}, {"use_loss_map", "true"}};
+  if (v == "full_paper") return {{"position_source", "daf"}, {"category_source", "daf"}, {"use_loss_map", "true"}};
+  if (v == "modular_belief") {
+    launch::KeyValues p{{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "false"}, {"belief_search", "true"}};
+    if (!modular_model.empty()) p.emplace_back("sound_sigma", fmt::format("{:.4f}", modular_sigma(modular_model)));
+    return p;
+  }
+  if (v == "full") return {{"position_source", "daf"}, {"category_source", "daf"}, {"use_loss_map", "true"}, {"belief_search", "true"}};
   if (v == "oracle") return {{"position_source", "truth"}, {"category_source", "truth"}, {"use_loss_map", "false"}};
   if (v == "random") return {{"random", "true"}, {"use_loss_map", "false"}};
-  throw ConfigError("--variants: unknown variant '" + v + "' (expected modular_baseline, loss_map, daf_position, daf_category, full, oracle, random)");
+  throw ConfigError("--variants: unknown variant '" + v +
+                    "' (expected modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, random)");
 }
 
 struct SplitSetup {
@@ -54,9 +76,10 @@ struct SplitSetup {
 SplitSetup split_setup(const std::string& s) {
   const std::string m = DAF_SOURCE_DIR "/models/";
   if (s == "test") return {"[kitchen, study]", "test", m + "daf", m + "modular_predictor"};
+  if (s == "val") return {"[kitchen, study]", "val", m + "daf", m + "modular_predictor"};  // for tuning the agent
   if (s == "kitchen-to-study") return {"[study]", "test", m + "daf_kitchen", m + "modular_kitchen"};
   if (s == "study-to-kitchen") return {"[kitchen]", "test", m + "daf_study", m + "modular_study"};
-  throw ConfigError("--split " + s + ": expected test, kitchen-to-study or study-to-kitchen");
+  throw ConfigError("--split " + s + ": expected test, val, kitchen-to-study or study-to-kitchen");
 }
 
 struct NavArgs {
@@ -276,7 +299,7 @@ int run_eval_nav(const NavArgs& a) {
         } else if (c.name == "vision_mapper") {
           set(c, "segmentation", a.segmentation);
         } else if (c.name == "agent") {
-          for (const auto& [k, v] : variant_params(variant)) set(c, k, v);
+          for (const auto& [k, v] : variant_params(variant, setup.modular_model)) set(c, k, v);
           set(c, "planner", a.planner);
           set(c, "seed", std::to_string(a.seed));
         }
@@ -299,6 +322,7 @@ int run_eval_nav(const NavArgs& a) {
                           std::to_string(records.size()) + " of " + std::to_string(a.episodes) + " episodes (see " + stem + ".log)");
       double sr = 0, spl = 0, sna = 0, splt = 0, snat = 0, wall = 0, wall_full = 0;
       std::size_t full = 0;  // episodes that used every action (200)
+      std::size_t wrong_claims = 0, never_claimed = 0;
       FusionCount fusion;
       for (const auto& r : records) {
         count_fusion(r, *watcher, fusion);
@@ -308,6 +332,12 @@ int run_eval_nav(const NavArgs& a) {
           wall_full += r.value("wall_seconds", 0.0);
           ++full;
         }
+        std::size_t claims = 0;
+        for (const auto& claim : r.value("found_claims", nlohmann::json::array())) {
+          ++claims;
+          wrong_claims += !claim.value("success", false);
+        }
+        never_claimed += claims == 0;
         sr += o["success"].get<bool>();
         spl += o["spl"].get<double>();
         sna += o["sna"].get<double>();
@@ -319,14 +349,16 @@ int run_eval_nav(const NavArgs& a) {
                                           {"sna_toolkit", snat / n}, {"episodes", records.size()}, {"seconds", secs},
                                           {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
                                           {"full_length_episode_seconds_mean", full ? wall_full / static_cast<double>(full) : 0.0},
+                                          {"timeouts", full}, {"wrong_claims", wrong_claims}, {"episodes_without_claim", never_claimed},
+                                          {"seconds_per_full_episode", full ? wall_full / static_cast<double>(full) : 0.0},
                                           {"records", stem + ".jsonl"},
                                           {"objects_seen_within_2m", fusion.seen},
                                           {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
                                           {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};
       const std::string full_text =
           full ? fmt::format("; {} used every action, {:.2f} s each", full, wall_full / static_cast<double>(full)) : std::string();
-      std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode%s)\n", split.c_str(),
-                   variant.c_str(), sr / n, spl / n, sna / n, secs, wall / n, full_text.c_str());
+      std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode%s); %zu wrong claims\n", split.c_str(),
+                   variant.c_str(), sr / n, spl / n, sna / n, secs, wall / n, full_text.c_str(), wrong_claims);
       std::fprintf(stderr, "eval-nav: %s / %s: %zu objects seen within 2 m, %.3f with a candidate, %.3f with one of their category\n",
                    split.c_str(), variant.c_str(), fusion.seen, ratio(fusion.found, fusion.seen), ratio(fusion.right, fusion.seen));
       if (!a.figures.empty())
@@ -338,11 +370,13 @@ int run_eval_nav(const NavArgs& a) {
   for (const auto& [split, table] : result["splits"].items()) {
     std::printf("\n%s (%zu episodes per variant, seed %llu, %s segmentation, %s)\n", split.c_str(), a.episodes,
                 static_cast<unsigned long long>(a.seed), a.segmentation.c_str(), a.planner.c_str());
-    std::printf("%-18s %6s %6s %6s   %12s %12s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit");
+    std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
+                "wrong claims");
     for (const auto& v : kVariants)
       if (table.contains(v))
-        std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f\n", v.c_str(), table[v]["sr"].get<double>(), table[v]["spl"].get<double>(),
-                    table[v]["sna"].get<double>(), table[v]["spl_toolkit"].get<double>(), table[v]["sna_toolkit"].get<double>());
+        std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu\n", v.c_str(), table[v]["sr"].get<double>(),
+                    table[v]["spl"].get<double>(), table[v]["sna"].get<double>(), table[v]["spl_toolkit"].get<double>(),
+                    table[v]["sna_toolkit"].get<double>(), table[v]["timeouts"].get<std::size_t>(), table[v]["wrong_claims"].get<std::size_t>());
   }
   if (!a.json.empty()) audio::write_file_atomically(a.json, result.dump(2) + "\n");
   if (!a.figures.empty()) std::printf("\nfigures in %s/\n", a.figures.c_str());
@@ -357,8 +391,9 @@ void add_nav_commands(CLI::App& app, std::function<int()>& action) {
   auto* ev = app.add_subcommand("eval-nav", "Navigation evaluation: SR, SPL, SNA per agent variant, with the real processes over DDS");
   ev->add_option("--episodes", a.episodes, "episodes per variant")->capture_default_str();
   ev->add_option("--seed", a.seed, "seed of the episodes")->capture_default_str();
-  ev->add_option("--split", a.split, "test | kitchen-to-study | study-to-kitchen (comma-separated for several)")->capture_default_str();
-  ev->add_option("--variants", a.variants, "comma-separated: modular_baseline, loss_map, daf_position, daf_category, full, oracle, random")
+  ev->add_option("--split", a.split, "test | val | kitchen-to-study | study-to-kitchen (comma-separated for several)")->capture_default_str();
+  ev->add_option("--variants", a.variants,
+                 "comma-separated: modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, random")
       ->capture_default_str();
   ev->add_option("--json", a.json, "write {\"splits\": {SPLIT: {VARIANT: {sr, spl, sna, episodes}}}}");
   ev->add_option("--figures", a.figures, "directory for figure-5 pictures (loss map, semantic map, path, the object)");

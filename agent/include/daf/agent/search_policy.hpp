@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "daf/agent/cost_grid.hpp"
+#include "daf/agent/object_belief.hpp"
 #include "daf/agent/path_follower.hpp"
 #include "daf/agent/path_planner.hpp"
 
@@ -44,9 +45,14 @@ struct LossField {
   Eigen::Vector2d origin{0, 0};
   int width = 0, height = 0;
   std::vector<float> values;
+  std::vector<float> probability;  // the sound's belief per cell (sums to 1), or empty
+  // The belief's density (per m^2) at `p`: 0 outside the grid or without a belief.
+  double density_at(const Eigen::Vector2d& p) const;
   // Percentile of the cell at `p` among all cells (0: the lowest loss), 0.5 outside.
   double percentile_at(const Eigen::Vector2d& p) const;
   bool contains(const Eigen::Vector2d& p) const;
+  // The cell holding `p`, row-major, if inside.
+  std::optional<std::size_t> cell_at(const Eigen::Vector2d& p) const;
   void prepare();  // sorts a copy of the values for percentile_at
 
  private:
@@ -88,6 +94,24 @@ struct PolicyConfig {
   CostOptions cost;
   FollowOptions follow;
   std::uint64_t seed = 1;
+
+  // Belief search (belief_search.cpp) instead of the paper's rules above.
+  bool belief_search = false;
+  BeliefOptions belief;
+  DetectionModel detection;
+  // Without the sound's belief, a Gaussian of this deviation (m) around its
+  // point estimate is the prior (the modular predictor's, fitted on validation).
+  double sound_sigma = 1.4;
+  // P(a candidate is the target) = 1 - (1 - P(target category)) (1 - belief
+  // mass within claim_radius of it).
+  double claim_radius = 1.0;     // m
+  double claim_threshold = 0.5;  // to claim one in reach
+  double go_threshold = 0.25;    // to walk to one
+  int goals = 12;                // belief peaks scored as places to look from
+  double goal_spacing = 1.5;     // m between two peaks
+  double step_length = 0.25;     // m per forward action
+  double turn_angle = M_PI / 6;  // per turn action
+  double switch_gain = 1.3;      // a new goal must score this much more than the current one
 };
 
 struct Decision {
@@ -105,8 +129,17 @@ class SearchPolicy {
   Decision decide(const AgentState& agent, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
                   const SoundBelief& sound, const LossField* loss);
   const PolicyConfig& config() const { return config_; }
+  // The object belief of the episode (belief search only; null before its first step).
+  const ObjectBelief* belief() const { return belief_ && belief_->ready() ? &*belief_ : nullptr; }
 
  private:
+  Decision decide_paper(const AgentState& agent, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
+                        const SoundBelief& sound, const LossField* loss);
+  // belief_search.cpp
+  Decision decide_belief(const AgentState& agent, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
+                         const SoundBelief& sound, const LossField* loss);
+  void start_belief(const Grid& occupancy, const SoundBelief& sound, const LossField* loss);
+  std::optional<Decision> look_from_viewpoint(const CostGrid& grid, const AgentState& agent);
   std::vector<int> targets(const SoundBelief& sound) const;
   std::optional<Decision> go_to(const CostGrid& grid, const AgentState& agent, const Eigen::Vector2d& goal, double tolerance,
                                 const std::string& why);
@@ -125,6 +158,11 @@ class SearchPolicy {
   std::optional<Path> path_;
   std::optional<Eigen::Vector2d> path_goal_;
   std::optional<Eigen::Vector2d> explore_goal_;
+  std::optional<ObjectBelief> belief_;
+  std::optional<Eigen::Vector2d> view_goal_;
+  double view_goal_score_ = 0;
+  std::vector<Eigen::Vector2d> looked_;  // belief peaks looked at from near
+  std::vector<Eigen::Vector2d> passed_;  // candidates faced from near and not claimed
 };
 
 }  // namespace daf::agent

@@ -1,0 +1,201 @@
+// Belief search (docs/agent.md): the agent keeps the object belief of
+// object_belief.hpp and, each step,
+//   1. claims `found` when a candidate in reach is the target with
+//      probability at least claim_threshold;
+//   2. else walks to the candidate whose probability per action is highest,
+//      among those at least go_threshold likely;
+//   3. else looks from where the expected find per action is highest: the
+//      belief's peaks (mass within goal_spacing / 2) over the actions to
+//      reach within `approach` of them (path cost by Dijkstra on the cost
+//      grid, turns included), then faces the peak so the view tests it.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <queue>
+
+#include "daf/agent/search_policy.hpp"
+
+namespace daf::agent {
+namespace {
+
+// Path cost (m, step costs included) from `start` to every belief cell, over
+// the cost grid's traversable places at the belief cells' centres, 8-connected.
+std::vector<double> costs_from(const ObjectBelief& belief, const CostGrid& grid, const Eigen::Vector2d& start) {
+  const int w = belief.width(), h = belief.height();
+  std::vector<double> cost(static_cast<std::size_t>(w * h), INFINITY);
+  const int c0 = static_cast<int>(std::floor((start.x() - belief.centre(0, 0).x()) / belief.resolution() + 0.5));
+  const int r0 = static_cast<int>(std::floor((start.y() - belief.centre(0, 0).y()) / belief.resolution() + 0.5));
+  if (c0 < 0 || r0 < 0 || c0 >= w || r0 >= h) return cost;
+  std::vector<std::int8_t> open(cost.size(), -1);  // -1 unknown yet, 0 blocked, 1 traversable
+  const auto traversable = [&](int c, int r) {
+    auto& o = open[static_cast<std::size_t>(r * w + c)];
+    if (o < 0) o = grid.traversable(belief.centre(c, r)) ? 1 : 0;
+    return o == 1;
+  };
+  const auto step_cost = [&](int c, int r) {
+    const auto cell = grid.grid().cell_of(belief.centre(c, r));
+    return cell ? grid.step_cost(cell->x(), cell->y()) : 1.0;
+  };
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  cost[static_cast<std::size_t>(r0 * w + c0)] = 0;
+  queue.emplace(0.0, r0 * w + c0);
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > cost[static_cast<std::size_t>(i)]) continue;
+    const int c = i % w, r = i / w;
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int nc = c + dc, nr = r + dr;
+        if ((dc == 0 && dr == 0) || nc < 0 || nr < 0 || nc >= w || nr >= h || !traversable(nc, nr)) continue;
+        if (dc != 0 && dr != 0 && !(traversable(c + dc, r) && traversable(c, r + dr))) continue;  // no corner cutting
+        const double nd = d + belief.resolution() * std::hypot(dc, dr) * step_cost(nc, nr);
+        const auto j = static_cast<std::size_t>(nr * w + nc);
+        if (nd < cost[j]) {
+          cost[j] = nd;
+          queue.emplace(nd, static_cast<int>(j));
+        }
+      }
+  }
+  return cost;
+}
+
+// The belief's mass in a (2k+1)-cell square around every cell, by a summed-area table.
+std::vector<double> box_mass(const ObjectBelief& belief, int k) {
+  const int w = belief.width(), h = belief.height();
+  std::vector<double> sat(static_cast<std::size_t>((w + 1) * (h + 1)), 0.0), out(static_cast<std::size_t>(w * h));
+  const auto at = [&](int c, int r) -> double& { return sat[static_cast<std::size_t>(r * (w + 1) + c)]; };
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) at(c + 1, r + 1) = belief.posterior()[static_cast<std::size_t>(r * w + c)] + at(c, r + 1) + at(c + 1, r) - at(c, r);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const int c1 = std::max(0, c - k), r1 = std::max(0, r - k), c2 = std::min(w, c + k + 1), r2 = std::min(h, r + k + 1);
+      out[static_cast<std::size_t>(r * w + c)] = at(c2, r2) - at(c1, r2) - at(c2, r1) + at(c1, r1);
+    }
+  return out;
+}
+
+}  // namespace
+
+void SearchPolicy::start_belief(const Grid& occupancy, const SoundBelief& sound, const LossField* loss) {
+  belief_.emplace(config_.belief, config_.detection);
+  const bool has_belief = loss && !loss->probability.empty() && loss->probability.size() == loss->values.size();
+  const double sigma = config_.sound_sigma;
+  belief_->reset(occupancy, [&](const Eigen::Vector2d& p) {
+    if (has_belief) return loss->density_at(p);
+    if (sound.position) return std::exp(-0.5 * (p - *sound.position).squaredNorm() / (sigma * sigma));
+    return 0.0;  // no sound: uniform
+  });
+}
+
+std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, const AgentState& a) {
+  const auto& b = *belief_;
+  const int half = std::max(1, static_cast<int>(std::lround(0.5 * config_.goal_spacing / b.resolution())));
+  const auto mass = box_mass(b, half);
+  const auto cost = costs_from(b, grid, a.position());
+  const int w = b.width(), h = b.height();
+  // The peaks: cells whose box mass is the largest within goal_spacing, not yet looked at.
+  std::vector<int> order(static_cast<std::size_t>(w * h));
+  for (int i = 0; i < w * h; ++i) order[static_cast<std::size_t>(i)] = i;
+  const auto n_top = std::min<std::size_t>(order.size(), 400);
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_top), order.end(),
+                    [&](int x, int y) {
+                      // Boxes of equal mass (one sharp cell inside several): the one whose own cell holds more.
+                      const double mx = mass[static_cast<std::size_t>(x)], my = mass[static_cast<std::size_t>(y)];
+                      if (std::abs(mx - my) > 1e-9 * std::max(mx, my)) return mx > my;
+                      return b.posterior()[static_cast<std::size_t>(x)] > b.posterior()[static_cast<std::size_t>(y)];
+                    });
+  std::vector<Eigen::Vector2d> peaks;
+  for (std::size_t k = 0; k < n_top && static_cast<int>(peaks.size()) < config_.goals; ++k) {
+    const auto p = b.centre(order[k] % w, order[k] / w);
+    const auto near = [&](const Eigen::Vector2d& q) { return (q - p).norm() < config_.goal_spacing; };
+    if (std::any_of(peaks.begin(), peaks.end(), near) || std::any_of(looked_.begin(), looked_.end(), near)) continue;
+    peaks.push_back(p);
+  }
+  // Each peak's score: its mass over the actions to reach within `approach` of it and face it.
+  const int reach = static_cast<int>(std::ceil(config_.approach / b.resolution()));
+  std::optional<Eigen::Vector2d> best;
+  double best_score = 0, current_score = 0;
+  for (const auto& p : peaks) {
+    const int pc = static_cast<int>(std::floor((p.x() - b.centre(0, 0).x()) / b.resolution() + 0.5));
+    const int pr = static_cast<int>(std::floor((p.y() - b.centre(0, 0).y()) / b.resolution() + 0.5));
+    double metres = INFINITY;
+    for (int r = std::max(0, pr - reach); r <= std::min(h - 1, pr + reach); ++r)
+      for (int c = std::max(0, pc - reach); c <= std::min(w - 1, pc + reach); ++c)
+        if ((b.centre(c, r) - p).norm() <= config_.approach) metres = std::min(metres, cost[static_cast<std::size_t>(r * w + c)]);
+    if (!std::isfinite(metres)) continue;
+    const double actions = metres / config_.step_length + std::abs(bearing_to(a, p)) / config_.turn_angle;
+    const double score = mass[static_cast<std::size_t>(pr * w + pc)] / (actions + 1.0);
+    if (view_goal_ && (*view_goal_ - p).norm() < 0.5 * config_.goal_spacing) current_score = score;
+    if (score > best_score) best_score = score, best = p;
+  }
+  if (!best) return std::nullopt;
+  // Keep the current goal unless another is clearly better: no dithering between two peaks.
+  if (!(view_goal_ && current_score > 0 && best_score < config_.switch_gain * current_score)) view_goal_ = best;
+  const Eigen::Vector2d goal = *view_goal_;
+  if ((a.position() - goal).norm() <= config_.approach + 0.05) {
+    if (auto turn = face(a, goal, config_.found_angle)) return Decision{*turn, "facing a belief peak", std::nullopt, goal};
+    looked_.push_back(goal);  // faced from near: its cells are in this view
+    view_goal_.reset();
+    return Decision{Move::Left, "looked at a belief peak", std::nullopt, goal};
+  }
+  if (auto d = go_to(grid, a, goal, config_.approach, "to a belief peak")) {
+    if (!d->path) {
+      looked_.push_back(goal);  // unreachable: not a place to look from
+      view_goal_.reset();
+    }
+    return d;
+  }
+  return std::nullopt;
+}
+
+Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
+                                     const SoundBelief& sound, const LossField* loss) {
+  if (!belief_) start_belief(occupancy, sound, loss);
+  std::vector<Eigen::Vector2d> seen;
+  for (const auto& c : candidates) seen.push_back(c.position);
+  belief_->observe(a, occupancy, seen);
+  belief_->update_posterior(occupancy, a.position());
+  CostGrid grid(occupancy, config_.cost);
+  for (const auto& bump : bumps_) grid.add_obstacle(bump, 0.12);
+  const auto wanted = targets(sound);
+  const auto p_target = [&](const CandidateObs& c) {
+    return 1.0 - (1.0 - c.probability_of(wanted)) * (1.0 - belief_->mass_within(c.position, config_.claim_radius));
+  };
+  // 1. Claim the likeliest candidate in reach.
+  const CandidateObs* claim = nullptr;
+  double claim_p = config_.claim_threshold;
+  for (const auto& c : candidates) {
+    if (blocked(c.position) || claims_left_ <= 0) continue;
+    if ((c.position - a.position()).norm() > config_.found_distance || std::abs(bearing_to(a, c.position)) > config_.found_angle) continue;
+    if (const double p = p_target(c); p >= claim_p) claim_p = p, claim = &c;
+  }
+  if (claim) {
+    --claims_left_;
+    return {Move::Found, "found: a candidate likely the target in front", std::nullopt, claim->position};
+  }
+  // 2. The candidate with the highest probability per action.
+  std::vector<std::pair<double, const CandidateObs*>> ranked;
+  for (const auto& c : candidates) {
+    const double p = p_target(c);
+    const auto near = [&](const Eigen::Vector2d& q) { return (q - c.position).norm() < 0.5; };
+    if (p < config_.go_threshold || blocked(c.position) || claims_left_ <= 0 || std::any_of(passed_.begin(), passed_.end(), near)) continue;
+    const double actions = (c.position - a.position()).norm() / config_.step_length + std::abs(bearing_to(a, c.position)) / config_.turn_angle;
+    ranked.emplace_back(p / (actions + 1.0), &c);
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  for (const auto& [score, c] : ranked) {
+    if ((c->position - a.position()).norm() <= config_.approach + 0.05) {
+      if (auto turn = face(a, c->position, config_.found_angle)) return {*turn, "facing a likely candidate", std::nullopt, c->position};
+      passed_.push_back(c->position);  // in reach and faced, below the claim threshold: walk to it no more
+      continue;
+    }
+    if (auto d = go_to(grid, a, c->position, config_.approach, "to a likely candidate"); d && d->path) return *d;
+  }
+  // 3. Where looking pays most.
+  if (auto d = look_from_viewpoint(grid, a)) return *d;
+  return {Move::Left, "no belief peak reachable: turning to look", std::nullopt, std::nullopt};
+}
+
+}  // namespace daf::agent

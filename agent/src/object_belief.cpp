@@ -1,0 +1,169 @@
+#include "daf/agent/object_belief.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <stdexcept>
+#include <string>
+
+namespace daf::agent {
+
+double DetectionModel::at(double range_m) const {
+  for (std::size_t i = 0; i < range_max_m.size(); ++i)
+    if (range_m <= range_max_m[i]) return p_detected[i];
+  return p_detected.empty() ? 0.0 : p_detected.back();
+}
+
+void DetectionModel::check() const {
+  if (range_max_m.empty() || range_max_m.size() != p_detected.size())
+    throw std::invalid_argument("detection model: " + std::to_string(range_max_m.size()) + " range bins and " +
+                                std::to_string(p_detected.size()) + " probabilities (expected as many, at least one)");
+  for (std::size_t i = 0; i < range_max_m.size(); ++i) {
+    if (!(p_detected[i] >= 0 && p_detected[i] <= 1))
+      throw std::invalid_argument("detection model: p_detected[" + std::to_string(i) + "] is not in [0, 1]");
+    if (i > 0 && !(range_max_m[i] > range_max_m[i - 1]))
+      throw std::invalid_argument("detection model: range bins must increase (bin " + std::to_string(i) + ")");
+  }
+}
+
+ObjectBelief::ObjectBelief(const BeliefOptions& options, DetectionModel detection) : options_(options), detection_(std::move(detection)) {
+  detection_.check();
+  if (options_.coarsen < 1) throw std::invalid_argument("belief: coarsen must be at least 1");
+}
+
+void ObjectBelief::reset(const Grid& map, const std::function<double(const Eigen::Vector2d&)>& prior_density) {
+  width_ = map.width / options_.coarsen;
+  height_ = map.height / options_.coarsen;
+  resolution_ = map.resolution * options_.coarsen;
+  origin_ = map.origin;
+  views_ = 0;
+  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  std::vector<double> p(n);
+  double total = 0;
+  for (int r = 0; r < height_; ++r)
+    for (int c = 0; c < width_; ++c) {
+      const double d = std::max(0.0, prior_density(centre(c, r)));
+      p[static_cast<std::size_t>(r * width_ + c)] = std::isfinite(d) ? d : 0.0;
+      total += p[static_cast<std::size_t>(r * width_ + c)];
+    }
+  // The sound's share, then the uniform one: all of it uniform when the sound says nothing.
+  const double sound = total > 0 ? 1.0 - options_.floor_mass : 0.0;
+  log_evidence_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    log_evidence_[i] = std::log((total > 0 ? sound * p[i] / total : 0.0) + (1.0 - sound) / static_cast<double>(n));
+  posterior_.assign(n, 1.0 / static_cast<double>(n));
+}
+
+bool ObjectBelief::line_of_sight(const Grid& map, const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
+  const double length = (to - from).norm();
+  const int steps = static_cast<int>(std::ceil(length / (0.5 * map.resolution)));
+  for (int k = 1; k < steps; ++k) {
+    const auto cell = map.cell_of(from + (to - from) * (static_cast<double>(k) / steps));
+    if (cell && map.cells[map.index(cell->x(), cell->y())] == kOccupied) return false;
+  }
+  return true;
+}
+
+void ObjectBelief::observe(const AgentState& camera, const Grid& map, const std::vector<Eigen::Vector2d>& candidates) {
+  if (!ready()) return;
+  ++views_;
+  const Eigen::Vector2d eye = camera.position();
+  const int reach = static_cast<int>(std::ceil(options_.max_range / resolution_));
+  const int c0 = static_cast<int>(std::floor((eye.x() - origin_.x()) / resolution_));
+  const int r0 = static_cast<int>(std::floor((eye.y() - origin_.y()) / resolution_));
+  for (int r = std::max(0, r0 - reach); r <= std::min(height_ - 1, r0 + reach); ++r)
+    for (int c = std::max(0, c0 - reach); c <= std::min(width_ - 1, c0 + reach); ++c) {
+      const Eigen::Vector2d p = centre(c, r);
+      const double range = (p - eye).norm();
+      if (range > options_.max_range || std::abs(bearing_to(camera, p)) > 0.5 * options_.fov) continue;
+      const auto cell = map.cell_of(p);
+      if (!cell || map.cells[map.index(cell->x(), cell->y())] != kFree) continue;  // floor not seen
+      if (std::any_of(candidates.begin(), candidates.end(), [&](const Eigen::Vector2d& q) { return (q - p).norm() < options_.candidate_radius; }))
+        continue;
+      if (!line_of_sight(map, eye, p)) continue;
+      log_evidence_[static_cast<std::size_t>(r * width_ + c)] += std::log1p(-options_.view_independence * detection_.at(range));
+    }
+}
+
+// Occupancy cells reachable from the agent through cells that are not
+// occupied (4-connected; unknown cells may be crossed).
+std::vector<std::uint8_t> ObjectBelief::reachable(const Grid& map, const Eigen::Vector2d& agent) const {
+  std::vector<std::uint8_t> seen(map.cells.size(), 0);
+  auto start = map.cell_of(agent);
+  if (!start) return seen;
+  // The agent's own cell may read occupied (noise, a wall it touches): start from the nearest open one.
+  if (map.cells[map.index(start->x(), start->y())] == kOccupied) {
+    bool found = false;
+    for (int d = 1; d <= 3 && !found; ++d)
+      for (int dr = -d; dr <= d && !found; ++dr)
+        for (int dc = -d; dc <= d && !found; ++dc)
+          if (map.inside(start->x() + dc, start->y() + dr) && map.cells[map.index(start->x() + dc, start->y() + dr)] != kOccupied) {
+            *start += Eigen::Vector2i(dc, dr);
+            found = true;
+          }
+    if (!found) return seen;
+  }
+  std::deque<Eigen::Vector2i> queue{*start};
+  seen[map.index(start->x(), start->y())] = 1;
+  while (!queue.empty()) {
+    const auto q = queue.front();
+    queue.pop_front();
+    for (int k = 0; k < 4; ++k) {
+      const int c = q.x() + (k == 0) - (k == 1), r = q.y() + (k == 2) - (k == 3);
+      if (!map.inside(c, r)) continue;
+      const auto i = map.index(c, r);
+      if (seen[i] || map.cells[i] == kOccupied) continue;
+      seen[i] = 1;
+      queue.emplace_back(c, r);
+    }
+  }
+  return seen;
+}
+
+void ObjectBelief::update_posterior(const Grid& map, const Eigen::Vector2d& agent) {
+  if (!ready()) return;
+  const auto open = reachable(map, agent);
+  const double log_occupied = std::log(options_.occupied_weight), log_outside = std::log(options_.outside_weight);
+  const int k = options_.coarsen;
+  const double fine = resolution_ / k;
+  double top = -INFINITY;
+  std::vector<double> logp(log_evidence_.size());
+  for (int r = 0; r < height_; ++r)
+    for (int c = 0; c < width_; ++c) {
+      // A belief cell is floor when any of its map cells is not occupied, in
+      // the room when any is reachable; cells off the map count as both.
+      // Looked up by place, so the map's geometry may differ from the belief's.
+      int occupied = 0, in_room = 0;
+      for (int dr = 0; dr < k; ++dr)
+        for (int dc = 0; dc < k; ++dc) {
+          const auto cell = map.cell_of(origin_ + fine * Eigen::Vector2d(c * k + dc + 0.5, r * k + dr + 0.5));
+          if (!cell) {
+            ++in_room;
+            continue;
+          }
+          const auto i = map.index(cell->x(), cell->y());
+          occupied += map.cells[i] == kOccupied;
+          in_room += open[i];
+        }
+      const auto i = static_cast<std::size_t>(r * width_ + c);
+      logp[i] = log_evidence_[i] + (occupied == k * k ? log_occupied : 0.0) + (in_room == 0 && occupied < k * k ? log_outside : 0.0);
+      top = std::max(top, logp[i]);
+    }
+  double total = 0;
+  for (std::size_t i = 0; i < logp.size(); ++i) total += posterior_[i] = std::exp(logp[i] - top);
+  for (auto& v : posterior_) v /= total;
+}
+
+double ObjectBelief::mass_within(const Eigen::Vector2d& p, double radius) const {
+  if (!ready()) return 0;
+  const int reach = static_cast<int>(std::ceil(radius / resolution_));
+  const int c0 = static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_));
+  const int r0 = static_cast<int>(std::floor((p.y() - origin_.y()) / resolution_));
+  double m = 0;
+  for (int r = std::max(0, r0 - reach); r <= std::min(height_ - 1, r0 + reach); ++r)
+    for (int c = std::max(0, c0 - reach); c <= std::min(width_ - 1, c0 + reach); ++c)
+      if ((centre(c, r) - p).norm() <= radius) m += posterior_[static_cast<std::size_t>(r * width_ + c)];
+  return m;
+}
+
+}  // namespace daf::agent

@@ -1,0 +1,195 @@
+// The agent's object belief against values worked out by hand (a uniform
+// prior, the Gaussian's closed-form mass in a disc, one view's miss factor,
+// line of sight behind a wall, the room's walls), and the belief search's
+// decisions on scripted maps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "daf/agent/object_belief.hpp"
+#include "daf/agent/search_policy.hpp"
+
+namespace daf::agent {
+namespace {
+
+Grid free_grid(int n = 100) {  // 10 m square of known floor
+  Grid g;
+  g.width = g.height = n;
+  g.resolution = 0.1;
+  g.cells.assign(static_cast<std::size_t>(n * n), kFree);
+  return g;
+}
+
+DetectionModel constant(double p) { return {{1e9}, {p}}; }
+
+BeliefOptions options() {
+  BeliefOptions o;
+  o.floor_mass = 0.1;
+  o.view_independence = 0.5;
+  return o;
+}
+
+double density_ratio(const ObjectBelief& b, const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+  return b.mass_within(p, 0.05) / b.mass_within(q, 0.05);  // one cell each
+}
+
+TEST(ObjectBelief, AUniformPriorStaysUniformWithoutViews) {
+  ObjectBelief b(options(), constant(0.6));
+  const auto g = free_grid();
+  b.reset(g, [](const Eigen::Vector2d&) { return 0.0; });
+  b.update_posterior(g, {5, 5});
+  ASSERT_EQ(b.width(), 50);
+  for (double v : b.posterior()) ASSERT_NEAR(v, 1.0 / 2500, 1e-12);
+}
+
+TEST(ObjectBelief, AGaussianPriorHoldsItsClosedFormMassInADisc) {
+  ObjectBelief b(options(), constant(0.6));
+  const auto g = free_grid();
+  const double sigma = 0.8;
+  const Eigen::Vector2d mu(5, 5);
+  b.reset(g, [&](const Eigen::Vector2d& p) { return std::exp(-0.5 * (p - mu).squaredNorm() / (sigma * sigma)); });
+  b.update_posterior(g, mu);
+  double total = 0;
+  for (double v : b.posterior()) total += v;
+  EXPECT_NEAR(total, 1.0, 1e-9);
+  // 0.9 of the mass is the Gaussian's, 1 - exp(-r^2 / 2 sigma^2) within r;
+  // 0.1 is uniform over the 100 m^2 map. Cells of 0.2 m: discretisation
+  // error of about a per cent.
+  const double r = 1.0;
+  const double expected = 0.9 * (1 - std::exp(-r * r / (2 * sigma * sigma))) + 0.1 * M_PI * r * r / 100;
+  EXPECT_NEAR(b.mass_within(mu, r), expected, 0.03);
+}
+
+TEST(ObjectBelief, AViewLowersTheFloorItSawByTheMissProbability) {
+  ObjectBelief b(options(), constant(0.6));
+  const auto g = free_grid();
+  b.reset(g, [](const Eigen::Vector2d&) { return 0.0; });
+  b.observe({5, 5, 0}, g, {});  // facing +x, 90 degrees wide, 5 m
+  b.update_posterior(g, {5, 5});
+  // In view: times 1 - 0.5 * 0.6 = 0.7 against a cell behind.
+  EXPECT_NEAR(density_ratio(b, {7.1, 5.1}, {3.1, 5.1}), 0.7, 1e-9);
+  EXPECT_NEAR(density_ratio(b, {7.1, 6.9}, {3.1, 5.1}), 0.7, 1e-9);  // 40 degrees off the heading
+  EXPECT_NEAR(density_ratio(b, {5.9, 7.9}, {3.1, 5.1}), 1.0, 1e-9);  // 70 degrees: outside the view
+  // A second view of the same place lowers it again.
+  b.observe({5, 5, 0}, g, {});
+  b.update_posterior(g, {5, 5});
+  EXPECT_NEAR(density_ratio(b, {7.1, 5.1}, {3.1, 5.1}), 0.49, 1e-9);
+  EXPECT_EQ(b.views(), 2u);
+}
+
+TEST(ObjectBelief, NothingBehindAWallUnknownFloorOrACandidateIsLowered) {
+  ObjectBelief b(options(), constant(0.6));
+  auto g = free_grid();
+  for (int r = 40; r < 60; ++r) g.cells[g.index(65, r)] = kOccupied;          // a wall piece at x = 6.5 m, y in [4, 6]
+  for (int r = 0; r < 100; ++r) g.cells[g.index(80, r)] = kUnknown;           // floor never seen at x = 8.0 .. 8.1
+  for (int r = 0; r < 100; ++r) g.cells[g.index(81, r)] = kUnknown;
+  b.reset(g, [](const Eigen::Vector2d&) { return 0.0; });
+  b.observe({5, 5, 0}, g, {{6.1, 4.3}});
+  b.update_posterior(g, {5, 5});
+  const Eigen::Vector2d behind_us(3.1, 5.1);
+  EXPECT_NEAR(density_ratio(b, {7.1, 5.1}, behind_us), 1.0, 1e-9);   // behind the wall
+  EXPECT_NEAR(density_ratio(b, {8.1, 2.3}, behind_us), 1.0, 1e-9);   // unknown floor (in view, clear of the wall)
+  EXPECT_NEAR(density_ratio(b, {6.1, 4.3}, behind_us), 1.0, 1e-9);   // where a candidate is
+  EXPECT_NEAR(density_ratio(b, {5.9, 4.9}, behind_us), 0.7, 1e-9);   // open floor in view
+}
+
+TEST(ObjectBelief, TheRoomRemovesFurnitureAndWhatLiesBeyondItsWalls) {
+  BeliefOptions o = options();
+  o.occupied_weight = 0.05;
+  o.outside_weight = 0.02;
+  ObjectBelief b(o, constant(0.6));
+  auto g = free_grid();
+  // A closed room x, y in [2, 8] (walls one cell thick), a 1 m table block inside.
+  for (int k = 20; k <= 80; ++k) g.cells[g.index(k, 20)] = g.cells[g.index(k, 80)] = g.cells[g.index(20, k)] = g.cells[g.index(80, k)] = kOccupied;
+  for (int r = 60; r < 70; ++r)
+    for (int c = 60; c < 70; ++c) g.cells[g.index(c, r)] = kOccupied;
+  b.reset(g, [](const Eigen::Vector2d&) { return 0.0; });
+  b.update_posterior(g, {4, 4});
+  const Eigen::Vector2d inside(4.1, 4.1);
+  EXPECT_NEAR(density_ratio(b, {6.5, 6.5}, inside), 0.05, 1e-9);  // inside the table
+  EXPECT_NEAR(density_ratio(b, {9.1, 9.1}, inside), 0.02, 1e-9);  // beyond the walls
+  EXPECT_NEAR(density_ratio(b, {7.5, 3.1}, inside), 1.0, 1e-9);
+}
+
+TEST(DetectionModel, BinsAreReadByRangeAndCheckedForSense) {
+  const DetectionModel m{{1.0, 2.0, 1e9}, {0.6, 0.5, 0.2}};
+  EXPECT_EQ(m.at(0.5), 0.6);
+  EXPECT_EQ(m.at(1.5), 0.5);
+  EXPECT_EQ(m.at(7.0), 0.2);
+  EXPECT_THROW((DetectionModel{{1.0, 2.0}, {0.5}}).check(), std::invalid_argument);
+  EXPECT_THROW((DetectionModel{{2.0, 1.0}, {0.5, 0.5}}).check(), std::invalid_argument);
+  EXPECT_THROW((DetectionModel{{1.0}, {1.5}}).check(), std::invalid_argument);
+}
+
+struct BeliefScript {
+  PolicyConfig config;
+  Grid grid = free_grid();
+  SoundBelief sound;
+  BeliefScript() {
+    config.belief_search = true;
+    config.detection = constant(0.6);
+    config.sound_sigma = 0.5;
+    config.cost.comfort = 0.2;
+    sound.category_prob[4] = 0.6f;  // box, cup, bottle
+    sound.category_prob[9] = 0.3f;
+    sound.category_prob[1] = 0.1f;
+  }
+};
+
+TEST(BeliefSearch, WalksToTheSoundsPeakAndFacesIt) {
+  BeliefScript s;
+  s.sound.position = Eigen::Vector2d(8.0, 5.0);
+  SearchPolicy p(s.config);
+  p.reset(2);
+  auto d = p.decide({2, 5, 0}, s.grid, {}, s.sound, nullptr);
+  ASSERT_TRUE(d.goal) << d.reason;
+  EXPECT_EQ(d.reason, "to a belief peak");
+  EXPECT_NEAR((*d.goal - Eigen::Vector2d(8.0, 5.0)).norm(), 0.0, 0.3);
+  EXPECT_EQ(d.move, Move::Forward);
+  // Near the peak, turned away from it: it turns to face it.
+  d = p.decide({7.2, 5.0, M_PI / 2}, s.grid, {}, s.sound, nullptr);
+  EXPECT_EQ(d.reason, "facing a belief peak");
+  EXPECT_EQ(d.move, Move::Right);
+  ASSERT_NE(p.belief(), nullptr);
+}
+
+TEST(BeliefSearch, ClaimsByCategoryOrByWhereTheSoundPutsIt) {
+  BeliefScript s;
+  s.config.claim_threshold = 0.5;
+  const AgentState a{2, 5, 0};
+  // A box (a target category) in front, far from the sound's peak: claimed by its category.
+  s.sound.position = Eigen::Vector2d(8.0, 8.0);
+  SearchPolicy p(s.config);
+  p.reset(2);
+  EXPECT_EQ(p.decide(a, s.grid, {{{3.2, 5.1}, 4, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
+  // A pen (not a target category) there: not claimed.
+  p.reset(2);
+  EXPECT_NE(p.decide(a, s.grid, {{{3.2, 5.1}, 20, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
+  // The pen where the sound puts the object (over 0.5 of the belief within 1 m): claimed.
+  s.sound.position = Eigen::Vector2d(3.3, 5.1);
+  p.reset(2);
+  EXPECT_EQ(p.decide(a, s.grid, {{{3.2, 5.1}, 20, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
+  // A failed claim is not repeated on the same candidate.
+  EXPECT_NE(p.decide(a, s.grid, {{{3.2, 5.1}, 20, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
+}
+
+TEST(BeliefSearch, TheDafsBeliefIsThePriorWhenTheLossMapCarriesIt) {
+  BeliefScript s;
+  s.sound.position = Eigen::Vector2d(8.0, 8.0);  // the point says one corner...
+  LossField loss;  // ...the belief another: all of it in the cell around (8, 2)
+  loss.width = loss.height = 50;
+  loss.resolution = 0.2;
+  loss.values.assign(2500, 1.0f);
+  loss.probability.assign(2500, 0.0f);
+  loss.probability[static_cast<std::size_t>(10 * 50 + 40)] = 1.0f;
+  loss.prepare();
+  EXPECT_NEAR(loss.density_at({8.1, 2.1}), 25.0, 1e-6);  // 1 over 0.04 m^2
+  SearchPolicy p(s.config);
+  p.reset(2);
+  const auto d = p.decide({2, 5, 0}, s.grid, {}, s.sound, &loss);
+  ASSERT_TRUE(d.goal) << d.reason;
+  EXPECT_LT((*d.goal - Eigen::Vector2d(8.1, 2.1)).norm(), 0.8);
+}
+
+}  // namespace
+}  // namespace daf::agent
