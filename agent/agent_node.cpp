@@ -38,6 +38,7 @@ void AgentNode::on_start() {
     throw runtime::ConfigError(c.where("planner") + ": " + e.what());
   }
   action_out_ = output<daf_msgs::AgentAction>("action", "command");
+  if (policy_config_.belief_search) belief_out_ = output<daf_msgs::LossMap>("belief", "latched");
   // Each latched input goes through its EpisodeSlot: a stale step or another
   // episode's message never replaces the current one (episode_slot.hpp).
   auto keep = [this](auto& slot, const std::string& what) {
@@ -257,8 +258,37 @@ void AgentNode::decide_loop() {
                    std::to_string(step) + " anyway");
     if (!action_out_->publish(a)) report_error("could not publish the action for step " + std::to_string(step));
     answered = step;
+    publish_belief(id, step);
     spdlog::debug("{}: episode {} step {}: {} ({})", name(), id, step, static_cast<int>(d.move), d.reason);
   }
+}
+
+// After the action: watchers (eval-nav's figures) see what the agent believed.
+void AgentNode::publish_belief(std::uint64_t episode, std::uint32_t step) {
+  const auto* b = policy_->belief();
+  if (!belief_out_ || !b) return;
+  daf_msgs::LossMap m;
+  m.header().stamp_ns(runtime::monotonic_ns());
+  m.header().frame_id("world");
+  m.header().episode_id(episode);
+  m.header().seq(step);
+  const Eigen::Vector2d corner = b->centre(0, 0) - 0.5 * b->resolution() * Eigen::Vector2d::Ones();
+  m.info().resolution(b->resolution());
+  m.info().origin_x(corner.x());
+  m.info().origin_y(corner.y());
+  m.info().width(static_cast<std::uint32_t>(b->width()));
+  m.info().height(static_cast<std::uint32_t>(b->height()));
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < b->posterior().size(); ++i) {
+    const double p = b->posterior()[i];
+    m.probability().push_back(static_cast<float>(p));
+    m.values().push_back(static_cast<float>(-std::log(std::max(p, 1e-30))));
+    if (p > b->posterior()[top]) top = i;
+  }
+  const auto peak = b->centre(static_cast<int>(top) % b->width(), static_cast<int>(top) / b->width());
+  m.belief_x(peak.x());
+  m.belief_y(peak.y());
+  if (!belief_out_->publish(m)) report_error("could not publish the belief of step " + std::to_string(step));
 }
 
 }  // namespace daf::agent_node

@@ -12,6 +12,8 @@
 //   in  truth              SoundInference    latched: the true target (oracle variant)
 //   in  loss_map           LossMap           latched
 //   out action             AgentAction       command
+//   out belief             LossMap           latched: the belief search's object belief after each step
+//                                            (values -ln p, probability p; axis-aligned, seq = step)
 //
 // Which inference gives the position and which the categories, and whether
 // the loss map is used, is the variant (config: position_source,
@@ -62,7 +64,9 @@ class AgentNode : public runtime::Component {
   runtime::EpisodeSlot<daf_msgs::LossMap> loss_map_;
   std::map<std::string, runtime::EpisodeSlot<daf_msgs::SoundInference>> inference_{{"daf", {}}, {"modular", {}}, {"truth", {}}};
 
+  void publish_belief(std::uint64_t episode, std::uint32_t step);
   std::unique_ptr<runtime::Publisher<daf_msgs::AgentAction>> action_out_;
+  std::unique_ptr<runtime::Publisher<daf_msgs::LossMap>> belief_out_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::EpisodeStart>> start_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occupancy_in_;

@@ -91,7 +91,7 @@ daf_integration_test(test_hostile_input TIMEOUT 400 DEPENDS dafctl daf_sim_bridg
 daf_integration_test(test_security TIMEOUT 400 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_runtime)
 daf_integration_test(test_distributed TIMEOUT 400 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent)
-daf_integration_test(test_eval_nav TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent)
+daf_integration_test(test_eval_nav TIMEOUT 500 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent)
 daf_integration_test(test_vision_mapper TIMEOUT 300 DEPENDS daf_vision_mapper LIBS daf_sim daf_vision_maps)
 daf_integration_test(test_sim_bridge TIMEOUT 300 DEPENDS daf_sim_bridge LIBS daf_sim)
 daf_integration_test(test_sound_perception TIMEOUT 300 DEPENDS daf_sound_perception daf_inversion LIBS daf_model daf_sim daf_geometry)

@@ -1,6 +1,8 @@
 // The agent's planning per step on a 200 x 200 grid at 0.1 m (20 m) holding
 // a 10 x 8 m room with furniture: the cost grid (distance transform), grid
-// A* across the room, OMPL PRM* with its 50 ms budget, and a whole decision.
+// A* across the room, OMPL PRM* with its 50 ms budget, a whole decision of
+// the paper's rules, and one of the belief search (view, room, posterior,
+// viewpoint costs by Dijkstra, A* to the chosen one).
 #include <benchmark/benchmark.h>
 
 #include "daf/agent/search_policy.hpp"
@@ -61,11 +63,29 @@ void BM_Decision(benchmark::State& state) {
   }
 }
 
+void BM_BeliefDecision(benchmark::State& state) {
+  const auto g = room();
+  PolicyConfig c;
+  c.belief_search = true;
+  c.detection = {{1.0, 2.0, 3.0, 4.0, 1e9}, {0.63, 0.56, 0.40, 0.26, 0.19}};
+  SoundBelief s;
+  s.category_prob[4] = 0.9f;
+  s.position = Eigen::Vector2d(9, 7);
+  SearchPolicy p(c);
+  p.reset(2);
+  double x = 0.5;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.decide({x, 0.5, 0.5}, g, {}, s, nullptr).move);
+    x = x > 1.5 ? 0.5 : x + 0.01;
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_CostGrid)->Name("agent/cost_grid_200x200")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AStar)->Name("agent/astar_across_the_room")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OmplPrmStar)->Name("agent/ompl_prmstar_50ms_budget")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Decision)->Name("agent/decision_per_step")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BeliefDecision)->Name("agent/belief_decision_per_step")->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -8,8 +8,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -88,6 +91,7 @@ struct NavArgs {
   std::string split = "test", variants = "full", json, figures, out = "results/eval_nav";
   std::string launch = DAF_SOURCE_DIR "/config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
   std::size_t figure_episodes = 3;
+  std::vector<std::string> agent_params;  // KEY=VALUE, over the variant's
 };
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -115,10 +119,11 @@ struct Watcher {
   std::map<std::uint64_t, daf_msgs::OccupancyGrid> occupancy;
   std::map<std::uint64_t, daf_msgs::LossMap> loss;
   std::map<std::uint64_t, daf_msgs::ObjectCandidates> candidates;
+  std::map<std::uint64_t, daf_msgs::LossMap> belief_first, belief_last;  // the agent's, by step
   std::unique_ptr<runtime::Node> node;
   std::unique_ptr<runtime::Subscriber<daf_msgs::SemanticGrid>> sem_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occ_in;
-  std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in, belief_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::ObjectCandidates>> cand_in;
   // Reliable and latched: best effort lost every map of a short first
   // episode on a loaded machine, and a late match still gets the latest.
@@ -134,6 +139,13 @@ struct Watcher {
     occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
     loss_in = node->make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
     loss_in->on_message([this](const daf_msgs::LossMap& m) { std::lock_guard<std::mutex> l(mutex); loss[m.header().episode_id()] = m; });
+    belief_in = node->make_subscriber<daf_msgs::LossMap>("belief", "latched");
+    belief_in->on_message([this](const daf_msgs::LossMap& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      const auto id = m.header().episode_id();
+      if (!belief_first.count(id) || m.header().seq() < belief_first[id].header().seq()) belief_first[id] = m;
+      if (!belief_last.count(id) || m.header().seq() >= belief_last[id].header().seq()) belief_last[id] = m;
+    });
     cand_in = node->make_subscriber<daf_msgs::ObjectCandidates>("candidates", "latched");
     cand_in->on_message([this](const daf_msgs::ObjectCandidates& m) { std::lock_guard<std::mutex> l(mutex); candidates[m.header().episode_id()] = m; });
   }
@@ -175,6 +187,74 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
 // The paper's figure 5: the loss map as a heat map (left) and the semantic
 // map over the occupancy (right), the path walked, the start (circle) and
 // the true object (star).
+// A map panel: every cell of the occupancy grid coloured by `heat` (a value
+// in [0, 1] drawn with the jet colour map, 1 red; none: the occupancy's grey).
+cv::Mat map_panel(const daf_msgs::OccupancyGrid& occ, int scale, const std::function<std::optional<double>(const Eigen::Vector2d&)>& heat,
+                  const std::function<std::optional<cv::Scalar>(std::size_t)>& paint = {}) {
+  const int n = static_cast<int>(occ.info().width());
+  const double res = occ.info().resolution();
+  const Eigen::Vector2d origin(occ.info().origin_x(), occ.info().origin_y());
+  cv::Mat img(n * scale, n * scale, CV_8UC3, cv::Scalar(40, 40, 40)), ramp(1, 256, CV_8U), jet;
+  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
+  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const auto i = static_cast<std::size_t>(r * n + c);
+      const std::uint8_t o = occ.cells()[i];
+      cv::Scalar colour = o == 255 ? cv::Scalar(40, 40, 40) : o == 100 ? cv::Scalar(0, 0, 0) : cv::Scalar(200, 200, 200);
+      if (const auto v = o == 100 ? std::nullopt : heat(origin + res * Eigen::Vector2d(c + 0.5, r + 0.5))) {
+        const auto j = jet.at<cv::Vec3b>(0, static_cast<int>(std::lround(255 * std::clamp(*v, 0.0, 1.0))));
+        const double dim = o == 255 ? 0.5 : 1.0;  // unknown cells darker
+        colour = cv::Scalar(j[0] * dim, j[1] * dim, j[2] * dim);
+      }
+      if (paint)
+        if (const auto p = paint(i)) colour = *p;
+      const int y = (n - 1 - r) * scale, x = c * scale;  // north up
+      cv::rectangle(img, {x, y}, {x + scale - 1, y + scale - 1}, colour, cv::FILLED);
+    }
+  return img;
+}
+
+// A horizontal jet colour bar with its two ends named, at the panel's foot.
+void colour_bar(cv::Mat& img, const std::string& low, const std::string& high, const std::string& title) {
+  const int x0 = 10, w = 200, y0 = img.rows - 34;
+  cv::Mat ramp(1, 256, CV_8U), jet;
+  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
+  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  cv::rectangle(img, {x0 - 6, y0 - 20}, {x0 + w + 150, img.rows - 2}, cv::Scalar(20, 20, 20), cv::FILLED);
+  for (int k = 0; k < w; ++k) {
+    const auto j = jet.at<cv::Vec3b>(0, k * 255 / (w - 1));
+    cv::line(img, {x0 + k, y0}, {x0 + k, y0 + 12}, cv::Scalar(j[0], j[1], j[2]));
+  }
+  cv::putText(img, title, {x0, y0 - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1);
+  cv::putText(img, low, {x0, y0 + 26}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1);
+  cv::putText(img, high, {x0 + w - 8 * static_cast<int>(high.size()), y0 + 26}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1);
+}
+
+agent::LossField field_of(const daf_msgs::LossMap& m) {
+  agent::LossField f;
+  f.resolution = m.info().resolution();
+  f.yaw = m.info().origin_yaw();
+  f.origin = {m.info().origin_x(), m.info().origin_y()};
+  f.width = static_cast<int>(m.info().width());
+  f.height = static_cast<int>(m.info().height());
+  f.values = m.values();
+  f.probability = m.probability();
+  f.prepare();
+  return f;
+}
+
+// A belief's heat: its probability relative to its most probable cell, on a
+// log scale over three decades (1: the peak, 0: a thousandth of it or less).
+std::function<std::optional<double>(const Eigen::Vector2d&)> belief_heat(const agent::LossField& f) {
+  const double top = f.probability.empty() ? 0.0 : *std::max_element(f.probability.begin(), f.probability.end());
+  return [&f, top](const Eigen::Vector2d& p) -> std::optional<double> {
+    const auto i = f.cell_at(p);
+    if (!i || top <= 0 || f.probability.size() != f.values.size()) return std::nullopt;
+    return 1.0 + std::log10(std::max(1e-3, f.probability[*i] / top)) / 3.0;
+  };
+}
+
 void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file) {
   const std::uint64_t id = rec["episode_id"];
   std::lock_guard<std::mutex> lock(w.mutex);
@@ -184,69 +264,68 @@ void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file)
     return;
   }
   const auto& occ = w.occupancy[id];
-  const int n = static_cast<int>(occ.info().width());
+  const int n = static_cast<int>(occ.info().width()), scale = 3;
   const double res = occ.info().resolution();
   const Eigen::Vector2d origin(occ.info().origin_x(), occ.info().origin_y());
-  const int scale = 3;
-  cv::Mat left(n * scale, n * scale, CV_8UC3, cv::Scalar(40, 40, 40)), right = left.clone();
-  std::optional<agent::LossField> field;
-  if (w.loss.count(id)) {
-    const auto& m = w.loss[id];
-    field.emplace();
-    field->resolution = m.info().resolution();
-    field->yaw = m.info().origin_yaw();
-    field->origin = {m.info().origin_x(), m.info().origin_y()};
-    field->width = static_cast<int>(m.info().width());
-    field->height = static_cast<int>(m.info().height());
-    field->values = m.values();
-    field->prepare();
+  std::vector<cv::Mat> panels;
+  std::vector<std::string> titles;
+  const auto scale_title = "belief, relative to its peak (log)";
+  if (w.belief_first.count(id)) {  // the agent's own belief (belief search), at its first and last step
+    const auto first = field_of(w.belief_first[id]), last = field_of(w.belief_last[id]);
+    panels.push_back(map_panel(occ, scale, belief_heat(first)));
+    colour_bar(panels.back(), "1/1000", "peak", scale_title);
+    titles.push_back("agent's belief at step " + std::to_string(w.belief_first[id].header().seq()));
+    panels.push_back(map_panel(occ, scale, belief_heat(last)));
+    colour_bar(panels.back(), "1/1000", "peak", scale_title);
+    titles.push_back("agent's belief at step " + std::to_string(w.belief_last[id].header().seq()) + " (the last)");
+  } else if (w.loss.count(id)) {  // the paper's rules: the loss map as its percentile (red: low loss, likely)
+    const auto f = field_of(w.loss[id]);
+    panels.push_back(map_panel(occ, scale, [&f](const Eigen::Vector2d& p) -> std::optional<double> {
+      if (!f.contains(p)) return std::nullopt;
+      return 1.0 - f.percentile_at(p);
+    }));
+    colour_bar(panels.back(), "highest loss", "lowest", "loss map, percentile among its cells");
+    titles.push_back("DAF loss map");
   }
-  const auto* sem = w.semantic.count(id) ? &w.semantic[id] : nullptr;
-  cv::Mat ramp(1, 256, CV_8U), jet, hues(1, 30, CV_8UC3), hue_bgr;
-  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
-  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  cv::Mat hues(1, 30, CV_8UC3), hue_bgr;
   for (int k = 0; k < 30; ++k) hues.at<cv::Vec3b>(0, k) = cv::Vec3b(static_cast<std::uint8_t>(k * 6), 255, 255);
   cv::cvtColor(hues, hue_bgr, cv::COLOR_HSV2BGR);
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) {
-      const auto i = static_cast<std::size_t>(r * n + c);
-      const int y = (n - 1 - r) * scale, x = c * scale;  // north up
-      const std::uint8_t o = occ.cells()[i];
-      cv::Scalar base = o == 255 ? cv::Scalar(40, 40, 40) : o == 100 ? cv::Scalar(0, 0, 0) : cv::Scalar(200, 200, 200);
-      cv::Scalar heat = base;
-      const Eigen::Vector2d wp = origin + res * Eigen::Vector2d(c + 0.5, r + 0.5);
-      if (field && o != 100 && field->contains(wp)) {
-        const double p = field->percentile_at(wp);
-        const auto v = jet.at<cv::Vec3b>(0, static_cast<int>(255 * (1 - p)));
-        heat = o == 255 ? cv::Scalar(v[0] * 0.5, v[1] * 0.5, v[2] * 0.5) : cv::Scalar(v[0], v[1], v[2]);
-      }
-      cv::Scalar s = base;
-      if (sem && sem->category()[i] != 255) {
-        const auto v = hue_bgr.at<cv::Vec3b>(0, std::min<int>(29, sem->category()[i]));
-        s = cv::Scalar(v[0], v[1], v[2]);
-      }
-      cv::rectangle(left, {x, y}, {x + scale - 1, y + scale - 1}, heat, cv::FILLED);
-      cv::rectangle(right, {x, y}, {x + scale - 1, y + scale - 1}, s, cv::FILLED);
-    }
+  const auto* sem = w.semantic.count(id) ? &w.semantic[id] : nullptr;
+  panels.push_back(map_panel(occ, scale, [](const Eigen::Vector2d&) { return std::nullopt; },
+                             [&](std::size_t i) -> std::optional<cv::Scalar> {
+                               if (!sem || sem->category()[i] == 255) return std::nullopt;
+                               const auto v = hue_bgr.at<cv::Vec3b>(0, std::min<int>(29, sem->category()[i]));
+                               return cv::Scalar(v[0], v[1], v[2]);
+                             }));
+  titles.push_back("semantic map (hue: category)");
   auto px = [&](double wx, double wy) {
     return cv::Point(static_cast<int>((wx - origin.x()) / res * scale), static_cast<int>((n - (wy - origin.y()) / res) * scale));
   };
-  for (cv::Mat* img : {&left, &right}) {
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    auto& img = panels[k];
     const auto& path = rec["path"];
-    for (std::size_t k = 1; k < path.size(); ++k)
-      cv::line(*img, px(path[k - 1][0], path[k - 1][1]), px(path[k][0], path[k][1]), cv::Scalar(255, 255, 255), 2);
-    cv::circle(*img, px(rec["start"][0], rec["start"][1]), 6, cv::Scalar(0, 200, 0), 2);
-    const auto t = px(rec["target"]["position"][0], rec["target"]["position"][1]);
-    cv::drawMarker(*img, t, cv::Scalar(0, 255, 255), cv::MARKER_STAR, 18, 2);
+    for (std::size_t j = 1; j < path.size(); ++j)
+      cv::line(img, px(path[j - 1][0], path[j - 1][1]), px(path[j][0], path[j][1]), cv::Scalar(255, 255, 255), 2);
+    cv::circle(img, px(rec["start"][0], rec["start"][1]), 6, cv::Scalar(0, 200, 0), 2);
+    for (const auto& claim : rec.value("found_claims", nlohmann::json::array())) {
+      const auto step = claim["step"].get<std::size_t>();
+      if (step + 1 < path.size()) cv::drawMarker(img, px(path[step + 1][0], path[step + 1][1]), cv::Scalar(255, 0, 255), cv::MARKER_TILTED_CROSS, 14, 2);
+    }
+    cv::drawMarker(img, px(rec["target"]["position"][0], rec["target"]["position"][1]), cv::Scalar(0, 255, 255), cv::MARKER_STAR, 18, 2);
+    cv::putText(img, titles[k], {8, 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1);
   }
-  cv::Mat both;
-  cv::hconcat(left, right, both);
+  cv::Mat all;
+  cv::hconcat(panels, all);
   const std::string caption = rec["scene"].get<std::string>() + ": " + rec["target"]["name"].get<std::string>() + ", " +
                               rec["outcome"]["reason"].get<std::string>() + " after " +
                               std::to_string(rec["outcome"]["actions"].get<int>()) + " actions";
-  cv::putText(both, caption, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1);
+  cv::putText(all, caption, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1);
+  const std::string legend = "white: path   green circle: start   yellow star: the object   magenta x: a found claim   black: occupied   "
+                             "dark: unknown";
+  cv::putText(all, legend, {all.cols - 9 * static_cast<int>(legend.size()) - 10, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(255, 255, 255), 1);
   std::vector<unsigned char> png;
-  cv::imencode(".png", both, png);
+  cv::imencode(".png", all, png);
   audio::write_file_atomically(file, std::string(png.begin(), png.end()));
 }
 
@@ -302,6 +381,11 @@ int run_eval_nav(const NavArgs& a) {
           for (const auto& [k, v] : variant_params(variant, setup.modular_model)) set(c, k, v);
           set(c, "planner", a.planner);
           set(c, "seed", std::to_string(a.seed));
+          for (const auto& kv : a.agent_params) {
+            const auto eq = kv.find('=');
+            if (eq == std::string::npos || eq == 0) throw ConfigError("--agent-param " + kv + ": expected KEY=VALUE");
+            set(c, kv.substr(0, eq), kv.substr(eq + 1));
+          }
         }
       }
       auto watcher = std::make_unique<Watcher>(spec.domain_id, spec.topic_prefix);
@@ -333,10 +417,11 @@ int run_eval_nav(const NavArgs& a) {
           ++full;
         }
         std::size_t claims = 0;
-        for (const auto& claim : r.value("found_claims", nlohmann::json::array())) {
-          ++claims;
-          wrong_claims += !claim.value("success", false);
-        }
+        if (r.contains("found_claims"))
+          for (const auto& claim : r["found_claims"]) {
+            ++claims;
+            wrong_claims += claim["success"] == false;
+          }
         never_claimed += claims == 0;
         sr += o["success"].get<bool>();
         spl += o["spl"].get<double>();
@@ -402,6 +487,7 @@ void add_nav_commands(CLI::App& app, std::function<int()>& action) {
   ev->add_option("--launch", a.launch, "the stack's launch file")->capture_default_str();
   ev->add_option("--segmentation", a.segmentation, "model | oracle")->capture_default_str();
   ev->add_option("--planner", a.planner, "astar | ompl_prmstar | ompl_rrtstar")->capture_default_str();
+  ev->add_option("--agent-param", a.agent_params, "KEY=VALUE for every variant's agent, over the variant's own (for tuning on --split val)");
   ev->callback([&action] { action = [] { return run_eval_nav(a); }; });
 }
 

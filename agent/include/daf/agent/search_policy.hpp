@@ -105,8 +105,8 @@ struct PolicyConfig {
   // P(a candidate is the target) = 1 - (1 - P(target category)) (1 - belief
   // mass within claim_radius of it).
   double claim_radius = 1.0;     // m
-  double claim_threshold = 0.5;  // to claim one in reach
-  double go_threshold = 0.25;    // to walk to one
+  double claim_threshold = 0.25;  // to claim one in reach
+  double go_threshold = 0.15;     // to walk to one
   int goals = 12;                // belief peaks scored as places to look from
   double goal_spacing = 1.5;     // m between two peaks
   double step_length = 0.25;     // m per forward action
