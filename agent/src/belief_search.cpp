@@ -98,7 +98,7 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   // The peaks: cells whose box mass is the largest within goal_spacing, not yet looked at.
   std::vector<int> order(static_cast<std::size_t>(w * h));
   for (int i = 0; i < w * h; ++i) order[static_cast<std::size_t>(i)] = i;
-  const auto n_top = std::min<std::size_t>(order.size(), 400);
+  const auto n_top = std::min<std::size_t>(order.size(), 2000);
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_top), order.end(),
                     [&](int x, int y) {
                       // Boxes of equal mass (one sharp cell inside several): the one whose own cell holds more.
@@ -106,27 +106,32 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
                       if (std::abs(mx - my) > 1e-9 * std::max(mx, my)) return mx > my;
                       return b.posterior()[static_cast<std::size_t>(x)] > b.posterior()[static_cast<std::size_t>(y)];
                     });
-  std::vector<Eigen::Vector2d> peaks;
-  for (std::size_t k = 0; k < n_top && static_cast<int>(peaks.size()) < config_.goals; ++k) {
-    const auto p = b.centre(order[k] % w, order[k] / w);
-    const auto near = [&](const Eigen::Vector2d& q) { return (q - p).norm() < config_.goal_spacing; };
-    if (std::any_of(peaks.begin(), peaks.end(), near) || std::any_of(looked_.begin(), looked_.end(), near)) continue;
-    peaks.push_back(p);
-  }
-  // Each peak's score: its mass over the actions to reach within `approach` of it and face it.
+  // Path cost (m) to stand within `approach` of p; infinite when no such place is reachable.
   const int reach = static_cast<int>(std::ceil(config_.approach / b.resolution()));
-  std::optional<Eigen::Vector2d> best;
-  double best_score = 0, current_score = 0;
-  for (const auto& p : peaks) {
+  const auto metres_to = [&](const Eigen::Vector2d& p) {
     const int pc = static_cast<int>(std::floor((p.x() - b.centre(0, 0).x()) / b.resolution() + 0.5));
     const int pr = static_cast<int>(std::floor((p.y() - b.centre(0, 0).y()) / b.resolution() + 0.5));
     double metres = INFINITY;
     for (int r = std::max(0, pr - reach); r <= std::min(h - 1, pr + reach); ++r)
       for (int c = std::max(0, pc - reach); c <= std::min(w - 1, pc + reach); ++c)
         if ((b.centre(c, r) - p).norm() <= config_.approach) metres = std::min(metres, cost[static_cast<std::size_t>(r * w + c)]);
+    return metres;
+  };
+  // The peaks: reachable cells whose box mass is the largest within goal_spacing, not yet looked at;
+  // each scored by its mass over the actions to reach within `approach` of it and face it.
+  std::optional<Eigen::Vector2d> best;
+  double best_score = 0, current_score = 0;
+  std::vector<Eigen::Vector2d> peaks;
+  for (std::size_t k = 0; k < n_top && static_cast<int>(peaks.size()) < config_.goals; ++k) {
+    const auto i = static_cast<std::size_t>(order[k]);
+    const auto p = b.centre(order[k] % w, order[k] / w);
+    const auto near = [&](const Eigen::Vector2d& q) { return (q - p).norm() < config_.goal_spacing; };
+    if (std::any_of(peaks.begin(), peaks.end(), near) || std::any_of(looked_.begin(), looked_.end(), near)) continue;
+    const double metres = metres_to(p);
     if (!std::isfinite(metres)) continue;
+    peaks.push_back(p);
     const double actions = metres / config_.step_length + std::abs(bearing_to(a, p)) / config_.turn_angle;
-    const double score = mass[static_cast<std::size_t>(pr * w + pc)] / (actions + 1.0);
+    const double score = mass[i] / (actions + 1.0);
     if (view_goal_ && (*view_goal_ - p).norm() < 0.5 * config_.goal_spacing) current_score = score;
     if (score > best_score) best_score = score, best = p;
   }

@@ -86,18 +86,29 @@ void ObjectBelief::observe(const AgentState& camera, const Grid& map, const std:
 }
 
 // Occupancy cells reachable from the agent through cells that are not
-// occupied (4-connected; unknown cells may be crossed).
+// occupied (4-connected; unknown cells may be crossed). The walls are first
+// thickened by `wall_gap`: a wall seen in pieces leaves unknown gaps between
+// them, and the flood would leak through to the far side (seen: most of a
+// belief outside the room), while a door is wider than twice the gap.
 std::vector<std::uint8_t> ObjectBelief::reachable(const Grid& map, const Eigen::Vector2d& agent) const {
-  std::vector<std::uint8_t> seen(map.cells.size(), 0);
+  std::vector<std::uint8_t> wall(map.cells.size(), 0), seen(map.cells.size(), 0);
+  const int g = static_cast<int>(std::lround(options_.wall_gap / map.resolution));
+  for (int r = 0; r < map.height; ++r)
+    for (int c = 0; c < map.width; ++c) {
+      if (map.cells[map.index(c, r)] != kOccupied) continue;
+      for (int dr = -g; dr <= g; ++dr)
+        for (int dc = -g; dc <= g; ++dc)
+          if (map.inside(c + dc, r + dr) && dc * dc + dr * dr <= g * g) wall[map.index(c + dc, r + dr)] = 1;
+    }
   auto start = map.cell_of(agent);
   if (!start) return seen;
-  // The agent's own cell may read occupied (noise, a wall it touches): start from the nearest open one.
-  if (map.cells[map.index(start->x(), start->y())] == kOccupied) {
+  // The agent's own cell may be in a thickened wall (it stands near one): start from the nearest open one.
+  if (wall[map.index(start->x(), start->y())]) {
     bool found = false;
-    for (int d = 1; d <= 3 && !found; ++d)
+    for (int d = 1; d <= g + 3 && !found; ++d)
       for (int dr = -d; dr <= d && !found; ++dr)
         for (int dc = -d; dc <= d && !found; ++dc)
-          if (map.inside(start->x() + dc, start->y() + dr) && map.cells[map.index(start->x() + dc, start->y() + dr)] != kOccupied) {
+          if (map.inside(start->x() + dc, start->y() + dr) && !wall[map.index(start->x() + dc, start->y() + dr)]) {
             *start += Eigen::Vector2i(dc, dr);
             found = true;
           }
@@ -112,12 +123,22 @@ std::vector<std::uint8_t> ObjectBelief::reachable(const Grid& map, const Eigen::
       const int c = q.x() + (k == 0) - (k == 1), r = q.y() + (k == 2) - (k == 3);
       if (!map.inside(c, r)) continue;
       const auto i = map.index(c, r);
-      if (seen[i] || map.cells[i] == kOccupied) continue;
+      if (seen[i] || wall[i]) continue;
       seen[i] = 1;
       queue.emplace_back(c, r);
     }
   }
-  return seen;
+  // The thickened wall's own cells next to the room are in it: an object may lie against a wall.
+  std::vector<std::uint8_t> room = seen;
+  for (int r = 0; r < map.height; ++r)
+    for (int c = 0; c < map.width; ++c) {
+      const auto i = map.index(c, r);
+      if (!wall[i] || map.cells[i] == kOccupied) continue;
+      for (int dr = -g; dr <= g && !room[i]; ++dr)
+        for (int dc = -g; dc <= g && !room[i]; ++dc)
+          if (map.inside(c + dc, r + dr) && seen[map.index(c + dc, r + dr)]) room[i] = 1;
+    }
+  return room;
 }
 
 void ObjectBelief::update_posterior(const Grid& map, const Eigen::Vector2d& agent) {

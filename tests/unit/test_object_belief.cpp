@@ -96,7 +96,7 @@ TEST(ObjectBelief, NothingBehindAWallUnknownFloorOrACandidateIsLowered) {
 TEST(ObjectBelief, TheRoomRemovesFurnitureAndWhatLiesBeyondItsWalls) {
   BeliefOptions o = options();
   o.occupied_weight = 0.05;
-  o.outside_weight = 0.02;
+  o.outside_weight = 1e-3;
   ObjectBelief b(o, constant(0.6));
   auto g = free_grid();
   // A closed room x, y in [2, 8] (walls one cell thick), a 1 m table block inside.
@@ -107,8 +107,16 @@ TEST(ObjectBelief, TheRoomRemovesFurnitureAndWhatLiesBeyondItsWalls) {
   b.update_posterior(g, {4, 4});
   const Eigen::Vector2d inside(4.1, 4.1);
   EXPECT_NEAR(density_ratio(b, {6.5, 6.5}, inside), 0.05, 1e-9);  // inside the table
-  EXPECT_NEAR(density_ratio(b, {9.1, 9.1}, inside), 0.02, 1e-9);  // beyond the walls
+  EXPECT_NEAR(density_ratio(b, {9.1, 9.1}, inside), 1e-3, 1e-12);  // beyond the walls
   EXPECT_NEAR(density_ratio(b, {7.5, 3.1}, inside), 1.0, 1e-9);
+  // A wall seen in pieces: a 0.2 m gap still closes the room...
+  g.cells[g.index(80, 50)] = g.cells[g.index(80, 51)] = kUnknown;
+  b.update_posterior(g, {4, 4});
+  EXPECT_NEAR(density_ratio(b, {9.1, 9.1}, inside), 1e-3, 1e-12);
+  // ...a 1 m door opens it.
+  for (int r = 45; r < 55; ++r) g.cells[g.index(80, r)] = kUnknown;
+  b.update_posterior(g, {4, 4});
+  EXPECT_NEAR(density_ratio(b, {9.1, 9.1}, inside), 1.0, 1e-9);
 }
 
 TEST(DetectionModel, BinsAreReadByRangeAndCheckedForSense) {

@@ -10,7 +10,8 @@
 // - room: the room as mapped now. An object rests on free floor, so a cell
 //   inside furniture or a wall keeps `occupied_weight` of its probability,
 //   and one that cannot be reached from the agent without crossing an
-//   occupied cell (beyond the walls seen) keeps `outside_weight`;
+//   occupied cell (beyond the walls seen; gaps narrower than a door closed)
+//   keeps `outside_weight`;
 // - miss: each view lowers the cells it saw (in the field of view, within
 //   range, on known floor, in line of sight) by the detector's probability of
 //   missing an object there, 1 - rho · P(detect | range), the detector model
@@ -42,7 +43,8 @@ struct BeliefOptions {
   int coarsen = 2;                  // belief cell = coarsen x coarsen occupancy cells
   double floor_mass = 0.05;         // uniform share of the prior
   double occupied_weight = 0.05;
-  double outside_weight = 0.02;
+  double outside_weight = 1e-3;
+  double wall_gap = 0.2;            // m: gaps in a wall up to twice this are closed for the room's flood fill
   double view_independence = 0.5;   // rho
   double fov = M_PI / 2;            // the camera's horizontal field of view
   double max_range = 5.0;           // m, farthest cell a view lowers
