@@ -12,7 +12,7 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
-                     "claim_threshold", "go_threshold", "view_independence", "floor_mass"});
+                     "claim_threshold", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
   category_source_ = c.get_or<std::string>("category_source", category_source_);
@@ -83,10 +83,11 @@ void AgentNode::configure_belief_search() {
   p.sound_sigma = c.get_or<double>("sound_sigma", p.sound_sigma);
   p.claim_threshold = c.get_or<double>("claim_threshold", p.claim_threshold);
   p.go_threshold = c.get_or<double>("go_threshold", p.go_threshold);
+  p.view_claim_threshold = c.get_or<double>("view_claim_threshold", p.view_claim_threshold);
   p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
   p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);
   const auto in_unit = [](double v) { return v >= 0 && v <= 1; };
-  if (!(p.sound_sigma > 0) || !in_unit(p.claim_threshold) || !in_unit(p.go_threshold) || !in_unit(p.belief.view_independence) ||
+  if (!(p.sound_sigma > 0) || !in_unit(p.claim_threshold) || !in_unit(p.go_threshold) || !in_unit(p.view_claim_threshold) || !in_unit(p.belief.view_independence) ||
       !(p.belief.floor_mass > 0 && p.belief.floor_mass <= 1))
     throw runtime::ConfigError(c.where() + ": sound_sigma must be > 0, claim_threshold, go_threshold and view_independence in [0, 1], "
                                "floor_mass in (0, 1]");

@@ -180,6 +180,27 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
     --claims_left_;
     return {Move::Found, "found: a candidate likely the target in front", std::nullopt, claim->position};
   }
+  // ...or, with no such candidate, the place in front when the belief holds
+  // the object there: small objects are often missed by the segmenter
+  // (docs/vision.md), and the sound and the views around may still say where it is.
+  if (claims_left_ > 0 && config_.view_claim_threshold < 1) {
+    double in_front = 0;
+    const auto& b = *belief_;
+    const int reach = static_cast<int>(std::ceil(config_.found_distance / b.resolution())) + 1;
+    const int c0 = static_cast<int>(std::floor((a.x - b.centre(0, 0).x()) / b.resolution() + 0.5));
+    const int r0 = static_cast<int>(std::floor((a.y - b.centre(0, 0).y()) / b.resolution() + 0.5));
+    for (int r = std::max(0, r0 - reach); r <= std::min(b.height() - 1, r0 + reach); ++r)
+      for (int c = std::max(0, c0 - reach); c <= std::min(b.width() - 1, c0 + reach); ++c) {
+        const auto p = b.centre(c, r);
+        const double d = (p - a.position()).norm();
+        if (d < 0.3 || d > config_.found_distance || std::abs(bearing_to(a, p)) > config_.found_angle || blocked(p)) continue;
+        in_front += b.posterior()[static_cast<std::size_t>(r * b.width() + c)];
+      }
+    if (in_front >= config_.view_claim_threshold) {
+      --claims_left_;
+      return {Move::Found, "found: the belief holds the object in front", std::nullopt, a.position()};
+    }
+  }
   // 2. The candidate with the highest probability per action.
   std::vector<std::pair<double, const CandidateObs*>> ranked;
   for (const auto& c : candidates) {
