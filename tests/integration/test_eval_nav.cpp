@@ -1,7 +1,10 @@
 // A short end-to-end evaluation: dafctl eval-nav starts the whole stack
 // (sim_bridge, the DAF and the modular predictor, vision_mapper, the agent)
-// as separate processes over DDS for 3 episodes, and writes its JSON, the
-// per-episode records and the figures.
+// as separate processes over DDS for 3 episodes of the full agent and of the
+// oracle, and writes its JSON, the per-episode records and the figures.
+// With the simulator's labels an episode is repeatable action for action
+// (docs/agent.md), so the floor on what the agents find never flakes, and an
+// agent that stops finding objects fails it.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -16,16 +19,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(EvalNav, ThreeEpisodesOfTheFullAgentEndToEnd) {
+TEST(EvalNav, ThreeEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
   (void)daf::test::isolated_options();  // eval-nav runs on the test's claimed domain (DAF_DOMAIN_ID)
   const fs::path dir = fs::temp_directory_path() / ("eval_nav_" + std::to_string(getpid()));
   fs::remove_all(dir);
   const auto r = daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "3", "--seed", "2",
-                                         "--variants", "full", "--segmentation", "oracle", "--launch",
+                                         "--variants", "full,oracle", "--segmentation", "oracle", "--launch",
                                          std::string(DAF_SOURCE_DIR) + "/config/launch/find_fallen.yaml", "--out",
                                          (dir / "out").string(), "--json", (dir / "nav.json").string(), "--figures",
                                          (dir / "figures").string(), "--figure-episodes", "1"},
-                                        240);
+                                        400);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("variant"), std::string::npos) << r.output;
   std::ifstream in(dir / "nav.json");
@@ -37,6 +40,11 @@ TEST(EvalNav, ThreeEpisodesOfTheFullAgentEndToEnd) {
     EXPECT_LE(full[k].get<double>(), 1.0);
   }
   EXPECT_LE(full["spl"].get<double>(), full["sr"].get<double>());  // SPL <= SR by definition
+  for (const char* k : {"timeouts", "wrong_claims", "seconds_per_full_episode"}) EXPECT_TRUE(full.contains(k)) << k;
+  // The floor: measured 3 of 3 for the oracle and FULL_MEASURED for the full agent on these episodes.
+  const auto& oracle = j["splits"]["test"]["oracle"];
+  EXPECT_GE(oracle["sr"].get<double>(), 0.6) << "the oracle (true position and category) found fewer than 2 of 3 objects";
+  EXPECT_GE(full["sr"].get<double>(), FULL_FLOOR) << "the full agent found fewer objects than it did when this test was written";
   // Every episode ended and was recorded with its actions and outcome.
   std::ifstream rec(dir / "out" / "test_full.jsonl");
   int lines = 0;
@@ -49,6 +57,7 @@ TEST(EvalNav, ThreeEpisodesOfTheFullAgentEndToEnd) {
   }
   EXPECT_EQ(lines, 3);
   EXPECT_TRUE(fs::exists(dir / "figures" / "test_full_0.png"));
+  EXPECT_TRUE(fs::exists(dir / "figures" / "test_oracle_0.png"));
   fs::remove_all(dir);
 }
 

@@ -109,7 +109,7 @@ struct PolicyConfig {
   double go_threshold = 0.15;     // to walk to one
   // Belief mass in the claim's reach (found_distance, found_angle) to claim
   // with no candidate there; 1 turns it off.
-  double view_claim_threshold = 0.5;
+  double view_claim_threshold = 0.35;
   int goals = 12;                // belief peaks scored as places to look from
   double goal_spacing = 1.5;     // m between two peaks
   double step_length = 0.25;     // m per forward action
