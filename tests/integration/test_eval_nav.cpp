@@ -1,6 +1,6 @@
 // A short end-to-end evaluation: dafctl eval-nav starts the whole stack
 // (sim_bridge, the DAF and the modular predictor, vision_mapper, the agent)
-// as separate processes over DDS for 3 episodes of the full agent and of the
+// as separate processes over DDS for 4 episodes of the full agent and of the
 // oracle, and writes its JSON, the per-episode records and the figures.
 // With the simulator's labels an episode is repeatable action for action
 // (docs/agent.md), so the floor on what the agents find never flakes, and an
@@ -19,11 +19,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(EvalNav, ThreeEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
+TEST(EvalNav, FourEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
   (void)daf::test::isolated_options();  // eval-nav runs on the test's claimed domain (DAF_DOMAIN_ID)
   const fs::path dir = fs::temp_directory_path() / ("eval_nav_" + std::to_string(getpid()));
   fs::remove_all(dir);
-  const auto r = daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "3", "--seed", "2",
+  const auto r = daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "4", "--seed", "4",
                                          "--variants", "full,oracle", "--segmentation", "oracle", "--launch",
                                          std::string(DAF_SOURCE_DIR) + "/config/launch/find_fallen.yaml", "--out",
                                          (dir / "out").string(), "--json", (dir / "nav.json").string(), "--figures",
@@ -34,17 +34,18 @@ TEST(EvalNav, ThreeEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
   std::ifstream in(dir / "nav.json");
   const auto j = nlohmann::json::parse(in);
   const auto& full = j["splits"]["test"]["full"];
-  EXPECT_EQ(full["episodes"], 3);
+  EXPECT_EQ(full["episodes"], 4);
   for (const char* k : {"sr", "spl", "sna"}) {
     EXPECT_GE(full[k].get<double>(), 0.0);
     EXPECT_LE(full[k].get<double>(), 1.0);
   }
   EXPECT_LE(full["spl"].get<double>(), full["sr"].get<double>());  // SPL <= SR by definition
   for (const char* k : {"timeouts", "wrong_claims", "seconds_per_full_episode"}) EXPECT_TRUE(full.contains(k)) << k;
-  // The floor: measured 3 of 3 for the oracle and FULL_MEASURED for the full agent on these episodes.
+  // The floor: both found 3 of these 4 objects when this test was written
+  // (2026-12-17; the same actions in two runs); at least 2 must be found.
   const auto& oracle = j["splits"]["test"]["oracle"];
-  EXPECT_GE(oracle["sr"].get<double>(), 0.6) << "the oracle (true position and category) found fewer than 2 of 3 objects";
-  EXPECT_GE(full["sr"].get<double>(), FULL_FLOOR) << "the full agent found fewer objects than it did when this test was written";
+  EXPECT_GE(oracle["sr"].get<double>(), 0.5) << "the oracle (true position and category) found fewer than 2 of 4 objects";
+  EXPECT_GE(full["sr"].get<double>(), 0.5) << "the full agent (belief search) found fewer than 2 of 4 objects";
   // Every episode ended and was recorded with its actions and outcome.
   std::ifstream rec(dir / "out" / "test_full.jsonl");
   int lines = 0;
@@ -55,7 +56,7 @@ TEST(EvalNav, ThreeEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
     EXPECT_LE(e["outcome"]["actions"].get<int>(), 200);
     EXPECT_EQ(e["ignored_actions"].value("stale_episode", 0), 0) << "the agent answered for another episode";
   }
-  EXPECT_EQ(lines, 3);
+  EXPECT_EQ(lines, 4);
   EXPECT_TRUE(fs::exists(dir / "figures" / "test_full_0.png"));
   EXPECT_TRUE(fs::exists(dir / "figures" / "test_oracle_0.png"));
   fs::remove_all(dir);
