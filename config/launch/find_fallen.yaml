@@ -24,5 +24,5 @@ components:
     restart: on-failure
   - name: agent
     executable: daf_agent
-    params: {position_source: daf, category_source: daf, use_loss_map: true}
+    params: {position_source: daf, category_source: daf, use_loss_map: true, belief_search: true}
     restart: on-failure

@@ -53,8 +53,8 @@ double modular_sigma(const std::string& model_dir) {
   }
 }
 
-// The agent's settings of a variant (docs/agent.md).
-launch::KeyValues variant_params(const std::string& v, const std::string& modular_model = "") {
+// The agent's sources of a variant (docs/agent.md).
+launch::KeyValues variant_sources(const std::string& v, const std::string& modular_model) {
   if (v == "modular_baseline") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
   if (v == "loss_map") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "true"}};
   if (v == "daf_position") return {{"position_source", "daf"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
@@ -71,6 +71,15 @@ launch::KeyValues variant_params(const std::string& v, const std::string& modula
   throw ConfigError("--variants: unknown variant '" + v +
                     "' (expected modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, random)");
 }
+
+// The agent's settings of a variant (docs/agent.md); each names its decision
+// procedure, so a launch file's default never leaks into a variant.
+launch::KeyValues variant_params(const std::string& v, const std::string& modular_model = "") {
+  auto p = variant_sources(v, modular_model);
+  if (std::none_of(p.begin(), p.end(), [](const auto& kv) { return kv.first == "belief_search"; })) p.emplace_back("belief_search", "false");
+  return p;
+}
+
 
 struct SplitSetup {
   std::string families, split = "test", daf_model, modular_model;
