@@ -244,6 +244,11 @@ void AgentNode::decide_loop() {
       loss->prepare();
     }
     lock.unlock();
+    // The belief search starts from the sound's belief at its first decision: say so when there is none.
+    if (policy_config_.belief_search && !policy_config_.random && !policy_->belief() && policy_config_.use_loss_map &&
+        (!loss || loss->probability.empty()))
+      report_error("episode " + std::to_string(id) + ": " + (loss ? "the loss map carries no belief" : "no loss map") +
+                   "; the belief search starts from " + (sound.position ? "a Gaussian around the point estimate" : "a uniform belief"));
     const auto d = policy_->decide({pose.x(), pose.y(), pose.yaw()}, grid, cands, sound, loss ? &*loss : nullptr);
     daf_msgs::AgentAction a;
     a.header().stamp_ns(runtime::monotonic_ns());
