@@ -48,9 +48,9 @@ void BM_OmplPrmStar(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(p.plan(g, {0.5, 0.5}, {9.5, 7.5}, 0.3));
 }
 
-void BM_Decision(benchmark::State& state) {
+// Decisions of one policy as the agent walks a short line, the sound pointing across the room.
+void decisions(benchmark::State& state, const PolicyConfig& c) {
   const auto g = room();
-  PolicyConfig c;
   SoundBelief s;
   s.category_prob[4] = 0.9f;
   s.position = Eigen::Vector2d(9, 7);
@@ -63,21 +63,13 @@ void BM_Decision(benchmark::State& state) {
   }
 }
 
+void BM_Decision(benchmark::State& state) { decisions(state, PolicyConfig{}); }
+
 void BM_BeliefDecision(benchmark::State& state) {
-  const auto g = room();
   PolicyConfig c;
   c.belief_search = true;
-  c.detection = {{1.0, 2.0, 3.0, 4.0, 1e9}, {0.63, 0.56, 0.40, 0.26, 0.19}};
-  SoundBelief s;
-  s.category_prob[4] = 0.9f;
-  s.position = Eigen::Vector2d(9, 7);
-  SearchPolicy p(c);
-  p.reset(2);
-  double x = 0.5;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(p.decide({x, 0.5, 0.5}, g, {}, s, nullptr).move);
-    x = x > 1.5 ? 0.5 : x + 0.01;
-  }
+  c.detection = {{1.0, 2.0, 3.0, 4.0, 1e9}, {0.63, 0.56, 0.40, 0.26, 0.19}};  // models/seg's by range
+  decisions(state, c);
 }
 
 }  // namespace
