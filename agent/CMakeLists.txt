@@ -9,6 +9,6 @@ target_link_libraries(daf_agent_lib PUBLIC Eigen3::Eigen PRIVATE ${OMPL_LIBRARIE
 add_library(daf_agent_node agent_node.cpp)
 target_include_directories(daf_agent_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_agent_node PUBLIC daf_runtime daf_agent_lib PRIVATE daf_warnings)
-target_compile_definitions(daf_agent_node PRIVATE DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
+target_compile_definitions(daf_agent_node PRIVATE DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models" DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 add_executable(daf_agent agent_main.cpp)
 target_link_libraries(daf_agent PRIVATE daf_agent_node daf_warnings)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 namespace daf::agent_node {
 
@@ -12,7 +13,8 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
-                     "claim_threshold", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass"});
+                     "claim_threshold", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "objects",
+                     "fill_factor"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
   category_source_ = c.get_or<std::string>("category_source", category_source_);
@@ -84,6 +86,7 @@ void AgentNode::configure_belief_search() {
   p.claim_threshold = c.get_or<double>("claim_threshold", p.claim_threshold);
   p.go_threshold = c.get_or<double>("go_threshold", p.go_threshold);
   p.view_claim_threshold = c.get_or<double>("view_claim_threshold", p.view_claim_threshold);
+  p.fill_factor = c.get_or<double>("fill_factor", p.fill_factor);
   p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
   p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);
   const auto in_unit = [](double v) { return v >= 0 && v <= 1; };
@@ -98,14 +101,48 @@ void AgentNode::configure_belief_search() {
   try {
     const auto j = nlohmann::json::parse(in);
     if (!j.contains("detector")) throw runtime::ConfigError(path + ": no 'detector' (run dafctl eval-seg --store-detector)");
-    for (const auto& bin : j.at("detector").at("by_range")) {
+    const auto& d = j.at("detector");
+    for (const auto& bin : d.at("by_range")) {
       p.detection.range_max_m.push_back(bin.at("range_max_m").get<double>());
       p.detection.p_detected.push_back(bin.at("p_detected").get<double>());
+    }
+    // By range and size: cells of fewer than 5 objects are not measured (the range's figure stands in).
+    if (d.contains("cells") && d.contains("size_edges_px")) {
+      p.detection.size_max_px = d.at("size_edges_px").get<std::vector<double>>();
+      p.detection.p_cell.assign(p.detection.range_max_m.size() * p.detection.size_max_px.size(), -1.0);
+      for (const auto& cell : d.at("cells")) {
+        const auto& r = p.detection.range_max_m;
+        const auto& z = p.detection.size_max_px;
+        const auto ri = std::find(r.begin(), r.end(), cell.at("range_max_m").get<double>()) - r.begin();
+        const auto zi = std::find(z.begin(), z.end(), cell.at("size_max_px").get<double>()) - z.begin();
+        if (ri == static_cast<std::ptrdiff_t>(r.size()) || zi == static_cast<std::ptrdiff_t>(z.size()))
+          throw runtime::ConfigError(path + ": a detector cell outside the range and size bins");
+        if (cell.at("objects").get<int>() >= 5)
+          p.detection.p_cell[static_cast<std::size_t>(ri) * z.size() + static_cast<std::size_t>(zi)] = cell.at("p_detected").get<double>();
+      }
     }
     p.detection.check();
   } catch (const nlohmann::json::exception& e) {
     throw runtime::ConfigError(path + ": detector model: " + e.what());
   } catch (const std::invalid_argument& e) {
+    throw runtime::ConfigError(path + ": " + e.what());
+  }
+  load_category_sizes(c.get_or<std::string>("objects", std::string(DAF_SIM_CONFIG_DIR) + "/objects.yaml"));
+}
+
+// Each category's largest dimension, the middle of its catalogue range
+// (the category order is the catalogue's, as in SoundInference).
+void AgentNode::load_category_sizes(const std::string& path) {
+  try {
+    const auto cats = YAML::LoadFile(path)["categories"];
+    if (!cats || cats.size() != 30) throw runtime::ConfigError(path + ": expected 30 categories");
+    for (std::size_t k = 0; k < 30; ++k) {
+      const auto size = cats[k]["size"].as<std::vector<double>>();
+      if (size.size() != 2 || !(size[0] > 0 && size[1] >= size[0]))
+        throw runtime::ConfigError(path + ": category " + std::to_string(k) + ": size must be [min, max] metres");
+      policy_config_.category_size_m[k] = 0.5 * (size[0] + size[1]);
+    }
+  } catch (const YAML::Exception& e) {
     throw runtime::ConfigError(path + ": " + e.what());
   }
 }

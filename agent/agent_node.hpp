@@ -41,6 +41,7 @@ class AgentNode : public runtime::Component {
   void on_start() override;
   void on_stop() override;
   void configure_belief_search();
+  void load_category_sizes(const std::string& path);
   void decide_loop();
   void on_episode_start(const daf_msgs::EpisodeStart& m);
   void restart_slots(std::uint64_t episode, std::vector<std::string>& dropped);

@@ -14,6 +14,15 @@ double DetectionModel::at(double range_m) const {
   return p_detected.empty() ? 0.0 : p_detected.back();
 }
 
+double DetectionModel::at(double range_m, double pixels) const {
+  if (size_max_px.empty()) return at(range_m);
+  std::size_t r = 0, z = 0;
+  while (r + 1 < range_max_m.size() && range_m > range_max_m[r]) ++r;
+  while (z + 1 < size_max_px.size() && pixels > size_max_px[z]) ++z;
+  const double p = p_cell[r * size_max_px.size() + z];
+  return p >= 0 ? p : at(range_m);
+}
+
 void DetectionModel::check() const {
   if (range_max_m.empty() || range_max_m.size() != p_detected.size())
     throw std::invalid_argument("detection model: " + std::to_string(range_max_m.size()) + " range bins and " +
@@ -24,6 +33,20 @@ void DetectionModel::check() const {
     if (i > 0 && !(range_max_m[i] > range_max_m[i - 1]))
       throw std::invalid_argument("detection model: range bins must increase (bin " + std::to_string(i) + ")");
   }
+  if (size_max_px.empty()) return;
+  if (p_cell.size() != range_max_m.size() * size_max_px.size())
+    throw std::invalid_argument("detection model: " + std::to_string(p_cell.size()) + " range-size cells, expected " +
+                                std::to_string(range_max_m.size() * size_max_px.size()));
+  for (std::size_t i = 0; i < p_cell.size(); ++i)
+    if (!(p_cell[i] <= 1)) throw std::invalid_argument("detection model: cell " + std::to_string(i) + " is above 1");
+  for (std::size_t i = 1; i < size_max_px.size(); ++i)
+    if (!(size_max_px[i] > size_max_px[i - 1])) throw std::invalid_argument("detection model: size bins must increase");
+}
+
+double ObjectBelief::p_detect(double range_m) const {
+  if (target_detection_.empty()) return detection_.at(range_m);
+  const auto i = std::min(target_detection_.size() - 1, static_cast<std::size_t>(std::max(0.0, range_m / 0.1)));
+  return target_detection_[i];
 }
 
 ObjectBelief::ObjectBelief(const BeliefOptions& options, DetectionModel detection) : options_(options), detection_(std::move(detection)) {
@@ -37,6 +60,7 @@ void ObjectBelief::reset(const Grid& map, const std::function<double(const Eigen
   resolution_ = map.resolution * options_.coarsen;
   origin_ = map.origin;
   views_ = 0;
+  target_detection_.clear();
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   std::vector<double> p(n);
   double total = 0;
@@ -81,7 +105,7 @@ void ObjectBelief::observe(const AgentState& camera, const Grid& map, const std:
       if (std::any_of(candidates.begin(), candidates.end(), [&](const Eigen::Vector2d& q) { return (q - p).norm() < options_.candidate_radius; }))
         continue;
       if (!line_of_sight(map, eye, p)) continue;
-      log_evidence_[static_cast<std::size_t>(r * width_ + c)] += std::log1p(-options_.view_independence * detection_.at(range));
+      log_evidence_[static_cast<std::size_t>(r * width_ + c)] += std::log1p(-options_.view_independence * p_detect(range));
     }
 }
 

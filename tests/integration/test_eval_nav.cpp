@@ -33,19 +33,19 @@ TEST(EvalNav, FourEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
   EXPECT_NE(r.output.find("variant"), std::string::npos) << r.output;
   std::ifstream in(dir / "nav.json");
   const auto j = nlohmann::json::parse(in);
-  const auto& full = j["splits"]["test"]["full"];
-  EXPECT_EQ(full["episodes"], 4);
+  const auto& full = j.at("splits").at("test").at("full");
+  EXPECT_EQ(full.at("episodes"), 4);
   for (const char* k : {"sr", "spl", "sna"}) {
-    EXPECT_GE(full[k].get<double>(), 0.0);
-    EXPECT_LE(full[k].get<double>(), 1.0);
+    EXPECT_GE(full.at(k).get<double>(), 0.0);
+    EXPECT_LE(full.at(k).get<double>(), 1.0);
   }
-  EXPECT_LE(full["spl"].get<double>(), full["sr"].get<double>());  // SPL <= SR by definition
+  EXPECT_LE(full.at("spl").get<double>(), full.at("sr").get<double>());  // SPL <= SR by definition
   for (const char* k : {"timeouts", "wrong_claims", "seconds_per_full_episode"}) EXPECT_TRUE(full.contains(k)) << k;
   // The floor: both found 3 of these 4 objects when this test was written
   // (2026-12-17; the same actions in two runs); at least 2 must be found.
-  const auto& oracle = j["splits"]["test"]["oracle"];
-  EXPECT_GE(oracle["sr"].get<double>(), 0.5) << "the oracle (true position and category) found fewer than 2 of 4 objects";
-  EXPECT_GE(full["sr"].get<double>(), 0.5) << "the full agent (belief search) found fewer than 2 of 4 objects";
+  const auto& oracle = j.at("splits").at("test").at("oracle");
+  EXPECT_GE(oracle.at("sr").get<double>(), 0.5) << "the oracle (true position and category) found fewer than 2 of 4 objects";
+  EXPECT_GE(full.at("sr").get<double>(), 0.5) << "the full agent (belief search) found fewer than 2 of 4 objects";
   // Every episode ended and was recorded with its actions and outcome.
   std::ifstream rec(dir / "out" / "test_full.jsonl");
   int lines = 0;

@@ -129,6 +129,39 @@ TEST(DetectionModel, BinsAreReadByRangeAndCheckedForSense) {
   EXPECT_THROW((DetectionModel{{1.0}, {1.5}}).check(), std::invalid_argument);
 }
 
+TEST(DetectionModel, ByRangeAndSizeWhereMeasuredElseByRange) {
+  DetectionModel m{{1.0, 1e9}, {0.6, 0.2}, {16, 1e18}, {0.1, 0.9, -1, 0.5}};
+  m.check();
+  EXPECT_EQ(m.at(0.5, 10), 0.1);
+  EXPECT_EQ(m.at(0.5, 100), 0.9);
+  EXPECT_EQ(m.at(3.0, 10), 0.2);  // not measured: the range's
+  EXPECT_EQ(m.at(3.0, 100), 0.5);
+  m.p_cell.pop_back();
+  EXPECT_THROW(m.check(), std::invalid_argument);
+}
+
+// The sound says what the object is, so how visible it is: a view lowers
+// the place of a 3 cm object less than that of a 30 cm one.
+TEST(BeliefSearch, ASmallTargetsPlaceIsLoweredLessByAView) {
+  const auto lowered = [](int category) {
+    PolicyConfig c;
+    c.belief_search = true;
+    c.detection = {{1.0, 3.0, 1e9}, {0.6, 0.5, 0.2}, {16, 1e18}, {0.1, 0.8, 0.1, 0.8, 0.05, 0.4}};
+    c.category_size_m.fill(0.1);
+    c.category_size_m[4] = 0.30;
+    c.category_size_m[20] = 0.03;
+    SoundBelief sound;  // no position: a uniform prior
+    sound.category_prob[static_cast<std::size_t>(category)] = 1.0f;
+    SearchPolicy p(c);
+    p.reset(2);
+    p.decide({5, 5, 0}, free_grid(), {}, sound, nullptr);
+    return density_ratio(*p.belief(), {7.1, 5.1}, {2.9, 4.9});  // 2.1 m in front against 2.1 m behind
+  };
+  // 0.3 * (0.03 * 128 / 2.15)^2 = 1 pixel: 0.1; 0.3 * (0.3 * 128 / 2.15)^2 = 96 pixels: 0.8.
+  EXPECT_NEAR(lowered(20), 1 - 0.5 * 0.1, 1e-9);
+  EXPECT_NEAR(lowered(4), 1 - 0.5 * 0.8, 1e-9);
+}
+
 struct BeliefScript {
   PolicyConfig config;
   Grid grid = free_grid();

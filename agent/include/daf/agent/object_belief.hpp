@@ -30,11 +30,16 @@
 
 namespace daf::agent {
 
-// P(an object in view is detected | its range), by range bins.
+// P(an object in view is detected | its range), by range bins, and, when
+// measured, | its range and apparent size in pixels.
 struct DetectionModel {
   std::vector<double> range_max_m;  // increasing upper edges of the bins
   std::vector<double> p_detected;   // one per bin
+  std::vector<double> size_max_px;  // increasing upper edges of the size bins; empty: by range only
+  std::vector<double> p_cell;       // range bin * sizes + size bin; < 0 where no object was measured
   double at(double range_m) const;
+  // By range and size where that cell was measured, else by range.
+  double at(double range_m, double pixels) const;
   // A readable error unless the bins are increasing and the probabilities in [0, 1].
   void check() const;
 };
@@ -58,6 +63,10 @@ class ObjectBelief {
   // density at world point p (any scale; all zero: a uniform prior).
   void reset(const Grid& map, const std::function<double(const Eigen::Vector2d&)>& prior_density);
   bool ready() const { return !log_evidence_.empty(); }
+  // P(the target is detected | range), per 0.1 m of range from 0, for this
+  // episode's target (its likely sizes); empty: the detection model by range.
+  void set_target_detection(std::vector<double> by_decimetre) { target_detection_ = std::move(by_decimetre); }
+  double p_detect(double range_m) const;
   // One view from `camera` on the current map; `candidates` are the
   // positions of the objects the map holds.
   void observe(const AgentState& camera, const Grid& map, const std::vector<Eigen::Vector2d>& candidates);
@@ -85,6 +94,7 @@ class ObjectBelief {
   int width_ = 0, height_ = 0;
   double resolution_ = 0.2;
   Eigen::Vector2d origin_{0, 0};
+  std::vector<double> target_detection_;
   std::vector<double> log_evidence_;  // log prior + log misses
   std::vector<double> posterior_;
   std::size_t views_ = 0;

@@ -110,6 +110,13 @@ struct PolicyConfig {
   // Belief mass in the claim's reach (found_distance, found_angle) to claim
   // with no candidate there; 1 turns it off.
   double view_claim_threshold = 0.35;
+  // The target's detection by its likely apparent size: the largest
+  // dimension of each category (m; all 0: unknown, detection by range only),
+  // the camera's focal length (px) and the share of the square of that
+  // dimension an object on the floor fills in the image.
+  std::array<double, 30> category_size_m{};
+  double camera_focal_px = 128;   // 256 px across 90 degrees (config/sim/serve.yaml)
+  double fill_factor = 0.3;
   int goals = 12;                // belief peaks scored as places to look from
   double goal_spacing = 1.5;     // m between two peaks
   double step_length = 0.25;     // m per forward action
