@@ -14,7 +14,7 @@ void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
                      "claim_threshold", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "objects",
-                     "fill_factor"});
+                     "fill_factor", "detection_by_size"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
   category_source_ = c.get_or<std::string>("category_source", category_source_);
@@ -127,7 +127,9 @@ void AgentNode::configure_belief_search() {
   } catch (const std::invalid_argument& e) {
     throw runtime::ConfigError(path + ": " + e.what());
   }
-  load_category_sizes(c.get_or<std::string>("objects", std::string(DAF_SIM_CONFIG_DIR) + "/objects.yaml"));
+  // Off by default: on the validation rooms it found 14 of 30 objects against 16 by range alone (docs/agent.md).
+  if (c.get_or<bool>("detection_by_size", false))
+    load_category_sizes(c.get_or<std::string>("objects", std::string(DAF_SIM_CONFIG_DIR) + "/objects.yaml"));
 }
 
 // Each category's largest dimension, the middle of its catalogue range
