@@ -317,8 +317,10 @@ void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file)
       cv::line(img, px(path[j - 1][0], path[j - 1][1]), px(path[j][0], path[j][1]), cv::Scalar(255, 255, 255), 2);
     cv::circle(img, px(rec["start"][0], rec["start"][1]), 6, cv::Scalar(0, 200, 0), 2);
     for (const auto& claim : rec.value("found_claims", nlohmann::json::array())) {
-      const auto step = claim["step"].get<std::size_t>();
-      if (step + 1 < path.size()) cv::drawMarker(img, px(path[step + 1][0], path[step + 1][1]), cv::Scalar(255, 0, 255), cv::MARKER_TILTED_CROSS, 14, 2);
+      // Where the agent stood when it claimed (the path holds a pose per step, maybe not the last).
+      if (path.empty()) break;
+      const auto at = std::min(claim["step"].get<std::size_t>() + 1, path.size() - 1);
+      cv::drawMarker(img, px(path[at][0], path[at][1]), cv::Scalar(255, 0, 255), cv::MARKER_TILTED_CROSS, 14, 2);
     }
     cv::drawMarker(img, px(rec["target"]["position"][0], rec["target"]["position"][1]), cv::Scalar(0, 255, 255), cv::MARKER_STAR, 18, 2);
     cv::putText(img, titles[k], {8, 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1);
