@@ -68,7 +68,8 @@ void BM_Decision(benchmark::State& state) { decisions(state, PolicyConfig{}); }
 void BM_BeliefDecision(benchmark::State& state) {
   PolicyConfig c;
   c.belief_search = true;
-  c.detection = {{1.0, 2.0, 3.0, 4.0, 1e9}, {0.63, 0.56, 0.40, 0.26, 0.19}};  // models/seg's by range
+  c.detection.range_max_m = {1.0, 2.0, 3.0, 4.0, 1e9};  // models/seg's by range
+  c.detection.p_detected = {0.63, 0.56, 0.40, 0.26, 0.19};
   decisions(state, c);
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "daf/agent/object_belief.hpp"
 #include "daf/agent/search_policy.hpp"
@@ -20,7 +21,14 @@ Grid free_grid(int n = 100) {  // 10 m square of known floor
   return g;
 }
 
-DetectionModel constant(double p) { return {{1e9}, {p}}; }
+DetectionModel by_range(std::vector<double> range_max, std::vector<double> p) {
+  DetectionModel m;
+  m.range_max_m = std::move(range_max);
+  m.p_detected = std::move(p);
+  return m;
+}
+
+DetectionModel constant(double p) { return by_range({1e9}, {p}); }
 
 BeliefOptions options() {
   BeliefOptions o;
@@ -120,13 +128,13 @@ TEST(ObjectBelief, TheRoomRemovesFurnitureAndWhatLiesBeyondItsWalls) {
 }
 
 TEST(DetectionModel, BinsAreReadByRangeAndCheckedForSense) {
-  const DetectionModel m{{1.0, 2.0, 1e9}, {0.6, 0.5, 0.2}};
+  const auto m = by_range({1.0, 2.0, 1e9}, {0.6, 0.5, 0.2});
   EXPECT_EQ(m.at(0.5), 0.6);
   EXPECT_EQ(m.at(1.5), 0.5);
   EXPECT_EQ(m.at(7.0), 0.2);
-  EXPECT_THROW((DetectionModel{{1.0, 2.0}, {0.5}}).check(), std::invalid_argument);
-  EXPECT_THROW((DetectionModel{{2.0, 1.0}, {0.5, 0.5}}).check(), std::invalid_argument);
-  EXPECT_THROW((DetectionModel{{1.0}, {1.5}}).check(), std::invalid_argument);
+  EXPECT_THROW(by_range({1.0, 2.0}, {0.5}).check(), std::invalid_argument);
+  EXPECT_THROW(by_range({2.0, 1.0}, {0.5, 0.5}).check(), std::invalid_argument);
+  EXPECT_THROW(by_range({1.0}, {1.5}).check(), std::invalid_argument);
 }
 
 TEST(DetectionModel, ByRangeAndSizeWhereMeasuredElseByRange) {
