@@ -90,10 +90,10 @@ void AgentNode::configure_belief_search() {
   p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
   p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);
   const auto in_unit = [](double v) { return v >= 0 && v <= 1; };
-  if (!(p.sound_sigma > 0) || !in_unit(p.claim_threshold) || !in_unit(p.go_threshold) || !in_unit(p.view_claim_threshold) || !in_unit(p.belief.view_independence) ||
-      !(p.belief.floor_mass > 0 && p.belief.floor_mass <= 1))
-    throw runtime::ConfigError(c.where() + ": sound_sigma must be > 0, claim_threshold, go_threshold and view_independence in [0, 1], "
-                               "floor_mass in (0, 1]");
+  if (!(p.sound_sigma > 0) || !(p.fill_factor > 0) || !in_unit(p.claim_threshold) || !in_unit(p.go_threshold) ||
+      !in_unit(p.view_claim_threshold) || !in_unit(p.belief.view_independence) || !(p.belief.floor_mass > 0 && p.belief.floor_mass <= 1))
+    throw runtime::ConfigError(c.where() + ": sound_sigma and fill_factor must be > 0, claim_threshold, go_threshold, "
+                               "view_claim_threshold and view_independence in [0, 1], floor_mass in (0, 1]");
   if (!p.belief_search) return;
   const auto path = c.get_or<std::string>("detector", std::string(DAF_MODELS_DIR) + "/seg/manifest.json");
   std::ifstream in(path);

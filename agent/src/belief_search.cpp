@@ -23,8 +23,8 @@ namespace {
 std::vector<double> costs_from(const ObjectBelief& belief, const CostGrid& grid, const Eigen::Vector2d& start) {
   const int w = belief.width(), h = belief.height();
   std::vector<double> cost(static_cast<std::size_t>(w * h), INFINITY);
-  const int c0 = static_cast<int>(std::floor((start.x() - belief.centre(0, 0).x()) / belief.resolution() + 0.5));
-  const int r0 = static_cast<int>(std::floor((start.y() - belief.centre(0, 0).y()) / belief.resolution() + 0.5));
+  const auto at = belief.cell_of(start);
+  const int c0 = at.x(), r0 = at.y();
   if (c0 < 0 || r0 < 0 || c0 >= w || r0 >= h) return cost;
   std::vector<std::int8_t> open(cost.size(), -1);  // -1 unknown yet, 0 blocked, 1 traversable
   const auto traversable = [&](int c, int r) {
@@ -113,7 +113,6 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   const auto mass = box_mass(b, half);
   const auto cost = costs_from(b, grid, a.position());
   const int w = b.width(), h = b.height();
-  // The peaks: cells whose box mass is the largest within goal_spacing, not yet looked at.
   std::vector<int> order(static_cast<std::size_t>(w * h));
   for (int i = 0; i < w * h; ++i) order[static_cast<std::size_t>(i)] = i;
   const auto n_top = std::min<std::size_t>(order.size(), 2000);
@@ -127,8 +126,8 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   // Path cost (m) to stand within `approach` of p; infinite when no such place is reachable.
   const int reach = static_cast<int>(std::ceil(config_.approach / b.resolution()));
   const auto metres_to = [&](const Eigen::Vector2d& p) {
-    const int pc = static_cast<int>(std::floor((p.x() - b.centre(0, 0).x()) / b.resolution() + 0.5));
-    const int pr = static_cast<int>(std::floor((p.y() - b.centre(0, 0).y()) / b.resolution() + 0.5));
+    const auto at = b.cell_of(p);
+    const int pc = at.x(), pr = at.y();
     double metres = INFINITY;
     for (int r = std::max(0, pr - reach); r <= std::min(h - 1, pr + reach); ++r)
       for (int c = std::max(0, pc - reach); c <= std::min(w - 1, pc + reach); ++c)
@@ -202,18 +201,9 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   // the object there: small objects are often missed by the segmenter
   // (docs/vision.md), and the sound and the views around may still say where it is.
   if (claims_left_ > 0 && config_.view_claim_threshold < 1) {
-    double in_front = 0;
-    const auto& b = *belief_;
-    const int reach = static_cast<int>(std::ceil(config_.found_distance / b.resolution())) + 1;
-    const int c0 = static_cast<int>(std::floor((a.x - b.centre(0, 0).x()) / b.resolution() + 0.5));
-    const int r0 = static_cast<int>(std::floor((a.y - b.centre(0, 0).y()) / b.resolution() + 0.5));
-    for (int r = std::max(0, r0 - reach); r <= std::min(b.height() - 1, r0 + reach); ++r)
-      for (int c = std::max(0, c0 - reach); c <= std::min(b.width() - 1, c0 + reach); ++c) {
-        const auto p = b.centre(c, r);
-        const double d = (p - a.position()).norm();
-        if (d < 0.3 || d > config_.found_distance || std::abs(bearing_to(a, p)) > config_.found_angle || blocked(p)) continue;
-        in_front += b.posterior()[static_cast<std::size_t>(r * b.width() + c)];
-      }
+    const double in_front = belief_->mass_within(a.position(), config_.found_distance, [&](const Eigen::Vector2d& p) {
+      return (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= config_.found_angle && !blocked(p);
+    });
     if (in_front >= config_.view_claim_threshold) {
       --claims_left_;
       return {Move::Found, "found: the belief holds the object in front", std::nullopt, a.position()};

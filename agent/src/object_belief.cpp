@@ -93,8 +93,8 @@ void ObjectBelief::observe(const AgentState& camera, const Grid& map, const std:
   ++views_;
   const Eigen::Vector2d eye = camera.position();
   const int reach = static_cast<int>(std::ceil(options_.max_range / resolution_));
-  const int c0 = static_cast<int>(std::floor((eye.x() - origin_.x()) / resolution_));
-  const int r0 = static_cast<int>(std::floor((eye.y() - origin_.y()) / resolution_));
+  const auto at = cell_of(eye);
+  const int c0 = at.x(), r0 = at.y();
   for (int r = std::max(0, r0 - reach); r <= std::min(height_ - 1, r0 + reach); ++r)
     for (int c = std::max(0, c0 - reach); c <= std::min(width_ - 1, c0 + reach); ++c) {
       const Eigen::Vector2d p = centre(c, r);
@@ -199,15 +199,20 @@ void ObjectBelief::update_posterior(const Grid& map, const Eigen::Vector2d& agen
   for (auto& v : posterior_) v /= total;
 }
 
-double ObjectBelief::mass_within(const Eigen::Vector2d& p, double radius) const {
+Eigen::Vector2i ObjectBelief::cell_of(const Eigen::Vector2d& p) const {
+  return {static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_)), static_cast<int>(std::floor((p.y() - origin_.y()) / resolution_))};
+}
+
+double ObjectBelief::mass_within(const Eigen::Vector2d& p, double radius, const std::function<bool(const Eigen::Vector2d&)>& keep) const {
   if (!ready()) return 0;
   const int reach = static_cast<int>(std::ceil(radius / resolution_));
-  const int c0 = static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_));
-  const int r0 = static_cast<int>(std::floor((p.y() - origin_.y()) / resolution_));
+  const auto at = cell_of(p);
   double m = 0;
-  for (int r = std::max(0, r0 - reach); r <= std::min(height_ - 1, r0 + reach); ++r)
-    for (int c = std::max(0, c0 - reach); c <= std::min(width_ - 1, c0 + reach); ++c)
-      if ((centre(c, r) - p).norm() <= radius) m += posterior_[static_cast<std::size_t>(r * width_ + c)];
+  for (int r = std::max(0, at.y() - reach); r <= std::min(height_ - 1, at.y() + reach); ++r)
+    for (int c = std::max(0, at.x() - reach); c <= std::min(width_ - 1, at.x() + reach); ++c) {
+      const auto q = centre(c, r);
+      if ((q - p).norm() <= radius && (!keep || keep(q))) m += posterior_[static_cast<std::size_t>(r * width_ + c)];
+    }
   return m;
 }
 

@@ -28,12 +28,7 @@ double LossField::density_at(const Eigen::Vector2d& p) const {
   return probability[*i] / (resolution * resolution);
 }
 
-bool LossField::contains(const Eigen::Vector2d& p) const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const Eigen::Vector2d d = p - origin;
-  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();
-  return lx >= 0 && ly >= 0 && lx < width * resolution && ly < height * resolution;
-}
+bool LossField::contains(const Eigen::Vector2d& p) const { return cell_at(p).has_value(); }
 
 void LossField::prepare() {
   sorted_ = values;
@@ -57,7 +52,6 @@ SearchPolicy::SearchPolicy(const PolicyConfig& c) : config_(c), planner_(make_pl
 void SearchPolicy::reset(int claims) {
   belief_.reset();
   view_goal_.reset();
-  view_goal_score_ = 0;
   looked_.clear();
   passed_.clear();
   claims_left_ = claims;
@@ -150,103 +144,101 @@ Decision SearchPolicy::decide(const AgentState& a, const Grid& occupancy, const 
 
 Decision SearchPolicy::decide_paper(const AgentState& a, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
                                     const SoundBelief& sound, const LossField* loss) {
-  {
-    CostGrid grid(occupancy, config_.cost);
-    for (const auto& b : bumps_) grid.add_obstacle(b, 0.12);
-    const auto wanted = targets(sound);
-    const auto is_target_category = [&](const CandidateObs& c) { return c.probability_of(wanted) >= config_.min_target_match; };
-    const auto is_target = [&](const CandidateObs& c) {
-      return is_target_category(c) ||
-             (sound.position && config_.near_prediction > 0 && (c.position - *sound.position).norm() <= config_.near_prediction);
-    };
-    const bool loss_on = config_.use_loss_map && loss && !config_.random;
-    // 1. Found.
-    for (const auto& c : candidates) {
-      if (!is_target(c) || blocked(c.position)) continue;
-      if ((c.position - a.position()).norm() <= config_.found_distance && std::abs(bearing_to(a, c.position)) <= config_.found_angle &&
-          claims_left_ > 0) {
-        --claims_left_;
-        return {Move::Found, "found: a candidate of a target category in front", std::nullopt, c.position};
-      }
+  CostGrid grid(occupancy, config_.cost);
+  for (const auto& b : bumps_) grid.add_obstacle(b, 0.12);
+  const auto wanted = targets(sound);
+  const auto is_target_category = [&](const CandidateObs& c) { return c.probability_of(wanted) >= config_.min_target_match; };
+  const auto is_target = [&](const CandidateObs& c) {
+    return is_target_category(c) ||
+           (sound.position && config_.near_prediction > 0 && (c.position - *sound.position).norm() <= config_.near_prediction);
+  };
+  const bool loss_on = config_.use_loss_map && loss && !config_.random;
+  // 1. Found.
+  for (const auto& c : candidates) {
+    if (!is_target(c) || blocked(c.position)) continue;
+    if ((c.position - a.position()).norm() <= config_.found_distance && std::abs(bearing_to(a, c.position)) <= config_.found_angle &&
+        claims_left_ > 0) {
+      --claims_left_;
+      return {Move::Found, "found: a candidate of a target category in front", std::nullopt, c.position};
     }
-    // 2. The best target-category candidate.
-    std::vector<const CandidateObs*> ranked;
-    for (const auto& c : candidates)
-      if (is_target(c) && !blocked(c.position)) ranked.push_back(&c);
-    const auto rank = [&](const CandidateObs* c) {
-      const double dist = (c->position - a.position()).norm();
-      const double category = 0.5 * (1.0 - c->probability_of(wanted));  // a matching category first
-      if (loss_on) return category + loss->percentile_at(c->position) + 0.02 * dist;
-      double p = 0;  // that the sound and the view name the same category
-      for (int k = 0; k < 30; ++k) p += sound.category_prob[static_cast<std::size_t>(k)] * c->probability(k);
-      return category - p + 0.02 * dist;
-    };
-    std::sort(ranked.begin(), ranked.end(), [&](const CandidateObs* x, const CandidateObs* y) { return rank(x) < rank(y); });
-    for (const auto* c : ranked) {
-      const double d = (c->position - a.position()).norm();
-      if (d <= config_.approach + 0.05) {
-        if (auto turn = face(a, c->position, config_.found_angle)) return {*turn, "facing a candidate", std::nullopt, c->position};
-        continue;  // facing and near but not claimable: found rule refused it (claims spent)
-      }
-      if (auto d2 = go_to(grid, a, c->position, config_.approach, "to a target-category candidate")) {
-        if (d2->path) return *d2;
-      }
-    }
-    // 3. The predicted position, then a look around there.
-    if (sound.position && !reached_prediction_ && !config_.random && !blocked(*sound.position)) {
-      if ((a.position() - *sound.position).norm() <= config_.arrive) {
-        reached_prediction_ = true;
-        look_around_left_ = config_.look_around_turns;
-      } else if (auto d = go_to(grid, a, *sound.position, config_.arrive, "to the predicted position")) {
-        if (d->path) return *d;
-        reached_prediction_ = true;  // unreachable: give it up
-      } else {
-        reached_prediction_ = true;
-        look_around_left_ = config_.look_around_turns;
-      }
-    }
-    if (look_around_left_ > 0) {
-      --look_around_left_;
-      return {Move::Left, "looking around at the predicted position", std::nullopt, sound.position};
-    }
-    // 4. Explore the frontier.
-    if (explore_goal_ && ((a.position() - *explore_goal_).norm() < 0.6 || blocked(*explore_goal_))) explore_goal_.reset();
-    if (!explore_goal_) {
-      const auto& g = grid.grid();
-      std::vector<Eigen::Vector2d> frontier;
-      for (int r = 1; r + 1 < g.height; r += 2)
-        for (int c = 1; c + 1 < g.width; c += 2) {
-          if (g.cells[g.index(c, r)] != kFree || !grid.traversable(c, r)) continue;
-          bool edge = false;
-          for (int k = 0; k < 4 && !edge; ++k) {
-            const int nc = c + (k == 0) - (k == 1), nr = r + (k == 2) - (k == 3);
-            edge = g.cells[g.index(nc, nr)] == kUnknown;
-          }
-          const auto p = g.centre_of({c, r});
-          if (edge && !visited(p) && !blocked(p) && (p - a.position()).norm() > 1.0) frontier.push_back(p);
-        }
-      if (!frontier.empty()) {
-        if (config_.random) {
-          explore_goal_ = frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng_)];
-        } else {
-          const auto score = [&](const Eigen::Vector2d& p) {
-            const double dist = (p - a.position()).norm();
-            return loss_on ? loss->percentile_at(p) + 0.05 * dist : dist;
-          };
-          explore_goal_ = *std::min_element(frontier.begin(), frontier.end(),
-                                            [&](const Eigen::Vector2d& x, const Eigen::Vector2d& y) { return score(x) < score(y); });
-        }
-      }
-    }
-    if (explore_goal_) {
-      if (auto d = go_to(grid, a, *explore_goal_, 0.3, "exploring the frontier")) {
-        if (!d->path) explore_goal_.reset();
-        return *d;
-      }
-      explore_goal_.reset();
-    }
-    return {Move::Left, "nothing to do: turning to look", std::nullopt, std::nullopt};
   }
+  // 2. The best target-category candidate.
+  std::vector<const CandidateObs*> ranked;
+  for (const auto& c : candidates)
+    if (is_target(c) && !blocked(c.position)) ranked.push_back(&c);
+  const auto rank = [&](const CandidateObs* c) {
+    const double dist = (c->position - a.position()).norm();
+    const double category = 0.5 * (1.0 - c->probability_of(wanted));  // a matching category first
+    if (loss_on) return category + loss->percentile_at(c->position) + 0.02 * dist;
+    double p = 0;  // that the sound and the view name the same category
+    for (int k = 0; k < 30; ++k) p += sound.category_prob[static_cast<std::size_t>(k)] * c->probability(k);
+    return category - p + 0.02 * dist;
+  };
+  std::sort(ranked.begin(), ranked.end(), [&](const CandidateObs* x, const CandidateObs* y) { return rank(x) < rank(y); });
+  for (const auto* c : ranked) {
+    const double d = (c->position - a.position()).norm();
+    if (d <= config_.approach + 0.05) {
+      if (auto turn = face(a, c->position, config_.found_angle)) return {*turn, "facing a candidate", std::nullopt, c->position};
+      continue;  // facing and near but not claimable: found rule refused it (claims spent)
+    }
+    if (auto d2 = go_to(grid, a, c->position, config_.approach, "to a target-category candidate")) {
+      if (d2->path) return *d2;
+    }
+  }
+  // 3. The predicted position, then a look around there.
+  if (sound.position && !reached_prediction_ && !config_.random && !blocked(*sound.position)) {
+    if ((a.position() - *sound.position).norm() <= config_.arrive) {
+      reached_prediction_ = true;
+      look_around_left_ = config_.look_around_turns;
+    } else if (auto d = go_to(grid, a, *sound.position, config_.arrive, "to the predicted position")) {
+      if (d->path) return *d;
+      reached_prediction_ = true;  // unreachable: give it up
+    } else {
+      reached_prediction_ = true;
+      look_around_left_ = config_.look_around_turns;
+    }
+  }
+  if (look_around_left_ > 0) {
+    --look_around_left_;
+    return {Move::Left, "looking around at the predicted position", std::nullopt, sound.position};
+  }
+  // 4. Explore the frontier.
+  if (explore_goal_ && ((a.position() - *explore_goal_).norm() < 0.6 || blocked(*explore_goal_))) explore_goal_.reset();
+  if (!explore_goal_) {
+    const auto& g = grid.grid();
+    std::vector<Eigen::Vector2d> frontier;
+    for (int r = 1; r + 1 < g.height; r += 2)
+      for (int c = 1; c + 1 < g.width; c += 2) {
+        if (g.cells[g.index(c, r)] != kFree || !grid.traversable(c, r)) continue;
+        bool edge = false;
+        for (int k = 0; k < 4 && !edge; ++k) {
+          const int nc = c + (k == 0) - (k == 1), nr = r + (k == 2) - (k == 3);
+          edge = g.cells[g.index(nc, nr)] == kUnknown;
+        }
+        const auto p = g.centre_of({c, r});
+        if (edge && !visited(p) && !blocked(p) && (p - a.position()).norm() > 1.0) frontier.push_back(p);
+      }
+    if (!frontier.empty()) {
+      if (config_.random) {
+        explore_goal_ = frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng_)];
+      } else {
+        const auto score = [&](const Eigen::Vector2d& p) {
+          const double dist = (p - a.position()).norm();
+          return loss_on ? loss->percentile_at(p) + 0.05 * dist : dist;
+        };
+        explore_goal_ = *std::min_element(frontier.begin(), frontier.end(),
+                                          [&](const Eigen::Vector2d& x, const Eigen::Vector2d& y) { return score(x) < score(y); });
+      }
+    }
+  }
+  if (explore_goal_) {
+    if (auto d = go_to(grid, a, *explore_goal_, 0.3, "exploring the frontier")) {
+      if (!d->path) explore_goal_.reset();
+      return *d;
+    }
+    explore_goal_.reset();
+  }
+  return {Move::Left, "nothing to do: turning to look", std::nullopt, std::nullopt};
 }
 
 }  // namespace daf::agent

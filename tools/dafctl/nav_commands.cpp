@@ -80,7 +80,6 @@ launch::KeyValues variant_params(const std::string& v, const std::string& modula
   return p;
 }
 
-
 struct SplitSetup {
   std::string families, split = "test", daf_model, modular_model;
 };
@@ -193,9 +192,17 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
   }
 }
 
-// The paper's figure 5: the loss map as a heat map (left) and the semantic
-// map over the occupancy (right), the path walked, the start (circle) and
-// the true object (star).
+// OpenCV's jet colour map as a 1 x 256 lookup row (0 blue, 255 red).
+const cv::Mat& jet() {
+  static const cv::Mat lut = [] {
+    cv::Mat ramp(1, 256, CV_8U), out;
+    for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
+    cv::applyColorMap(ramp, out, cv::COLORMAP_JET);
+    return out;
+  }();
+  return lut;
+}
+
 // A map panel: every cell of the occupancy grid coloured by `heat` (a value
 // in [0, 1] drawn with the jet colour map, 1 red; none: the occupancy's grey).
 cv::Mat map_panel(const daf_msgs::OccupancyGrid& occ, int scale, const std::function<std::optional<double>(const Eigen::Vector2d&)>& heat,
@@ -203,16 +210,14 @@ cv::Mat map_panel(const daf_msgs::OccupancyGrid& occ, int scale, const std::func
   const int n = static_cast<int>(occ.info().width());
   const double res = occ.info().resolution();
   const Eigen::Vector2d origin(occ.info().origin_x(), occ.info().origin_y());
-  cv::Mat img(n * scale, n * scale, CV_8UC3, cv::Scalar(40, 40, 40)), ramp(1, 256, CV_8U), jet;
-  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
-  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  cv::Mat img(n * scale, n * scale, CV_8UC3, cv::Scalar(40, 40, 40));
   for (int r = 0; r < n; ++r)
     for (int c = 0; c < n; ++c) {
       const auto i = static_cast<std::size_t>(r * n + c);
       const std::uint8_t o = occ.cells()[i];
       cv::Scalar colour = o == 255 ? cv::Scalar(40, 40, 40) : o == 100 ? cv::Scalar(0, 0, 0) : cv::Scalar(200, 200, 200);
       if (const auto v = o == 100 ? std::nullopt : heat(origin + res * Eigen::Vector2d(c + 0.5, r + 0.5))) {
-        const auto j = jet.at<cv::Vec3b>(0, static_cast<int>(std::lround(255 * std::clamp(*v, 0.0, 1.0))));
+        const auto j = jet().at<cv::Vec3b>(0, static_cast<int>(std::lround(255 * std::clamp(*v, 0.0, 1.0))));
         const double dim = o == 255 ? 0.5 : 1.0;  // unknown cells darker
         colour = cv::Scalar(j[0] * dim, j[1] * dim, j[2] * dim);
       }
@@ -227,12 +232,9 @@ cv::Mat map_panel(const daf_msgs::OccupancyGrid& occ, int scale, const std::func
 // A horizontal jet colour bar with its two ends named, at the panel's foot.
 void colour_bar(cv::Mat& img, const std::string& low, const std::string& high, const std::string& title) {
   const int x0 = 10, w = 200, y0 = img.rows - 34;
-  cv::Mat ramp(1, 256, CV_8U), jet;
-  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
-  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
   cv::rectangle(img, {x0 - 6, y0 - 20}, {x0 + w + 150, img.rows - 2}, cv::Scalar(20, 20, 20), cv::FILLED);
   for (int k = 0; k < w; ++k) {
-    const auto j = jet.at<cv::Vec3b>(0, k * 255 / (w - 1));
+    const auto j = jet().at<cv::Vec3b>(0, k * 255 / (w - 1));
     cv::line(img, {x0 + k, y0}, {x0 + k, y0 + 12}, cv::Scalar(j[0], j[1], j[2]));
   }
   cv::putText(img, title, {x0, y0 - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1);
@@ -264,6 +266,10 @@ std::function<std::optional<double>(const Eigen::Vector2d&)> belief_heat(const a
   };
 }
 
+// The paper's figure 5: the agent's belief at its first and last step (belief
+// search) or the loss map (the paper's rules), then the semantic map, each
+// over the occupancy with the path walked, the start (circle), the claims
+// (crosses) and the true object (star).
 void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file) {
   const std::uint64_t id = rec["episode_id"];
   std::lock_guard<std::mutex> lock(w.mutex);

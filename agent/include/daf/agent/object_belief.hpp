@@ -77,9 +77,11 @@ class ObjectBelief {
   int height() const { return height_; }
   double resolution() const { return resolution_; }
   Eigen::Vector2d centre(int c, int r) const { return origin_ + resolution_ * Eigen::Vector2d(c + 0.5, r + 0.5); }
+  // The (column, row) of the cell holding `p`; may lie off the grid.
+  Eigen::Vector2i cell_of(const Eigen::Vector2d& p) const;
   const std::vector<double>& posterior() const { return posterior_; }
-  // Posterior mass within `radius` of p.
-  double mass_within(const Eigen::Vector2d& p, double radius) const;
+  // Posterior mass of the cells whose centres lie within `radius` of p (and pass `keep`, if given).
+  double mass_within(const Eigen::Vector2d& p, double radius, const std::function<bool(const Eigen::Vector2d&)>& keep = {}) const;
   // Views observed since the reset.
   std::size_t views() const { return views_; }
   const DetectionModel& detection() const { return detection_; }

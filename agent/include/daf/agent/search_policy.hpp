@@ -170,7 +170,6 @@ class SearchPolicy {
   std::optional<Eigen::Vector2d> explore_goal_;
   std::optional<ObjectBelief> belief_;
   std::optional<Eigen::Vector2d> view_goal_;
-  double view_goal_score_ = 0;
   std::vector<Eigen::Vector2d> looked_;  // belief peaks looked at from near
   std::vector<Eigen::Vector2d> passed_;  // candidates faced from near and not claimed
 };
