@@ -1,5 +1,7 @@
 #include "agent_node.hpp"
 
+#include "daf/agent/from_messages.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -27,8 +29,8 @@ void AgentNode::on_start() {
   policy_config_.ompl_time_limit_s = c.get_or<double>("ompl_time_limit", 0.05);
   policy_config_.top_k = c.get_or<int>("top_k", 3);
   policy_config_.min_target_match = c.get_or<double>("min_target_match", policy_config_.min_target_match);
-  if (policy_config_.top_k < 1 || policy_config_.top_k > 30 || !(policy_config_.min_target_match >= 0 && policy_config_.min_target_match <= 1))
-    throw runtime::ConfigError(c.where() + ": top_k must be 1..30 and min_target_match in [0, 1]");
+  if (policy_config_.top_k < 1 || policy_config_.top_k > kNumCategories || !(policy_config_.min_target_match >= 0 && policy_config_.min_target_match <= 1))
+    throw runtime::ConfigError(c.where() + ": top_k must be 1.." + std::to_string(kNumCategories) + " and min_target_match in [0, 1]");
   policy_config_.seed = c.get_or<std::uint64_t>("seed", 1);
   policy_config_.cost.radius = c.get_or<double>("radius", 0.2);
   configure_belief_search();
@@ -40,40 +42,32 @@ void AgentNode::on_start() {
     throw runtime::ConfigError(c.where("planner") + ": " + e.what());
   }
   action_out_ = output<daf_msgs::AgentAction>("action", "command");
-  if (policy_config_.belief_search) belief_out_ = output<daf_msgs::LossMap>("belief", "latched");
-  // Each latched input goes through its EpisodeSlot: a stale step or another
-  // episode's message never replaces the current one (episode_slot.hpp).
-  auto keep = [this](auto& slot, const std::string& what) {
-    return [this, &slot, what](const auto& m) {
-      std::string why;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        why = slot.offer(m);
-      }
-      if (!why.empty()) report_error(what + ": " + why);
-      changed_.notify_all();
-    };
-  };
-  start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
-  start_in_->on_message([this](const daf_msgs::EpisodeStart& m) { on_episode_start(m); });
-  pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
-  pose_in_->on_message(keep(pose_, "pose"));
-  occupancy_in_ = input<daf_msgs::OccupancyGrid>("occupancy", "latched");
-  occupancy_in_->on_message(keep(occupancy_, "occupancy"));
-  candidates_in_ = input<daf_msgs::ObjectCandidates>("candidates", "latched");
-  candidates_in_->on_message(keep(candidates_, "candidates"));
-  loss_in_ = input<daf_msgs::LossMap>("loss_map", "latched");
-  loss_in_->on_message(keep(loss_map_, "loss_map"));
-  daf_in_ = input<daf_msgs::SoundInference>("inference", "latched");
-  daf_in_->on_message(keep(inference_.at("daf"), "daf inference"));
-  modular_in_ = input<daf_msgs::SoundInference>("modular_inference", "latched");
-  modular_in_->on_message(keep(inference_.at("modular"), "modular inference"));
-  truth_in_ = input<daf_msgs::SoundInference>("truth", "latched");
-  truth_in_->on_message(keep(inference_.at("truth"), "truth inference"));
-  worker_ = std::thread([this] { decide_loop(); });
+  belief_out_ = output<daf_msgs::LossMap>("belief", "latched");  // published by the belief search only
+  subscribe();
   spdlog::info("{}: position from {}, categories from {}, loss map {}, planner {}, {}{}", name(), position_source_, category_source_,
                policy_config_.use_loss_map ? "on" : "off", policy_config_.planner,
                policy_config_.belief_search ? "belief search" : "the paper's rules", policy_config_.random ? ", random" : "");
+}
+
+// Every input feeds the step join; each new pose is a step (on_step).
+void AgentNode::subscribe() {
+  start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
+  start_in_->on_message([this](const daf_msgs::EpisodeStart& m) { join_.start(m); });
+  pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
+  pose_in_->on_message(join_.feeder(pose_));
+  occupancy_in_ = input<daf_msgs::OccupancyGrid>("occupancy", "latched");
+  occupancy_in_->on_message(join_.feeder(occupancy_));
+  candidates_in_ = input<daf_msgs::ObjectCandidates>("candidates", "latched");
+  candidates_in_->on_message(join_.feeder(candidates_));
+  loss_in_ = input<daf_msgs::LossMap>("loss_map", "latched");
+  loss_in_->on_message(join_.feeder(loss_map_));
+  daf_in_ = input<daf_msgs::SoundInference>("inference", "latched");
+  daf_in_->on_message(join_.feeder(*inference_.at("daf")));
+  modular_in_ = input<daf_msgs::SoundInference>("modular_inference", "latched");
+  modular_in_->on_message(join_.feeder(*inference_.at("modular")));
+  truth_in_ = input<daf_msgs::SoundInference>("truth", "latched");
+  truth_in_->on_message(join_.feeder(*inference_.at("truth")));
+  join_.run<daf_msgs::Pose2D>(pose_, [this](runtime::StepJoin::Step& s, const daf_msgs::Pose2D& p) { on_step(s, p); });
 }
 
 // The belief search's settings and the detector model it needs, read from
@@ -137,8 +131,9 @@ void AgentNode::configure_belief_search() {
 void AgentNode::load_category_sizes(const std::string& path) {
   try {
     const auto cats = YAML::LoadFile(path)["categories"];
-    if (!cats || cats.size() != 30) throw runtime::ConfigError(path + ": expected 30 categories");
-    for (std::size_t k = 0; k < 30; ++k) {
+    if (!cats || cats.size() != static_cast<std::size_t>(kNumCategories))
+      throw runtime::ConfigError(path + ": expected " + std::to_string(kNumCategories) + " categories");
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kNumCategories); ++k) {
       const auto size = cats[k]["size"].as<std::vector<double>>();
       if (size.size() != 2 || !(size[0] > 0 && size[1] >= size[0]))
         throw runtime::ConfigError(path + ": category " + std::to_string(k) + ": size must be [min, max] metres");
@@ -149,163 +144,114 @@ void AgentNode::load_category_sizes(const std::string& path) {
   }
 }
 
-void AgentNode::on_episode_start(const daf_msgs::EpisodeStart& m) {
-  std::vector<std::string> dropped;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto id = m.header().episode_id();
-    if (auto why = runtime::refuse_episode_start(pose_.episode(), id); !why.empty()) {
-      dropped.push_back(why);
-    } else {
-      start_ = m;
-      restart_slots(id, dropped);
-    }
-  }
-  for (const auto& d : dropped) report_error(d);
-  changed_.notify_all();
-}
-
-// Under mutex_: every slot moves to episode `id`; messages held for it become current.
-void AgentNode::restart_slots(std::uint64_t id, std::vector<std::string>& dropped) {
-  const auto restart = [&](auto& slot, const std::string& what) {
-    if (auto why = slot.start(id); !why.empty()) dropped.push_back(what + ": " + why);
-  };
-  restart(pose_, "pose");
-  restart(occupancy_, "occupancy");
-  restart(candidates_, "candidates");
-  restart(loss_map_, "loss_map");
-  for (auto& [source, slot] : inference_) restart(slot, source + " inference");
-}
-
 void AgentNode::on_stop() {
-  changed_.notify_all();
-  if (worker_.joinable()) worker_.join();
-}
-
-bool AgentNode::wait(std::unique_lock<std::mutex>& lock, double timeout_s, const std::function<bool()>& ready) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!ready()) {
-    if (shutdown_requested() || std::chrono::steady_clock::now() >= deadline) return false;
-    changed_.wait_for(lock, std::chrono::milliseconds(50));
-  }
-  return true;
+  start_in_.reset();
+  pose_in_.reset();
+  occupancy_in_.reset();
+  candidates_in_.reset();
+  loss_in_.reset();
+  daf_in_.reset();
+  modular_in_.reset();
+  truth_in_.reset();
+  join_.stop();
 }
 
 // The sound's inferences and, when the policy uses it, its loss map: the
 // first decision waits for all of them, so it never depends on which
 // arrived first (the loss map comes after the inference it is rendered from).
-bool AgentNode::sound_ready(std::uint64_t episode) const {
+bool AgentNode::sound_ready(runtime::StepJoin::Step& s) const {
   if (policy_config_.random) return true;
   for (const auto& src : {position_source_, category_source_}) {
     if (src == "none") continue;
-    if (!inference_.at(src).of(episode)) return false;
+    if (!s.of(*inference_.at(src))) return false;
   }
-  return !policy_config_.use_loss_map || loss_map_.of(episode);
+  return !policy_config_.use_loss_map || s.of(loss_map_);
 }
 
-agent::SoundBelief AgentNode::belief(std::uint64_t episode) const {
+agent::SoundBelief AgentNode::belief(runtime::StepJoin::Step& s) const {
   agent::SoundBelief b;
   if (policy_config_.random) return b;
-  const auto fresh = [&](const std::string& src) { return src == "none" ? nullptr : inference_.at(src).of(episode); };
+  const auto fresh = [&](const std::string& src) { return src == "none" ? nullptr : s.of(*inference_.at(src)); };
   if (const auto* m = fresh(position_source_)) b.position = Eigen::Vector2d(m->global_x(), m->global_y());
   if (const auto* m = fresh(category_source_))
     std::copy(m->category_prob().begin(), m->category_prob().end(), b.category_prob.begin());
   return b;
 }
 
-void AgentNode::decide_loop() {
-  std::uint64_t episode = 0;
-  std::int64_t answered = -1;
-  while (!shutdown_requested()) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    // The next step to answer: a pose newer than the last answered one.
-    if (!wait(lock, 0.5, [&] {
-          const auto& p = pose_.get();
-          return p && (p->header().episode_id() != episode || static_cast<std::int64_t>(p->header().seq()) > answered);
-        }))
-      continue;
-    const auto pose = *pose_.get();
-    const auto id = pose.header().episode_id();
-    const auto step = pose.header().seq();
-    if (id != episode) {
-      episode = id;
-      answered = -1;
-      const int claims = start_ && start_->header().episode_id() == id ? start_->max_found_claims() : 2;
-      policy_->reset(claims);
-    }
-    // This step's maps, and at the first step the sound.
-    const bool maps = wait(lock, map_timeout_s_, [&] {
-      const auto* o = occupancy_.of(id);
-      const auto* c = candidates_.of(id);
-      return o && c && o->header().seq() >= step && c->header().seq() >= step;
-    });
-    if (!maps) {
-      // Which map is late, and how late, tells a slow mapper from one never matched.
-      const auto seen = [&](const auto* m) { return m ? "step " + std::to_string(m->header().seq()) : std::string("none"); };
-      report_error("episode " + std::to_string(id) + " step " + std::to_string(step) + ": no maps of this view within " +
-                   std::to_string(map_timeout_s_) + " s (latest occupancy: " + seen(occupancy_.of(id)) +
-                   ", candidates: " + seen(candidates_.of(id)) + "); acting on older ones");
-    }
-    if (step == 0 && !wait(lock, sound_timeout_s_, [&] { return sound_ready(id); }))
-      report_error("episode " + std::to_string(id) + ": no sound inference within " + std::to_string(sound_timeout_s_) +
-                   " s; searching without it");
-    agent::Grid grid;
-    if (const auto* map = occupancy_.of(id)) {
-      const auto& o = *map;
-      grid.width = static_cast<int>(o.info().width());
-      grid.height = static_cast<int>(o.info().height());
-      grid.resolution = o.info().resolution();
-      grid.origin = {o.info().origin_x(), o.info().origin_y()};
-      grid.cells = o.cells();
+// This step's maps, and at the first step the sound; each waited for up to
+// its timeout, and what did not come is reported.
+void AgentNode::await_step_inputs(runtime::StepJoin::Step& s, std::uint32_t step) {
+  const auto id = s.episode();
+  const bool maps = s.wait(map_timeout_s_, [&] {
+    const auto* o = s.of(occupancy_);
+    const auto* c = s.of(candidates_);
+    return o && c && o->header().seq() >= step && c->header().seq() >= step;
+  });
+  if (!maps) {
+    // Which map is late, and how late, tells a slow mapper from one never matched.
+    const auto seen = [](const auto* m) { return m ? "step " + std::to_string(m->header().seq()) : std::string("none"); };
+    const auto late = s.locked([&] { return "latest occupancy: " + seen(s.of(occupancy_)) + ", candidates: " + seen(s.of(candidates_)); });
+    report_error("episode " + std::to_string(id) + " step " + std::to_string(step) + ": no maps of this view within " +
+                 std::to_string(map_timeout_s_) + " s (" + late + "); acting on older ones");
+  }
+  if (step == 0 && !s.wait(sound_timeout_s_, [&] { return sound_ready(s); }))
+    report_error("episode " + std::to_string(id) + ": no sound inference within " + std::to_string(sound_timeout_s_) +
+                 " s; searching without it");
+}
+
+void AgentNode::on_step(runtime::StepJoin::Step& s, const daf_msgs::Pose2D& pose) {
+  const auto id = s.episode();
+  const auto step = pose.header().seq();
+  if (id == episode_ && static_cast<std::int64_t>(step) <= answered_) return;  // sent again: answered already
+  if (id != episode_) {
+    episode_ = id;
+    answered_ = -1;
+    const int claims = s.locked([&] { return s.episode_start() ? s.episode_start()->max_found_claims() : 2; });
+    policy_->reset(claims);
+  }
+  await_step_inputs(s, step);
+  agent::Grid grid;
+  std::vector<agent::CandidateObs> cands;
+  agent::SoundBelief sound;
+  std::optional<agent::LossField> loss;
+  s.locked([&] {
+    if (const auto* map = s.of(occupancy_)) {
+      grid = agent::grid_of(*map);
     } else {  // no map yet: an unknown 20 m square around the agent
       grid.width = grid.height = 200;
       grid.origin = {pose.x() - 10, pose.y() - 10};
       grid.cells.assign(200 * 200, agent::kUnknown);
     }
-    std::vector<agent::CandidateObs> cands;
-    if (const auto* seen = candidates_.of(id))
-      for (const auto& c : seen->candidates()) {
-        cands.push_back({{c.x(), c.y()}, c.category(), c.score(), static_cast<int>(c.cells())});
-        std::copy(c.category_prob().begin(), c.category_prob().end(), cands.back().category_prob.begin());
-      }
-    const auto sound = belief(id);
-    std::optional<agent::LossField> loss;
-    if (const auto* field = loss_map_.of(id)) {
-      const auto& m = *field;
-      loss.emplace();
-      loss->resolution = m.info().resolution();
-      loss->yaw = m.info().origin_yaw();
-      loss->origin = {m.info().origin_x(), m.info().origin_y()};
-      loss->width = static_cast<int>(m.info().width());
-      loss->height = static_cast<int>(m.info().height());
-      loss->values = m.values();
-      loss->probability = m.probability();
-      loss->prepare();
-    }
-    lock.unlock();
-    // The belief search starts from the sound's belief at its first decision: say so when there is none.
-    if (policy_config_.belief_search && !policy_config_.random && !policy_->belief() && policy_config_.use_loss_map &&
-        (!loss || loss->probability.empty()))
-      report_error("episode " + std::to_string(id) + ": " + (loss ? "the loss map carries no belief" : "no loss map") +
-                   "; the belief search starts from " + (sound.position ? "a Gaussian around the point estimate" : "a uniform belief"));
-    const auto d = policy_->decide({pose.x(), pose.y(), pose.yaw()}, grid, cands, sound, loss ? &*loss : nullptr);
-    daf_msgs::AgentAction a;
-    a.header().stamp_ns(runtime::monotonic_ns());
-    a.header().frame_id("agent");
-    a.header().episode_id(id);
-    a.header().seq(step);
-    a.step(step);
-    a.action(static_cast<daf_msgs::ActionType>(static_cast<int>(d.move)));
-    // A restarted agent hears the latched step at once: an answer written
-    // before the simulator's action reader matched would be lost (volatile).
-    if (action_out_->matched() == 0 && !action_out_->wait_for_subscribers(1, std::chrono::seconds(5)))
-      report_error("no simulator reads the actions (none matched within 5 s); sending the action for step " +
-                   std::to_string(step) + " anyway");
-    if (!action_out_->publish(a)) report_error("could not publish the action for step " + std::to_string(step));
-    answered = step;
-    publish_belief(id, step);
-    spdlog::debug("{}: episode {} step {}: {} ({})", name(), id, step, static_cast<int>(d.move), d.reason);
-  }
+    if (const auto* seen = s.of(candidates_)) cands = agent::candidates_of(*seen);
+    sound = belief(s);
+    if (const auto* field = s.of(loss_map_)) loss = agent::loss_field_of(*field);
+  });
+  // The belief search starts from the sound's belief at its first decision: say so when there is none.
+  if (policy_config_.belief_search && !policy_config_.random && !policy_->belief() && policy_config_.use_loss_map &&
+      (!loss || loss->probability.empty()))
+    report_error("episode " + std::to_string(id) + ": " + (loss ? "the loss map carries no belief" : "no loss map") +
+                 "; the belief search starts from " + (sound.position ? "a Gaussian around the point estimate" : "a uniform belief"));
+  const auto d = policy_->decide({pose.x(), pose.y(), pose.yaw()}, grid, cands, sound, loss ? &*loss : nullptr);
+  answer(id, step, d.move);
+  answered_ = step;
+  publish_belief(id, step);
+  spdlog::debug("{}: episode {} step {}: {} ({})", name(), id, step, static_cast<int>(d.move), d.reason);
+}
+
+void AgentNode::answer(std::uint64_t episode, std::uint32_t step, agent::Move move) {
+  daf_msgs::AgentAction a;
+  a.header().stamp_ns(runtime::monotonic_ns());
+  a.header().frame_id("agent");
+  a.header().episode_id(episode);
+  a.header().seq(step);
+  a.step(step);
+  a.action(static_cast<daf_msgs::ActionType>(static_cast<int>(move)));
+  // A restarted agent hears the latched step at once: an answer written
+  // before the simulator's action reader matched would be lost (volatile).
+  if (action_out_->matched() == 0 && !action_out_->wait_for_subscribers(1, std::chrono::seconds(5)))
+    report_error("no simulator reads the actions (none matched within 5 s); sending the action for step " +
+                 std::to_string(step) + " anyway");
+  if (!action_out_->publish(a)) report_error("could not publish the action for step " + std::to_string(step));
 }
 
 // After the action: watchers (eval-nav's figures) see what the agent believed.

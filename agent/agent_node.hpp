@@ -20,15 +20,12 @@
 // category_source, use_loss_map, random). Inputs that do not come within
 // their timeout are waited for no longer: the agent acts on what it has and
 // reports it on its health. Inputs that fail validation are dropped.
-#include <condition_variable>
 #include <map>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "daf/agent/search_policy.hpp"
 #include "daf/runtime/component.hpp"
-#include "daf/runtime/episode_slot.hpp"
+#include "daf/runtime/step_join.hpp"
 #include "daf/runtime/messages.hpp"
 
 namespace daf::agent_node {
@@ -42,39 +39,41 @@ class AgentNode : public runtime::Component {
   void on_stop() override;
   void configure_belief_search();
   void load_category_sizes(const std::string& path);
-  void decide_loop();
-  void on_episode_start(const daf_msgs::EpisodeStart& m);
-  void restart_slots(std::uint64_t episode, std::vector<std::string>& dropped);
-  // Waits (up to `timeout`) until `ready` holds under the lock.
-  bool wait(std::unique_lock<std::mutex>& lock, double timeout_s, const std::function<bool()>& ready);
-  agent::SoundBelief belief(std::uint64_t episode) const;
-  bool sound_ready(std::uint64_t episode) const;
+  void subscribe();
+  // One step: the step's pose came (the join's trigger).
+  void on_step(runtime::StepJoin::Step& s, const daf_msgs::Pose2D& pose);
+  void await_step_inputs(runtime::StepJoin::Step& s, std::uint32_t step);
+  agent::SoundBelief belief(runtime::StepJoin::Step& s) const;
+  bool sound_ready(runtime::StepJoin::Step& s) const;
+  void answer(std::uint64_t episode, std::uint32_t step, agent::Move move);
+  void publish_belief(std::uint64_t episode, std::uint32_t step);
 
   agent::PolicyConfig policy_config_;
   std::unique_ptr<agent::SearchPolicy> policy_;
   std::string position_source_ = "daf", category_source_ = "daf";
   double map_timeout_s_ = 5, sound_timeout_s_ = 30;
+  std::uint64_t episode_ = 0;   // of the last step served (the worker's own)
+  std::int64_t answered_ = -1;  // its last step answered
 
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::optional<daf_msgs::EpisodeStart> start_;
-  // The latched inputs of the episode being played (episode_slot.hpp).
-  runtime::EpisodeSlot<daf_msgs::Pose2D> pose_;
-  runtime::EpisodeSlot<daf_msgs::OccupancyGrid> occupancy_;
-  runtime::EpisodeSlot<daf_msgs::ObjectCandidates> candidates_;
-  runtime::EpisodeSlot<daf_msgs::LossMap> loss_map_;
-  std::map<std::string, runtime::EpisodeSlot<daf_msgs::SoundInference>> inference_{{"daf", {}}, {"modular", {}}, {"truth", {}}};
-
-  void publish_belief(std::uint64_t episode, std::uint32_t step);
   std::unique_ptr<runtime::Publisher<daf_msgs::AgentAction>> action_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::LossMap>> belief_out_;
+  // The latched inputs of the episode being played, joined per step (step_join.hpp).
+  runtime::StepJoin join_{[this](const std::string& e) { report_error(e); }, [this] { return shutdown_requested(); }};
+  runtime::StepJoin::Latch<daf_msgs::Pose2D>& pose_ = join_.latch<daf_msgs::Pose2D>("pose");
+  runtime::StepJoin::Latch<daf_msgs::OccupancyGrid>& occupancy_ = join_.latch<daf_msgs::OccupancyGrid>("occupancy");
+  runtime::StepJoin::Latch<daf_msgs::ObjectCandidates>& candidates_ = join_.latch<daf_msgs::ObjectCandidates>("candidates");
+  runtime::StepJoin::Latch<daf_msgs::LossMap>& loss_map_ = join_.latch<daf_msgs::LossMap>("loss_map");
+  std::map<std::string, runtime::StepJoin::Latch<daf_msgs::SoundInference>*> inference_{
+      {"daf", &join_.latch<daf_msgs::SoundInference>("daf inference")},
+      {"modular", &join_.latch<daf_msgs::SoundInference>("modular inference")},
+      {"truth", &join_.latch<daf_msgs::SoundInference>("truth inference")}};
+  // Declared last, so destroyed first: no callback reaches a join that is gone.
   std::unique_ptr<runtime::Subscriber<daf_msgs::EpisodeStart>> start_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occupancy_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::ObjectCandidates>> candidates_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::SoundInference>> daf_in_, modular_in_, truth_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in_;
-  std::thread worker_;
 };
 
 }  // namespace daf::agent_node

@@ -1,6 +1,8 @@
+add_subdirectory(io)
 add_subdirectory(runtime)
 add_subdirectory(audio)
 add_subdirectory(geometry)
+add_subdirectory(taxonomy)
 add_subdirectory(probe_node)
 add_subdirectory(model_file)
 add_subdirectory(daf)

@@ -13,6 +13,13 @@ daf_unit_test(test_pubsub unit/test_pubsub.cpp)
 target_include_directories(test_pubsub PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 daf_unit_test(test_message_validation unit/test_message_validation.cpp)
 daf_unit_test(test_episode_slot unit/test_episode_slot.cpp)
+daf_unit_test(test_step_join unit/test_step_join.cpp)
+
+# The processes' shared libraries, read with ldd (no library of the project).
+set(DAF_TEST_LIBS "")
+daf_unit_test(test_link_graph unit/test_link_graph.cpp)
+target_compile_definitions(test_link_graph PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(test_link_graph daf_agent daf_vision_mapper daf_sound_perception daf_inversion daf_sim_bridge daf_probe_sink)
 
 set(DAF_TEST_LIBS daf_audio)
 daf_unit_test(test_wav unit/test_wav.cpp)
@@ -38,6 +45,7 @@ set(DAF_TEST_LIBS daf_vision daf_sim)
 daf_unit_test(test_segmenter unit/test_segmenter.cpp)
 daf_unit_test(test_object_classifier unit/test_object_classifier.cpp)
 daf_unit_test(test_seg_accuracy unit/test_seg_accuracy.cpp)
+daf_unit_test(test_seg_training unit/test_seg_training.cpp)
 target_compile_definitions(test_seg_accuracy PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim" DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models"
                            DAF_DOCS_DIR="${DAF_SOURCE_DIR}/docs" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 target_compile_definitions(test_segmenter PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim" DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
@@ -48,6 +56,9 @@ daf_unit_test(test_object_belief unit/test_object_belief.cpp)
 
 set(DAF_TEST_LIBS daf_bag sqlite3)
 daf_unit_test(test_bag_file unit/test_bag_file.cpp)
+
+set(DAF_TEST_LIBS daf_model_file)
+daf_unit_test(test_checkpoint unit/test_checkpoint.cpp)
 
 set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)

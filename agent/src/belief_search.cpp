@@ -91,12 +91,12 @@ void SearchPolicy::start_belief(const Grid& occupancy, const SoundBelief& sound,
   // category's apparent size, fill * (size * focal / range)^2 pixels,
   // weighted by the sound's category probabilities.
   double informed = 0;
-  for (int c = 0; c < 30; ++c) informed += config_.category_size_m[static_cast<std::size_t>(c)] > 0 ? sound.category_prob[static_cast<std::size_t>(c)] : 0.0;
+  for (int c = 0; c < kNumCategories; ++c) informed += config_.category_size_m[static_cast<std::size_t>(c)] > 0 ? sound.category_prob[static_cast<std::size_t>(c)] : 0.0;
   if (informed <= 0 || config_.detection.size_max_px.empty()) return;
   std::vector<double> curve;
   for (double r = 0.05; r < config_.belief.max_range + 0.1; r += 0.1) {
     double p = 0;
-    for (int c = 0; c < 30; ++c) {
+    for (int c = 0; c < kNumCategories; ++c) {
       const double size = config_.category_size_m[static_cast<std::size_t>(c)];
       if (size <= 0) continue;
       const double px = config_.fill_factor * std::pow(size * config_.camera_focal_px / std::max(r, 0.3), 2);

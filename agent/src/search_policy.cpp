@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "daf/frames.hpp"
+
 namespace daf::agent {
 
 double LossField::percentile_at(const Eigen::Vector2d& p) const {
@@ -14,10 +16,8 @@ double LossField::percentile_at(const Eigen::Vector2d& p) const {
 }
 
 std::optional<std::size_t> LossField::cell_at(const Eigen::Vector2d& p) const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const Eigen::Vector2d d = p - origin;
-  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();
-  const int col = static_cast<int>(std::floor(lx / resolution)), row = static_cast<int>(std::floor(ly / resolution));
+  const Eigen::Vector2d l = world_to_ego(p, origin, yaw);  // the grid's own frame: origin at its corner
+  const int col = static_cast<int>(std::floor(l.x() / resolution)), row = static_cast<int>(std::floor(l.y() / resolution));
   if (col < 0 || row < 0 || col >= width || row >= height) return std::nullopt;
   return static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col);
 }
@@ -38,7 +38,7 @@ void LossField::prepare() {
 double CandidateObs::probability(int c) const {
   const bool sure = std::all_of(category_prob.begin(), category_prob.end(), [](float p) { return p == 0; });
   if (sure) return c == category ? 1.0 : 0.0;
-  return c >= 0 && c < 30 ? category_prob[static_cast<std::size_t>(c)] : 0.0;
+  return c >= 0 && c < kNumCategories ? category_prob[static_cast<std::size_t>(c)] : 0.0;
 }
 
 double CandidateObs::probability_of(const std::vector<int>& categories) const {
@@ -71,7 +71,7 @@ void SearchPolicy::reset(int claims) {
 }
 
 std::vector<int> SearchPolicy::targets(const SoundBelief& sound) const {
-  std::vector<int> order(30);
+  std::vector<int> order(kNumCategories);
   std::iota(order.begin(), order.end(), 0);
   const bool informed = std::any_of(sound.category_prob.begin(), sound.category_prob.end(), [](float p) { return p > 0; });
   if (config_.random || !informed) return order;  // any object is a target
@@ -171,7 +171,7 @@ Decision SearchPolicy::decide_paper(const AgentState& a, const Grid& occupancy, 
     const double category = 0.5 * (1.0 - c->probability_of(wanted));  // a matching category first
     if (loss_on) return category + loss->percentile_at(c->position) + 0.02 * dist;
     double p = 0;  // that the sound and the view name the same category
-    for (int k = 0; k < 30; ++k) p += sound.category_prob[static_cast<std::size_t>(k)] * c->probability(k);
+    for (int k = 0; k < kNumCategories; ++k) p += sound.category_prob[static_cast<std::size_t>(k)] * c->probability(k);
     return category - p + 0.02 * dist;
   };
   std::sort(ranked.begin(), ranked.end(), [&](const CandidateObs* x, const CandidateObs* y) { return rank(x) < rank(y); });

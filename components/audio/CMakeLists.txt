@@ -1,7 +1,7 @@
-# Signal processing without DDS: WAV and .npy I/O, the STFT and Welch PSD
-# features (equal to scipy's).
-add_library(daf_audio src/atomic_file.cpp src/wav.cpp src/npy.cpp src/spectral.cpp src/features.cpp)
+# Signal processing without DDS: WAV files, the STFT and Welch PSD features
+# (equal to scipy's), as .npy arrays (daf_io).
+add_library(daf_audio src/wav.cpp src/spectral.cpp src/features.cpp)
 target_include_directories(daf_audio PUBLIC include)
-target_link_libraries(daf_audio PUBLIC Threads::Threads PRIVATE fftw3 daf_warnings)
+target_link_libraries(daf_audio PUBLIC daf_io Threads::Threads PRIVATE fftw3 daf_warnings)
 # The feature loops are the DAF's hot path: let the compiler vectorise them fully.
 set_source_files_properties(src/spectral.cpp PROPERTIES COMPILE_OPTIONS "-O3")

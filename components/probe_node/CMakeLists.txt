@@ -5,5 +5,5 @@ target_link_libraries(daf_probe_pattern PUBLIC daf_runtime PRIVATE daf_warnings)
 
 foreach(name source relay sink)
   add_executable(daf_probe_${name} probe_${name}.cpp)
-  target_link_libraries(daf_probe_${name} PRIVATE daf_probe_pattern daf_runtime nlohmann_json::nlohmann_json daf_warnings)
+  target_link_libraries(daf_probe_${name} PRIVATE daf_probe_pattern daf_runtime daf_io nlohmann_json::nlohmann_json daf_warnings)
 endforeach()

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <fstream>
 
+#include "daf/io/atomic_file.hpp"
 #include "daf/runtime/component.hpp"
 #include "probe_pattern.hpp"
 
@@ -84,8 +84,13 @@ class ProbeSink : public Component {
     const nlohmann::json report = {{"ok", ok}, {"frames", frames_.report()}, {"poses", poses_.report()},
                                    {"audio", audio_.report()}, {"timed_out", !all}};
     const auto path = config().get_or<std::string>("report", "");
-    if (!path.empty()) std::ofstream(path) << report.dump(2) << "\n";
     spdlog::info("{}", report.dump());
+    try {
+      if (!path.empty()) daf::io::write_file_atomically(path, report.dump(2) + "\n");
+    } catch (const daf::io::IoError& e) {
+      spdlog::error("{}: {}", name(), e.what());  // the report is in the log above
+      return request_shutdown(2);
+    }
     request_shutdown(ok ? 0 : 1);
   }
 

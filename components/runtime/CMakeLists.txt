@@ -15,6 +15,6 @@ add_library(daf_runtime
 target_include_directories(daf_runtime PUBLIC include)
 target_link_libraries(daf_runtime
   PUBLIC daf_config daf_msgs fastrtps yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE CLI11::CLI11 daf_warnings)
+  PRIVATE CLI11::CLI11 daf_taxonomy daf_warnings)
 target_compile_definitions(daf_runtime PRIVATE
   DAF_DEFAULT_QOS_FILE="${DAF_SOURCE_DIR}/config/qos/daf_qos.xml")

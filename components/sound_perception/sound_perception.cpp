@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "daf/frames.hpp"
 #include "daf/model/clip_check.hpp"
@@ -43,10 +42,10 @@ void SoundPerception::on_start() {
   pose_in_ = input<daf_msgs::Pose2D>("pose", "latched");
   pose_in_->on_message([this](const daf_msgs::Pose2D& p) { on_pose(p); });
   audio_in_ = input<daf_msgs::BinauralAudio>("audio", "latched");
-  audio_in_->on_message([this](const daf_msgs::BinauralAudio& a) { on_audio(a); });
+  audio_in_->on_message(join_.feeder(audio_));
   start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
-  start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { on_episode_start(s); });
-  worker_ = std::thread([this] { work(); });
+  start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { join_.start(s); });
+  join_.run<daf_msgs::BinauralAudio>(audio_, [this](runtime::StepJoin::Step& s, const daf_msgs::BinauralAudio& a) { handle(s, a); });
   spdlog::info("{}: {} from {} ({} kB weights)", name(), method_, dir,
                model_->manifest.at("weights").at("bytes").get<std::size_t>() / 1024);
 }
@@ -55,103 +54,37 @@ void SoundPerception::on_stop() {
   start_in_.reset();
   audio_in_.reset();
   pose_in_.reset();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  wake_.notify_all();
-  if (worker_.joinable()) worker_.join();
-}
-
-void SoundPerception::work() {
-  for (;;) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return stopping_ || (audio_.get() && handled_ != audio_.version()); });
-      if (stopping_) return;
-    }
-    handle_current_audio();
-  }
+  join_.stop();
 }
 
 void SoundPerception::on_pose(const daf_msgs::Pose2D& p) {
-  std::string why;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    why = latest_pose_.offer(p);
-    if (p.header().seq() == 0) start_pose_.offer(p);  // refused for the same reason, said once
-  }
-  if (!why.empty()) report_error("pose: " + why);
-}
-
-void SoundPerception::on_audio(const daf_msgs::BinauralAudio& a) {
-  std::string why;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    why = audio_.offer(a);
-  }
-  if (!why.empty()) report_error("audio: " + why);
-  wake_.notify_one();
-}
-
-void SoundPerception::on_episode_start(const daf_msgs::EpisodeStart& s) {
-  std::vector<std::string> dropped;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto id = s.header().episode_id();
-    if (auto refused = runtime::refuse_episode_start(audio_.episode(), id); !refused.empty()) {
-      dropped.push_back(refused);
-    } else {
-      if (auto why = latest_pose_.start(id); !why.empty()) dropped.push_back("pose: " + why);
-      start_pose_.start(id);
-      if (auto why = audio_.start(id); !why.empty()) dropped.push_back("audio: " + why);
-    }
-  }
-  for (const auto& d : dropped) report_error(d);
-  wake_.notify_one();  // a held audio of this episode may have become current
-}
-
-void SoundPerception::handle_current_audio() {
-  std::optional<daf_msgs::BinauralAudio> audio;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto& a = audio_.get();
-    if (!a || handled_ == audio_.version()) return;
-    handled_ = audio_.version();
-    audio = a;
-  }
-  handle(*audio);
+  join_.offer(latest_pose_, p);
+  if (p.header().seq() == 0) join_.offer(start_pose_, p);  // refused for the same reason, said once
 }
 
 // The pose the sound was heard at. In an episode (id != 0) that is the
 // episode's first pose (seq 0); failing it within pose_wait, the episode's
 // latest one. Outside episodes, the latest pose.
-std::optional<model::AgentPose> SoundPerception::pose_for_listening(std::uint64_t episode) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(pose_wait_s_);
-  for (;;) {
-    const bool late = std::chrono::steady_clock::now() >= deadline || shutdown_requested();
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (stopping_) return std::nullopt;
-      // Another episode started: this sound is stale, its pose will not come.
-      if (episode != 0 && audio_.episode() && *audio_.episode() != episode) return std::nullopt;
-      const auto pose = [](const daf_msgs::Pose2D& p) { return model::AgentPose{p.x(), p.y(), p.yaw()}; };
-      const auto& latest = latest_pose_.get();
-      if (episode == 0 && latest) return pose(*latest);
-      if (const auto* start = episode != 0 ? start_pose_.of(episode) : nullptr) return pose(*start);
-      if (late) {
-        if (episode != 0 && latest_pose_.of(episode)) {
-          spdlog::warn("{}: episode {}: no step-0 pose, using the latest one", name(), episode);
-          return pose(*latest);
-        }
-        return std::nullopt;
-      }
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+std::optional<model::AgentPose> SoundPerception::pose_for_listening(runtime::StepJoin::Step& s) {
+  const auto episode = s.episode();
+  const auto pose = [](const daf_msgs::Pose2D& p) { return model::AgentPose{p.x(), p.y(), p.yaw()}; };
+  std::optional<model::AgentPose> found;
+  const bool done = s.wait(pose_wait_s_, [&] {
+    // Another episode started: this sound is stale, its pose will not come.
+    if (episode != 0 && s.superseded()) return true;
+    if (episode == 0 && s.latest(latest_pose_)) found = pose(*s.latest(latest_pose_));
+    if (const auto* start = episode != 0 ? s.of(start_pose_) : nullptr) found = pose(*start);
+    return found.has_value();
+  });
+  if (done) return found;
+  return s.locked([&]() -> std::optional<model::AgentPose> {
+    if (s.ended() || episode == 0 || s.superseded() || !s.of(latest_pose_)) return std::nullopt;
+    spdlog::warn("{}: episode {}: no step-0 pose, using the latest one", name(), episode);
+    return pose(*s.of(latest_pose_));
+  });
 }
 
-void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
+void SoundPerception::handle(runtime::StepJoin::Step& s, const daf_msgs::BinauralAudio& msg) {
   const auto started = std::chrono::steady_clock::now();
   audio::Audio clip{static_cast<int>(msg.sample_rate()), static_cast<int>(msg.channels()), msg.samples()};
   try {
@@ -160,14 +93,14 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
     report_error("dropped audio seq " + std::to_string(msg.header().seq()) + ": " + e.what());
     return;
   }
-  const auto pose = pose_for_listening(msg.header().episode_id());
+  // Where it was heard: the pose the sound carries, else (a simulator that
+  // does not fill it) the pose of its step, joined from the pose topic.
+  const auto pose = msg.listener_valid()
+                        ? std::optional<model::AgentPose>(model::AgentPose{msg.listener_x(), msg.listener_y(), msg.listener_yaw()})
+                        : pose_for_listening(s);
   if (!pose) {
     if (shutdown_requested()) return;
-    bool superseded = false;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      superseded = audio_.episode() && *audio_.episode() != msg.header().episode_id();
-    }
+    const bool superseded = s.locked([&] { return s.superseded(); });
     report_error(fmt::format("dropped audio seq {} of episode {}: {}", msg.header().seq(), msg.header().episode_id(),
                              superseded ? "another episode started before its pose came"
                                         : fmt::format("no agent pose within {:g} s", pose_wait_s_)));
@@ -191,8 +124,8 @@ void SoundPerception::handle(const daf_msgs::BinauralAudio& msg) {
   daf_msgs::SoundInference out;
   out.header(header);
   out.method(method_);
-  const auto pc = model::softmax(inf.estimate.category.data(), model::kCategories);
-  const auto pm = model::softmax(inf.estimate.material.data(), model::kMaterials);
+  const auto pc = model::softmax(inf.estimate.category.data(), daf::kNumCategories);
+  const auto pm = model::softmax(inf.estimate.material.data(), daf::kNumMaterials);
   std::copy(pc.begin(), pc.end(), out.category_prob().begin());
   std::copy(pm.begin(), pm.end(), out.material_prob().begin());
   out.ego_x(inf.estimate.ego[0]);

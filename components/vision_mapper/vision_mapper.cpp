@@ -43,9 +43,10 @@ void VisionMapper::on_start() {
   semantic_out_ = output<daf_msgs::SemanticGrid>("semantic", "latched");
   candidates_out_ = output<daf_msgs::ObjectCandidates>("candidates", "latched");
   rgbd_in_ = input<daf_msgs::RgbdFrame>("rgbd", "latched");
-  rgbd_in_->on_message([this](const daf_msgs::RgbdFrame& f) { on_frame(f); });
+  rgbd_in_->on_message(join_.feeder(frames_));
   start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
-  start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { on_episode_start(s); });
+  start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { join_.start(s); });
+  join_.run<daf_msgs::RgbdFrame>(frames_, [this](runtime::StepJoin::Step& s, const daf_msgs::RgbdFrame& f) { on_frame(s, f); });
   spdlog::info("{}: {} segmentation, {} x {} cells of {} m", name(), mode, map_config_.cells, map_config_.cells,
                map_config_.resolution);
 }
@@ -53,34 +54,18 @@ void VisionMapper::on_start() {
 void VisionMapper::on_stop() {
   rgbd_in_.reset();
   start_in_.reset();
+  join_.stop();
 }
 
-void VisionMapper::on_frame(const daf_msgs::RgbdFrame& f) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (const auto why = frames_.offer(f); !why.empty()) report_error("rgbd: " + why);
-  map_current();
-}
-
-void VisionMapper::on_episode_start(const daf_msgs::EpisodeStart& s) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto id = s.header().episode_id();
-  if (const auto why = runtime::refuse_episode_start(frames_.episode(), id); !why.empty()) return report_error(why);
-  if (const auto why = frames_.start(id); !why.empty()) report_error("rgbd: " + why);
-  map_current();
-}
-
-void VisionMapper::map_current() {
-  const auto& f = frames_.get();
-  if (!f || mapped_ == frames_.version()) return;  // none, or mapped already
-  mapped_ = frames_.version();
+void VisionMapper::on_frame(runtime::StepJoin::Step&, const daf_msgs::RgbdFrame& f) {
   // The simulator sends a step again while nobody answers it (its
   // repeat_period): the view is in the maps already, so the maps go out
   // again for a late joiner, and the evidence is not counted twice.
-  const std::pair<std::uint64_t, std::uint32_t> step{f->header().episode_id(), f->header().seq()};
-  if (mapped_step_ == step) return publish(f->header());
+  const std::pair<std::uint64_t, std::uint32_t> step{f.header().episode_id(), f.header().seq()};
+  if (mapped_step_ == step) return publish(f.header());
   const bool first = !mapped_step_.has_value();
   mapped_step_ = step;
-  handle(*f);
+  handle(f);
   // After a (re)start, the first view mapped says the frames reach this process.
   if (first) spdlog::info("{}: first view mapped: episode {} step {}", name(), step.first, step.second);
 }
@@ -131,7 +116,7 @@ void VisionMapper::publish(const daf_msgs::MessageHeader& in) {
   daf_msgs::SemanticGrid sem;
   sem.header(header);
   sem.info(info);
-  sem.num_categories(vision::kCategories);
+  sem.num_categories(daf::kNumCategories);
   sem.category(map_->semantic_cells());
   sem.confidence(map_->semantic_confidence());
   daf_msgs::ObjectCandidates cand;

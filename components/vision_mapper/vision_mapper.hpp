@@ -18,11 +18,10 @@
 // non-unit quaternion) never reaches the maps: it is dropped and reported.
 #include <memory>
 #include <optional>
-
-#include <mutex>
+#include <utility>
 
 #include "daf/runtime/component.hpp"
-#include "daf/runtime/episode_slot.hpp"
+#include "daf/runtime/step_join.hpp"
 #include "daf/runtime/messages.hpp"
 #include "daf/vision/segmenter.hpp"
 #include "daf/vision/top_down_map.hpp"
@@ -36,13 +35,12 @@ class VisionMapper : public runtime::Component {
  private:
   void on_start() override;
   void on_stop() override;
-  void handle(const daf_msgs::RgbdFrame& frame);
-  // Frames go through an EpisodeSlot (episode_slot.hpp): a stale step or
-  // another episode's frame is never mapped; the next episode's first frame,
+  // Frames are joined per step (step_join.hpp): a stale step or another
+  // episode's frame is never mapped; the next episode's first frame,
   // arriving before its EpisodeStart, is mapped when that start comes.
-  void on_frame(const daf_msgs::RgbdFrame& frame);
-  void on_episode_start(const daf_msgs::EpisodeStart& start);
-  void map_current();  // under mutex_
+  // Mapping runs on the join's thread, never on a subscriber's.
+  void on_frame(runtime::StepJoin::Step& s, const daf_msgs::RgbdFrame& frame);
+  void handle(const daf_msgs::RgbdFrame& frame);
   void publish(const daf_msgs::MessageHeader& header);
 
   bool oracle_ = false;
@@ -51,15 +49,15 @@ class VisionMapper : public runtime::Component {
   vision::MapConfig map_config_;
   std::unique_ptr<vision::TopDownMap> map_;
   std::optional<std::uint64_t> episode_;
+  std::optional<std::pair<std::uint64_t, std::uint32_t>> mapped_step_;  // the episode and step of the last frame mapped
   std::unique_ptr<runtime::Publisher<daf_msgs::OccupancyGrid>> occupancy_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::SemanticGrid>> semantic_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::ObjectCandidates>> candidates_out_;
+  runtime::StepJoin join_{[this](const std::string& e) { report_error(e); }, [this] { return shutdown_requested(); }};
+  runtime::StepJoin::Latch<daf_msgs::RgbdFrame>& frames_ = join_.latch<daf_msgs::RgbdFrame>("rgbd");
+  // Declared last, so destroyed first: no callback reaches a join that is gone.
   std::unique_ptr<runtime::Subscriber<daf_msgs::RgbdFrame>> rgbd_in_;
   std::unique_ptr<runtime::Subscriber<daf_msgs::EpisodeStart>> start_in_;
-  std::mutex mutex_;
-  runtime::EpisodeSlot<daf_msgs::RgbdFrame> frames_;
-  std::optional<std::uint64_t> mapped_;  // frames_.version() of the last frame mapped
-  std::optional<std::pair<std::uint64_t, std::uint32_t>> mapped_step_;  // its episode and step
 };
 
 }  // namespace daf::vision_mapper

@@ -2,27 +2,40 @@
 # the DAF and the modular predictor hear the sound, the vision mapper builds
 # the maps, the agent searches. The launch ends when the simulator has played
 # its episodes (dafctl launch config/launch/find_fallen.yaml).
+# Each component declares its input and output roles; every process checks
+# its declaration when it starts, and `dafctl launch FILE --graph` (or --dot)
+# draws the topic graph from them.
 topic_prefix: ff/
 components:
   - name: sim_bridge
     executable: daf_sim_bridge
     config: ../sim/serve.yaml
     params: {episodes: 3, seed: 1, records: results/find_fallen/episodes.jsonl, labels: false}
+    inputs: [action]
+    outputs: [episode_start, pose, audio, rgbd, episode_status, truth]   # truth: only with publish_truth
     shutdown_on_exit: true
   - name: sound_perception
     executable: daf_sound_perception
     params: {threads: 1}
+    inputs: [episode_start, pose, audio]
+    outputs: [inference, loss_map]
     restart: on-failure
   - name: modular_predictor
     executable: daf_sound_perception
     params: {model: models/modular_predictor, threads: 1}
-    remap: {inference: modular_inference, loss_map: modular/loss_map}
+    remap: {inference: modular_inference, loss_map: modular/loss_map}   # its loss map is never published
+    inputs: [episode_start, pose, audio]
+    outputs: [inference, loss_map]
     restart: on-failure
   - name: vision_mapper
     executable: daf_vision_mapper
     params: {segmentation: model, threads: 2}   # the step waits for it: both cores
+    inputs: [episode_start, rgbd]
+    outputs: [occupancy, semantic, candidates]
     restart: on-failure
   - name: agent
     executable: daf_agent
     params: {position_source: daf, category_source: daf, use_loss_map: true, belief_search: true}
+    inputs: [episode_start, pose, occupancy, candidates, inference, loss_map, modular_inference, truth]
+    outputs: [action, belief]   # belief: only with belief_search
     restart: on-failure

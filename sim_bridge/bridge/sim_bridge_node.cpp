@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/sim/episode_config.hpp"
 
 namespace daf::sim_bridge {
@@ -37,6 +37,7 @@ void SimBridge::on_start() {
       sim::EpisodeWorld::load(c.get_or<std::string>("sim_config_dir", DAF_SIM_CONFIG_DIR), episode_config_.families));
   for (const auto& f : world_->families) f.split_instances(episode_config_.split);  // an unknown split fails now
   if (!records_path_.empty()) {
+    io::make_parent_directories(records_path_);
     records_.open(records_path_, std::ios::app);
     if (!records_) throw runtime::ConfigError(records_path_ + ": cannot write the episode records");
   }
@@ -45,7 +46,9 @@ void SimBridge::on_start() {
   audio_out_ = output<daf_msgs::BinauralAudio>("audio", "latched");
   rgbd_out_ = output<daf_msgs::RgbdFrame>("rgbd", "latched");
   status_out_ = output<daf_msgs::EpisodeStatus>("episode_status", "command");
-  if (publish_truth_) truth_out_ = output<daf_msgs::SoundInference>("truth", "latched");
+  // The role is always there (a launch file's declared graph holds whatever the
+  // params); the truth is published only when asked for (the oracle bound).
+  truth_out_ = output<daf_msgs::SoundInference>("truth", "latched");
   action_in_ = input<daf_msgs::AgentAction>("action", "command");
   action_in_->on_invalid([this](const std::string& why) {
     ++invalid_actions_;
@@ -144,7 +147,7 @@ void SimBridge::write_note(std::size_t index, std::uint64_t episode_id, const ch
   records_.flush();
   auto note = records_identity(records_path_);
   note.update({{"state", state}, {"index", index}, {"episode_id", episode_id}, {"seed", seed_}, {"episodes", episodes_}});
-  audio::write_file_atomically(records_path_ + ".playing", note.dump());
+  io::write_file_atomically(records_path_ + ".playing", note.dump());
 }
 
 std::size_t SimBridge::recover_interrupted() {
@@ -212,8 +215,12 @@ std::uint64_t SimBridge::play(std::size_t index) {
   audio.sample_rate(static_cast<std::uint32_t>(ep.sound().sample_rate));
   audio.channels(2);
   audio.samples(ep.sound().interleaved);
+  audio.listener_valid(true);  // heard where the episode starts: no second topic needed to place it
+  audio.listener_x(ep.pose().x);
+  audio.listener_y(ep.pose().y);
+  audio.listener_yaw(ep.pose().yaw);
   if (!audio_out_->publish(audio)) report_error("could not publish the episode's sound");
-  if (truth_out_) {
+  if (publish_truth_) {
     daf_msgs::SoundInference t;
     t.header(header(ep, 0, "world"));
     t.method("truth");

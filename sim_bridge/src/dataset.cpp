@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/audio/wav.hpp"
 #include "daf/runtime/config.hpp"
 #include "daf/sim/parallel_jobs.hpp"
@@ -103,7 +103,7 @@ std::size_t generate_dataset(const DatasetConfig& config, const std::string& out
   const nlohmann::json description = {{"families", config.families}, {"rooms", config.all_rooms ? "all" : "split"},
                                       {"count", config.count}, {"seed", config.seed}, {"split", config.split},
                                       {"config", config.source}};
-  audio::write_file_atomically(out_dir + "/dataset.json", description.dump(2) + "\n");
+  io::write_file_atomically(out_dir + "/dataset.json", description.dump(2) + "\n");
   const std::string index_file = out_dir + "/index.jsonl";
   const auto done = read_done(index_file);
   std::vector<std::size_t> todo;

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/formats/frame_files.hpp"
 #include "daf/runtime/config.hpp"
 #include "daf/sim/agent_body.hpp"
@@ -48,7 +48,7 @@ namespace {
 void write_png(const std::string& path, const cv::Mat& m) {
   std::vector<unsigned char> bytes;
   if (!cv::imencode(".png", m, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1})) throw std::runtime_error(path + ": cannot encode");
-  audio::write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
+  io::write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
 }
 
 // A pose to look from: aimed at an object or random, free for the body.
@@ -95,7 +95,7 @@ std::size_t generate_frames(const FrameDatasetConfig& config, const std::string&
                          {"camera", {{"width", config.camera.width}, {"height", config.camera.height},
                                      {"fov_deg", config.camera.horizontal_fov * 180 / M_PI},
                                      {"mount_height", config.camera.mount_height}, {"tilt_deg", config.camera.tilt * 180 / M_PI}}}};
-  audio::write_file_atomically(out + "/frames.json", made.dump(2) + "\n");
+  io::write_file_atomically(out + "/frames.json", made.dump(2) + "\n");
   run_parallel(
       todo.size(), jobs,
       [&] {

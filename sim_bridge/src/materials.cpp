@@ -2,6 +2,8 @@
 
 #include <map>
 
+#include "daf/runtime/joined.hpp"
+
 namespace daf::sim {
 namespace {
 
@@ -37,9 +39,7 @@ const std::map<std::string, BandValues>& table() {
 const BandValues& material_absorption(const std::string& name) {
   const auto it = table().find(name);
   if (it != table().end()) return it->second;
-  std::string known;
-  for (const auto& n : material_names()) known += (known.empty() ? "" : ", ") + n;
-  throw AcousticsError("unknown material '" + name + "' (known: " + known + ")");
+  throw AcousticsError("unknown material '" + name + "' (known: " + runtime::joined(material_names()) + ")");
 }
 
 std::vector<std::string> material_names() {

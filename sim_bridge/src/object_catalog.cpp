@@ -12,16 +12,6 @@ namespace daf::sim {
 using runtime::Config;
 using runtime::ConfigError;
 
-const std::array<const char*, kNumMaterials> kMaterialNames = {
-    "metal", "plastic_hard", "ceramic", "cardboard", "glass", "wood_hard", "stone", "plastic_soft_foam",
-    "wood_medium", "wood_soft"};
-
-int material_index(const std::string& name) {
-  for (int i = 0; i < kNumMaterials; ++i)
-    if (name == kMaterialNames[static_cast<std::size_t>(i)]) return i;
-  return -1;
-}
-
 int size_bucket(double s) {
   const double edges[] = {0.05, 0.10, 0.20, 0.30, 0.50};
   int b = 0;
@@ -35,7 +25,7 @@ ObjectCatalog ObjectCatalog::load(const std::string& yaml_file) {
   ObjectCatalog cat;
   const auto mats = c.child("materials");
   for (const auto& name : mats.keys()) {
-    if (material_index(name) < 0) mats.fail(name, "not one of the 10 audio materials");
+    if (material_index(name) < 0) mats.fail(name, "not one of the " + std::to_string(kNumMaterials) + " audio materials (daf/taxonomy.hpp)");
     const auto m = mats.child(name);
     m.require_only({"density", "restitution", "resonance", "amp"});
     cat.materials[name] = {m.get<double>("density"), m.get<double>("restitution"), m.get<double>("resonance"),
@@ -45,6 +35,11 @@ ObjectCatalog ObjectCatalog::load(const std::string& yaml_file) {
     item.require_only({"name", "shape", "size", "materials"});
     Category k;
     k.name = item.get<std::string>("name");
+    // The index is the category's identity in every message and model: the order is not free.
+    const std::size_t at = cat.categories.size();
+    if (at < kNumCategories && k.name != daf::kCategoryNames[at])
+      item.fail("name", "category " + std::to_string(at) + " must be '" + std::string(daf::kCategoryNames[at]) +
+                            "' (the benchmark's order, daf/taxonomy.hpp), not '" + k.name + "'");
     k.form = item.get<std::string>("shape");
     if (!is_shape_form(k.form)) item.fail("shape", "no shape builder named '" + k.form + "'");
     const auto size = item.get<std::vector<double>>("size");

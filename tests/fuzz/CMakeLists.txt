@@ -24,13 +24,13 @@ add_link_options(${sanitize})
 
 add_subdirectory(${ROOT}/idl idl)
 add_library(fuzz_parsers
-  ${ROOT}/components/audio/src/atomic_file.cpp
+  ${ROOT}/components/io/src/atomic_file.cpp
   ${ROOT}/components/audio/src/wav.cpp
-  ${ROOT}/components/audio/src/npy.cpp
+  ${ROOT}/components/io/src/npy.cpp
   ${ROOT}/components/runtime/src/config.cpp
   ${ROOT}/components/runtime/src/message_validation.cpp
   ${ROOT}/tools/dafctl/launch_file.cpp)
-target_include_directories(fuzz_parsers PUBLIC ${ROOT}/components/audio/include ${ROOT}/components/runtime/include ${ROOT}/tools/dafctl)
+target_include_directories(fuzz_parsers PUBLIC ${ROOT}/components/io/include ${ROOT}/components/audio/include ${ROOT}/components/runtime/include ${ROOT}/components/taxonomy/include ${ROOT}/tools/dafctl)
 target_link_libraries(fuzz_parsers PUBLIC daf_msgs yaml-cpp)
 
 enable_testing()
@@ -40,8 +40,7 @@ foreach(name wav npy config launch messages)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   # New inputs go to the build tree (the first directory); the committed corpus is only read.
   add_test(NAME fuzz.${name}
-    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=new_delete_type_mismatch=0
-      $<TARGET_FILE:fuzz_${name}> -max_total_time=${DAF_FUZZ_SECONDS} -rss_limit_mb=2048 -malloc_limit_mb=1024
+    COMMAND $<TARGET_FILE:fuzz_${name}> -max_total_time=${DAF_FUZZ_SECONDS} -rss_limit_mb=2048 -malloc_limit_mb=1024
       -timeout=10 -print_final_stats=1 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/found/${name}- ${CMAKE_CURRENT_BINARY_DIR}/found/${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 300)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/found/${name})

@@ -1,18 +1,18 @@
-// The .npy reader on arbitrary bytes: an AudioError or an array whose shape
+// The .npy reader on arbitrary bytes: an IoError or an array whose shape
 // matches its data, never a crash or a huge allocation.
 #include <cstdint>
 #include <cstdlib>
 #include <string_view>
 
-#include "daf/audio/npy.hpp"
+#include "daf/io/npy.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const auto a = daf::audio::parse_npy({reinterpret_cast<const char*>(data), size}, "fuzz.npy");
+    const auto a = daf::io::parse_npy({reinterpret_cast<const char*>(data), size}, "fuzz.npy");
     std::size_t count = 1;
     for (const auto d : a.shape) count *= d;
     if (count != a.data.size()) std::abort();
-  } catch (const daf::audio::AudioError&) {
+  } catch (const daf::io::IoError&) {
   }
   return 0;
 }

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "daf/audio/npy.hpp"
+#include "daf/io/npy.hpp"
 #include "daf/audio/wav.hpp"
 #include "message_pick.hpp"
 
@@ -24,6 +24,9 @@ void fill(T& m) {
     m.sample_rate(44100);
     m.channels(2);
     m.samples().assign(64, 0.25f);
+    m.listener_valid(true);
+    m.listener_x(1.5);
+    m.listener_yaw(0.5);
   } else if constexpr (std::is_same_v<T, daf_msgs::ObjectCandidates>) {
     m.candidates().resize(2);
     m.candidates()[0].category_prob()[3] = 1.0f;
@@ -50,8 +53,8 @@ int main(int argc, char** argv) {
   a.samples = {0.0f, 0.5f, -0.5f, 1.0f, 0.25f, -1.0f};
   daf::audio::write_wav(dir + "/wav/float32.wav", a, daf::audio::WavFormat::Float32);
   daf::audio::write_wav(dir + "/wav/pcm16.wav", a, daf::audio::WavFormat::Pcm16);
-  daf::audio::write_npy(dir + "/npy/2x3.npy", {{2, 3}, {1, 2, 3, 4, 5, 6}});
-  daf::audio::write_npy(dir + "/npy/vector.npy", {{4}, {1, 2, 3, 4}});
+  daf::io::write_npy(dir + "/npy/2x3.npy", {{2, 3}, {1, 2, 3, 4, 5, 6}});
+  daf::io::write_npy(dir + "/npy/vector.npy", {{4}, {1, 2, 3, 4}});
   for (int i = 0; i < daf::fuzz::kMessageTypes; ++i)
     daf::fuzz::with_message_type(i, [&](auto msg) {
       using T = decltype(msg);

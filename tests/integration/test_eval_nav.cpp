@@ -57,8 +57,14 @@ TEST(EvalNav, FourEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
     EXPECT_EQ(e["ignored_actions"].value("stale_episode", 0), 0) << "the agent answered for another episode";
   }
   EXPECT_EQ(lines, 4);
-  EXPECT_TRUE(fs::exists(dir / "figures" / "test_full_0.png"));
-  EXPECT_TRUE(fs::exists(dir / "figures" / "test_oracle_0.png"));
+  // One figure of each variant: of its first episode whose maps the watcher
+  // saw (CI once missed episode 0's: discovery outlasted the start delay).
+  for (const std::string variant : {"full", "oracle"}) {
+    int figures = 0;
+    for (const auto& f : fs::directory_iterator(dir / "figures"))
+      figures += f.path().filename().string().rfind("test_" + variant + "_", 0) == 0 && f.path().extension() == ".png";
+    EXPECT_EQ(figures, 1) << variant << ": --figure-episodes 1 draws one figure";
+  }
   fs::remove_all(dir);
 }
 

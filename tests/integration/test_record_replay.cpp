@@ -1,8 +1,8 @@
 // Record and replay: the whole stack plays one episode while dafctl record
 // captures every topic the agent reads and the actions it sends. Then, on a
-// fresh domain, a fresh agent alone is fed the recording by dafctl play, and
-// its actions are recorded again: they are the same actions, for the same
-// steps, as in the live episode.
+// fresh domain, a fresh agent alone is fed the recording by dafctl play in
+// lockstep, and the actions it answered with (play --answers) are the same
+// actions, for the same steps, as in the live episode.
 #include <gtest/gtest.h>
 #include <thread>
 #include <sstream>
@@ -134,7 +134,7 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   std::string inputs;
   for (const char* t : {"episode_start", "pose", "occupancy", "candidates", "inference", "modular_inference", "loss_map"})
     inputs += (inputs.empty() ? "" : ",") + prefix + t;
-  const std::string live = (dir / "live.db3").string(), replayed = (dir / "replayed.db3").string();
+  const std::string live = (dir / "live.db3").string(), answers = (dir / "answers.jsonl").string();
 
   // 1. The live episode, recorded.
   // The recorder must be up before the stack: on a loaded machine a short
@@ -176,17 +176,22 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   // own, as the simulator waits live. (Played by the clock instead, even at a
   // fifth of the speed, an agent starved of CPU by the tests beside it
   // answered only the newest of several steps: seen in a flakiness run.)
+  // The agent's actions are the ones the player waited for (--answers): a
+  // second recorder started beside the agent once matched its writer only
+  // after the 25 steps had gone (a flakiness run, 2026-12-19).
   setenv("DAF_DOMAIN_ID", std::to_string(daf::test::claim_domain(daf::test::test_seed() + 97)).c_str(), 1);
   const int agent = spawn_process(kBin + "/daf_agent", {"--set", "position_source=daf", "--set", "category_source=daf", "--set", "use_loss_map=true"});
-  const int recorder2 = start_recorder(replayed, prefix + "action", dir / "record_replayed.log");
   const auto play = run_process({kBin + "/dafctl", "play", live, "--topics", inputs, "--wait", "10", "--lockstep", prefix + "action",
-                                  "--lockstep-timeout", "20"},
+                                  "--lockstep-timeout", "20", "--answers", answers},
                                  180);
   EXPECT_EQ(play.exit_code, 0) << play.output;
-  sleep(1);  // the last action
-  EXPECT_EQ(stop(recorder2), 0);
   stop(agent);
-  const auto again = actions_in(replayed);
+  std::vector<std::pair<std::uint32_t, int>> again;
+  std::ifstream answered(answers);
+  for (std::string line; std::getline(answered, line);) {
+    const auto a = nlohmann::json::parse(line);
+    again.emplace_back(a["step"].get<std::uint32_t>(), a["action"].get<int>());
+  }
   EXPECT_EQ(again, original) << again.size() << " replayed actions against " << original.size() << " live ones";
 
   // Bad input: a lockstep topic that does not hold actions, or was not recorded.
@@ -196,6 +201,9 @@ TEST(RecordReplay, AReplayedEpisodeGivesTheSameDecisions) {
   const auto absent = run_process({kBin + "/dafctl", "play", live, "--lockstep", prefix + "nosuch"}, 30);
   EXPECT_EQ(absent.exit_code, 2) << absent.output;
   EXPECT_NE(absent.output.find("no topic '" + prefix + "nosuch' was recorded (--lockstep)"), std::string::npos) << absent.output;
+  const auto unpaced = run_process({kBin + "/dafctl", "play", live, "--answers", answers}, 30);
+  EXPECT_EQ(unpaced.exit_code, 2) << unpaced.output;
+  EXPECT_NE(unpaced.output.find("--answers needs --lockstep"), std::string::npos) << unpaced.output;
   fs::remove_all(dir);
 }
 

@@ -91,6 +91,11 @@ TEST(SimBridge, PlaysLockstepEpisodesWithAScriptedAgent) {
   ASSERT_TRUE(sound);
   EXPECT_EQ(sound->channels(), 2);
   EXPECT_EQ(sound->samples(), twin.sound().interleaved);
+  // It carries where it was heard: the step-0 pose.
+  EXPECT_TRUE(sound->listener_valid());
+  EXPECT_DOUBLE_EQ(sound->listener_x(), twin.pose().x);
+  EXPECT_DOUBLE_EQ(sound->listener_y(), twin.pose().y);
+  EXPECT_DOUBLE_EQ(sound->listener_yaw(), twin.pose().yaw);
 
   using A = daf_msgs::ActionType;
   const std::vector<A> script{daf_msgs::TURN_LEFT, daf_msgs::MOVE_FORWARD, daf_msgs::MOVE_FORWARD, daf_msgs::TURN_RIGHT,

@@ -43,6 +43,8 @@ TEST(SimCommands, ImpactWritesBinauralSoundAndMetadata) {
 
 TEST(SimCommands, BadInputIsANamedErrorAndLeavesNoFile) {
   const auto out = temp("never.wav");
+  const auto in_the_way = temp("a_file");
+  std::ofstream(in_the_way) << "not a folder";
   struct Case {
     std::vector<std::string> args;
     std::string message;
@@ -58,8 +60,9 @@ TEST(SimCommands, BadInputIsANamedErrorAndLeavesNoFile) {
         "--sofa", "/nonexistent.sofa", "--out", out},
        "dafctl: /nonexistent.sofa: cannot read the SOFA HRTF file"},
       {{"sim", "impact", "--family", "garage", "--seed", "1", "--out", out}, "dafctl: --family garage: expected kitchen or study\n"},
-      {{"sim", "impact", "--family", "kitchen", "--seed", "1", "--out", "/nonexistent_dir/x.wav"},
-       "dafctl: /nonexistent_dir/x.wav: cannot write"},
+      // An output's missing folder is made; a file in the way of it is a named error.
+      {{"sim", "impact", "--family", "kitchen", "--seed", "1", "--out", in_the_way + "/x.wav"},
+       "dafctl: " + in_the_way + "/x.wav: cannot create its folder"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> argv{kDafctl};

@@ -218,19 +218,44 @@ TEST(SoundPerception, ADafWithoutItsBeliefCalibrationIsRefusedByName) {
   fs::remove_all(dir);
 }
 
+// One sound_perception process waiting 60 s for a missing pose, with the
+// test's readers of its health and inferences and a writer of sounds.
+struct OnePerception {
+  explicit OnePerception(const daf::runtime::NodeOptions& options)
+      : pid(spawn("daf_sound_perception", {"--set", "model=" + kModel, "--set", "health_period=0.2", "--set", "pose_wait=60"})),
+        node(options),
+        health(node.make_subscriber<daf_msgs::ComponentHealth>("health", "latched")),
+        inference(node.make_subscriber<daf_msgs::SoundInference>("inference", "latched")),
+        audio(node.make_publisher<daf_msgs::BinauralAudio>("audio", "latched")) {}
+  ~OnePerception() {
+    inference.reset();
+    health.reset();
+    stop(pid);
+  }
+  // Whether a health report within `limit` names `error`.
+  bool reports(const std::string& error, std::chrono::seconds limit) {
+    for (const auto until = std::chrono::steady_clock::now() + limit; std::chrono::steady_clock::now() < until;) {
+      auto h = health->take(500ms);
+      if (h && h->last_error().find(error) != std::string::npos) return true;
+    }
+    return false;
+  }
+  pid_t pid;
+  daf::runtime::Node node;
+  std::unique_ptr<daf::runtime::Subscriber<daf_msgs::ComponentHealth>> health;
+  std::unique_ptr<daf::runtime::Subscriber<daf_msgs::SoundInference>> inference;
+  std::unique_ptr<daf::runtime::Publisher<daf_msgs::BinauralAudio>> audio;
+};
+
 // A sound whose step-0 pose never comes must not hold up the next episode:
 // once that episode starts, the old sound is dropped (and said so) at once,
 // not after pose_wait, and the new one is answered at its own pose.
 TEST(SoundPerception, ANewEpisodeIsNotHeldUpBehindASoundWaitingForItsPose) {
-  const auto options = daf::test::isolated_options();
-  const pid_t pid = spawn("daf_sound_perception", {"--set", "model=" + kModel, "--set", "health_period=0.2", "--set",
-                                                   "pose_wait=60"});
-  daf::runtime::Node node(options);
-  auto health = node.make_subscriber<daf_msgs::ComponentHealth>("health", "latched");
-  auto inference = node.make_subscriber<daf_msgs::SoundInference>("inference", "latched");
-  auto starts = node.make_publisher<daf_msgs::EpisodeStart>("episode_start", "latched");
-  auto audio = node.make_publisher<daf_msgs::BinauralAudio>("audio", "latched");
-  auto poses = node.make_publisher<daf_msgs::Pose2D>("pose", "latched");
+  OnePerception p(daf::test::isolated_options());
+  auto& audio = p.audio;
+  auto& inference = p.inference;
+  auto starts = p.node.make_publisher<daf_msgs::EpisodeStart>("episode_start", "latched");
+  auto poses = p.node.make_publisher<daf_msgs::Pose2D>("pose", "latched");
   ASSERT_TRUE(audio->wait_for_subscribers(1, 60s)) << "sound_perception did not come up";
   ASSERT_TRUE(starts->wait_for_subscribers(1, 10s));
   ASSERT_TRUE(poses->wait_for_subscribers(1, 10s));
@@ -274,18 +299,35 @@ TEST(SoundPerception, ANewEpisodeIsNotHeldUpBehindASoundWaitingForItsPose) {
   EXPECT_NEAR(answer->global_x(), w.x(), 1e-4);
   EXPECT_NEAR(answer->global_y(), w.y(), 1e-4);
 
-  // The dropped sound was reported as such.
-  bool reported = false;
-  const auto until = std::chrono::steady_clock::now() + 10s;
-  while (!reported && std::chrono::steady_clock::now() < until) {
-    auto h = health->take(500ms);
-    reported = h && h->last_error().find("episode 1: another episode started before its pose came") != std::string::npos;
-  }
-  EXPECT_TRUE(reported) << "no health error for episode 1's dropped sound";
+  EXPECT_TRUE(p.reports("episode 1: another episode started before its pose came", 10s))
+      << "no health error for episode 1's dropped sound";
+}
 
-  inference.reset();
-  health.reset();
-  stop(pid);
+// A sound that carries its listener pose is placed there, with no pose topic
+// at all; a listener pose that is not finite is refused as a bad message.
+TEST(SoundPerception, ASoundThatCarriesItsListenerPoseIsPlacedThereWithoutAPoseTopic) {
+  OnePerception p(daf::test::isolated_options());
+  auto& audio = p.audio;
+  ASSERT_TRUE(audio->wait_for_subscribers(1, 60s)) << "sound_perception did not come up";
+
+  auto bad = simulate(5).msg;
+  bad.listener_valid(true);
+  bad.listener_x(std::nan(""));
+  ASSERT_TRUE(audio->publish(bad));
+  EXPECT_TRUE(p.reports("the listener pose is not finite", 20s)) << "no health error for a non-finite listener pose";
+
+  auto sound = simulate(7);
+  sound.msg.listener_valid(true);
+  sound.msg.listener_x(sound.trial.agent.x);
+  sound.msg.listener_y(sound.trial.agent.y);
+  sound.msg.listener_yaw(sound.trial.agent.yaw);
+  ASSERT_TRUE(audio->publish(sound.msg));
+  const auto answer = take_within(*p.inference, 30s);  // pose_wait is 60 s: no waiting for a pose
+  ASSERT_TRUE(answer) << "no inference within 30 s for a sound that carries its pose";
+  const auto w = daf::ego_to_world({answer->ego_x(), answer->ego_y()}, {sound.trial.agent.x, sound.trial.agent.y},
+                                   sound.trial.agent.yaw);
+  EXPECT_NEAR(answer->global_x(), w.x(), 1e-4);
+  EXPECT_NEAR(answer->global_y(), w.y(), 1e-4);
 }
 
 }  // namespace

@@ -121,10 +121,13 @@ static int write_record(FILE *f, const daf_msgs_BinauralAudio *m) {
   const uint32_t seq = m->header.seq, rate = m->sample_rate, n = m->samples._length;
   const uint32_t id_len = (uint32_t)strlen(frame_id);
   const uint16_t channels = m->channels;
+  const uint8_t valid = m->listener_valid ? 1 : 0;
   return write_all(f, &seq, sizeof seq) && write_all(f, &rate, sizeof rate) &&
          write_all(f, &channels, sizeof channels) && write_all(f, &n, sizeof n) &&
          write_all(f, m->samples._buffer, (size_t)n * sizeof(float)) && write_all(f, &id_len, sizeof id_len) &&
-         write_all(f, frame_id, id_len);
+         write_all(f, frame_id, id_len) && write_all(f, &valid, sizeof valid) &&
+         write_all(f, &m->listener_x, sizeof m->listener_x) && write_all(f, &m->listener_y, sizeof m->listener_y) &&
+         write_all(f, &m->listener_yaw, sizeof m->listener_yaw);
 }
 
 static int receive_audio(dds_entity_t participant, dds_entity_t topic, uint32_t count, const char *outfile,
@@ -250,6 +253,10 @@ static int publish_audio(dds_entity_t participant, dds_entity_t topic, uint32_t 
     clock_gettime(CLOCK_MONOTONIC, &ts);
     msg.header.stamp_ns = (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
     msg.header.seq = n;
+    msg.listener_valid = true; /* the pattern's pose (test_cyclone_interop.cpp, expected_audio) */
+    msg.listener_x = n / 2.0;
+    msg.listener_y = -(n / 4.0);
+    msg.listener_yaw = n / 1000.0;
     dds_return_t r;
     /* KEEP_ALL blocks while the unacknowledged history is full, for at most
      * max_blocking_time; retry until the run's deadline. */

@@ -56,7 +56,8 @@ constexpr auto kWaitTimeout = 40s;       // ours on a child: the peer's plus sla
 // ---------------------------------------------------------------- records
 
 // The record cyclone_peer writes for a sample (see cyclone_peer.c), host byte order:
-// u32 seq, u32 sample_rate, u16 channels, u32 n, n x f32, u32 frame_id length, frame_id bytes.
+// u32 seq, u32 sample_rate, u16 channels, u32 n, n x f32, u32 frame_id length, frame_id bytes,
+// u8 listener_valid, f64 listener_x, listener_y, listener_yaw.
 template <class T>
 void append(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof v);
@@ -71,13 +72,25 @@ std::string record_of(const daf_msgs::BinauralAudio& m) {
   r.append(reinterpret_cast<const char*>(m.samples().data()), m.samples().size() * sizeof(float));
   append(r, static_cast<std::uint32_t>(m.header().frame_id().size()));
   r.append(m.header().frame_id());
+  append(r, static_cast<std::uint8_t>(m.listener_valid()));
+  append(r, m.listener_x());
+  append(r, m.listener_y());
+  append(r, m.listener_yaw());
   return r;
 }
 
-// The n-th message the pattern defines, as sent by `frame_id`'s sender.
+// The n-th message the pattern defines, as sent by `frame_id`'s sender. The
+// probe sends no listener pose; cyclone_peer sends the pose of its pattern
+// (listener_valid, x = n / 2, y = -n / 4, yaw = n / 1000).
 daf_msgs::BinauralAudio expected_audio(std::uint32_t n, const std::string& frame_id) {
   auto m = daf::probe::make_audio(n, kFrames);
   m.header().frame_id(frame_id);
+  if (frame_id == "cyclone_head") {
+    m.listener_valid(true);
+    m.listener_x(n / 2.0);
+    m.listener_y(-(n / 4.0));
+    m.listener_yaw(n / 1000.0);
+  }
   return m;
 }
 
@@ -89,12 +102,14 @@ std::string compare_record(const std::string& got, const std::string& want, std:
   // Name the field of the first differing byte.
   const std::size_t head = 4 + 4 + 2 + 4;
   const std::size_t samples_end = head + kFrames * 2 * sizeof(float);
+  const std::size_t frame_id_end = samples_end + 4 + (want.size() - samples_end - 4 - 1 - 3 * sizeof(double));
   std::string field = at < 4    ? "seq"
                       : at < 8  ? "sample_rate"
                       : at < 10 ? "channels"
                       : at < 14 ? "sample count"
                       : at < samples_end ? "samples[" + std::to_string((at - head) / 4) + "]"
-                                         : "frame_id";
+                      : at < frame_id_end ? "frame_id"
+                                          : "listener pose";
   std::ostringstream s;
   s << "record " << index << ": " << got.size() << " bytes, expected " << want.size()
     << "; first difference at byte " << at << " (" << field << ")";

@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "daf/runtime/errors.hpp"
 #include "launch_file.hpp"
+#include "topic_graph.hpp"
 
 namespace daf::launch {
 namespace {
@@ -309,6 +311,47 @@ TEST_F(LaunchFileTest, CommandLineFromFile) {
       "--set", "qos.reliable=true", "--set", "ids=[1, 2, 3]", "--set", "label=\"007\"", "--set", "text=\"x: y\"",
       "--set", "empty={}", "--remap", "frames=/camera/rgbd", "--remap", "poses=/slam/poses", "--verbose", "x"};
   EXPECT_EQ(command_line(s), expected);
+}
+
+// Declared roles reach the process (which checks them) and draw the graph;
+// a remap of a role the component does not declare is caught at load.
+TEST_F(LaunchFileTest, DeclaredRolesGoToTheProcessAndDrawTheGraph) {
+  const auto spec = load(R"(
+topic_prefix: p/
+components:
+  - {name: cam, executable: sh, outputs: [frames], remap: {frames: raw}}
+  - {name: relay, executable: sh, inputs: [in], outputs: [out], remap: {in: raw, out: /abs/cooked}}
+  - {name: viewer, executable: sh, inputs: [in, extra], remap: {in: /abs/cooked}}
+  - {name: quiet, executable: sh, inputs: [], outputs: []}
+  - {name: legacy, executable: sh}
+)");
+  const auto argv = command_line(spec.components[1]);
+  const std::vector<std::string> tail(argv.end() - 4, argv.end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"--inputs", "in", "--outputs", "out"}));
+  const auto quiet = command_line(spec.components[3]);
+  EXPECT_EQ(std::vector<std::string>(quiet.end() - 4, quiet.end()),
+            (std::vector<std::string>{"--inputs", "", "--outputs", ""}));
+  EXPECT_FALSE(spec.components[4].inputs.has_value());
+
+  const auto g = topic_graph(spec);
+  ASSERT_EQ(g.topics.size(), 3u);  // p/raw, abs/cooked (absolute: no prefix), p/extra
+  EXPECT_EQ(g.topics.at("p/raw").writers, (std::set<std::string>{"cam"}));
+  EXPECT_EQ(g.topics.at("p/raw").readers, (std::set<std::string>{"relay"}));
+  EXPECT_EQ(g.topics.at("abs/cooked").writers, (std::set<std::string>{"relay"}));
+  EXPECT_EQ(g.topics.at("abs/cooked").readers, (std::set<std::string>{"viewer"}));
+  EXPECT_TRUE(g.topics.at("p/extra").writers.empty());
+  EXPECT_EQ(g.undeclared, (std::set<std::string>{"legacy"}));
+  const auto text = graph_text(g, spec);
+  EXPECT_THAT(text, HasSubstr("p/extra     (nobody)"));
+  EXPECT_THAT(text, HasSubstr("not drawn (no inputs: or outputs: in the file): legacy"));
+  const auto dot = graph_dot(g, spec);
+  EXPECT_THAT(dot, HasSubstr("\"cam\" -> \"topic:p/raw\";"));
+  EXPECT_THAT(dot, HasSubstr("\"topic:abs/cooked\" -> \"viewer\";"));
+
+  EXPECT_THAT(error("components: [{name: a, executable: sh, inputs: [in], remap: {out: x}}]"),
+              HasSubstr("components[0].remap.out: 'out' is not one of the declared inputs or outputs"));
+  EXPECT_THAT(error("components: [{name: a, executable: sh, outputs: ['bad name']}]"),
+              HasSubstr("role 'bad name' must be a non-empty name"));
 }
 
 TEST(CommandLine, MinimalAndFull) {

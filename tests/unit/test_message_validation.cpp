@@ -62,6 +62,14 @@ TEST(Validation, AudioChannelsAndSamples) {
   a.channels(2);
   a.sample_rate(0);
   EXPECT_EQ(validate_message(a), "sample_rate 0 is out of range (1..384000)");
+  a.sample_rate(44100);
+  a.samples()[0] = 0.1f;
+  a.listener_yaw(NAN);  // not valid: not looked at
+  EXPECT_EQ(validate_message(a), "");
+  a.listener_valid(true);
+  EXPECT_EQ(validate_message(a), "the listener pose is not finite");
+  a.listener_yaw(1.5);
+  EXPECT_EQ(validate_message(a), "");
 }
 
 TEST(Validation, GridsAndEnums) {

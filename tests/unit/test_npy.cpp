@@ -3,11 +3,12 @@
 #include <fstream>
 
 #include "daf/audio/features.hpp"
-#include "daf/audio/npy.hpp"
+#include "daf/io/npy.hpp"
 
 namespace {
 
 using namespace daf::audio;
+using namespace daf::io;
 
 TEST(Npy, RoundTripAndHeaderByHand) {
   NpyArray a{{2, 3}, {1, 2, 3, 4, 5, 6}};
@@ -29,11 +30,11 @@ TEST(Npy, RoundTripAndHeaderByHand) {
 TEST(Npy, BadFilesAreNamedErrors) {
   const auto path = ::testing::TempDir() + "/bad.npy";
   std::ofstream(path) << "hello";
-  EXPECT_THROW(read_npy(path), AudioError);
-  EXPECT_THROW(write_npy(path, NpyArray{{3}, {1, 2}}), AudioError);
+  EXPECT_THROW(read_npy(path), IoError);
+  EXPECT_THROW(write_npy(path, NpyArray{{3}, {1, 2}}), IoError);
 }
 
-// Headers a hostile or broken writer could produce: each an AudioError naming the file.
+// Headers a hostile or broken writer could produce: each an IoError naming the file.
 TEST(Npy, MalformedShapesAreNamedErrors) {
   const auto npy = [](const std::string& shape, std::size_t floats) {
     std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }\n";
@@ -51,7 +52,7 @@ TEST(Npy, MalformedShapesAreNamedErrors) {
     try {
       parse_npy(npy(shape, floats), "bad.npy");
       ADD_FAILURE() << shape << " was accepted";
-    } catch (const AudioError& e) {
+    } catch (const IoError& e) {
       EXPECT_NE(std::string(e.what()).find("bad.npy"), std::string::npos) << e.what();
     }
   }

@@ -79,17 +79,17 @@ TEST(SplitHeads, GiveTheObjectShareTimesTheCategoryDistribution) {
   c.split_heads = true;
   SegNet net(c);
   torch::manual_seed(3);
-  const auto logits = torch::randn({2, 3 + kCategories, 4, 5});
+  const auto logits = torch::randn({2, 3 + kNumCategories, 4, 5});
   const auto p = net->probabilities(logits);
   ASSERT_EQ(p.size(1), kSegClasses);
   EXPECT_TRUE(torch::allclose(p.sum(1), torch::ones({2, 4, 5}), 1e-5, 1e-5));
   // By hand at one pixel.
   const auto l = logits.index({1, torch::indexing::Slice(), 2, 3});
-  const auto stuff = torch::softmax(l.narrow(0, 0, 3), 0), category = torch::softmax(l.narrow(0, 3, kCategories), 0);
+  const auto stuff = torch::softmax(l.narrow(0, 0, 3), 0), category = torch::softmax(l.narrow(0, 3, kNumCategories), 0);
   const auto q = p.index({1, torch::indexing::Slice(), 2, 3});
   EXPECT_NEAR(q[0].item<float>(), stuff[0].item<float>(), 1e-6);
   EXPECT_NEAR(q[1].item<float>(), stuff[1].item<float>(), 1e-6);
-  for (int k = 0; k < kCategories; ++k)
+  for (int k = 0; k < kNumCategories; ++k)
     EXPECT_NEAR(q[kLabelFirstCategory + k].item<float>(), stuff[2].item<float>() * category[k].item<float>(), 1e-6);
 }
 

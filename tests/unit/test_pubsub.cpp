@@ -3,6 +3,14 @@
 // processes, shared memory included).
 #include <gtest/gtest.h>
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cmath>
 #include <fstream>
 
@@ -237,12 +245,12 @@ TEST(NodeOptions, UnknownQosProfileAndBadQosFileAreErrors) {
 
 }  // namespace
 
-// A process that replaces a dead one (DAF_RESTARTED=1, the supervisor's restart) takes a
-// participant id whose shared-memory port files do not exist: the lowest free
-// id is the dead one's, whose port lock a kill -9 can leave taken
-// (docs/reliability.md). Two replacements skip the left files and each
-// other's, and still talk.
-TEST(PubSub, AReplacementAvoidsThePortFilesOfTheDead) {
+// A Node takes a participant id whose shared-memory port files do not exist:
+// Fast DDS's lowest free id may be a killed process's, whose ports a kill -9
+// can leave broken (docs/reliability.md). Two new Nodes skip the left files
+// and each other's, and still talk; DAF_PARTICIPANT_ID=fastdds (the
+// ablation) leaves the choice to Fast DDS.
+TEST(PubSub, ANodeAvoidsThePortFilesOfTheDead) {
   auto o = daf::test::isolated_options();
   const int first = 7410 + 250 * o.domain_id;  // ids 0 and 1: unicast ports first .. first + 3
   std::vector<std::string> left;
@@ -250,7 +258,6 @@ TEST(PubSub, AReplacementAvoidsThePortFilesOfTheDead) {
     left.push_back("/dev/shm/fastrtps_port" + std::to_string(port));
     std::ofstream(left.back()) << "";
   }
-  ::setenv("DAF_RESTARTED", "1", 1);  // as the supervisor sets it for a restarted component
   {
     Node b(o), c(o);
     EXPECT_EQ(b.participant().get_qos().wire_protocol().participant_id, 2);
@@ -263,6 +270,65 @@ TEST(PubSub, AReplacementAvoidsThePortFilesOfTheDead) {
     ASSERT_TRUE(m.has_value());
     EXPECT_EQ(m->header().seq(), 7u);
   }
-  ::unsetenv("DAF_RESTARTED");
   for (const auto& f : left) std::remove(f.c_str());
+  // Not with the files left: Fast DDS would open them (an empty file is no
+  // port: its open spins for ever).
+  ::setenv("DAF_PARTICIPANT_ID", "fastdds", 1);
+  {
+    Node d(o);
+    EXPECT_EQ(d.participant().get_qos().wire_protocol().participant_id, -1) << "the ablation chose an id itself";
+  }
+  ::unsetenv("DAF_PARTICIPANT_ID");
+}
+
+// Two processes that scan the port files at the same moment pick the same
+// id. Here a child process, forked before any DDS thread exists, is told the
+// id the parent's Node took and creates a plain Fast DDS participant on it
+// (the profile the Node used): it must be created and discover the Node.
+TEST(PubSub, AParticipantOfAnotherProcessOnTheSameIdFindsTheNode) {
+  using namespace eprosima::fastdds::dds;
+  const auto o = daf::test::isolated_options();
+  int to_child[2];
+  ASSERT_EQ(::pipe(to_child), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    struct Seen : DomainParticipantListener {
+      eprosima::fastrtps::rtps::GuidPrefix_t wanted;
+      std::atomic<bool> found{false};
+      void on_participant_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+        if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT && info.info.m_guid.guidPrefix == wanted)
+          found = true;
+      }
+    } seen;
+    int id = -1;
+    if (::read(to_child[0], &id, sizeof id) != sizeof id || ::read(to_child[0], seen.wanted.value, 12) != 12) ::_exit(3);
+    auto* factory = DomainParticipantFactory::get_instance();
+    DomainParticipantQos qos;
+    if (factory->load_XML_profiles_file(daf::runtime::default_qos_file()) != ReturnCode_t::RETCODE_OK ||
+        factory->get_participant_qos_from_profile("daf_" + o.transport, qos) != ReturnCode_t::RETCODE_OK)
+      ::_exit(4);
+    qos.wire_protocol().participant_id = id;
+    DomainParticipant* p = factory->create_participant(o.domain_id, qos, &seen, StatusMask::all());
+    if (!p) ::_exit(1);
+    for (int k = 0; k < 100 && !seen.found; ++k) std::this_thread::sleep_for(100ms);
+    factory->delete_participant(p);
+    ::_exit(seen.found ? 0 : 2);
+  }
+  ::close(to_child[0]);
+  {
+    Node node(o);
+    const int id = node.participant().get_qos().wire_protocol().participant_id;
+    EXPECT_GE(id, 0) << "the Node chose no participant id itself";
+    const auto prefix = node.participant().guid().guidPrefix;
+    ASSERT_EQ(::write(to_child[1], &id, sizeof id), static_cast<ssize_t>(sizeof id));
+    ASSERT_EQ(::write(to_child[1], prefix.value, 12), 12);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_NE(WEXITSTATUS(status), 1) << "Fast DDS refused a participant of another process on id " << id;
+    EXPECT_NE(WEXITSTATUS(status), 2) << "the participant on the Node's id " << id << " never discovered the Node";
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  ::close(to_child[1]);
 }

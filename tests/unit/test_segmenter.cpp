@@ -46,12 +46,12 @@ TEST_F(Fixture, ProbabilitiesAreDistributionsAndLabelsTheirArgmax) {
   ASSERT_EQ(s.scale, 1);
   const std::size_t px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
   ASSERT_EQ(s.object_prob.size(), px);
-  ASSERT_EQ(s.category_prob.size(), px * kCategories);
+  ASSERT_EQ(s.category_prob.size(), px * kNumCategories);
   for (std::size_t p = 0; p < px; p += 7) {
     ASSERT_GE(s.object_prob[p], 0.0f);
     ASSERT_LE(s.object_prob[p], 1.0f + 1e-5f);
     double sum = 0, best = 0;
-    for (int c = 0; c < kCategories; ++c) {
+    for (int c = 0; c < kNumCategories; ++c) {
       const float q = s.category_prob[static_cast<std::size_t>(c) * px + p];
       sum += q;
       best = std::max(best, static_cast<double>(q));

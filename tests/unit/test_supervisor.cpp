@@ -189,6 +189,20 @@ TEST_F(SupervisorTest, SuccessIsNotRestarted) {
   EXPECT_THAT(out_, HasSubstr("[launch] once exited with code 0\n"));
 }
 
+// A restarted component starts with the environment of its first start, its
+// own env: entries included (the ablation of tools/restart_stress.sh sets
+// DAF_PARTICIPANT_ID there).
+TEST_F(SupervisorTest, ARestartKeepsTheComponentsOwnEnvironment) {
+  const std::string seen = path("seen").string();
+  const std::string body = "echo \"${DAF_PARTICIPANT_ID:-unset}\" >> " + seen + "\n[ $(wc -l < " + seen + ") -ge 2 ] && exit 0\nexit 1";
+  ComponentSpec& own = add("own", body);
+  own.restart = RestartPolicy::OnFailure;
+  own.backoff_s = 0.01;
+  own.env = {{"DAF_PARTICIPANT_ID", "fastdds"}};
+  EXPECT_EQ(run(), 0);
+  EXPECT_EQ(read(path("seen")), "fastdds\nfastdds\n");
+}
+
 TEST_F(SupervisorTest, NeverPolicyWithoutRequiredGoesOn) {
   add("optional", "exit 2").required = false;
   add("worker", "sleep 0.2; echo finished");

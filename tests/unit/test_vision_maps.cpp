@@ -166,7 +166,7 @@ TEST(TopDownMap, UnsureCategoriesStillMakeCandidates) {
     const auto& v = e.views[i];
     const std::size_t plane = v.category.size();
     object.assign(plane, 0.2f);
-    category.assign(plane * kCategories, 0.6f / (kCategories - 1));
+    category.assign(plane * kNumCategories, 0.6f / (kNumCategories - 1));
     for (std::size_t px = 0; px < plane; ++px) {
       const int label = v.category[px];
       if (label < kLabelFirstCategory) continue;

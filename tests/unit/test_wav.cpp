@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -51,11 +52,16 @@ TEST(Wav, BadFilesAreNamedErrorsAndWritesAreAtomic) {
   EXPECT_THROW(daf::audio::read_wav("/nonexistent.wav"), AudioError);
   Audio a;
   a.samples = {0.1f};
+  // A folder that does not exist yet is made; one that cannot be (a file is in
+  // the way) is a named error.
+  const auto nested = ::testing::TempDir() + "/wav_out_" + std::to_string(::getpid()) + "/a/b/x.wav";
+  daf::audio::write_wav(nested, a);
+  EXPECT_EQ(daf::audio::read_wav(nested).samples, a.samples);
   try {
-    daf::audio::write_wav("/nonexistent_dir/x.wav", a);
+    daf::audio::write_wav(junk + "/x.wav", a);
     FAIL();
-  } catch (const AudioError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent_dir/x.wav: cannot write", 0), 0u) << e.what();
+  } catch (const daf::io::IoError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(junk + "/x.wav: cannot create its folder", 0), 0u) << e.what();
   }
   a.channels = 2;  // 1 sample, 2 channels: inconsistent
   const auto out = ::testing::TempDir() + "/never.wav";

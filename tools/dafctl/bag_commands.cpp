@@ -1,10 +1,13 @@
 #include "bag_commands.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -12,8 +15,12 @@
 #include <set>
 #include <thread>
 
+#include "arg_lists.hpp"
 #include "bag_file.hpp"
+#include "command_family.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/runtime/errors.hpp"
+#include "dds_flags.hpp"
 #include "message_types.hpp"
 #include "topic_discovery.hpp"
 
@@ -188,13 +195,14 @@ bool is_per_step(const std::string& type) {
   return false;
 }
 
-// The newest step the agent under test has answered (lockstep play).
+// The steps the agent under test has answered, with its first action for
+// each (lockstep play).
 class AnsweredSteps {
  public:
-  void answer(std::uint64_t episode, std::uint32_t step) {
+  void answer(std::uint64_t episode, std::uint32_t step, int action) {
     {
       std::lock_guard<std::mutex> lock(m_);
-      answered_.insert({episode, step});
+      answered_.emplace(std::make_pair(episode, step), action);
     }
     cv_.notify_all();
   }
@@ -202,11 +210,19 @@ class AnsweredSteps {
     std::unique_lock<std::mutex> lock(m_);
     return cv_.wait_for(lock, limit, [&] { return answered_.count({episode, step}) > 0 || g_stop.load(); }) && !g_stop.load();
   }
+  // {"episode", "step", "action"} lines, in step order.
+  std::string json_lines() {
+    std::lock_guard<std::mutex> lock(m_);
+    std::string out;
+    for (const auto& [step, action] : answered_)
+      out += nlohmann::json{{"episode", step.first}, {"step", step.second}, {"action", action}}.dump() + "\n";
+    return out;
+  }
 
  private:
   std::mutex m_;
   std::condition_variable cv_;
-  std::set<std::pair<std::uint64_t, std::uint32_t>> answered_;
+  std::map<std::pair<std::uint64_t, std::uint32_t>, int> answered_;
 };
 
 int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream& out) {
@@ -238,11 +254,14 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
     if (std::none_of(bag.topics().begin(), bag.topics().end(), [&](const bag::TopicRecord& t) { return t.name == name; }))
       throw runtime::ConfigError(p.file + ": no topic '" + name + "' was recorded");
   if (!p.lockstep.empty() && lockstep_id < 0) throw runtime::ConfigError(p.file + ": no topic '" + p.lockstep + "' was recorded (--lockstep)");
+  if (!p.answers.empty() && p.lockstep.empty()) throw runtime::ConfigError("play: --answers needs --lockstep (the agent's actions it waits for)");
   AnsweredSteps answered;
   std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> actions;
   if (lockstep_id >= 0) {
     actions = node.make_subscriber<daf_msgs::AgentAction>("/" + p.lockstep, "command");
-    actions->on_message([&answered](const daf_msgs::AgentAction& a) { answered.answer(a.header().episode_id(), a.step()); });
+    actions->on_message([&answered](const daf_msgs::AgentAction& a) {
+      answered.answer(a.header().episode_id(), a.step(), static_cast<int>(a.action()));
+    });
   }
   // Readers first: a volatile reader that matches late misses what came before.
   const auto deadline = steady_clock::now() + duration<double>(p.wait_s);
@@ -301,6 +320,7 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
   });
   if (any && !g_stop) await(last);  // the agent's answer to the last step
   std::this_thread::sleep_for(milliseconds(200));  // let reliable writers deliver the last samples
+  if (!p.answers.empty()) io::write_file_atomically(p.answers, answered.json_lines());
   out << "played " << sent << " messages from " << p.file;
   if (lockstep_id >= 0) out << " in lockstep with " << p.lockstep;
   else out << " at rate " << p.rate;
@@ -309,5 +329,47 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
   out << "\n";
   return failed || unanswered ? 1 : 0;
 }
+
+namespace {
+
+struct BagCommands final : CommandFamily {
+  dafctl::RecordOptions r;
+  std::string record_topics;
+  dafctl::PlayOptions p;
+  std::string play_topics;
+  void add(CLI::App& app, std::function<int()>& action) override {
+    auto* rec = app.add_subcommand("record", "Record topics to an SQLite file laid out like rosbag2's (topics, messages: CDR)");
+    rec->add_option("--out", r.out, "the recording (.db3; must not exist)")->required();
+    rec->add_option("--topics", record_topics, "comma-separated full topic names (as topic list shows them)")->required();
+    rec->add_option("--duration", r.duration_s, "seconds to record (default: until SIGINT/SIGTERM)");
+    rec->add_option("--wait", r.wait_s, "seconds to wait for each topic's first writer")->capture_default_str();
+    rec->callback([this, &action] {
+      action = [this] {
+        r.topics = dafctl::comma_list(record_topics);
+        return dafctl::record(dafctl_node_options(), r, std::cout);
+      };
+    });
+    auto* play = app.add_subcommand("play", "Publish a recording again with its original timing");
+    play->add_option("file", p.file, "a recording of dafctl record")->required();
+    play->add_option("--rate", p.rate, "speed factor (2: twice as fast)")->capture_default_str();
+    play->add_option("--topics", play_topics, "comma-separated topics to play (default: all)");
+    play->add_option("--wait", p.wait_s, "seconds to wait for readers of every topic first")->capture_default_str();
+    play->add_option("--lockstep", p.lockstep,
+                     "an AgentAction topic of the recording: instead of playing it, wait for the agent under test to answer each "
+                     "recorded step before playing on (a closed-loop replay, paced by the agent)");
+    play->add_option("--lockstep-timeout", p.lockstep_timeout_s, "seconds to wait for each step's action")->capture_default_str();
+    play->add_option("--answers", p.answers, "with --lockstep: write the agent's actions, one JSON line per step {episode, step, action}");
+    play->callback([this, &action] {
+      action = [this] {
+        p.topics = dafctl::comma_list(play_topics);
+        return dafctl::play(dafctl_node_options(), p, std::cout);
+      };
+    });
+  }
+};
+
+}  // namespace
+
+DAFCTL_COMMAND_FAMILY(BagCommands, 30)
 
 }  // namespace daf::dafctl

@@ -27,6 +27,11 @@ struct PlayOptions {
   // go out only then. Timing then follows the agent, not the recording.
   std::string lockstep;
   double lockstep_timeout_s = 10;
+  // In lockstep: every action the agent under test sent, first one per
+  // step, as JSON lines {"episode", "step", "action"} in step order. It is
+  // the player's own reader that waited for them: nothing it paced on is
+  // missing, as a second recorder joining late could miss some.
+  std::string answers;
 };
 
 // Records until stopped; prints per-topic counts. 0 on success.

@@ -23,6 +23,11 @@ struct BagWriter::Lock {
 
 BagWriter::BagWriter(const std::string& path) : path_(path), lock_(std::make_unique<Lock>()) {
   if (std::filesystem::exists(path)) throw BagError(path + ": exists already (a recording is never overwritten)");
+  if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);  // a recording's folder need not exist yet
+    if (ec) throw BagError(path + ": cannot create its folder: " + ec.message());
+  }
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "command_family.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/messages.hpp"
 #include "daf/runtime/node.hpp"
@@ -471,24 +472,32 @@ int conform(const ConformOptions& options, std::ostream& out) {
   return Kit(o, node_options, out).run();
 }
 
-void add_conform_command(CLI::App& sim, std::function<int()>& action) {
-  static ConformOptions o;
-  auto* c = sim.add_subcommand("conform", "Play the simulator contract's cases against an agent: one line per clause, passed or failed");
-  c->add_option("--config", o.config, "the simulator's episode settings")->capture_default_str();
-  c->add_option("--seed", o.seed, "seed of the first case's episode (each case takes the next)")->capture_default_str();
-  c->add_option("--max-steps", o.max_steps, "actions per episode at most")->capture_default_str();
-  c->add_option("--step-timeout", o.step_timeout_s, "the simulator's wait for each action, in seconds")->capture_default_str();
-  c->add_option("--start-timeout", o.start_timeout_s, "the simulator's wait for the first action")->capture_default_str();
-  c->add_option("--wait-for-agent", o.wait_for_agent_s, "the simulator's wait for an action writer")->capture_default_str();
-  c->add_option("--join-delay", o.join_delay_s, "seconds the late joiner starts after the simulator")->capture_default_str();
-  c->add_option("--out", o.out, "logs and records")->capture_default_str();
-  c->add_option("agent", o.agent, "the agent's command, after --; {domain} and {prefix} are replaced")->required();
-  c->footer(
-      "Each case starts daf_sim_bridge (one episode) and the agent, each in a process group of its own;\n"
-      "the agent also gets DAF_DOMAIN_ID and DAF_TOPIC_PREFIX. Exit 1 if a clause failed.\n"
-      "  dafctl sim conform -- build/release/bin/cyclone_agent {domain} {prefix} 1 120\n"
-      "  dafctl sim conform -- dafctl launch config/launch/agent_side.yaml");
-  c->callback([&action] { action = [] { return conform(o, std::cout); }; });
-}
+namespace {
+
+struct ConformCommand final : CommandFamily {
+  ConformOptions o;
+  void add(CLI::App& app, std::function<int()>& action) override {
+    auto* c = app.get_subcommand("sim")->add_subcommand("conform", "Play the simulator contract's cases against an agent: one line per clause, passed or failed");
+    c->add_option("--config", o.config, "the simulator's episode settings")->capture_default_str();
+    c->add_option("--seed", o.seed, "seed of the first case's episode (each case takes the next)")->capture_default_str();
+    c->add_option("--max-steps", o.max_steps, "actions per episode at most")->capture_default_str();
+    c->add_option("--step-timeout", o.step_timeout_s, "the simulator's wait for each action, in seconds")->capture_default_str();
+    c->add_option("--start-timeout", o.start_timeout_s, "the simulator's wait for the first action")->capture_default_str();
+    c->add_option("--wait-for-agent", o.wait_for_agent_s, "the simulator's wait for an action writer")->capture_default_str();
+    c->add_option("--join-delay", o.join_delay_s, "seconds the late joiner starts after the simulator")->capture_default_str();
+    c->add_option("--out", o.out, "logs and records")->capture_default_str();
+    c->add_option("agent", o.agent, "the agent's command, after --; {domain} and {prefix} are replaced")->required();
+    c->footer(
+        "Each case starts daf_sim_bridge (one episode) and the agent, each in a process group of its own;\n"
+        "the agent also gets DAF_DOMAIN_ID and DAF_TOPIC_PREFIX. Exit 1 if a clause failed.\n"
+        "  dafctl sim conform -- build/release/bin/cyclone_agent {domain} {prefix} 1 120\n"
+        "  dafctl sim conform -- dafctl launch config/launch/agent_side.yaml");
+    c->callback([this, &action] { action = [this] { return conform(o, std::cout); }; });
+  }
+};
+
+}  // namespace
+
+DAFCTL_COMMAND_FAMILY(ConformCommand, 55)
 
 }  // namespace daf::dafctl

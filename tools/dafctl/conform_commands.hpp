@@ -6,9 +6,6 @@
 // and invalid actions; an agent that joins late; one that vanishes
 // mid-episode and comes back), prints one line per clause and returns 1
 // when any clause failed.
-#include <CLI/CLI.hpp>
-
-#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -31,7 +28,5 @@ struct ConformOptions {
 // Runs every case; the agent gets DAF_DOMAIN_ID and DAF_TOPIC_PREFIX too.
 int conform(const ConformOptions& options, std::ostream& out);
 
-// Registers `conform` under the `sim` command.
-void add_conform_command(CLI::App& sim, std::function<int()>& action);
 
 }  // namespace daf::dafctl

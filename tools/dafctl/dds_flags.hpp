@@ -6,6 +6,7 @@
 // DAF_TRANSPORT, DAF_SECURITY_DIR), then the default.
 #include <string>
 
+#include "daf/runtime/node.hpp"
 #include "launch_file.hpp"
 
 namespace daf::dafctl {
@@ -26,5 +27,7 @@ struct DdsFlags {
 
 // The flags of this dafctl run (set by main before any command runs).
 DdsFlags& dds_flags();
+// The Node options of dafctl itself: the environment, once apply() exported the flags to it.
+inline runtime::NodeOptions dafctl_node_options() { return runtime::NodeOptions::from_environment("dafctl"); }
 
 }  // namespace daf::dafctl

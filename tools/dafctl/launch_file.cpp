@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -13,8 +14,9 @@
 #include <sstream>
 
 #include "daf/runtime/config.hpp"
-#include "daf/runtime/node.hpp"
+#include "daf/runtime/dds_names.hpp"
 #include "daf/runtime/errors.hpp"
+#include "daf/runtime/joined.hpp"
 
 namespace daf::launch {
 
@@ -67,8 +69,7 @@ std::string resolve_executable(const Config& c, const std::string& exe, const fs
   for (const auto& dirs : {search_dirs, path_dirs()})
     for (const auto& dir : dirs)
       if (is_executable_file(fs::path(dir) / exe)) return absolute_normal(fs::path(dir) / exe).string();
-  std::string where;
-  for (const auto& dir : search_dirs) where += (where.empty() ? "" : ", ") + dir;
+  const auto where = runtime::joined(search_dirs);
   c.fail("executable", "'" + exe + "' not found in " + (where.empty() ? "" : where + " or ") + "PATH");
 }
 
@@ -155,9 +156,23 @@ double non_negative(const Config& c, const std::string& key, double fallback) {
   return v;
 }
 
+// A declared role list (inputs: or outputs:), if the key is there.
+std::optional<std::vector<std::string>> roles(const Config& c, const std::string& key) {
+  if (!c.has(key)) return std::nullopt;
+  auto list = c.get<std::vector<std::string>>(key);
+  for (const auto& r : list)
+    if (r.empty() || runtime::bad_prefix_char(r) || r.front() == '/')
+      c.fail(key, "role '" + r + "' must be a non-empty name of letters, digits, '_' and '/'");
+  return list;
+}
+
+bool has(const std::optional<std::vector<std::string>>& list, const std::string& role) {
+  return list && std::find(list->begin(), list->end(), role) != list->end();
+}
+
 ComponentSpec parse_component(const Config& c, const fs::path& base, const std::vector<std::string>& search_dirs) {
   c.require_only({"name", "executable", "config", "params", "remap", "args", "env", "restart", "max_restarts",
-                  "backoff", "required", "shutdown_on_exit", "host"});
+                  "backoff", "required", "shutdown_on_exit", "host", "inputs", "outputs"});
   ComponentSpec s;
   s.name = c.get<std::string>("name");
   if (!valid_name(s.name)) c.fail("name", "'" + s.name + "' must match [A-Za-z0-9_-]+");
@@ -174,6 +189,11 @@ ComponentSpec parse_component(const Config& c, const fs::path& base, const std::
   for (const auto& [k, v] : s.env)
     if (!valid_env_name(k)) c.fail("env." + k, "not a valid environment variable name");
   s.args = c.get_or<std::vector<std::string>>("args", {});
+  s.inputs = roles(c, "inputs");
+  s.outputs = roles(c, "outputs");
+  for (const auto& [role, topic] : s.remap)
+    if ((s.inputs || s.outputs) && !has(s.inputs, role) && !has(s.outputs, role))
+      c.fail("remap." + role, "'" + role + "' is not one of the declared inputs or outputs");
   s.restart = parse_restart(c);
   s.max_restarts = c.get_or<int>("max_restarts", s.max_restarts);
   if (s.max_restarts < 0) c.fail("max_restarts", "expected a non-negative integer");
@@ -266,8 +286,7 @@ void select_host(LaunchSpec& spec, const std::string& host) {
   for (auto& c : spec.components)
     if (c.host == host) mine.push_back(std::move(c));
   if (mine.empty()) {
-    std::string names;
-    for (const auto& h : hosts) names += (names.empty() ? "" : ", ") + h;
+    const auto names = runtime::joined(hosts);
     throw runtime::ConfigError(spec.file + ": no component names host '" + host + "' (hosts: " + (names.empty() ? "none" : names) + ")");
   }
   spec.components = std::move(mine);
@@ -286,6 +305,9 @@ std::vector<std::string> command_line(const ComponentSpec& c) {
   if (!c.config_file.empty()) argv.insert(argv.end(), {"--config", c.config_file});
   for (const auto& [k, v] : c.params) argv.insert(argv.end(), {"--set", k + "=" + v});
   for (const auto& [role, topic] : c.remap) argv.insert(argv.end(), {"--remap", role + "=" + topic});
+  const auto join = [](const std::vector<std::string>& v) { return runtime::joined(v, ","); };
+  if (c.inputs) argv.insert(argv.end(), {"--inputs", join(*c.inputs)});
+  if (c.outputs) argv.insert(argv.end(), {"--outputs", join(*c.outputs)});
   argv.insert(argv.end(), c.args.begin(), c.args.end());
   return argv;
 }

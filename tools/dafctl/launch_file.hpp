@@ -2,11 +2,13 @@
 // The launch file: which components `dafctl launch` starts, with what
 // configuration, and how it supervises them. Loading validates everything up
 // front (names, paths, policies) so a bad file fails before any process starts.
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "daf/runtime/config.hpp"
+#include "daf/runtime/dds_names.hpp"
 
 namespace daf::launch {
 
@@ -23,6 +25,9 @@ struct ComponentSpec {
   KeyValues remap;          // role -> topic
   KeyValues env;            // extra environment
   std::vector<std::string> args;
+  // The input and output roles the process has (inputs:, outputs:), checked
+  // by the process when it starts; absent: not declared (and not in the graph).
+  std::optional<std::vector<std::string>> inputs, outputs;
   RestartPolicy restart = RestartPolicy::Never;
   int max_restarts = 3;
   double backoff_s = 0.5;
@@ -41,7 +46,7 @@ struct LaunchSpec {
   std::vector<ComponentSpec> components;
 };
 
-inline constexpr int kMaxDomainId = 232;
+using runtime::kMaxDomainId;  // daf/runtime/dds_names.hpp
 
 // Loads and validates `file`. Bare executable names are looked up in
 // `search_dirs`, then PATH. Throws daf::runtime::ConfigError naming file and key.

@@ -1,4 +1,5 @@
-#include "model_commands.hpp"
+// The DAF's commands: `dafctl train`, `dafctl eval-sound`, `dafctl lossmap`.
+#include "command_family.hpp"
 
 #include <unistd.h>
 
@@ -14,7 +15,7 @@
 #include <iostream>
 #include <thread>
 
-#include "daf/audio/npy.hpp"
+#include "daf/io/npy.hpp"
 #include "daf/model/belief_fit.hpp"
 #include "daf/model/belief_renderer.hpp"
 #include "daf/model/clip_check.hpp"
@@ -26,8 +27,10 @@
 #include "daf/model/training.hpp"
 #include "daf/frames.hpp"
 #include "daf/sim/object_catalog.hpp"
-#include "daf/audio/atomic_file.hpp"
+#include "daf/taxonomy.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/runtime/errors.hpp"
+#include "arg_lists.hpp"
 #include "progress_bar.hpp"
 
 namespace daf::dafctl {
@@ -111,24 +114,6 @@ struct LossMapArgs {
   int threads = 0;
 };
 
-std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& option) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw runtime::ConfigError(option + " " + text + ": '" + part + "' is not a number");
-    }
-    if (!std::isfinite(v.back())) throw runtime::ConfigError(option + " " + text + ": not finite");
-  }
-  if (v.size() != count) throw runtime::ConfigError(option + " " + text + ": expected " + std::to_string(count) + " comma-separated numbers");
-  return v;
-}
-
 // The belief beside the loss map: MAP.npy -> MAP_belief.npy.
 std::string belief_npy_path(const std::string& npy) {
   const auto p = std::filesystem::path(npy);
@@ -150,14 +135,14 @@ std::array<double, 2> ego_to_world_array(const std::array<float, 2>& p, const mo
 void print_classes(const model::SoundEstimate& e) {
   const auto pc = model::softmax(e.category.data(), 30), pm = model::softmax(e.material.data(), 10);
   std::printf("category:");
-  for (int k : model::top_k(pc.data(), 30, 3))
+  for (int k : model::top_k(pc.data(), kNumCategories, 3))
     std::printf(" %s %.2f", catalog().categories[static_cast<std::size_t>(k)].name.c_str(), pc[static_cast<std::size_t>(k)]);
   const int mat = model::top_k(pm.data(), 10, 1)[0];
-  std::printf("\nmaterial: %s %.2f\n", sim::kMaterialNames[static_cast<std::size_t>(mat)], pm[static_cast<std::size_t>(mat)]);
+  std::printf("\nmaterial: %s %.2f\n", sim::kMaterialNames[static_cast<std::size_t>(mat)].data(), pm[static_cast<std::size_t>(mat)]);
 }
 
 int run_lossmap(const LossMapArgs& a) {
-  const auto pose = parse_numbers(a.pose, 3, "--pose");
+  const auto pose = comma_numbers(a.pose, "--pose", 3);
   model::configure_torch(a.threads > 0 ? a.threads : cores());
   try {
     const auto t0 = std::chrono::steady_clock::now();
@@ -193,13 +178,13 @@ int run_lossmap(const LossMapArgs& a) {
     }
     if (!a.npy.empty()) {
       const auto n = static_cast<std::size_t>(map.grid.cells);
-      audio::write_npy(a.npy, {{n, n}, map.values});
-      if (belief) audio::write_npy(belief_npy_path(a.npy), {{n, n}, belief->probability});
+      io::write_npy(a.npy, {{n, n}, map.values});
+      if (belief) io::write_npy(belief_npy_path(a.npy), {{n, n}, belief->probability});
     }
     if (!a.png.empty()) {
       std::optional<std::array<double, 2>> truth;
       if (!a.truth.empty()) {
-        const auto t = parse_numbers(a.truth, 2, "--truth");
+        const auto t = comma_numbers(a.truth, "--truth", 2);
         const auto e = ego_to_world_array({static_cast<float>(t[0]), static_cast<float>(t[1])}, agent, true);
         truth = e;
       }
@@ -209,7 +194,7 @@ int run_lossmap(const LossMapArgs& a) {
     throw runtime::ConfigError(e.what());
   } catch (const model::ClipError& e) {
     throw runtime::ConfigError(a.audio + ": " + e.what());
-  } catch (const audio::AudioError& e) {
+  } catch (const io::IoError& e) {  // audio::AudioError too
     throw runtime::ConfigError(e.what());
   }
   return 0;
@@ -291,7 +276,7 @@ void write_predictions(std::ostream& out, const std::string& split, const std::s
     const auto& l = data.labels[which[k]];
     const auto& e = est[k];
     out << nlohmann::json{{"split", split}, {"method", method}, {"wav", l.wav}, {"room", l.room},
-                          {"ego", e.ego}, {"true_ego", l.ego}, {"category", model::top_k(e.category.data(), 30, 3)},
+                          {"ego", e.ego}, {"true_ego", l.ego}, {"category", model::top_k(e.category.data(), kNumCategories, 3)},
                           {"true_category", l.category}, {"material", model::top_k(e.material.data(), 10, 1)[0]},
                           {"true_material", l.material}}.dump()
         << "\n";
@@ -369,6 +354,7 @@ int run_eval(const EvalArgs& a) {
     nlohmann::json result;
     std::unique_ptr<std::ofstream> predictions;
     if (!a.predictions.empty()) {
+      io::make_parent_directories(a.predictions);
       predictions = std::make_unique<std::ofstream>(a.predictions);
       if (!*predictions) throw runtime::ConfigError(a.predictions + ": cannot write");
     }
@@ -426,62 +412,66 @@ int run_eval(const EvalArgs& a) {
       result["splits"][name] = evaluate_split(name, dirs[0], dirs[1], data, a, predictions.get());
     }
     result["inversion_count"] = a.inversion_count;
-    if (!a.json.empty()) audio::write_file_atomically(a.json, result.dump(2) + "\n");
+    if (!a.json.empty()) io::write_file_atomically(a.json, result.dump(2) + "\n");
   } catch (const model::ModelError& e) {
     throw runtime::ConfigError(e.what());
-  } catch (const audio::AudioError& e) {
+  } catch (const io::IoError& e) {  // audio::AudioError too
     throw runtime::ConfigError(e.what());
   }
   return 0;
 }
 
+struct ModelCommands final : CommandFamily {
+  TrainArgs t;
+  LossMapArgs l;
+  CalibrateArgs c;
+  EvalArgs e;
+  void add(CLI::App& app, std::function<int()>& action) override {
+    auto* train = app.add_subcommand("train", "Train the DAF (or the modular predictor) on a `dafctl dataset` directory");
+    train->add_option("--config", t.config, "training config (YAML)")->capture_default_str();
+    train->add_option("--data", t.data, "dataset directory (from dafctl dataset)")->required();
+    train->add_option("--out", t.out, "model directory: checkpoint/ while training, then model.pt + manifest.json")->required();
+    train->add_option("--set", t.set, "override a config key, e.g. --set epochs=2 (repeatable)");
+    train->callback([this, &action] { action = [this] { return run_train(t); }; });
+
+    auto* lm = app.add_subcommand("lossmap", "Infer a sound's object and render its loss map (paper Algorithm 1)");
+    lm->add_option("--model", l.model, "DAF model directory")->capture_default_str();
+    lm->add_option("--audio", l.audio, "binaural WAV (16-bit PCM or float32, 44.1 kHz)")->required();
+    lm->add_option("--pose", l.pose, "the listening pose X,Y,YAW_DEG in the world frame")->capture_default_str();
+    lm->add_option("--npy", l.npy,
+                   "write the 80 x 80 map (float32, [row = ego y][col = ego x]) and the belief beside it as NAME_belief.npy");
+    lm->add_option("--png", l.png, "write the loss map and the belief side by side, the agent, minima, point and --truth marked");
+    lm->add_option("--truth", l.truth, "the true world position X,Y, starred on the PNG");
+    lm->add_option("--threads", l.threads, "LibTorch threads (0: every core)");
+    lm->callback([this, &action] { action = [this] { return run_lossmap(l); }; });
+
+    auto* cal = app.add_subcommand("calibrate", "Fit a model's belief (temperature and weights) on a split and store it in its manifest");
+    cal->add_option("--model", c.model, "model directory (DAF or modular predictor)")->required();
+    cal->add_option("--data", c.data, "dataset directory")->required();
+    cal->add_option("--split", c.split, "split to fit on (never the one you report)")->capture_default_str();
+    cal->add_option("--threads", c.threads, "LibTorch threads (0: every core)");
+    cal->callback([this, &action] { action = [this] { return run_calibrate(c); }; });
+
+    auto* ev = app.add_subcommand("eval-sound", "Sound-inference accuracy of every method (the paper's Table II)");
+    ev->add_option("--model", e.model, "DAF model directory")->capture_default_str();
+    ev->add_option("--modular", e.modular, "modular predictor directory (default: modular_predictor beside --model)");
+    ev->add_option("--data", e.data, "dataset directory")->required();
+    ev->add_option("--split", e.split, "split to evaluate")->capture_default_str();
+    ev->add_option("--split-name", e.split_name, "name of --split in the output (e.g. kitchen-to-study; default: the split)");
+    ev->add_option("--json", e.json, "write {\"splits\": {SPLIT: {METHOD: metrics}}, \"ablations\": ...}");
+    ev->add_option("--cross", e.cross, "another split NAME=DAF_DIR,MODULAR_DIR,DATA_DIR (repeatable), e.g. kitchen-to-study");
+    ev->add_option("--ablation", e.ablation, "a variant NAME=MODEL_DIR scored on --data (repeatable)");
+    ev->add_option("--predictions", e.predictions, "write every estimate beside its truth, one JSON line each");
+    ev->add_option("--inversion-count", e.inversion_count,
+                   "gradient inversion, and the ablations' loss maps, on the first N sounds of each split (0: all)")
+        ->capture_default_str();
+    ev->add_option("--threads", e.threads, "LibTorch threads (0: every core)");
+    ev->callback([this, &action] { action = [this] { return run_eval(e); }; });
+  }
+};
+
 }  // namespace
 
-void add_model_commands(CLI::App& app, std::function<int()>& action) {
-  static TrainArgs t;
-  auto* train = app.add_subcommand("train", "Train the DAF (or the modular predictor) on a `dafctl dataset` directory");
-  train->add_option("--config", t.config, "training config (YAML)")->capture_default_str();
-  train->add_option("--data", t.data, "dataset directory (from dafctl dataset)")->required();
-  train->add_option("--out", t.out, "model directory: checkpoint/ while training, then model.pt + manifest.json")->required();
-  train->add_option("--set", t.set, "override a config key, e.g. --set epochs=2 (repeatable)");
-  train->callback([&action] { action = [] { return run_train(t); }; });
-
-  static LossMapArgs l;
-  auto* lm = app.add_subcommand("lossmap", "Infer a sound's object and render its loss map (paper Algorithm 1)");
-  lm->add_option("--model", l.model, "DAF model directory")->capture_default_str();
-  lm->add_option("--audio", l.audio, "binaural WAV (16-bit PCM or float32, 44.1 kHz)")->required();
-  lm->add_option("--pose", l.pose, "the listening pose X,Y,YAW_DEG in the world frame")->capture_default_str();
-  lm->add_option("--npy", l.npy,
-                 "write the 80 x 80 map (float32, [row = ego y][col = ego x]) and the belief beside it as NAME_belief.npy");
-  lm->add_option("--png", l.png, "write the loss map and the belief side by side, the agent, minima, point and --truth marked");
-  lm->add_option("--truth", l.truth, "the true world position X,Y, starred on the PNG");
-  lm->add_option("--threads", l.threads, "LibTorch threads (0: every core)");
-  lm->callback([&action] { action = [] { return run_lossmap(l); }; });
-
-  static CalibrateArgs c;
-  auto* cal = app.add_subcommand("calibrate", "Fit a model's belief (temperature and weights) on a split and store it in its manifest");
-  cal->add_option("--model", c.model, "model directory (DAF or modular predictor)")->required();
-  cal->add_option("--data", c.data, "dataset directory")->required();
-  cal->add_option("--split", c.split, "split to fit on (never the one you report)")->capture_default_str();
-  cal->add_option("--threads", c.threads, "LibTorch threads (0: every core)");
-  cal->callback([&action] { action = [] { return run_calibrate(c); }; });
-
-  static EvalArgs e;
-  auto* ev = app.add_subcommand("eval-sound", "Sound-inference accuracy of every method (the paper's Table II)");
-  ev->add_option("--model", e.model, "DAF model directory")->capture_default_str();
-  ev->add_option("--modular", e.modular, "modular predictor directory (default: modular_predictor beside --model)");
-  ev->add_option("--data", e.data, "dataset directory")->required();
-  ev->add_option("--split", e.split, "split to evaluate")->capture_default_str();
-  ev->add_option("--split-name", e.split_name, "name of --split in the output (e.g. kitchen-to-study; default: the split)");
-  ev->add_option("--json", e.json, "write {\"splits\": {SPLIT: {METHOD: metrics}}, \"ablations\": ...}");
-  ev->add_option("--cross", e.cross, "another split NAME=DAF_DIR,MODULAR_DIR,DATA_DIR (repeatable), e.g. kitchen-to-study");
-  ev->add_option("--ablation", e.ablation, "a variant NAME=MODEL_DIR scored on --data (repeatable)");
-  ev->add_option("--predictions", e.predictions, "write every estimate beside its truth, one JSON line each");
-  ev->add_option("--inversion-count", e.inversion_count,
-                 "gradient inversion, and the ablations' loss maps, on the first N sounds of each split (0: all)")
-      ->capture_default_str();
-  ev->add_option("--threads", e.threads, "LibTorch threads (0: every core)");
-  ev->callback([&action] { action = [] { return run_eval(e); }; });
-}
+DAFCTL_COMMAND_FAMILY(ModelCommands, 70)
 
 }  // namespace daf::dafctl

@@ -1,4 +1,6 @@
-#include "nav_commands.hpp"
+// `dafctl eval-nav`: the navigation evaluation of the paper's tables IV and
+// VI, with the real component processes over DDS.
+#include "command_family.hpp"
 
 #include <fcntl.h>
 #include <pthread.h>
@@ -20,8 +22,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "arg_lists.hpp"
+#include "daf/agent/from_messages.hpp"
+#include "daf/sim/episode_metrics.hpp"
 #include "daf/agent/search_policy.hpp"
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/messages.hpp"
 #include "daf/runtime/node.hpp"
@@ -29,15 +34,13 @@
 #include "dds_flags.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
+#include "daf/runtime/joined.hpp"
 
 namespace daf::dafctl {
 namespace {
 
 namespace fs = std::filesystem;
 using runtime::ConfigError;
-
-const std::vector<std::string> kVariants{"modular_baseline", "loss_map", "daf_position", "daf_category", "full_paper",
-                                         "modular_belief", "full", "oracle", "random"};
 
 // The Gaussian prior of the modular predictor's belief search: the 2-D
 // isotropic Gaussian whose mean error, sigma sqrt(pi / 2), is the predictor's
@@ -53,44 +56,68 @@ double modular_sigma(const std::string& model_dir) {
   }
 }
 
-// The agent's sources of a variant (docs/agent.md).
-launch::KeyValues variant_sources(const std::string& v, const std::string& modular_model) {
-  if (v == "modular_baseline") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
-  if (v == "loss_map") return {{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "true"}};
-  if (v == "daf_position") return {{"position_source", "daf"}, {"category_source", "modular"}, {"use_loss_map", "false"}};
-  if (v == "daf_category") return {{"position_source", "modular"}, {"category_source", "daf"}, {"use_loss_map", "false"}};
-  if (v == "full_paper") return {{"position_source", "daf"}, {"category_source", "daf"}, {"use_loss_map", "true"}};
-  if (v == "modular_belief") {
-    launch::KeyValues p{{"position_source", "modular"}, {"category_source", "modular"}, {"use_loss_map", "false"}, {"belief_search", "true"}};
-    if (!modular_model.empty()) p.emplace_back("sound_sigma", fmt::format("{:.4f}", modular_sigma(modular_model)));
-    return p;
-  }
-  if (v == "full") return {{"position_source", "daf"}, {"category_source", "daf"}, {"use_loss_map", "true"}, {"belief_search", "true"}};
-  if (v == "oracle") return {{"position_source", "truth"}, {"category_source", "truth"}, {"use_loss_map", "false"}};
-  if (v == "random") return {{"random", "true"}, {"use_loss_map", "false"}};
-  throw ConfigError("--variants: unknown variant '" + v +
-                    "' (expected modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, random)");
-}
-
-// The agent's settings of a variant (docs/agent.md); each names its decision
-// procedure, so a launch file's default never leaks into a variant.
-launch::KeyValues variant_params(const std::string& v, const std::string& modular_model = "") {
-  auto p = variant_sources(v, modular_model);
-  if (std::none_of(p.begin(), p.end(), [](const auto& kv) { return kv.first == "belief_search"; })) p.emplace_back("belief_search", "false");
-  return p;
-}
-
 struct SplitSetup {
   std::string families, split = "test", daf_model, modular_model;
 };
 
-SplitSetup split_setup(const std::string& s) {
-  const std::string m = DAF_SOURCE_DIR "/models/";
-  if (s == "test") return {"[kitchen, study]", "test", m + "daf", m + "modular_predictor"};
-  if (s == "val") return {"[kitchen, study]", "val", m + "daf", m + "modular_predictor"};  // for tuning the agent
-  if (s == "kitchen-to-study") return {"[study]", "test", m + "daf_kitchen", m + "modular_kitchen"};
-  if (s == "study-to-kitchen") return {"[kitchen]", "test", m + "daf_study", m + "modular_study"};
-  throw ConfigError("--split " + s + ": expected test, val, kitchen-to-study or study-to-kitchen");
+// eval-nav's variants and splits (config/eval/variants.yaml, splits.yaml).
+struct NavTables {
+  std::vector<std::string> variants;                  // in the file's order: the table's
+  std::map<std::string, launch::KeyValues> settings;  // the agent's settings of each
+  std::map<std::string, SplitSetup> splits;
+
+  // The agent's settings of a variant in a split; each names its decision
+  // procedure, so a launch file's default never leaks into a variant.
+  launch::KeyValues agent_params(const std::string& variant, const SplitSetup& split) const {
+    auto p = settings.at(variant);
+    if (std::none_of(p.begin(), p.end(), [](const auto& kv) { return kv.first == "belief_search"; }))
+      p.emplace_back("belief_search", "false");
+    for (auto& [k, v] : p)
+      if (k == "sound_sigma" && v == "modular_validation_error") v = fmt::format("{:.4f}", modular_sigma(split.modular_model));
+    return p;
+  }
+  const SplitSetup& split(const std::string& name) const {
+    const auto it = splits.find(name);
+    if (it == splits.end()) {
+      std::vector<std::string> known;
+      for (const auto& [n, s] : splits) known.push_back(n);
+      throw ConfigError("--split " + name + ": expected one of " + runtime::joined(known));
+    }
+    return it->second;
+  }
+  void check_variant(const std::string& name) const {
+    if (!settings.count(name)) throw ConfigError("--variants: unknown variant '" + name + "' (expected one of " + runtime::joined(variants) + ")");
+  }
+};
+
+std::string in_source_tree(const std::string& path) { return path.empty() || path.front() == '/' ? path : DAF_SOURCE_DIR "/" + path; }
+
+NavTables load_nav_tables(const std::string& variants_file, const std::string& splits_file) {
+  NavTables t;
+  const auto v = runtime::Config::load_file(variants_file);
+  v.require_only({"variants"});
+  const auto variants = v.child("variants");
+  for (const auto& name : variants.keys()) {
+    const auto c = variants.child(name);
+    launch::KeyValues p;
+    for (const auto& k : c.keys()) p.emplace_back(k, c.get<std::string>(k));
+    t.variants.push_back(name);
+    t.settings[name] = p;
+  }
+  const auto s = runtime::Config::load_file(splits_file);
+  s.require_only({"splits"});
+  const auto splits = s.child("splits");
+  for (const auto& name : splits.keys()) {
+    const auto c = splits.child(name);
+    c.require_only({"families", "rooms", "daf", "modular"});
+    SplitSetup x;
+    x.families = "[" + runtime::joined(c.get<std::vector<std::string>>("families")) + "]";
+    x.split = c.get<std::string>("rooms");
+    x.daf_model = in_source_tree(c.get<std::string>("daf"));
+    x.modular_model = in_source_tree(c.get<std::string>("modular"));
+    t.splits[name] = x;
+  }
+  return t;
 }
 
 struct NavArgs {
@@ -100,15 +127,9 @@ struct NavArgs {
   std::string launch = DAF_SOURCE_DIR "/config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
   std::size_t figure_episodes = 3;
   std::vector<std::string> agent_params;  // KEY=VALUE, over the variant's
+  std::string variants_file = DAF_SOURCE_DIR "/config/eval/variants.yaml";
+  std::string splits_file = DAF_SOURCE_DIR "/config/eval/splits.yaml";
 };
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string part; std::getline(ss, part, ',');)
-    if (!part.empty()) out.push_back(part);
-  return out;
-}
 
 void set(launch::ComponentSpec& c, const std::string& key, const std::string& value) {
   for (auto& [k, v] : c.params)
@@ -242,19 +263,6 @@ void colour_bar(cv::Mat& img, const std::string& low, const std::string& high, c
   cv::putText(img, high, {x0 + w - 8 * static_cast<int>(high.size()), y0 + 26}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1);
 }
 
-agent::LossField field_of(const daf_msgs::LossMap& m) {
-  agent::LossField f;
-  f.resolution = m.info().resolution();
-  f.yaw = m.info().origin_yaw();
-  f.origin = {m.info().origin_x(), m.info().origin_y()};
-  f.width = static_cast<int>(m.info().width());
-  f.height = static_cast<int>(m.info().height());
-  f.values = m.values();
-  f.probability = m.probability();
-  f.prepare();
-  return f;
-}
-
 // A belief's heat: its probability relative to its most probable cell, on a
 // log scale over three decades (1: the peak, 0: a thousandth of it or less).
 std::function<std::optional<double>(const Eigen::Vector2d&)> belief_heat(const agent::LossField& f) {
@@ -270,13 +278,15 @@ std::function<std::optional<double>(const Eigen::Vector2d&)> belief_heat(const a
 // search) or the loss map (the paper's rules), then the semantic map, each
 // over the occupancy with the path walked, the start (circle), the claims
 // (crosses) and the true object (star).
-void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file) {
+// False when the watcher saw no occupancy map of the episode (it found the
+// mapper's writer only after the episode's maps were replaced).
+bool draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file) {
   const std::uint64_t id = rec["episode_id"];
   std::lock_guard<std::mutex> lock(w.mutex);
   if (!w.occupancy.count(id)) {
     std::fprintf(stderr, "eval-nav: no occupancy map of episode %llu was seen: no figure %s\n",
                  static_cast<unsigned long long>(id), file.c_str());
-    return;
+    return false;
   }
   const auto& occ = w.occupancy[id];
   const int n = static_cast<int>(occ.info().width()), scale = 3;
@@ -286,7 +296,7 @@ void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file)
   std::vector<std::string> titles;
   const auto scale_title = "belief, relative to its peak (log)";
   if (w.belief_first.count(id)) {  // the agent's own belief (belief search), at its first and last step
-    const auto first = field_of(w.belief_first[id]), last = field_of(w.belief_last[id]);
+    const auto first = agent::loss_field_of(w.belief_first[id]), last = agent::loss_field_of(w.belief_last[id]);
     panels.push_back(map_panel(occ, scale, belief_heat(first)));
     colour_bar(panels.back(), "1/1000", "peak", scale_title);
     titles.push_back("agent's belief at step " + std::to_string(w.belief_first[id].header().seq()));
@@ -294,7 +304,7 @@ void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file)
     colour_bar(panels.back(), "1/1000", "peak", scale_title);
     titles.push_back("agent's belief at step " + std::to_string(w.belief_last[id].header().seq()) + " (the last)");
   } else if (w.loss.count(id)) {  // the paper's rules: the loss map as its percentile (red: low loss, likely)
-    const auto f = field_of(w.loss[id]);
+    const auto f = agent::loss_field_of(w.loss[id]);
     panels.push_back(map_panel(occ, scale, [&f](const Eigen::Vector2d& p) -> std::optional<double> {
       if (!f.contains(p)) return std::nullopt;
       return 1.0 - f.percentile_at(p);
@@ -302,8 +312,9 @@ void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file)
     colour_bar(panels.back(), "highest loss", "lowest", "loss map, percentile among its cells");
     titles.push_back("DAF loss map");
   }
-  cv::Mat hues(1, 30, CV_8UC3), hue_bgr;
-  for (int k = 0; k < 30; ++k) hues.at<cv::Vec3b>(0, k) = cv::Vec3b(static_cast<std::uint8_t>(k * 6), 255, 255);
+  cv::Mat hues(1, kNumCategories, CV_8UC3), hue_bgr;
+  for (int k = 0; k < kNumCategories; ++k)
+    hues.at<cv::Vec3b>(0, k) = cv::Vec3b(static_cast<std::uint8_t>(k * 180 / kNumCategories), 255, 255);
   cv::cvtColor(hues, hue_bgr, cv::COLOR_HSV2BGR);
   const auto* sem = w.semantic.count(id) ? &w.semantic[id] : nullptr;
   panels.push_back(map_panel(occ, scale, [](const Eigen::Vector2d&) { return std::nullopt; },
@@ -343,7 +354,8 @@ void draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file)
               cv::Scalar(255, 255, 255), 1);
   std::vector<unsigned char> png;
   cv::imencode(".png", all, png);
-  audio::write_file_atomically(file, std::string(png.begin(), png.end()));
+  io::write_file_atomically(file, std::string(png.begin(), png.end()));
+  return true;
 }
 
 int run_eval_nav(const NavArgs& a) {
@@ -354,16 +366,18 @@ int run_eval_nav(const NavArgs& a) {
   sigemptyset(&signals);
   for (int s : {SIGCHLD, SIGINT, SIGTERM}) sigaddset(&signals, s);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  const auto variants = split_list(a.variants);
-  const auto splits = split_list(a.split);
+  const auto variants = comma_list(a.variants);
+  const auto splits = comma_list(a.split);
   if (variants.empty() || splits.empty()) throw ConfigError("--variants and --split need at least one name");
-  for (const auto& v : variants) variant_params(v);
+  const auto tables = load_nav_tables(a.variants_file, a.splits_file);
+  for (const auto& v : variants) tables.check_variant(v);
+  for (const auto& sp : splits) (void)tables.split(sp);
   fs::create_directories(a.out);
   if (!a.figures.empty()) fs::create_directories(a.figures);
   nlohmann::json result = {{"splits", nlohmann::json::object()}, {"episodes", a.episodes}, {"seed", a.seed},
                            {"segmentation", a.segmentation}, {"planner", a.planner}};
   for (const auto& split : splits) {
-    const auto setup = split_setup(split);
+    const auto& setup = tables.split(split);
     for (const auto& variant : variants) {
       auto spec = launch::load_launch_file(a.launch, {launch::executable_dir()});
       // Each run on a domain of its own unless --domain or $DAF_DOMAIN_ID names one.
@@ -395,7 +409,7 @@ int run_eval_nav(const NavArgs& a) {
         } else if (c.name == "vision_mapper") {
           set(c, "segmentation", a.segmentation);
         } else if (c.name == "agent") {
-          for (const auto& [k, v] : variant_params(variant, setup.modular_model)) set(c, k, v);
+          for (const auto& [k, v] : tables.agent_params(variant, setup)) set(c, k, v);
           set(c, "planner", a.planner);
           set(c, "seed", std::to_string(a.seed));
           for (const auto& kv : a.agent_params) {
@@ -421,7 +435,8 @@ int run_eval_nav(const NavArgs& a) {
       if (rc != 0 || records.size() != a.episodes)
         throw ConfigError(split + " / " + variant + ": the stack ended with code " + std::to_string(rc) + " after " +
                           std::to_string(records.size()) + " of " + std::to_string(a.episodes) + " episodes (see " + stem + ".log)");
-      double sr = 0, spl = 0, sna = 0, splt = 0, snat = 0, wall = 0, wall_full = 0;
+      std::vector<sim::EpisodeScore> scores;
+      double wall = 0, wall_full = 0;
       std::size_t full = 0;  // episodes that used every action (200)
       std::size_t wrong_claims = 0, never_claimed = 0;
       FusionCount fusion;
@@ -440,15 +455,13 @@ int run_eval_nav(const NavArgs& a) {
             wrong_claims += claim["success"] == false;
           }
         never_claimed += claims == 0;
-        sr += o["success"].get<bool>();
-        spl += o["spl"].get<double>();
-        sna += o["sna"].get<double>();
-        splt += o["spl_toolkit"].get<double>();
-        snat += o["sna_toolkit"].get<double>();
+        scores.push_back({o["success"].get<bool>(), o["spl"].get<double>(), o["sna"].get<double>(),
+                          o["spl_toolkit"].get<double>(), o["sna_toolkit"].get<double>()});
       }
       const double n = static_cast<double>(records.size());
-      result["splits"][split][variant] = {{"sr", sr / n}, {"spl", spl / n}, {"sna", sna / n}, {"spl_toolkit", splt / n},
-                                          {"sna_toolkit", snat / n}, {"episodes", records.size()}, {"seconds", secs},
+      const auto m = sim::aggregate(scores);
+      result["splits"][split][variant] = {{"sr", m.sr}, {"spl", m.spl}, {"sna", m.sna}, {"spl_toolkit", m.spl_toolkit},
+                                          {"sna_toolkit", m.sna_toolkit}, {"episodes", records.size()}, {"seconds", secs},
                                           {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
                                           {"full_length_episode_seconds_mean", full ? wall_full / static_cast<double>(full) : 0.0},
                                           {"timeouts", full}, {"wrong_claims", wrong_claims}, {"episodes_without_claim", never_claimed},
@@ -460,12 +473,16 @@ int run_eval_nav(const NavArgs& a) {
       const std::string full_text =
           full ? fmt::format("; {} used every action, {:.2f} s each", full, wall_full / static_cast<double>(full)) : std::string();
       std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode%s); %zu wrong claims\n", split.c_str(),
-                   variant.c_str(), sr / n, spl / n, sna / n, secs, wall / n, full_text.c_str(), wrong_claims);
+                   variant.c_str(), m.sr, m.spl, m.sna, secs, wall / n, full_text.c_str(), wrong_claims);
       std::fprintf(stderr, "eval-nav: %s / %s: %zu objects seen within 2 m, %.3f with a candidate, %.3f with one of their category\n",
                    split.c_str(), variant.c_str(), fusion.seen, ratio(fusion.found, fusion.seen), ratio(fusion.right, fusion.seen));
+      // The first N episodes whose maps the watcher saw; a file is named by
+      // its episode's place in the run. Discovery on a loaded machine can
+      // take longer than the start delay, so the first episode may be missed
+      // (seen in CI) without the figures being lost.
       if (!a.figures.empty())
-        for (std::size_t k = 0; k < std::min(a.figure_episodes, records.size()); ++k)
-          draw_figure(records[k], *watcher, a.figures + "/" + split + "_" + variant + "_" + std::to_string(k) + ".png");
+        for (std::size_t k = 0, drawn = 0; k < records.size() && drawn < a.figure_episodes; ++k)
+          drawn += draw_figure(records[k], *watcher, a.figures + "/" + split + "_" + variant + "_" + std::to_string(k) + ".png");
     }
   }
   // The paper's table IV layout, then the toolkit's variant.
@@ -474,38 +491,46 @@ int run_eval_nav(const NavArgs& a) {
                 static_cast<unsigned long long>(a.seed), a.segmentation.c_str(), a.planner.c_str());
     std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
                 "wrong claims");
-    for (const auto& v : kVariants)
+    for (const auto& v : tables.variants)
       if (table.contains(v))
         std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu\n", v.c_str(), table[v]["sr"].get<double>(),
                     table[v]["spl"].get<double>(), table[v]["sna"].get<double>(), table[v]["spl_toolkit"].get<double>(),
                     table[v]["sna_toolkit"].get<double>(), table[v]["timeouts"].get<std::size_t>(), table[v]["wrong_claims"].get<std::size_t>());
   }
-  if (!a.json.empty()) audio::write_file_atomically(a.json, result.dump(2) + "\n");
+  if (!a.json.empty()) io::write_file_atomically(a.json, result.dump(2) + "\n");
   if (!a.figures.empty()) std::printf("\nfigures in %s/\n", a.figures.c_str());
   std::printf("per-episode records and logs in %s/\n", a.out.c_str());
   return 0;
 }
 
+struct NavCommands final : CommandFamily {
+  NavArgs a;
+  void add(CLI::App& app, std::function<int()>& action) override {
+    auto* ev = app.add_subcommand("eval-nav", "Navigation evaluation: SR, SPL, SNA per agent variant, with the real processes over DDS");
+    ev->add_option("--episodes", a.episodes, "episodes per variant")->capture_default_str();
+    ev->add_option("--seed", a.seed, "seed of the episodes")->capture_default_str();
+    ev->add_option("--split", a.split, "test | val | kitchen-to-study | study-to-kitchen (comma-separated for several; --splits-file)")
+        ->capture_default_str();
+    ev->add_option("--variants", a.variants,
+                   "comma-separated: modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, random "
+                   "(--variants-file)")
+        ->capture_default_str();
+    ev->add_option("--variants-file", a.variants_file, "the variants: the agent's settings of each")->capture_default_str();
+    ev->add_option("--splits-file", a.splits_file, "the splits: room families, rooms and the two sound models of each")->capture_default_str();
+    ev->add_option("--json", a.json, "write {\"splits\": {SPLIT: {VARIANT: {sr, spl, sna, episodes}}}}");
+    ev->add_option("--figures", a.figures, "directory for figure-5 pictures (loss map, semantic map, path, the object)");
+    ev->add_option("--figure-episodes", a.figure_episodes, "pictures of the first N episodes of each variant whose maps were seen")->capture_default_str();
+    ev->add_option("--out", a.out, "per-episode records (JSON lines) and the stack's logs")->capture_default_str();
+    ev->add_option("--launch", a.launch, "the stack's launch file")->capture_default_str();
+    ev->add_option("--segmentation", a.segmentation, "model | oracle")->capture_default_str();
+    ev->add_option("--planner", a.planner, "astar | ompl_prmstar | ompl_rrtstar")->capture_default_str();
+    ev->add_option("--agent-param", a.agent_params, "KEY=VALUE for every variant's agent, over the variant's own (for tuning on --split val)");
+    ev->callback([this, &action] { action = [this] { return run_eval_nav(a); }; });
+  }
+};
+
 }  // namespace
 
-void add_nav_commands(CLI::App& app, std::function<int()>& action) {
-  static NavArgs a;
-  auto* ev = app.add_subcommand("eval-nav", "Navigation evaluation: SR, SPL, SNA per agent variant, with the real processes over DDS");
-  ev->add_option("--episodes", a.episodes, "episodes per variant")->capture_default_str();
-  ev->add_option("--seed", a.seed, "seed of the episodes")->capture_default_str();
-  ev->add_option("--split", a.split, "test | val | kitchen-to-study | study-to-kitchen (comma-separated for several)")->capture_default_str();
-  ev->add_option("--variants", a.variants,
-                 "comma-separated: modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, random")
-      ->capture_default_str();
-  ev->add_option("--json", a.json, "write {\"splits\": {SPLIT: {VARIANT: {sr, spl, sna, episodes}}}}");
-  ev->add_option("--figures", a.figures, "directory for figure-5 pictures (loss map, semantic map, path, the object)");
-  ev->add_option("--figure-episodes", a.figure_episodes, "pictures of the first N episodes of each variant")->capture_default_str();
-  ev->add_option("--out", a.out, "per-episode records (JSON lines) and the stack's logs")->capture_default_str();
-  ev->add_option("--launch", a.launch, "the stack's launch file")->capture_default_str();
-  ev->add_option("--segmentation", a.segmentation, "model | oracle")->capture_default_str();
-  ev->add_option("--planner", a.planner, "astar | ompl_prmstar | ompl_rrtstar")->capture_default_str();
-  ev->add_option("--agent-param", a.agent_params, "KEY=VALUE for every variant's agent, over the variant's own (for tuning on --split val)");
-  ev->callback([&action] { action = [] { return run_eval_nav(a); }; });
-}
+DAFCTL_COMMAND_FAMILY(NavCommands, 90)
 
 }  // namespace daf::dafctl

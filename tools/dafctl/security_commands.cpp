@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "command_family.hpp"
 #include "daf/runtime/errors.hpp"
 #include "launch_file.hpp"
 
@@ -199,28 +200,36 @@ int security_init(const SecurityInitOptions& o, std::ostream& out) {
   return 0;
 }
 
-void add_security_commands(CLI::App& app, std::function<int()>& action) {
-  auto* security = app.add_subcommand("security", "DDS-Security: certificates and signed policies");
-  security->require_subcommand(1);
-  static SecurityInitOptions o;
-  auto* init = security->add_subcommand("init", "Create a CA, an identity per component and the signed governance and permissions");
-  init->add_option("dir", o.dir, "directory to create (or to add identities to)")->required();
-  init->add_option("--identity", o.identities, "an identity name (repeatable)");
-  init->add_option("--launch", o.launch_files, "every component of this launch file gets an identity (repeatable)");
-  init->add_option("--days", o.days, "validity of certificates and grants")->capture_default_str();
-  init->footer(
-      "With neither --identity nor --launch: the components of every file in config/launch, and 'dafctl'.\n"
-      "Then: dafctl --security DIR launch FILE (each component uses the identity of its name).");
-  init->callback([&action] {
-    action = [] {
-      if (o.identities.empty() && o.launch_files.empty()) {
-        for (const auto& e : fs::directory_iterator(std::string(DAF_SOURCE_DIR) + "/config/launch"))
-          if (e.path().extension() == ".yaml") o.launch_files.push_back(e.path().string());
-        o.identities.push_back("dafctl");
-      }
-      return security_init(o, std::cout);
-    };
-  });
-}
+namespace {
+
+struct SecurityCommands final : CommandFamily {
+  SecurityInitOptions o;
+  void add(CLI::App& app, std::function<int()>& action) override {
+    auto* security = app.add_subcommand("security", "DDS-Security: certificates and signed policies");
+    security->require_subcommand(1);
+    auto* init = security->add_subcommand("init", "Create a CA, an identity per component and the signed governance and permissions");
+    init->add_option("dir", o.dir, "directory to create (or to add identities to)")->required();
+    init->add_option("--identity", o.identities, "an identity name (repeatable)");
+    init->add_option("--launch", o.launch_files, "every component of this launch file gets an identity (repeatable)");
+    init->add_option("--days", o.days, "validity of certificates and grants")->capture_default_str();
+    init->footer(
+        "With neither --identity nor --launch: the components of every file in config/launch, and 'dafctl'.\n"
+        "Then: dafctl --security DIR launch FILE (each component uses the identity of its name).");
+    init->callback([this, &action] {
+      action = [this] {
+        if (o.identities.empty() && o.launch_files.empty()) {
+          for (const auto& e : fs::directory_iterator(std::string(DAF_SOURCE_DIR) + "/config/launch"))
+            if (e.path().extension() == ".yaml") o.launch_files.push_back(e.path().string());
+          o.identities.push_back("dafctl");
+        }
+        return security_init(o, std::cout);
+      };
+    });
+  }
+};
+
+}  // namespace
+
+DAFCTL_COMMAND_FAMILY(SecurityCommands, 40)
 
 }  // namespace daf::dafctl

@@ -4,9 +4,6 @@
 // one CA (ECDSA P-256) that signs every identity certificate and the
 // governance and permissions documents (S/MIME), and per identity a key,
 // a certificate (CN=NAME) and a permissions grant for the domains 0..232.
-#include <CLI/CLI.hpp>
-
-#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -29,6 +26,5 @@ std::string governance_xml();
 // The permissions of `identity`: publish and subscribe on every topic of domains 0..232.
 std::string permissions_xml(const std::string& identity, const std::string& not_before, const std::string& not_after);
 
-void add_security_commands(CLI::App& app, std::function<int()>& action);
 
 }  // namespace daf::dafctl

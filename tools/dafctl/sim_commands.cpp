@@ -1,4 +1,8 @@
-#include "sim_commands.hpp"
+// `dafctl sim ...` (rir, impact, serve, view, shapes) and `dafctl dataset`:
+// the embedded simulator's offline commands.
+#include "command_family.hpp"
+
+#include "arg_lists.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +10,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/audio/wav.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/sim/binaural_rir.hpp"
@@ -31,37 +35,6 @@ namespace {
 
 using runtime::ConfigError;
 
-// "a,b,c" -> numbers; `count` of them (or count_alt when given).
-std::vector<double> numbers(const std::string& text, const char* flag, std::size_t count, std::size_t count_alt = 0) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  for (std::string part; std::getline(ss, part, ',');) {
-    std::size_t used = 0;
-    double v = NAN;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != part.size() || part.empty() || !std::isfinite(v))
-      throw ConfigError(std::string(flag) + " " + text + ": '" + part + "' is not a finite number");
-    out.push_back(v);
-  }
-  if (out.size() != count && (count_alt == 0 || out.size() != count_alt))
-    throw ConfigError(std::string(flag) + " " + text + ": expected " + std::to_string(count) +
-                      (count_alt ? " or " + std::to_string(count_alt) : "") + " comma-separated numbers");
-  return out;
-}
-
-std::vector<std::string> words(const std::string& text, const char* flag, std::size_t count) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string part; std::getline(ss, part, ',');) out.push_back(part);
-  if (out.size() != count)
-    throw ConfigError(std::string(flag) + " " + text + ": expected " + std::to_string(count) + " comma-separated names");
-  return out;
-}
-
 struct RirArgs {
   std::string room, absorption, materials, source, listener, out, sofa = sim::kDefaultSofaFile;
   bool binaural = false, no_tail = false;
@@ -71,21 +44,21 @@ struct RirArgs {
 };
 
 int run_rir(const RirArgs& a) {
-  const auto size = numbers(a.room, "--room", 3);
+  const auto size = comma_numbers(a.room, "--room", 3);
   const Eigen::Vector3d dims(size[0], size[1], size[2]);
   if (a.absorption.empty() == a.materials.empty())
     throw ConfigError("give exactly one of --absorption A and --materials FLOOR,WALLS,CEILING");
   sim::ShoeboxRoom room;
   if (!a.absorption.empty()) {
-    const double alpha = numbers(a.absorption, "--absorption", 1)[0];
+    const double alpha = comma_numbers(a.absorption, "--absorption", 1)[0];
     if (alpha < 0 || alpha > 1) throw ConfigError("--absorption " + a.absorption + ": must be in [0, 1]");
     room = sim::ShoeboxRoom::uniform_absorption(dims, alpha);
   } else {
-    const auto m = words(a.materials, "--materials", 3);
+    const auto m = comma_names(a.materials, "--materials", 3);
     room = sim::ShoeboxRoom::from_materials(dims, m[0], m[1], m[2]);
   }
-  const auto s = numbers(a.source, "--source", 3);
-  const auto l = numbers(a.listener, "--listener", 3, 4);
+  const auto s = comma_numbers(a.source, "--source", 3);
+  const auto l = comma_numbers(a.listener, "--listener", 3, 4);
   const double yaw = l.size() == 4 ? l[3] * M_PI / 180 : 0.0;
   if (a.order < 0 || a.order > 150) throw ConfigError("--order " + std::to_string(a.order) + ": must be in 0..150");
   sim::RirOptions o;
@@ -124,7 +97,7 @@ struct ImpactArgs {
   int room = -1;
 };
 
-void write_text(const std::string& path, const std::string& text) { audio::write_file_atomically(path, text); }
+void write_text(const std::string& path, const std::string& text) { io::write_file_atomically(path, text); }
 
 int run_impact(const ImpactArgs& a) {
   if (a.family != "kitchen" && a.family != "study")
@@ -352,86 +325,90 @@ std::function<int()> as_command(F f) {
       return f();
     } catch (const sim::AcousticsError& e) {
       throw ConfigError(e.what());
-    } catch (const audio::AudioError& e) {
+    } catch (const io::IoError& e) {  // audio::AudioError too
       throw ConfigError(e.what());
     }
   };
 }
 
+struct SimCommands final : CommandFamily {
+  RirArgs a;
+  ImpactArgs b;
+  ServeArgs sv;
+  ViewArgs vw;
+  ShapesArgs sh;
+  DatasetArgs d;
+  void add(CLI::App& app, std::function<int()>& action) override {
+    auto* sim = app.add_subcommand("sim", "The embedded simulator's offline commands");
+    sim->require_subcommand(1);
+    auto* rir = sim->add_subcommand("rir", "Write the impulse response of a shoebox room (mono omni, or binaural)");
+    rir->add_option("--room", a.room, "L,W,H in metres")->required();
+    rir->add_option("--absorption", a.absorption, "one absorption coefficient for every surface and band");
+    rir->add_option("--materials", a.materials, "FLOOR,WALLS,CEILING materials (e.g. ParquetOnConcrete,PlasterSmooth,AcousticCeilingTiles)");
+    rir->add_option("--source", a.source, "X,Y,Z in metres")->required();
+    rir->add_option("--listener", a.listener, "X,Y,Z[,YAW_DEG]: position and head yaw (counter-clockwise from +x)")->required();
+    rir->add_flag("--binaural", a.binaural, "two channels through the measured HRTF (MIT KEMAR)");
+    rir->add_option("--sofa", a.sofa, "SOFA HRTF file for --binaural")->capture_default_str();
+    rir->add_option("--order", a.order, "image-source reflection order (0..150)")->capture_default_str();
+    rir->add_flag("--no-tail", a.no_tail, "image sources only, every one up to --order (no statistical late tail)");
+    rir->add_option("--seed", a.seed, "seed of the late tail's noise")->capture_default_str();
+    rir->add_option("--duration", a.duration, "seconds (0: 1.2 x the longest T60, at most 3 s)");
+    rir->add_option("--out", a.out, "output WAV (float32)")->required();
+    rir->callback([this, &action] { action = as_command([this] { return run_rir(a); }); });
+
+    auto* impact = sim->add_subcommand("impact", "Write one trial's fallen-object sound at the agent, and its metadata");
+    impact->add_option("--family", b.family, "kitchen | study")->required();
+    impact->add_option("--seed", b.seed, "trial seed (also picks the room unless --room)")->required();
+    impact->add_option("--room", b.room, "room instance of the family (default: seed mod instances)");
+    impact->add_option("--out", b.out, "output WAV (2 channels, float32, 44.1 kHz)")->required();
+    impact->add_option("--meta", b.meta, "output JSON: category, material, size, positions, agent pose, room, impacts");
+    impact->add_option("--config-dir", b.config_dir, "directory of kitchen.yaml, study.yaml, objects.yaml")->capture_default_str();
+    impact->add_option("--sofa", b.sofa, "SOFA HRTF file")->capture_default_str();
+    impact->callback([this, &action] { action = as_command([this] { return run_impact(b); }); });
+
+    auto* serve = sim->add_subcommand("serve", "Play scored episodes over DDS in lockstep with any agent (docs/simulator-contract.md)");
+    serve->add_option("--config", sv.config, "episode settings (e.g. config/sim/serve.yaml)")->required();
+    serve->add_option("--episodes", sv.episodes, "episodes to play (default: the config's)");
+    serve->add_option("--seed", sv.seed, "seed of the episodes (default: the config's)")->each([this](const std::string&) { sv.seed_given = true; });
+    serve->add_option("--records", sv.records, "append one JSON line per episode here");
+    serve->add_option("--set", sv.sets, "a simulator setting KEY=VALUE (config/sim/serve.yaml's keys), repeatable");
+    serve->add_option("--remap", sv.remaps, "a topic ROLE=TOPIC, repeatable");
+    serve->footer("--domain, --prefix, --transport and --security (before or after 'sim serve') reach the simulator.");
+    serve->callback([this, &action] {
+      action = as_command([this] { return run_serve(sv); });
+    });
+
+    auto* view = sim->add_subcommand("view", "Render an episode's view (RGB, depth, labels) to PNG files");
+    view->add_option("--config", vw.config, "episode settings (e.g. config/sim/serve.yaml)")->required();
+    view->add_option("--seed", vw.seed, "seed of the episodes")->capture_default_str();
+    view->add_option("--index", vw.index, "episode index")->capture_default_str();
+    view->add_option("--actions", vw.actions, "actions before the view: letters f (forward), l (left), r (right)");
+    view->add_option("--out", vw.out, "output directory")->required();
+    view->callback([this, &action] { action = as_command([this] { return run_view(vw); }); });
+
+    auto* shapes = sim->add_subcommand("shapes", "Render a gallery of the object shapes, several instances per category, to a PNG file");
+    shapes->add_option("--config-dir", sh.config_dir, "directory of objects.yaml")->capture_default_str();
+    shapes->add_option("--seed", sh.seed, "seed of the instances")->capture_default_str();
+    shapes->add_option("--per-category", sh.per_category, "instances per category (1..12)")->capture_default_str();
+    shapes->add_option("--tile", sh.tile, "pixels per instance (32..512)")->capture_default_str();
+    shapes->add_option("--out", sh.out, "output PNG")->required();
+    shapes->callback([this, &action] { action = as_command([this] { return run_shapes(sh); }); });
+
+    auto* ds = app.add_subcommand("dataset", "Generate a dataset of trial sounds (parallel, resumable)");
+    ds->add_option("--config", d.config, "dataset config (e.g. config/dataset/default.yaml)")->required();
+    ds->add_option("--out", d.out, "output directory: index.jsonl, audio/*.wav, manifest.json")->required();
+    ds->add_option("--count", d.count, "instances (default: the config's)");
+    ds->add_option("--seed", d.seed, "dataset seed (default: the config's)")->each([this](const std::string&) { d.seed_given = true; });
+    ds->add_option("--split", d.split, "draw every instance from this split's rooms: train | val | test");
+    ds->add_option("--jobs", d.jobs, "threads (default: all cores)");
+    ds->add_option("--sim-config-dir", d.sim_config_dir, "directory of the room families and objects")->capture_default_str();
+    ds->footer("Rerunning with the same --out makes only what is missing; an interrupted run loses nothing it wrote.");
+    ds->callback([this, &action] { action = as_command([this] { return run_dataset(d); }); });
+  }
+};
+
 }  // namespace
 
-void add_sim_commands(CLI::App& app, std::function<int()>& action) {
-  auto* sim = app.add_subcommand("sim", "The embedded simulator's offline commands");
-  sim->require_subcommand(1);
-  static RirArgs a;
-  auto* rir = sim->add_subcommand("rir", "Write the impulse response of a shoebox room (mono omni, or binaural)");
-  rir->add_option("--room", a.room, "L,W,H in metres")->required();
-  rir->add_option("--absorption", a.absorption, "one absorption coefficient for every surface and band");
-  rir->add_option("--materials", a.materials, "FLOOR,WALLS,CEILING materials (e.g. ParquetOnConcrete,PlasterSmooth,AcousticCeilingTiles)");
-  rir->add_option("--source", a.source, "X,Y,Z in metres")->required();
-  rir->add_option("--listener", a.listener, "X,Y,Z[,YAW_DEG]: position and head yaw (counter-clockwise from +x)")->required();
-  rir->add_flag("--binaural", a.binaural, "two channels through the measured HRTF (MIT KEMAR)");
-  rir->add_option("--sofa", a.sofa, "SOFA HRTF file for --binaural")->capture_default_str();
-  rir->add_option("--order", a.order, "image-source reflection order (0..150)")->capture_default_str();
-  rir->add_flag("--no-tail", a.no_tail, "image sources only, every one up to --order (no statistical late tail)");
-  rir->add_option("--seed", a.seed, "seed of the late tail's noise")->capture_default_str();
-  rir->add_option("--duration", a.duration, "seconds (0: 1.2 x the longest T60, at most 3 s)");
-  rir->add_option("--out", a.out, "output WAV (float32)")->required();
-  rir->callback([&action] { action = as_command([] { return run_rir(a); }); });
-
-  static ImpactArgs b;
-  auto* impact = sim->add_subcommand("impact", "Write one trial's fallen-object sound at the agent, and its metadata");
-  impact->add_option("--family", b.family, "kitchen | study")->required();
-  impact->add_option("--seed", b.seed, "trial seed (also picks the room unless --room)")->required();
-  impact->add_option("--room", b.room, "room instance of the family (default: seed mod instances)");
-  impact->add_option("--out", b.out, "output WAV (2 channels, float32, 44.1 kHz)")->required();
-  impact->add_option("--meta", b.meta, "output JSON: category, material, size, positions, agent pose, room, impacts");
-  impact->add_option("--config-dir", b.config_dir, "directory of kitchen.yaml, study.yaml, objects.yaml")->capture_default_str();
-  impact->add_option("--sofa", b.sofa, "SOFA HRTF file")->capture_default_str();
-  impact->callback([&action] { action = as_command([] { return run_impact(b); }); });
-
-  static ServeArgs sv;
-  auto* serve = sim->add_subcommand("serve", "Play scored episodes over DDS in lockstep with any agent (docs/simulator-contract.md)");
-  serve->add_option("--config", sv.config, "episode settings (e.g. config/sim/serve.yaml)")->required();
-  serve->add_option("--episodes", sv.episodes, "episodes to play (default: the config's)");
-  serve->add_option("--seed", sv.seed, "seed of the episodes (default: the config's)")->each([](const std::string&) { sv.seed_given = true; });
-  serve->add_option("--records", sv.records, "append one JSON line per episode here");
-  serve->add_option("--set", sv.sets, "a simulator setting KEY=VALUE (config/sim/serve.yaml's keys), repeatable");
-  serve->add_option("--remap", sv.remaps, "a topic ROLE=TOPIC, repeatable");
-  serve->footer("--domain, --prefix, --transport and --security (before or after 'sim serve') reach the simulator.");
-  serve->callback([&action] {
-    action = as_command([] { return run_serve(sv); });
-  });
-
-  static ViewArgs vw;
-  auto* view = sim->add_subcommand("view", "Render an episode's view (RGB, depth, labels) to PNG files");
-  view->add_option("--config", vw.config, "episode settings (e.g. config/sim/serve.yaml)")->required();
-  view->add_option("--seed", vw.seed, "seed of the episodes")->capture_default_str();
-  view->add_option("--index", vw.index, "episode index")->capture_default_str();
-  view->add_option("--actions", vw.actions, "actions before the view: letters f (forward), l (left), r (right)");
-  view->add_option("--out", vw.out, "output directory")->required();
-  view->callback([&action] { action = as_command([] { return run_view(vw); }); });
-
-  static ShapesArgs sh;
-  auto* shapes = sim->add_subcommand("shapes", "Render a gallery of the object shapes, several instances per category, to a PNG file");
-  shapes->add_option("--config-dir", sh.config_dir, "directory of objects.yaml")->capture_default_str();
-  shapes->add_option("--seed", sh.seed, "seed of the instances")->capture_default_str();
-  shapes->add_option("--per-category", sh.per_category, "instances per category (1..12)")->capture_default_str();
-  shapes->add_option("--tile", sh.tile, "pixels per instance (32..512)")->capture_default_str();
-  shapes->add_option("--out", sh.out, "output PNG")->required();
-  shapes->callback([&action] { action = as_command([] { return run_shapes(sh); }); });
-
-  static DatasetArgs d;
-  auto* ds = app.add_subcommand("dataset", "Generate a dataset of trial sounds (parallel, resumable)");
-  ds->add_option("--config", d.config, "dataset config (e.g. config/dataset/default.yaml)")->required();
-  ds->add_option("--out", d.out, "output directory: index.jsonl, audio/*.wav, manifest.json")->required();
-  ds->add_option("--count", d.count, "instances (default: the config's)");
-  ds->add_option("--seed", d.seed, "dataset seed (default: the config's)")->each([](const std::string&) { d.seed_given = true; });
-  ds->add_option("--split", d.split, "draw every instance from this split's rooms: train | val | test");
-  ds->add_option("--jobs", d.jobs, "threads (default: all cores)");
-  ds->add_option("--sim-config-dir", d.sim_config_dir, "directory of the room families and objects")->capture_default_str();
-  ds->footer("Rerunning with the same --out makes only what is missing; an interrupted run loses nothing it wrote.");
-  ds->callback([&action] { action = as_command([] { return run_dataset(d); }); });
-}
+DAFCTL_COMMAND_FAMILY(SimCommands, 50)
 
 }  // namespace daf::dafctl

@@ -239,16 +239,11 @@ std::vector<std::string> Supervisor::child_env(const ComponentSpec& s) const {
   return env;
 }
 
-std::vector<std::string> Supervisor::restart_env(const ComponentSpec& s) const {
-  auto env = child_env(s);
-  env.push_back("DAF_RESTARTED=1");  // the Node avoids the dead process's shared-memory ports
-  return env;
-}
 
 void Supervisor::spawn(Child& c) {
   const ComponentSpec& s = spec_of(c);
   auto argv_text = command_line(s);
-  auto env_text = c.restarts > 0 ? restart_env(s) : child_env(s);
+  auto env_text = child_env(s);
   const auto argv = c_strings(argv_text);
   const auto envp = c_strings(env_text);
   int fds[2];

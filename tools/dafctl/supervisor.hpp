@@ -51,7 +51,6 @@ class Supervisor {
   const ComponentSpec& spec_of(const Child& c) const { return spec_.components[c.index]; }
   void spawn(Child& c);
   std::vector<std::string> child_env(const ComponentSpec& s) const;
-  std::vector<std::string> restart_env(const ComponentSpec& s) const;  // child_env, and DAF_RESTARTED=1
   void read_output(Child& c, bool until_empty);
   void close_output(Child& c);
   void write_line(const std::string& prefix, const std::string& line) const;

@@ -1,4 +1,6 @@
-#include "vision_commands.hpp"
+// `dafctl frames`, `dafctl train-seg`, `dafctl eval-seg`: the segmenter's
+// data, training and evaluation.
+#include "command_family.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -6,7 +8,7 @@
 #include <mutex>
 #include <thread>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/model/model_file.hpp"
 #include "daf/model/torch_threads.hpp"
 #include "daf/runtime/errors.hpp"
@@ -162,7 +164,7 @@ int run_eval_seg(const EvalSegArgs& a) {
       j["ms_per_frame"] = ms;
       j["object_classifier"] = seg.has_classifier() && seg.use_classifier;
       j["weights"] = seg.manifest.value("weights", nlohmann::json());  // which model these figures are of (test_seg_accuracy)
-      audio::write_file_atomically(a.json, j.dump(2) + "\n");
+      io::write_file_atomically(a.json, j.dump(2) + "\n");
     }
     if (a.store_detector) {  // the planner's detector model (docs/vision.md), kept with the model it describes
       seg.manifest["detector"] = vision::to_json(m).at("detector");
@@ -178,35 +180,39 @@ int run_eval_seg(const EvalSegArgs& a) {
   return 0;
 }
 
+struct VisionCommands final : CommandFamily {
+  FramesArgs f;
+  TrainSegArgs t;
+  EvalSegArgs e;
+  void add(CLI::App& app, std::function<int()>& action) override {
+    auto* frames = app.add_subcommand("frames", "Render RGB-D frames with labels for the segmenter (parallel, resumable)");
+    frames->add_option("--config", f.config, "frame dataset config (e.g. config/vision/frames.yaml)")->required();
+    frames->add_option("--out", f.out, "output directory: <split>/NNNNNN_{rgb,depth,label}.png, frames.json")->required();
+    frames->add_option("--jobs", f.jobs, "threads (default: all cores)");
+    frames->add_option("--sim-config-dir", f.sim_config_dir, "directory of the room families and objects")->capture_default_str();
+    frames->callback([this, &action] { action = [this] { return run_frames(f); }; });
+
+    auto* train = app.add_subcommand("train-seg", "Train the segmenter on rendered frames (resumable)");
+    train->add_option("--config", t.config, "training config (e.g. config/train/seg.yaml)")->required();
+    train->add_option("--data", t.data, "frames directory (dafctl frames)")->required();
+    train->add_option("--out", t.out, "model directory")->required();
+    train->add_option("--set", t.sets, "override a config key: KEY=VALUE");
+    train->callback([this, &action] { action = [this] { return run_train_seg(t); }; });
+
+    auto* ev = app.add_subcommand("eval-seg", "Mean and per-category IoU of a segmenter on a split of frames");
+    ev->add_option("--model", e.model, "segmenter directory")->capture_default_str();
+    ev->add_option("--data", e.data, "frames directory")->required();
+    ev->add_option("--split", e.split, "train | val | test")->capture_default_str();
+    ev->add_option("--json", e.json, "write the metrics here");
+    ev->add_option("--threads", e.threads, "LibTorch threads (default: all cores)");
+    ev->add_flag("--no-classifier", e.no_classifier, "the pixel network alone, without the object classifier (an ablation)");
+    ev->add_flag("--store-detector", e.store_detector, "store the detector model (detection by range and size) in the model's manifest");
+    ev->callback([this, &action] { action = [this] { return run_eval_seg(e); }; });
+  }
+};
+
 }  // namespace
 
-void add_vision_commands(CLI::App& app, std::function<int()>& action) {
-  static FramesArgs f;
-  auto* frames = app.add_subcommand("frames", "Render RGB-D frames with labels for the segmenter (parallel, resumable)");
-  frames->add_option("--config", f.config, "frame dataset config (e.g. config/vision/frames.yaml)")->required();
-  frames->add_option("--out", f.out, "output directory: <split>/NNNNNN_{rgb,depth,label}.png, frames.json")->required();
-  frames->add_option("--jobs", f.jobs, "threads (default: all cores)");
-  frames->add_option("--sim-config-dir", f.sim_config_dir, "directory of the room families and objects")->capture_default_str();
-  frames->callback([&action] { action = [] { return run_frames(f); }; });
-
-  static TrainSegArgs t;
-  auto* train = app.add_subcommand("train-seg", "Train the segmenter on rendered frames (resumable)");
-  train->add_option("--config", t.config, "training config (e.g. config/train/seg.yaml)")->required();
-  train->add_option("--data", t.data, "frames directory (dafctl frames)")->required();
-  train->add_option("--out", t.out, "model directory")->required();
-  train->add_option("--set", t.sets, "override a config key: KEY=VALUE");
-  train->callback([&action] { action = [] { return run_train_seg(t); }; });
-
-  static EvalSegArgs e;
-  auto* ev = app.add_subcommand("eval-seg", "Mean and per-category IoU of a segmenter on a split of frames");
-  ev->add_option("--model", e.model, "segmenter directory")->capture_default_str();
-  ev->add_option("--data", e.data, "frames directory")->required();
-  ev->add_option("--split", e.split, "train | val | test")->capture_default_str();
-  ev->add_option("--json", e.json, "write the metrics here");
-  ev->add_option("--threads", e.threads, "LibTorch threads (default: all cores)");
-  ev->add_flag("--no-classifier", e.no_classifier, "the pixel network alone, without the object classifier (an ablation)");
-  ev->add_flag("--store-detector", e.store_detector, "store the detector model (detection by range and size) in the model's manifest");
-  ev->callback([&action] { action = [] { return run_eval_seg(e); }; });
-}
+DAFCTL_COMMAND_FAMILY(VisionCommands, 80)
 
 }  // namespace daf::dafctl

@@ -1,6 +1,6 @@
 #include "daf/audio/wav.hpp"
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -104,7 +104,7 @@ void write_wav(const std::string& path, const Audio& audio, WavFormat format) {
     else
       put<float>(out, s);
   }
-  write_file_atomically(path, out);
+  io::write_file_atomically(path, out);
 }
 
 }  // namespace daf::audio

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -96,8 +96,8 @@ EncoderImpl::EncoderImpl(const ModelConfig& c) {
   hidden = register_module("hidden", torch::nn::Linear(flat, c.encoder_hidden));
   dropout = register_module("dropout", torch::nn::Dropout(c.dropout));
   position = register_module("position", torch::nn::Linear(c.encoder_hidden, 2));
-  material = register_module("material", torch::nn::Linear(c.encoder_hidden, kMaterials));
-  category = register_module("category", torch::nn::Linear(c.encoder_hidden, kCategories));
+  material = register_module("material", torch::nn::Linear(c.encoder_hidden, kNumMaterials));
+  category = register_module("category", torch::nn::Linear(c.encoder_hidden, kNumCategories));
   mu = register_module("mu", torch::nn::Linear(c.encoder_hidden, c.latent_dim));
   logvar = register_module("logvar", torch::nn::Linear(c.encoder_hidden, c.latent_dim));
   mixture_components_ = c.position_mixture;
@@ -129,7 +129,7 @@ GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
   polar_ = c.polar_embedding;
   from_position = register_module("from_position", torch::nn::Linear(c.embedding_size(), width));
   from_code = register_module("from_code",
-                              torch::nn::Linear(torch::nn::LinearOptions(kMaterials + kCategories + c.latent_dim, width).bias(false)));
+                              torch::nn::Linear(torch::nn::LinearOptions(kNumMaterials + kNumCategories + c.latent_dim, width).bias(false)));
   for (int b = 0; b < c.generator_blocks; ++b) {
     auto l1 = register_module("block" + std::to_string(b) + "_a", torch::nn::Linear(width, width));
     auto l2 = register_module("block" + std::to_string(b) + "_b", torch::nn::Linear(width, width));
@@ -170,7 +170,7 @@ std::pair<torch::Tensor, torch::Tensor> GeneratorImpl::jacobian(const torch::Ten
                                                                 const torch::Tensor& ml, const torch::Tensor& z,
                                                                 const std::array<bool, 4>& wanted_blocks) {
   torch::NoGradGuard no_grad;
-  const long latent = z.numel(), n_in = 2 + kCategories + kMaterials + latent;
+  const long latent = z.numel(), n_in = 2 + kNumCategories + kNumMaterials + latent;
   // Tangents of the first layer's inputs, one row per input direction.
   const auto pv = p.view({2});
   const auto phase = pv.unsqueeze(1) * frequencies.view({1, -1});  // 2 x F
@@ -195,12 +195,12 @@ std::pair<torch::Tensor, torch::Tensor> GeneratorImpl::jacobian(const torch::Ten
   const auto sc = torch::softmax(cl.view({-1}), 0), sm = torch::softmax(ml.view({-1}), 0);
   const auto jc = torch::diag(sc) - torch::outer(sc, sc);  // d softmax / d logits (symmetric)
   const auto jm = torch::diag(sm) - torch::outer(sm, sm);
-  auto d_code = torch::zeros({n_in, kMaterials + kCategories + latent});  // code = [m, c, z]
-  d_code.slice(0, 2, 2 + kCategories).slice(1, kMaterials, kMaterials + kCategories) = jc;
-  d_code.slice(0, 2 + kCategories, 2 + kCategories + kMaterials).slice(1, 0, kMaterials) = jm;
-  d_code.slice(0, 2 + kCategories + kMaterials).slice(1, kMaterials + kCategories) = torch::eye(latent);
+  auto d_code = torch::zeros({n_in, kNumMaterials + kNumCategories + latent});  // code = [m, c, z]
+  d_code.slice(0, 2, 2 + kNumCategories).slice(1, kNumMaterials, kNumMaterials + kNumCategories) = jc;
+  d_code.slice(0, 2 + kNumCategories, 2 + kNumCategories + kNumMaterials).slice(1, 0, kNumMaterials) = jm;
+  d_code.slice(0, 2 + kNumCategories + kNumMaterials).slice(1, kNumMaterials + kNumCategories) = torch::eye(latent);
   // Only the wanted directions go through the network.
-  const long sizes[4] = {2, kCategories, kMaterials, latent};
+  const long sizes[4] = {2, kNumCategories, kNumMaterials, latent};
   std::vector<long> rows;
   for (long b = 0, first = 0; b < 4; first += sizes[b], ++b)
     for (long k = 0; wanted_blocks[static_cast<std::size_t>(b)] && k < sizes[b]; ++k) rows.push_back(first + k);

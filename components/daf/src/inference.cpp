@@ -36,8 +36,8 @@ std::vector<Inference> infer(DafModel& model, const InputBatch& b) {
   for (long k = 0; k < n; ++k) {
     auto& r = res[static_cast<std::size_t>(k)];
     std::copy_n(pos.data_ptr<float>() + 2 * k, 2, r.estimate.ego.begin());
-    std::copy_n(cat.data_ptr<float>() + kCategories * k, kCategories, r.estimate.category.begin());
-    std::copy_n(mat.data_ptr<float>() + kMaterials * k, kMaterials, r.estimate.material.begin());
+    std::copy_n(cat.data_ptr<float>() + kNumCategories * k, kNumCategories, r.estimate.category.begin());
+    std::copy_n(mat.data_ptr<float>() + kNumMaterials * k, kNumMaterials, r.estimate.material.begin());
     r.mu.assign(mu.data_ptr<float>() + l * k, mu.data_ptr<float>() + l * (k + 1));
     r.logvar.assign(lv.data_ptr<float>() + l * k, lv.data_ptr<float>() + l * (k + 1));
     if (out.mixture.defined()) {

@@ -14,7 +14,7 @@ class GeneratorResidual : public ceres::CostFunction {
  public:
   GeneratorResidual(DafModel& model, torch::Tensor target) : model_(model), target_(std::move(target)) {
     set_num_residuals(static_cast<int>(target_.numel()));
-    *mutable_parameter_block_sizes() = {2, kCategories, kMaterials, model.config.latent_dim};
+    *mutable_parameter_block_sizes() = {2, kNumCategories, kNumMaterials, model.config.latent_dim};
   }
 
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
@@ -129,7 +129,7 @@ InversionResult invert_target(DafModel& model, const torch::Tensor& target, cons
   std::vector<Start> starts;
   const auto latent = static_cast<std::size_t>(model.config.latent_dim);
   for (const auto& p : opt.starts)  // uniform class beliefs, the prior's mean latent
-    starts.push_back({p, std::vector<double>(kCategories, 0.0), std::vector<double>(kMaterials, 0.0), std::vector<double>(latent, 0.0)});
+    starts.push_back({p, std::vector<double>(kNumCategories, 0.0), std::vector<double>(kNumMaterials, 0.0), std::vector<double>(latent, 0.0)});
   return solve(model, target.reshape({-1}), starts, false, opt);
 }
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 #include "daf/model/daf_model.hpp"
 
 namespace daf::model {
@@ -77,7 +77,7 @@ void write_loss_map_png(const LossMap& map, const std::string& path, const std::
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", image, png)) throw ModelError(path + ": cannot encode the PNG");
   try {
-    audio::write_file_atomically(path, std::string(png.begin(), png.end()));
+    io::write_file_atomically(path, std::string(png.begin(), png.end()));
   } catch (const std::exception& e) {
     throw ModelError(e.what());
   }

@@ -1,4 +1,5 @@
 #include "daf/model/sound_dataset.hpp"
+#include "daf/taxonomy.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -11,8 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "daf/audio/atomic_file.hpp"
-#include "daf/audio/npy.hpp"
+#include "daf/io/atomic_file.hpp"
+#include "daf/io/npy.hpp"
 #include "daf/model/clip_check.hpp"
 
 namespace fs = std::filesystem;
@@ -41,7 +42,7 @@ SoundLabel parse_label(const nlohmann::json& j) {
   l.family = j.at("room").at("family").get<std::string>();
   l.room = j.at("room").at("id").get<std::string>();
   l.wav = j.at("wav").get<std::string>();
-  if (l.category < 0 || l.category >= 30 || l.material < 0 || l.material >= 10)
+  if (l.category < 0 || l.category >= kNumCategories || l.material < 0 || l.material >= kNumMaterials)
     throw std::runtime_error("category or material index out of range");
   return l;
 }
@@ -78,9 +79,9 @@ bool load_cache(SoundDataset& d, const nlohmann::json& key) {
   if (!meta) return false;
   try {
     if (nlohmann::json::parse(meta) != key) return false;
-    d.spec_data = audio::read_npy(dir + "/spec.npy").data;
-    d.xcorr_data = audio::read_npy(dir + "/xcorr.npy").data;
-    d.psd_data = audio::read_npy(dir + "/psd.npy").data;
+    d.spec_data = io::read_npy(dir + "/spec.npy").data;
+    d.xcorr_data = io::read_npy(dir + "/xcorr.npy").data;
+    d.psd_data = io::read_npy(dir + "/psd.npy").data;
   } catch (const std::exception&) {
     return false;  // unreadable cache: rebuild it
   }
@@ -132,10 +133,10 @@ void save_cache(const SoundDataset& d, const nlohmann::json& key) {
   const std::string dir = d.dir + "/cache";
   fs::create_directories(dir);
   const std::size_t n = d.size();
-  audio::write_npy(dir + "/spec.npy", {{n, 2, static_cast<std::size_t>(d.spec.bands), static_cast<std::size_t>(d.spec.frames)}, d.spec_data});
-  audio::write_npy(dir + "/xcorr.npy", {{n, static_cast<std::size_t>(d.spec.xcorr_size())}, d.xcorr_data});
-  audio::write_npy(dir + "/psd.npy", {{n, static_cast<std::size_t>(d.spec.spectra_size() / 129), 129}, d.psd_data});
-  audio::write_file_atomically(dir + "/meta.json", key.dump(2) + "\n");  // last: it vouches for the arrays
+  io::write_npy(dir + "/spec.npy", {{n, 2, static_cast<std::size_t>(d.spec.bands), static_cast<std::size_t>(d.spec.frames)}, d.spec_data});
+  io::write_npy(dir + "/xcorr.npy", {{n, static_cast<std::size_t>(d.spec.xcorr_size())}, d.xcorr_data});
+  io::write_npy(dir + "/psd.npy", {{n, static_cast<std::size_t>(d.spec.spectra_size() / 129), 129}, d.psd_data});
+  io::write_file_atomically(dir + "/meta.json", key.dump(2) + "\n");  // last: it vouches for the arrays
 }
 
 }  // namespace

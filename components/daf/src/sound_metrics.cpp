@@ -37,7 +37,7 @@ SoundMetrics score(const std::vector<SoundEstimate>& est, const SoundDataset& da
     const auto& l = data.labels[idx[k]];
     const auto& e = est[k];
     err.push_back(std::hypot(e.ego[0] - l.ego[0], e.ego[1] - l.ego[1]));
-    const auto cat = top_k(e.category.data(), 30, 3);
+    const auto cat = top_k(e.category.data(), kNumCategories, 3);
     m.category_top1 += cat[0] == l.category;
     m.category_top3 += std::find(cat.begin(), cat.end(), l.category) != cat.end();
     m.material_top1 += top_k(e.material.data(), 10, 1)[0] == l.material;

@@ -3,15 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <thread>
 
-#include "daf/audio/atomic_file.hpp"
 #include "daf/model/belief_fit.hpp"
+#include "daf/model/checkpoint.hpp"
 #include "daf/model/inference.hpp"
-
-namespace fs = std::filesystem;
 
 namespace daf::model {
 
@@ -216,16 +212,12 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
     throw ModelError(data.dir + ": split '" + cfg.train_split + "' has " + std::to_string(train_idx.size()) +
                      " instances, fewer than one batch");
   const auto key = run_key(cfg, data);
-  const auto finished = read_json_or_null(out_dir + "/manifest.json");
-  if (!finished.is_null() && finished.value("run_key", nlohmann::json()) == key) return DafModel::load(out_dir);
-
-  const std::string ckpt = out_dir + "/checkpoint";
-  const auto state = read_json_or_null(ckpt + "/state.json");
-  const bool resume = !state.is_null();
-  if (resume && state.at("run_key") != key)
-    throw ModelError(ckpt + ": a checkpoint of a different config or dataset; remove it or train into another --out");
+  Checkpoint ckpt(out_dir, key);
+  if (ckpt.finished()) return DafModel::load(out_dir);
+  ckpt.open();
+  const bool resume = ckpt.resuming();
   torch::manual_seed(cfg.seed);
-  DafModel model = resume ? DafModel::load(ckpt) : DafModel(cfg.model);
+  DafModel model = resume ? DafModel::load(ckpt.dir()) : DafModel(cfg.model);
   const auto train = gather_inputs(data, train_idx);
   if (!resume) model.norm = fit_norm(train);
   const auto labels = gather_labels(data, train_idx);
@@ -236,24 +228,15 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
     params.insert(params.end(), g.begin(), g.end());
   }
   torch::optim::Adam opt(params, torch::optim::AdamOptions(cfg.learning_rate).weight_decay(cfg.weight_decay));
-  int start = 0;
-  double elapsed = 0;
-  nlohmann::json history = nlohmann::json::array();
-  if (resume) {
-    torch::load(opt, ckpt + "/optimizer.pt");
-    start = state.at("epochs_done");
-    elapsed = state.at("seconds");
-    history = state.at("history");
-    if (cb.resumed) cb.resumed(start);
-  }
+  const int start = ckpt.restore(opt);
+  if (resume && cb.resumed) cb.resumed(start);
 
   const long n = static_cast<long>(train_idx.size());
   const long batches = n / cfg.batch_size;  // the last partial batch is dropped (batch normalisation)
   for (int epoch = start; epoch < cfg.epochs; ++epoch) {
     const auto t0 = Clock::now();
-    const double cosine = 0.5 * (1 + std::cos(M_PI * epoch / cfg.epochs));
-    const double lr = cfg.learning_rate * (cfg.final_learning_rate_fraction + (1 - cfg.final_learning_rate_fraction) * cosine);
-    for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    const double lr = set_cosine_learning_rate<torch::optim::Adam, torch::optim::AdamOptions>(
+        opt, cfg.learning_rate, cfg.final_learning_rate_fraction, epoch, cfg.epochs);
     torch::manual_seed(cfg.seed * 1000003 + static_cast<std::uint64_t>(epoch));  // resume draws the same batches
     const auto perm = torch::randperm(n, torch::kLong);
     set_mode(model, true);
@@ -287,18 +270,13 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
       r.val_reconstruction_mse = reconstruction_mse(model, data, val_idx);
     }
     r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    elapsed += r.seconds;
-    history.push_back({{"epoch", r.epoch}, {"seconds", r.seconds}, {"learning_rate", lr}, {"train_loss", r.train_loss},
-                       {"val", to_json(r.val)}, {"val_reconstruction_mse", r.val_reconstruction_mse}});
-    // The state file is written last: it vouches for the weights and optimizer beside it.
-    model.save(ckpt);
-    torch::save(opt, ckpt + "/optimizer.pt");
-    audio::write_file_atomically(
-        ckpt + "/state.json",
-        nlohmann::json{{"run_key", key}, {"epochs_done", epoch + 1}, {"seconds", elapsed}, {"history", history}}.dump() + "\n");
+    model.save(ckpt.dir());
+    ckpt.commit(opt, epoch + 1, r.seconds,
+                {{"epoch", r.epoch}, {"seconds", r.seconds}, {"learning_rate", lr}, {"train_loss", r.train_loss},
+                 {"val", to_json(r.val)}, {"val_reconstruction_mse", r.val_reconstruction_mse}});
     if (cb.epoch) cb.epoch(r);
     if (cb.stop_after_epoch && epoch + 1 < cfg.epochs && cb.stop_after_epoch(epoch + 1))
-      throw TrainingStopped(ckpt + ": stopped after epoch " + std::to_string(epoch + 1) + "; run again to resume");
+      throw TrainingStopped(ckpt.dir() + ": stopped after epoch " + std::to_string(epoch + 1) + "; run again to resume");
   }
 
   // The belief's calibration, on the validation rooms (belief_fit.hpp).
@@ -314,12 +292,12 @@ DafModel train_model(const SoundDataset& data, const TrainConfig& cfg, const std
   }
   model.manifest = {{"kind", cfg.model.generator ? "daf" : "modular_predictor"},
                     {"run_key", key},
-                    {"training", {{"config", cfg.to_json()}, {"dataset", dataset_provenance(data)}, {"seconds", elapsed},
+                    {"training", {{"config", cfg.to_json()}, {"dataset", dataset_provenance(data)}, {"seconds", ckpt.seconds()},
                                   {"threads", threads}, {"machine", machine_description()},
-                                  {"history", history}}},
+                                  {"history", ckpt.history()}}},
                     {"metrics", metrics}};
   model.save(out_dir);
-  fs::remove_all(ckpt);
+  ckpt.remove();
   return model;
 }
 

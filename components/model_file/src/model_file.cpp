@@ -6,7 +6,7 @@
 #include <sstream>
 #include <thread>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/io/atomic_file.hpp"
 
 namespace daf::model {
 namespace {
@@ -50,9 +50,9 @@ void write_model_files(const std::string& dir, const NamedTensors& state, nlohma
   std::ostringstream os;
   archive.save_to(os);
   const std::string bytes = os.str();
-  audio::write_file_atomically(dir + "/model.pt", bytes);
+  io::write_file_atomically(dir + "/model.pt", bytes);
   manifest["weights"] = {{"file", "model.pt"}, {"bytes", bytes.size()}, {"fnv1a64", fnv1a64(bytes)}};
-  audio::write_file_atomically(dir + "/manifest.json", manifest.dump(2) + "\n");
+  io::write_file_atomically(dir + "/manifest.json", manifest.dump(2) + "\n");
 }
 
 void read_weights(const std::string& dir, const nlohmann::json& manifest, const NamedTensors& into) {

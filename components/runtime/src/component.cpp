@@ -6,6 +6,8 @@
 
 #include <ctime>
 
+#include "daf/runtime/joined.hpp"
+
 namespace daf::runtime {
 
 std::int64_t monotonic_ns() {
@@ -59,12 +61,15 @@ Component::~Component() {
 void Component::parse_command_line(int argc, char** argv) {
   CLI::App app{"DAF stack component " + name_};
   std::string config_file;
-  std::vector<std::string> sets, remaps;
+  std::vector<std::string> sets, remaps, inputs, outputs;
   std::string domain, prefix, transport;
   app.add_option("--name", name_, "component name (logs, health)");
   app.add_option("--config", config_file, "YAML configuration file");
   app.add_option("--set", sets, "override a config key: KEY=VALUE (dotted keys for nesting)");
   app.add_option("--remap", remaps, "map an input or output role to a topic: ROLE=TOPIC");
+  // What the launch file declares (its inputs: and outputs:), checked once the process has made its roles.
+  auto* in_opt = app.add_option("--inputs", inputs, "the input roles this process must have (comma-separated)")->delimiter(',');
+  auto* out_opt = app.add_option("--outputs", outputs, "the output roles this process must have (comma-separated)")->delimiter(',');
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: $DAF_DOMAIN_ID or 0)");
   app.add_option("--prefix", prefix, "topic prefix (default: $DAF_TOPIC_PREFIX)");
   app.add_option("--transport", transport, "loopback | lan (default: $DAF_TRANSPORT or loopback)");
@@ -82,6 +87,13 @@ void Component::parse_command_line(int argc, char** argv) {
     config_.set_path(key, value);
   }
   for (const auto& r : remaps) remaps_.insert(split_setting(r, "--remap"));
+  const auto roles = [](const std::vector<std::string>& v) {  // "--inputs ''" declares none
+    std::set<std::string> s(v.begin(), v.end());
+    s.erase("");
+    return s;
+  };
+  if (in_opt->count() > 0) declared_inputs_ = roles(inputs);
+  if (out_opt->count() > 0) declared_outputs_ = roles(outputs);
   if (!domain.empty()) setenv("DAF_DOMAIN_ID", domain.c_str(), 1);
   if (!prefix.empty()) setenv("DAF_TOPIC_PREFIX", prefix.c_str(), 1);
   if (!transport.empty()) setenv("DAF_TRANSPORT", transport.c_str(), 1);
@@ -103,17 +115,42 @@ std::string Component::topic_for(const std::string& role) {
 void Component::check_remaps_used() const {
   for (const auto& [role, topic] : remaps_) {
     if (roles_.count(role)) continue;
-    std::string known;
-    for (const auto& r : roles_) known += (known.empty() ? "" : ", ") + r;
     throw ConfigError(name_ + ": --remap " + role + "=" + topic + ": no input or output named '" + role +
-                      "' (roles: " + known + ")");
+                      "' (roles: " + joined(roles_) + ")");
   }
+}
+
+// The roles the launch file declares must be the ones the process made: a
+// graph drawn from the file (dafctl launch --graph) is then the true one.
+void Component::check_declared_roles() const {
+  const auto list = [](const std::set<std::string>& s) { return "[" + joined(s) + "]"; };
+  const auto check = [&](const char* kind, const std::optional<std::set<std::string>>& declared,
+                         const std::set<std::string>& made) {
+    if (!declared || *declared == made) return;
+    std::string why;
+    for (const auto& r : *declared)
+      if (!made.count(r)) why += "; '" + r + "' is declared but the process has no such " + kind;
+    for (const auto& r : made)
+      if (!declared->count(r)) why += "; '" + r + "' is an " + kind + " the launch file does not declare";
+    throw ConfigError(name_ + ": the launch file declares " + kind + "s " + list(*declared) + ", the process has " +
+                      list(made) + why);
+  };
+  check("input", declared_inputs_, inputs_);
+  check("output", declared_outputs_, outputs_);
 }
 
 int Component::run() {
   publish_health(daf_msgs::STARTING);
   on_start();
-  check_remaps_used();
+  try {
+    check_remaps_used();
+    check_declared_roles();
+  } catch (...) {
+    // on_start may have started threads: stop them before the error ends the process.
+    request_shutdown(2);
+    on_stop();
+    throw;
+  }
   heartbeat_thread_ = std::thread([this] { heartbeat_loop(); });
   spdlog::info("{} started on domain {}", name_, node_options_.domain_id);
   if (tick_period_.count() > 0) {
@@ -129,9 +166,11 @@ int Component::run() {
 
 void Component::report_error(const std::string& what) {
   spdlog::error("{}", what);
-  ++errors_;
   {
+    // The count and the message change together: a heartbeat between them
+    // would report this error's count with the previous error's message.
     std::lock_guard<std::mutex> lock(mutex_);
+    ++errors_;
     last_error_ = what;
   }
   publish_health(daf_msgs::ERROR);

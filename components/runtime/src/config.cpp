@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "daf/runtime/joined.hpp"
+
 namespace daf::runtime {
 
 namespace detail {
@@ -100,9 +102,7 @@ void Config::require_only(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) throw ConfigError(where() + ": expected a map");
   for (const auto& key : keys()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    fail(key, "unknown key (expected one of: " + list + ")");
+    fail(key, "unknown key (expected one of: " + joined(allowed) + ")");
   }
 }
 

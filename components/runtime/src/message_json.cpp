@@ -76,8 +76,10 @@ json to_json(const daf_msgs::Pose2D& m, const JsonOptions&) {
 }
 
 json to_json(const daf_msgs::BinauralAudio& m, const JsonOptions& o) {
-  return {{"header", header(m.header())}, {"sample_rate", m.sample_rate()}, {"channels", m.channels()},
-          {"samples", array(m.samples(), o)}};
+  json j = {{"header", header(m.header())}, {"sample_rate", m.sample_rate()}, {"channels", m.channels()},
+            {"samples", array(m.samples(), o)}, {"listener_valid", m.listener_valid()}};
+  if (m.listener_valid()) j["listener"] = {{"x", m.listener_x()}, {"y", m.listener_y()}, {"yaw", m.listener_yaw()}};
+  return j;
 }
 
 json to_json(const daf_msgs::RgbdFrame& m, const JsonOptions& o) {

@@ -1,9 +1,23 @@
 #include "daf/runtime/message_validation.hpp"
+#include "daf/taxonomy.hpp"
 
 #include <cmath>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 
 namespace daf::runtime {
 namespace {
+
+// The IDL's category and material arrays are the taxonomy's (daf/taxonomy.hpp).
+template <class Array>
+constexpr std::size_t extent_of = std::tuple_size<std::decay_t<Array>>::value;
+static_assert(daf_msgs::NUM_CATEGORIES == kNumCategories && daf_msgs::NUM_MATERIALS == kNumMaterials,
+              "SoundInference.idl's constants differ from daf/taxonomy.hpp");
+static_assert(extent_of<decltype(std::declval<daf_msgs::SoundInference>().category_prob())> == kNumCategories &&
+                  extent_of<decltype(std::declval<daf_msgs::SoundInference>().material_prob())> == kNumMaterials &&
+                  extent_of<decltype(std::declval<daf_msgs::ObjectCandidate>().category_prob())> == kNumCategories,
+              "an IDL category or material array differs from daf/taxonomy.hpp");
 
 template <class Seq>
 bool all_finite(const Seq& values) {
@@ -71,6 +85,8 @@ std::string validate_message(const daf_msgs::BinauralAudio& m) {
     return "samples has " + std::to_string(m.samples().size()) + " values, not a multiple of " +
            std::to_string(m.channels()) + " channels";
   if (!all_finite(m.samples())) return "samples contain NaN or infinity";
+  if (m.listener_valid() && !(std::isfinite(m.listener_x()) && std::isfinite(m.listener_y()) && std::isfinite(m.listener_yaw())))
+    return "the listener pose is not finite";
   return {};
 }
 
@@ -125,7 +141,7 @@ std::string validate_message(const daf_msgs::ObjectCandidates& m) {
   {
     if (!std::isfinite(c.x()) || !std::isfinite(c.y()) || !std::isfinite(c.score()))
       return "a candidate has a non-finite position or score";
-    if (c.category() >= c.category_prob().size()) return "a candidate's category is not one of the 30";
+    if (c.category() >= c.category_prob().size()) return "a candidate's category is not one of the " + std::to_string(kNumCategories);
     for (const float p : c.category_prob())
       if (!std::isfinite(p) || p < 0 || p > 1) return "a candidate's category_prob holds a value outside [0, 1]";
   }

@@ -5,10 +5,23 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <set>
 
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/security.hpp"
+
+// Debian's libfastrtps 2.9.1 deletes a StatefulReader through the wrong
+// type, inside the library (ASan's new-delete-type-mismatch). Every process
+// that makes a Node loads it, so the check is off in those alone; tests and
+// fuzz targets without DDS keep it.
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+#endif
+#endif
 
 namespace daf::runtime {
 
@@ -36,20 +49,44 @@ int parse_domain(const std::string& text, const std::string& where) {
   return value;
 }
 
-// The first participant id of `domain` whose shared-memory port files (Fast
-// DDS names them by the RTPS unicast ports, 7410 + 250 * domain + 2 * id and
-// one more) do not exist; -1 when every id the peers probe (40, the QoS
-// file's maxInitialPeersRange) is taken. A process killed inside a port's
-// critical section leaves its lock, a named semaphore, taken: whoever opens
-// that port again waits on it for ever.
-int participant_id_without_port_files(int domain) {
+// Participant ids held by this process's Nodes: Fast DDS refuses a second
+// participant of one process on an id it holds, whatever the domain.
+std::mutex ids_mutex;
+std::set<int> ids_in_use;
+constexpr int kProbedIds = 40;  // the QoS file's maxInitialPeersRange: the ids peers probe
+
+// The first participant id from `from` on that this process does not hold
+// and whose shared-memory port files (Fast DDS names them by the RTPS
+// unicast ports, 7410 + 250 * domain + 2 * id and one more) do not exist; -1
+// when every id the peers probe is taken. The ports a killed process left
+// can be broken for whoever opens them next (docs/reliability.md).
+int participant_id_without_port_files(int domain, int from) {
   namespace fs = std::filesystem;
-  for (int id = 0; id < 40; ++id) {
+  for (int id = from; id < kProbedIds; ++id) {
     const int port = 7410 + 250 * domain + 2 * id;
-    if (!fs::exists("/dev/shm/fastrtps_port" + std::to_string(port)) && !fs::exists("/dev/shm/fastrtps_port" + std::to_string(port + 1)))
+    if (!ids_in_use.count(id) && !fs::exists("/dev/shm/fastrtps_port" + std::to_string(port)) &&
+        !fs::exists("/dev/shm/fastrtps_port" + std::to_string(port + 1)))
       return id;
   }
   return -1;
+}
+
+// Fast DDS refuses an id this process already holds outside ids_in_use (a
+// udp Node's, which Fast DDS chose itself): the next free id is tried. Another
+// process on the same id is not refused (its ports move on, see Node::Node).
+eprosima::fastdds::dds::DomainParticipant* create_on_a_fresh_id(int domain, DomainParticipantQos qos,
+                                                                eprosima::fastdds::dds::DomainParticipantListener* listener) {
+  std::lock_guard<std::mutex> lock(ids_mutex);
+  for (int id = participant_id_without_port_files(domain, 0); id >= 0;
+       id = participant_id_without_port_files(domain, id + 1)) {
+    qos.wire_protocol().participant_id = id;
+    if (auto* p = DomainParticipantFactory::get_instance()->create_participant(
+            static_cast<eprosima::fastdds::dds::DomainId_t>(domain), qos, listener, eprosima::fastdds::dds::StatusMask::none())) {
+      ids_in_use.insert(id);
+      return p;
+    }
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -102,17 +139,20 @@ Node::Node(NodeOptions options, eprosima::fastdds::dds::DomainParticipantListene
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw ConfigError("QoS file has no participant profile '" + profile + "'");
   qos.name(options_.name);
-  // DAF_RESTARTED=1 (set by the supervisor when it restarts a component that
-  // died): take a participant id whose shared-memory port files do not exist,
-  // not the lowest free one, which is the dead process's (docs/reliability.md).
-  const char* restarted = env("DAF_RESTARTED");
-  if (restarted && std::string(restarted) == "1" && options_.transport != "udp" && options_.transport != "lan_udp")
-    if (const int id = participant_id_without_port_files(options_.domain_id); id >= 0) qos.wire_protocol().participant_id = id;
+  // Take a participant id whose shared-memory port files do not exist, not
+  // Fast DDS's lowest free one, which may be a killed process's: a
+  // participant on such ports can stay deaf (docs/reliability.md), after a
+  // supervisor's restart as after a new launch. Two processes that pick the
+  // same id at once are kept apart by Fast DDS, which moves the second to the
+  // next id's ports. DAF_PARTICIPANT_ID=fastdds is the ablation.
+  const char* choice = env("DAF_PARTICIPANT_ID");
+  const bool choose = !(choice && std::string(choice) == "fastdds") && options_.transport != "udp" && options_.transport != "lan_udp";
   if (!options_.security_dir.empty())
     enable_security(qos, security_files(options_.security_dir,
                                         options_.security_identity.empty() ? options_.name : options_.security_identity));
-  participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(options_.domain_id), qos,
-                                            listener, eprosima::fastdds::dds::StatusMask::none());
+  participant_ = choose ? create_on_a_fresh_id(options_.domain_id, qos, listener) : factory->create_participant(
+                                                                    static_cast<eprosima::fastdds::dds::DomainId_t>(options_.domain_id),
+                                                                    qos, listener, eprosima::fastdds::dds::StatusMask::none());
   if (!participant_)
     throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(options_.domain_id));
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
@@ -124,6 +164,10 @@ Node::Node(NodeOptions options, eprosima::fastdds::dds::DomainParticipantListene
 }
 
 Node::~Node() {
+  {
+    std::lock_guard<std::mutex> lock(ids_mutex);
+    ids_in_use.erase(participant_->get_qos().wire_protocol().participant_id);
+  }
   // Endpoints must be gone by now; delete_contained_entities catches stragglers.
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -131,8 +175,7 @@ Node::~Node() {
 
 std::string Node::resolve(const std::string& topic) const {
   if (topic.empty()) throw ConfigError("empty topic name");
-  if (topic.front() == '/') return topic.substr(1);
-  return options_.topic_prefix + topic;
+  return resolved_topic(topic, options_.topic_prefix);
 }
 
 eprosima::fastdds::dds::Topic* Node::acquire_topic(const std::string& resolved_name,

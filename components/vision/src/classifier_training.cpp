@@ -20,7 +20,7 @@ struct RegionSet {
 // least 30 % of its pixels, otherwise no object (the pixel network's false
 // alarms). Read at the frame pixels the region's plane pixels stand for.
 int region_label(const ObjectRegion& r, const std::uint8_t* labels, int plane_width, int frame_width, int scale) {
-  std::array<std::size_t, kCategories> count{};
+  std::array<std::size_t, kNumCategories> count{};
   for (auto p : r.pixels) {
     const auto x = p % static_cast<std::size_t>(plane_width), y = p / static_cast<std::size_t>(plane_width);
     const int l = labels[y * static_cast<std::size_t>(scale * frame_width) + x * static_cast<std::size_t>(scale)];

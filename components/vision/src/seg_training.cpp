@@ -3,17 +3,15 @@
 #include <chrono>
 #include <cmath>
 #include <algorithm>
-#include <filesystem>
 #include <random>
 #include <thread>
 
-#include "daf/audio/atomic_file.hpp"
+#include "daf/model/checkpoint.hpp"
 #include "daf/model/model_file.hpp"
 #include "daf/model/torch_threads.hpp"
 
 namespace daf::vision {
 
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -196,12 +194,12 @@ void score_objects(const std::uint8_t* labels, const float* depth, int w, int h,
     std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
     auto& cell = m.detection[bin_of(depths[depths.size() / 2], SegMetrics::kRangeEdges)][bin_of(static_cast<double>(pixels.size()), SegMetrics::kSizeEdges)];
     ++cell.objects;
-    std::array<double, kCategories> mean{};
+    std::array<double, kNumCategories> mean{};
     std::size_t found = 0;
     for (auto p : pixels) {
       if (seg.object_prob[p] < 0.5f) continue;
       ++found;
-      for (int k = 0; k < kCategories; ++k) mean[static_cast<std::size_t>(k)] += seg.category_prob[static_cast<std::size_t>(k) * px + p];
+      for (int k = 0; k < kNumCategories; ++k) mean[static_cast<std::size_t>(k)] += seg.category_prob[static_cast<std::size_t>(k) * px + p];
     }
     if (2 * found < pixels.size()) continue;
     ++cell.detected;
@@ -237,7 +235,7 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
         const float pt = seg.category_prob[static_cast<std::size_t>(t - kLabelFirstCategory) * px + p];
         int above = 0;
         float top = 0;
-        for (int k = 0; k < kCategories; ++k) {
+        for (int k = 0; k < kNumCategories; ++k) {
           const float v = seg.category_prob[static_cast<std::size_t>(k) * px + p];
           above += v > pt;
           top = std::max(top, v);
@@ -343,7 +341,7 @@ torch::Tensor seg_loss(const torch::Tensor& logits, const torch::Tensor& y, cons
   const auto is_object = y >= kLabelFirstCategory;
   if (!is_object.any().item<bool>()) return stuff;
   const auto category_target = torch::where(is_object, y - kLabelFirstCategory, torch::full_like(y, -100));
-  const auto category = F::cross_entropy(logits.narrow(1, 3, kCategories), category_target,
+  const auto category = F::cross_entropy(logits.narrow(1, 3, kNumCategories), category_target,
                                          F::CrossEntropyFuncOptions().weight(weights.categories).ignore_index(-100));
   return stuff + category;
 }
@@ -356,34 +354,21 @@ Segmenter train_segmenter(const FrameSet& train, const FrameSet& val, const SegT
   model::configure_torch(threads);
   if (train.width < cfg.crop || train.height < cfg.crop) throw model::ModelError(data_dir + ": frames smaller than the crop");
   const nlohmann::json key = {{"config", cfg.to_json()}, {"data", data_dir}, {"train_frames", train.count}, {"val_frames", val.count}};
-  const auto finished = model::read_json_or_null(out_dir + "/manifest.json");
-  if (!finished.is_null() && finished.value("run_key", nlohmann::json()) == key) return Segmenter::load(out_dir);
-  const std::string ckpt = out_dir + "/checkpoint";
-  const auto state = model::read_json_or_null(ckpt + "/state.json");
-  const bool resume = !state.is_null();
-  if (resume && state.at("run_key") != key)
-    throw model::ModelError(ckpt + ": a checkpoint of a different config or dataset; remove it or train into another --out");
+  model::Checkpoint ckpt(out_dir, key);
+  if (ckpt.finished()) return Segmenter::load(out_dir);
+  ckpt.open();
   torch::manual_seed(cfg.seed);
-  Segmenter seg = resume ? Segmenter::load(ckpt) : Segmenter(cfg.model);
+  Segmenter seg = ckpt.resuming() ? Segmenter::load(ckpt.dir()) : Segmenter(cfg.model);
   torch::optim::Adam opt(seg.net->parameters(), torch::optim::AdamOptions(cfg.learning_rate).weight_decay(cfg.weight_decay));
-  int start = 0;
-  double elapsed = 0;
-  nlohmann::json history = nlohmann::json::array();
-  if (resume) {
-    torch::load(opt, ckpt + "/optimizer.pt");
-    start = state.at("epochs_done");
-    elapsed = state.at("seconds");
-    history = state.at("history");
-    if (cb.resumed) cb.resumed(start);
-  }
+  const int start = ckpt.restore(opt);
+  if (ckpt.resuming() && cb.resumed) cb.resumed(start);
   const auto weights = class_weights(train, cfg.class_weight_power);
   // An epoch is one random crop per training frame.
   const std::size_t batches = std::max<std::size_t>(1, train.count / static_cast<std::size_t>(cfg.batch_size));
   for (int epoch = start; epoch < cfg.epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
-    const double cosine = 0.5 * (1 + std::cos(M_PI * epoch / cfg.epochs));
-    const double lr = cfg.learning_rate * (cfg.final_learning_rate_fraction + (1 - cfg.final_learning_rate_fraction) * cosine);
-    for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    const double lr = model::set_cosine_learning_rate<torch::optim::Adam, torch::optim::AdamOptions>(
+        opt, cfg.learning_rate, cfg.final_learning_rate_fraction, epoch, cfg.epochs);
     std::mt19937_64 rng(cfg.seed * 1000003 + static_cast<std::uint64_t>(epoch));  // resume draws the same crops
     seg.net->train();
     double sum = 0;
@@ -398,14 +383,10 @@ Segmenter train_segmenter(const FrameSet& train, const FrameSet& val, const SegT
     }
     const auto val_metrics = val.count ? evaluate_segmenter(seg, val) : SegMetrics{};
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    elapsed += secs;
-    history.push_back({{"epoch", epoch + 1}, {"seconds", secs}, {"learning_rate", lr}, {"train_loss", sum / static_cast<double>(batches)},
-                       {"val_mean_iou", val_metrics.mean_iou}, {"val_mean_object_iou", val_metrics.mean_object_iou}});
-    seg.save(ckpt);
-    torch::save(opt, ckpt + "/optimizer.pt");
-    audio::write_file_atomically(
-        ckpt + "/state.json",
-        nlohmann::json{{"run_key", key}, {"epochs_done", epoch + 1}, {"seconds", elapsed}, {"history", history}}.dump() + "\n");
+    seg.save(ckpt.dir());
+    ckpt.commit(opt, epoch + 1, secs,
+                {{"epoch", epoch + 1}, {"seconds", secs}, {"learning_rate", lr}, {"train_loss", sum / static_cast<double>(batches)},
+                 {"val_mean_iou", val_metrics.mean_iou}, {"val_mean_object_iou", val_metrics.mean_object_iou}});
     if (cb.epoch) cb.epoch(epoch + 1, cfg.epochs, secs, sum / static_cast<double>(batches), val_metrics);
   }
   nlohmann::json classifier_history;
@@ -413,11 +394,11 @@ Segmenter train_segmenter(const FrameSet& train, const FrameSet& val, const SegT
   seg.manifest = {{"run_key", key},
                   {"training", {{"config", cfg.to_json()}, {"data", data_dir}, {"frames", {{"train", train.count}, {"val", val.count}}},
                                 {"generated_by", model::read_json_or_null(data_dir + "/frames.json")},
-                                {"seconds", elapsed}, {"threads", threads}, {"machine", model::machine_description()},
-                                {"history", history}, {"classifier", classifier_history}}}};
+                                {"seconds", ckpt.seconds()}, {"threads", threads}, {"machine", model::machine_description()},
+                                {"history", ckpt.history()}, {"classifier", classifier_history}}}};
   if (val.count) seg.manifest["metrics"]["val"] = to_json(evaluate_segmenter(seg, val));
   seg.save(out_dir);
-  fs::remove_all(ckpt);
+  ckpt.remove();
   return seg;
 }
 

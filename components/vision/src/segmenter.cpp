@@ -47,14 +47,14 @@ SegNetImpl::SegNetImpl(const SegConfig& c) : split_heads(c.split_heads) {
   up1 = register_module("up1", conv_bn(c2 + c1, d, 1));
   up2 = register_module("up2", torch::nn::Sequential(torch::nn::Conv2d(torch::nn::Conv2dOptions(d + c0, c0, 1).bias(false)),
                                                        torch::nn::BatchNorm2d(c0), torch::nn::ReLU(torch::nn::ReLUOptions().inplace(true))));
-  const int outputs = c.split_heads ? kStuffClasses + kCategories : kSegClasses;
+  const int outputs = c.split_heads ? kStuffClasses + kNumCategories : kSegClasses;
   classifier = register_module("classifier", torch::nn::Conv2d(torch::nn::Conv2dOptions(c0, outputs, 1)));
 }
 
 torch::Tensor SegNetImpl::probabilities(const torch::Tensor& logits) const {
   if (!split_heads) return torch::softmax(logits, 1);
   const auto stuff = torch::softmax(logits.narrow(1, 0, kStuffClasses), 1);
-  const auto category = torch::softmax(logits.narrow(1, kStuffClasses, kCategories), 1);
+  const auto category = torch::softmax(logits.narrow(1, kStuffClasses, kNumCategories), 1);
   return torch::cat({stuff.narrow(1, 0, 2), category * stuff.narrow(1, 2, 1)}, 1);
 }
 
@@ -160,7 +160,7 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
       const float bg = probs[i], furniture = probs[px + i], rest = bg + furniture;
       probs[i] = rest > 0 ? none * bg / rest : none;
       probs[px + i] = rest > 0 ? none * furniture / rest : 0;
-      for (int k = 0; k < kCategories; ++k) probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + i] = pr[k];
+      for (int k = 0; k < kNumCategories; ++k) probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + i] = pr[k];
     }
   }
 }
@@ -186,7 +186,7 @@ Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int
   s.labels.resize(px);
   s.confidence.resize(px);
   s.object_prob.resize(px);
-  s.category_prob.resize(px * kCategories);
+  s.category_prob.resize(px * kNumCategories);
   for (std::size_t p = 0; p < px; ++p) {
     int best = 0;
     float object = 0;
@@ -198,7 +198,7 @@ Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int
     s.labels[p] = static_cast<std::uint8_t>(best);
     s.confidence[p] = probs[static_cast<std::size_t>(best) * px + p];
     s.object_prob[p] = object;
-    for (int k = 0; k < kCategories; ++k)
+    for (int k = 0; k < kNumCategories; ++k)
       s.category_prob[static_cast<std::size_t>(k) * px + p] =
           probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + p] / std::max(object, 1e-12f);
   }

@@ -16,7 +16,7 @@ void TopDownMap::reset(const Eigen::Vector2d& centre) {
   const auto n = static_cast<std::size_t>(config_.cells) * static_cast<std::size_t>(config_.cells);
   obstacle_hits_.assign(n, 0);
   floor_hits_.assign(n, 0);
-  object_evidence_.assign(n * kCategories, 0.0f);
+  object_evidence_.assign(n * kNumCategories, 0.0f);
   other_evidence_.assign(n, 0.0f);
   views_ = 0;
 }
@@ -51,7 +51,7 @@ void TopDownMap::integrate(const DepthView& view, const Intrinsics& k, const Cam
     else if (z < floor_hi && floor_hits_[cell] < 65535) ++floor_hits_[cell];
     if (!soft && !labels) continue;
     const std::uint8_t label = labels ? labels[wp.pixel] : kLabelBackground;
-    const bool labelled_object = label >= kLabelFirstCategory && label < kLabelFirstCategory + kCategories;
+    const bool labelled_object = label >= kLabelFirstCategory && label < kLabelFirstCategory + kNumCategories;
     const std::size_t at = soft ? static_cast<std::size_t>((wp.pixel / view.width) / scale * plane_width + (wp.pixel % view.width) / scale) : 0;
     const float p_object = soft ? probs->object[at] : (labelled_object ? 1.0f : 0.0f);
     if (p_object >= config_.min_object_probability) {
@@ -66,12 +66,12 @@ void TopDownMap::integrate(const DepthView& view, const Intrinsics& k, const Cam
 
 // `category` null: a sure label, `pixel` is then the category itself.
 void TopDownMap::add_object(std::size_t cell, float p_object, const float* category, std::size_t pixel, std::size_t plane) {
-  float* e = &object_evidence_[cell * kCategories];
+  float* e = &object_evidence_[cell * kNumCategories];
   if (!category) {
     e[pixel] += p_object;
     return;
   }
-  for (int c = 0; c < kCategories; ++c) e[c] += p_object * category[static_cast<std::size_t>(c) * plane + pixel];
+  for (int c = 0; c < kNumCategories; ++c) e[c] += p_object * category[static_cast<std::size_t>(c) * plane + pixel];
 }
 
 std::uint8_t TopDownMap::occupancy(int col, int row) const {
@@ -97,13 +97,13 @@ std::vector<float> TopDownMap::occupancy_confidence() const {
 }
 
 std::optional<std::pair<int, float>> TopDownMap::best(std::size_t cell) const {
-  const float* e = &object_evidence_[cell * kCategories];
+  const float* e = &object_evidence_[cell * kNumCategories];
   float object = 0;
-  for (int k = 0; k < kCategories; ++k) object += e[k];
+  for (int k = 0; k < kNumCategories; ++k) object += e[k];
   if (object < config_.min_object_evidence) return std::nullopt;
   const float share = object / (object + other_evidence_[cell]);
   if (share < config_.min_object_share) return std::nullopt;
-  return std::make_pair(static_cast<int>(std::max_element(e, e + kCategories) - e), share);
+  return std::make_pair(static_cast<int>(std::max_element(e, e + kNumCategories) - e), share);
 }
 
 std::vector<std::uint8_t> TopDownMap::semantic_cells() const {
@@ -139,8 +139,8 @@ std::vector<Candidate> TopDownMap::candidates() const {
       auto& f = found[id];
       const auto cell = index(c, r);
       float e = 0;
-      for (int k = 0; k < kCategories; ++k) {
-        const float v = object_evidence_[cell * kCategories + static_cast<std::size_t>(k)];
+      for (int k = 0; k < kNumCategories; ++k) {
+        const float v = object_evidence_[cell * kNumCategories + static_cast<std::size_t>(k)];
         f.category_prob[static_cast<std::size_t>(k)] += v;
         e += v;
       }

@@ -4,8 +4,8 @@
 //   1. found: a candidate of a target category (the sound's top-k; with a
 //      learned segmenter, likely enough to be one of them), or any
 //      object candidate within near_prediction of the predicted position,
-//      within found_distance and found_angle of the heading (REFERENCE
-//      section 1);
+//      within found_distance and found_angle of the heading (Gan et al.,
+//      CVPR 2022);
 //   2. go to a target-category candidate, the best first: ranked by the DAF
 //      loss map's value at its place when the loss map is used (the
 //      percentile of the cell among the map's cells: lower is likelier), else
@@ -31,11 +31,12 @@
 #include "daf/agent/object_belief.hpp"
 #include "daf/agent/path_follower.hpp"
 #include "daf/agent/path_planner.hpp"
+#include "daf/taxonomy.hpp"
 
 namespace daf::agent {
 
 struct SoundBelief {
-  std::array<float, 30> category_prob{};  // empty (all 0): no category information
+  std::array<float, kNumCategories> category_prob{};  // empty (all 0): no category information
   std::optional<Eigen::Vector2d> position;  // world
 };
 
@@ -64,7 +65,7 @@ struct CandidateObs {
   int category = 0;                       // the likeliest
   float score = 0;
   int cells = 0;
-  std::array<float, 30> category_prob{};  // P(category | object); all 0: sure of `category`
+  std::array<float, kNumCategories> category_prob{};  // P(category | object); all 0: sure of `category`
   // The probability that its category is one of `categories`.
   double probability_of(const std::vector<int>& categories) const;
   // Of category c.
@@ -114,7 +115,7 @@ struct PolicyConfig {
   // dimension of each category (m; all 0: unknown, detection by range only),
   // the camera's focal length (px) and the share of the square of that
   // dimension an object on the floor fills in the image.
-  std::array<double, 30> category_size_m{};
+  std::array<double, kNumCategories> category_size_m{};
   double camera_focal_px = 128;   // 256 px across 90 degrees (config/sim/serve.yaml)
   double fill_factor = 0.3;
   int goals = 12;                // belief peaks scored as places to look from

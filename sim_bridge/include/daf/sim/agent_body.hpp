@@ -1,6 +1,6 @@
 #pragma once
 // The agent's body on the floor: a disc that moves forward 0.25 m or turns
-// 30 degrees per action (REFERENCE section 1). A move that would take the
+// 30 degrees per action (the benchmark's actions, Gan et al., CVPR 2022). A move that would take the
 // disc into a wall or a piece of furniture does not happen and is reported
 // as a collision. Obstacles are the room's walls and its furniture boxes;
 // the small objects on the floor do not block (the real robot pushes them).

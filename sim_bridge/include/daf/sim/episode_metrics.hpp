@@ -1,5 +1,7 @@
 #pragma once
-// The navigation metrics of the paper (REFERENCE section 1; docs/metrics.md):
+// The navigation metrics of the paper (SPL: Anderson et al., "On Evaluation of
+// Embodied Navigation Agents", 2018; SNA: Chen et al., "Learning to Set Waypoints
+// for Audio-Visual Navigation", 2020; docs/simulator.md):
 //   SR  = 1/N sum S_i
 //   SPL = 1/N sum S_i l_i / max(p_i, l_i)   (Anderson et al. 2018)
 //   SNA = 1/N sum S_i n_i / max(a_i, n_i)   (Chen et al. 2020)

@@ -11,14 +11,15 @@
 #include <vector>
 
 #include "daf/sim/object_shape.hpp"
+#include "daf/taxonomy.hpp"
 
 namespace daf::sim {
 
-constexpr int kNumCategories = 30;
-constexpr int kNumMaterials = 10;
-// REFERENCE section 1 order: the index of SoundInference.material_prob.
-extern const std::array<const char*, kNumMaterials> kMaterialNames;
-int material_index(const std::string& name);  // -1 when unknown
+// The categories and materials, in the benchmark's order (daf/taxonomy.hpp).
+using daf::kMaterialNames;
+using daf::kNumCategories;
+using daf::kNumMaterials;
+using daf::material_index;
 
 struct MaterialProps {
   double density = 1000, restitution = 0.5, resonance = 0.5, amp = 0.3;

@@ -1,5 +1,5 @@
 #pragma once
-// When a `found` claim succeeds (REFERENCE section 1): the target is less
+// When a `found` claim succeeds (the benchmark's rule, Gan et al., CVPR 2022): the target is less
 // than `distance` away (3-D, from the agent's base on the floor to the
 // target's centre) and at least `min_pixels` of it are in the view's
 // instance labels. The oracle answers the same question without rendering,

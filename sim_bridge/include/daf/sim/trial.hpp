@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "daf/frames.hpp"
 #include "daf/sim/fall.hpp"
 #include "daf/sim/hrtf.hpp"
 #include "daf/sim/object_catalog.hpp"
@@ -16,7 +17,7 @@
 namespace daf::sim {
 
 struct TrialConfig {
-  double drop_min = 1.5, drop_max = 2.8;  // m (REFERENCE section 1)
+  double drop_min = 1.5, drop_max = 2.8;  // m (the benchmark's, Gan et al. 2022)
   double min_agent_distance = 2.0;        // m, from the drop place and from where the target rests
   double push_max = 0.3;                  // m/s, "a small random push"
   double listener_height = 1.5;           // m, the agent's head
@@ -27,9 +28,7 @@ struct TrialConfig {
   RirOptions rir;
 };
 
-struct AgentPose {
-  double x = 0, y = 0, yaw = 0;
-};
+using daf::AgentPose;  // daf/frames.hpp
 
 struct PlacedObject {
   ObjectInstance object;

@@ -1,4 +1,5 @@
-# The 30 Find Fallen Objects categories (REFERENCE section 1, in index order).
+# The 30 categories of the Find Fallen Objects benchmark, in its index order
+# (Gan et al., "Finding Fallen Objects Via Asynchronous Audio-Visual Integration", CVPR 2022).
 #   shape:     the builder of the category's procedural shape
 #              (sim_bridge/src/object_shape.cpp): parts, proportions and the
 #              resting pose are drawn per instance
@@ -39,7 +40,8 @@ categories:
   - {name: watch, shape: watch, size: [0.04, 0.05], materials: [metal]}
   - {name: wineglass, shape: wineglass, size: [0.15, 0.22], materials: [glass]}
 
-# Audio materials (REFERENCE section 1 and 3).
+# Audio materials: those of the benchmark's target models (Gan et al. 2022),
+# with the density table of ThreeDWorld's PyImpact (threedworld-mit/tdw).
 #   density:     kg/m^3 (PyImpact's table)
 #   restitution: bounciness; resonance: decay-time scale; amp: peak level of
 #                the first impact. Measured: means over ThreeDWorld's

@@ -1,6 +1,6 @@
 # The DAF (models/daf, on data/large): the compact encoder and the fast generator
 # (docs/daf.md explains each choice and its measurements). Loss weights are
-# the authors' (REFERENCE section 2); learning rate and schedule are ours.
+# the authors' (their code, sjtuyinjie/DAF); learning rate and schedule are ours.
 model:
   input: {bands: 64, frames: 64, frame_pool: 6, onset_db: -30, xcorr_window: 256, max_lag: 32}
   latent_dim: 8

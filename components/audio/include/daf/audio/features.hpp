@@ -2,14 +2,14 @@
 // The per-channel features of a clip as arrays: |STFT| (channels x 257 x
 // frames) and the Welch PSD (channels x 129), scipy's conventions
 // (spectral.hpp). Channels run on up to `threads` threads.
-#include "daf/audio/npy.hpp"
+#include "daf/io/npy.hpp"
 #include "daf/audio/wav.hpp"
 
 namespace daf::audio {
 
 struct Features {
-  NpyArray stft;
-  NpyArray psd;
+  io::NpyArray stft;
+  io::NpyArray psd;
 };
 
 Features compute_features(const Audio& audio, int threads = 1);

@@ -1,5 +1,5 @@
 #pragma once
-// The DAF's sound features, equal to scipy's (REFERENCE section 6):
+// The DAF's sound features, equal to scipy's (the scipy.signal.welch and stft reference pages):
 //   stft_magnitude: |scipy.signal.stft(x, fs, nperseg=512, noverlap=384)|:
 //     periodic Hann, nperseg/2 zeros at both ends, zero padding to whole hops,
 //     rfft(w * frame) / sum(w); 257 bins x frames.

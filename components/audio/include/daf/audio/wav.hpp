@@ -1,16 +1,19 @@
 #pragma once
 // WAV files: 16-bit PCM and 32-bit float, any channel count, interleaved.
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "daf/io/io_error.hpp"
+
 namespace daf::audio {
 
-class AudioError : public std::runtime_error {
+// A sound file that cannot be read or is not a sound; a file that cannot be
+// written is an io::IoError, its base.
+class AudioError : public io::IoError {
  public:
-  using std::runtime_error::runtime_error;
+  using io::IoError::IoError;
 };
 
 struct Audio {

@@ -26,11 +26,9 @@
 #include "daf/model/belief_calibration.hpp"
 #include "daf/model/position_mixture.hpp"
 #include "daf/model/sound_input.hpp"
+#include "daf/taxonomy.hpp"
 
 namespace daf::model {
-
-constexpr int kMaterials = 10;
-constexpr int kCategories = 30;
 
 
 struct ModelConfig {

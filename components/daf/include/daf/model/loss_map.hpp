@@ -11,6 +11,7 @@
 #include <array>
 #include <vector>
 
+#include "daf/frames.hpp"
 #include "daf/model/daf_model.hpp"
 #include "daf/model/inference.hpp"
 
@@ -30,9 +31,7 @@ struct LossMapGrid {
   int cell_index(const std::array<double, 2>& ego) const;
 };
 
-struct AgentPose {
-  double x = 0, y = 0, yaw = 0;  // world frame, yaw in radians
-};
+using daf::AgentPose;  // daf/frames.hpp
 
 struct LossMinimum {
   int col = 0, row = 0;

@@ -7,14 +7,15 @@
 #include <nlohmann/json.hpp>
 
 #include "daf/model/sound_dataset.hpp"
+#include "daf/taxonomy.hpp"
 
 namespace daf::model {
 
 // One method's answer for one sound.
 struct SoundEstimate {
   std::array<float, 2> ego{};           // egocentric position, m
-  std::array<float, 30> category{};     // scores: higher is likelier (logits or probabilities)
-  std::array<float, 10> material{};
+  std::array<float, kNumCategories> category{};     // scores: higher is likelier (logits or probabilities)
+  std::array<float, kNumMaterials> material{};
 };
 
 struct SoundMetrics {

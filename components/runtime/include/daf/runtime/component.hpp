@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -58,11 +59,13 @@ class Component {
 
   template <class T>
   std::unique_ptr<Publisher<T>> output(const std::string& role, const std::string& profile) {
+    outputs_.insert(role);
     return node_->make_publisher<T>(topic_for(role), profile);
   }
   // An input whose bad messages are reported as component errors.
   template <class T>
   std::unique_ptr<Subscriber<T>> input(const std::string& role, const std::string& profile) {
+    inputs_.insert(role);
     auto sub = node_->make_subscriber<T>(topic_for(role), profile);
     sub->on_invalid([this, topic = sub->topic_name()](const std::string& why) {
       ++dropped_;
@@ -77,11 +80,14 @@ class Component {
   void signal_loop();
   void publish_health(daf_msgs::HealthState state);
   void check_remaps_used() const;
+  void check_declared_roles() const;
 
   std::string name_;
   Config config_;
   std::map<std::string, std::string> remaps_;
   std::set<std::string> roles_;
+  std::set<std::string> inputs_, outputs_;                    // the roles on_start created
+  std::optional<std::set<std::string>> declared_inputs_, declared_outputs_;  // --inputs / --outputs
   NodeOptions node_options_;
   std::unique_ptr<Node> node_;
   std::unique_ptr<Publisher<daf_msgs::ComponentHealth>> health_;

@@ -12,12 +12,12 @@
 #include <mutex>
 #include <string>
 
+#include "daf/runtime/dds_names.hpp"
+
 namespace daf::runtime {
 
 template <class T> class Publisher;
 template <class T> class Subscriber;
-
-constexpr int kMaxDomainId = 232;  // the RTPS port formula's limit
 
 struct NodeOptions {
   std::string name = "daf";
@@ -36,22 +36,6 @@ struct NodeOptions {
   static NodeOptions from_environment(const std::string& name);
   void validate() const;
 };
-
-// The transports there are a participant profile for (daf_<name> in the QoS file).
-// Inline: the launch-file parser (and its fuzz target) use it without a Node.
-inline constexpr const char* kTransports = "loopback, udp, lan, lan_udp";
-inline bool is_transport(const std::string& name) {
-  return name == "loopback" || name == "udp" || name == "lan" || name == "lan_udp";
-}
-
-// Topic prefixes hold what every DDS vendor accepts in a topic name (Cyclone
-// is the strictest): letters, digits, '_' and '/'. Returns the first
-// character that is not one of those, or '\0' when the prefix is good.
-inline char bad_prefix_char(const std::string& prefix) {
-  for (const char c : prefix)
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '/')) return c;
-  return '\0';
-}
 
 // DAF_QOS_FILE if set, else config/qos/daf_qos.xml of the source tree.
 std::string default_qos_file();

@@ -1,12 +1,13 @@
 #pragma once
 // Frame labels as the simulator contract defines them (RgbdFrame.category):
-// 0 background, 1 furniture, 2 + c object category c (REFERENCE section 1).
+// 0 background, 1 furniture, 2 + c object category c (daf/taxonomy.hpp).
 #include <cstdint>
+
+#include "daf/taxonomy.hpp"
 
 namespace daf::vision {
 
-constexpr int kCategories = 30;
 constexpr std::uint8_t kLabelBackground = 0, kLabelFurniture = 1, kLabelFirstCategory = 2;
-constexpr int kSegClasses = kLabelFirstCategory + kCategories;
+constexpr int kSegClasses = kLabelFirstCategory + kNumCategories;
 
 }  // namespace daf::vision

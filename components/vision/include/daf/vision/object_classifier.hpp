@@ -18,8 +18,8 @@
 
 namespace daf::vision {
 
-constexpr int kNoObject = kCategories;              // the classifier's last class
-constexpr int kRegionClasses = kCategories + 1;     // the categories and "no object"
+constexpr int kNoObject = kNumCategories;              // the classifier's last class
+constexpr int kRegionClasses = kNumCategories + 1;     // the categories and "no object"
 constexpr int kRegionChannels = 5;                  // RGB, depth about the region's, the region's mask
 constexpr int kRegionScalars = 5;                   // sizes in metres, depth, pixel count
 

@@ -59,7 +59,7 @@ struct Segmentation {
   std::vector<std::uint8_t> labels;  // per pixel, as the frame labels: the most probable class
   std::vector<float> confidence;     // the most probable class's probability
   std::vector<float> object_prob;    // P(object): the sum over the 30 categories
-  std::vector<float> category_prob;  // kCategories planes of H*W: P(category | object)
+  std::vector<float> category_prob;  // kNumCategories planes of H*W: P(category | object)
 };
 
 class Segmenter {

@@ -1,6 +1,6 @@
 #pragma once
-// Top-down maps fused from RGB-D views (REFERENCE section 1, the Find
-// Fallen modular baseline's maps): a square grid in the world frame,
+// Top-down maps fused from RGB-D views (the maps of the Find Fallen
+// modular baseline, Gan et al., CVPR 2022): a square grid in the world frame,
 // centred where the episode started.
 //   occupancy: points between obstacle_min_height and obstacle_max_height
 //     (0.2 to 1.5 m) are obstacle hits, points below floor_max_height floor
@@ -51,14 +51,14 @@ struct MapConfig {
 // (u / scale, v / scale).
 struct PixelProbabilities {
   const float* object = nullptr;    // P(object)
-  const float* category = nullptr;  // kCategories planes: P(category | object)
+  const float* category = nullptr;  // kNumCategories planes: P(category | object)
   int scale = 1;
 };
 
 struct Candidate {
   Eigen::Vector2d position{0, 0};  // world, m
   int category = 0;                // the likeliest
-  std::array<float, kCategories> category_prob{};  // sums to 1
+  std::array<float, kNumCategories> category_prob{};  // sums to 1
   float score = 0;                 // mean object share of the cells
   int cells = 0;
   float evidence = 0;
@@ -97,7 +97,7 @@ class TopDownMap {
   MapConfig config_;
   Eigen::Vector2d origin_{0, 0};
   std::vector<std::uint16_t> obstacle_hits_, floor_hits_;
-  std::vector<float> object_evidence_;  // cells * kCategories
+  std::vector<float> object_evidence_;  // cells * kNumCategories
   std::vector<float> other_evidence_;   // floor and furniture pixels per cell
   std::vector<WorldPoint> points_;      // scratch
   std::size_t views_ = 0;

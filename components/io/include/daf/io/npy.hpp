@@ -5,9 +5,9 @@
 #include <string_view>
 #include <vector>
 
-#include "daf/audio/wav.hpp"
+#include "daf/io/io_error.hpp"
 
-namespace daf::audio {
+namespace daf::io {
 
 struct NpyArray {
   std::vector<std::size_t> shape;
@@ -16,9 +16,9 @@ struct NpyArray {
 
 // Writes atomically (temporary file, then rename).
 void write_npy(const std::string& path, const NpyArray& array);
-// Reads '<f4' arrays in C order; AudioError naming the file otherwise.
+// Reads '<f4' arrays in C order; IoError naming the file otherwise.
 NpyArray read_npy(const std::string& path);
 // The same from the file's bytes; `name` is what errors call it.
 NpyArray parse_npy(std::string_view bytes, const std::string& name);
 
-}  // namespace daf::audio
+}  // namespace daf::io
