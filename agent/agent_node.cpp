@@ -22,7 +22,7 @@ void AgentNode::on_start() {
   category_source_ = c.get_or<std::string>("category_source", category_source_);
   for (const auto& [key, v] : {std::pair{"position_source", position_source_}, std::pair{"category_source", category_source_}})
     if (v != "daf" && v != "modular" && v != "truth" && v != "none")
-      throw runtime::ConfigError(c.where(key) + ": expected daf, modular, truth or none, got '" + v + "'");
+      throw config::ConfigError(c.where(key) + ": expected daf, modular, truth or none, got '" + v + "'");
   policy_config_.use_loss_map = c.get_or<bool>("use_loss_map", true);
   policy_config_.random = c.get_or<bool>("random", false);
   policy_config_.planner = c.get_or<std::string>("planner", "astar");
@@ -30,7 +30,7 @@ void AgentNode::on_start() {
   policy_config_.top_k = c.get_or<int>("top_k", 3);
   policy_config_.min_target_match = c.get_or<double>("min_target_match", policy_config_.min_target_match);
   if (policy_config_.top_k < 1 || policy_config_.top_k > kNumCategories || !(policy_config_.min_target_match >= 0 && policy_config_.min_target_match <= 1))
-    throw runtime::ConfigError(c.where() + ": top_k must be 1.." + std::to_string(kNumCategories) + " and min_target_match in [0, 1]");
+    throw config::ConfigError(c.where() + ": top_k must be 1.." + std::to_string(kNumCategories) + " and min_target_match in [0, 1]");
   policy_config_.seed = c.get_or<std::uint64_t>("seed", 1);
   policy_config_.cost.radius = c.get_or<double>("radius", 0.2);
   configure_belief_search();
@@ -39,7 +39,7 @@ void AgentNode::on_start() {
   try {
     policy_ = std::make_unique<agent::SearchPolicy>(policy_config_);
   } catch (const std::invalid_argument& e) {
-    throw runtime::ConfigError(c.where("planner") + ": " + e.what());
+    throw config::ConfigError(c.where("planner") + ": " + e.what());
   }
   action_out_ = output<daf_msgs::AgentAction>("action", "command");
   belief_out_ = output<daf_msgs::LossMap>("belief", "latched");  // published by the belief search only
@@ -86,15 +86,15 @@ void AgentNode::configure_belief_search() {
   const auto in_unit = [](double v) { return v >= 0 && v <= 1; };
   if (!(p.sound_sigma > 0) || !(p.fill_factor > 0) || !in_unit(p.claim_threshold) || !in_unit(p.go_threshold) ||
       !in_unit(p.view_claim_threshold) || !in_unit(p.belief.view_independence) || !(p.belief.floor_mass > 0 && p.belief.floor_mass <= 1))
-    throw runtime::ConfigError(c.where() + ": sound_sigma and fill_factor must be > 0, claim_threshold, go_threshold, "
+    throw config::ConfigError(c.where() + ": sound_sigma and fill_factor must be > 0, claim_threshold, go_threshold, "
                                "view_claim_threshold and view_independence in [0, 1], floor_mass in (0, 1]");
   if (!p.belief_search) return;
   const auto path = c.get_or<std::string>("detector", std::string(DAF_MODELS_DIR) + "/seg/manifest.json");
   std::ifstream in(path);
-  if (!in) throw runtime::ConfigError(c.where("detector") + ": cannot read " + path);
+  if (!in) throw config::ConfigError(c.where("detector") + ": cannot read " + path);
   try {
     const auto j = nlohmann::json::parse(in);
-    if (!j.contains("detector")) throw runtime::ConfigError(path + ": no 'detector' (run dafctl eval-seg --store-detector)");
+    if (!j.contains("detector")) throw config::ConfigError(path + ": no 'detector' (run dafctl eval-seg --store-detector)");
     const auto& d = j.at("detector");
     for (const auto& bin : d.at("by_range")) {
       p.detection.range_max_m.push_back(bin.at("range_max_m").get<double>());
@@ -110,16 +110,16 @@ void AgentNode::configure_belief_search() {
         const auto ri = std::find(r.begin(), r.end(), cell.at("range_max_m").get<double>()) - r.begin();
         const auto zi = std::find(z.begin(), z.end(), cell.at("size_max_px").get<double>()) - z.begin();
         if (ri == static_cast<std::ptrdiff_t>(r.size()) || zi == static_cast<std::ptrdiff_t>(z.size()))
-          throw runtime::ConfigError(path + ": a detector cell outside the range and size bins");
+          throw config::ConfigError(path + ": a detector cell outside the range and size bins");
         if (cell.at("objects").get<int>() >= 5)
           p.detection.p_cell[static_cast<std::size_t>(ri) * z.size() + static_cast<std::size_t>(zi)] = cell.at("p_detected").get<double>();
       }
     }
     p.detection.check();
   } catch (const nlohmann::json::exception& e) {
-    throw runtime::ConfigError(path + ": detector model: " + e.what());
+    throw config::ConfigError(path + ": detector model: " + e.what());
   } catch (const std::invalid_argument& e) {
-    throw runtime::ConfigError(path + ": " + e.what());
+    throw config::ConfigError(path + ": " + e.what());
   }
   // Off by default: on the validation rooms it found 14 of 30 objects against 16 by range alone (docs/agent.md).
   if (c.get_or<bool>("detection_by_size", false))
@@ -132,15 +132,15 @@ void AgentNode::load_category_sizes(const std::string& path) {
   try {
     const auto cats = YAML::LoadFile(path)["categories"];
     if (!cats || cats.size() != static_cast<std::size_t>(kNumCategories))
-      throw runtime::ConfigError(path + ": expected " + std::to_string(kNumCategories) + " categories");
+      throw config::ConfigError(path + ": expected " + std::to_string(kNumCategories) + " categories");
     for (std::size_t k = 0; k < static_cast<std::size_t>(kNumCategories); ++k) {
       const auto size = cats[k]["size"].as<std::vector<double>>();
       if (size.size() != 2 || !(size[0] > 0 && size[1] >= size[0]))
-        throw runtime::ConfigError(path + ": category " + std::to_string(k) + ": size must be [min, max] metres");
+        throw config::ConfigError(path + ": category " + std::to_string(k) + ": size must be [min, max] metres");
       policy_config_.category_size_m[k] = 0.5 * (size[0] + size[1]);
     }
   } catch (const YAML::Exception& e) {
-    throw runtime::ConfigError(path + ": " + e.what());
+    throw config::ConfigError(path + ": " + e.what());
   }
 }
 

@@ -1,4 +1,5 @@
 add_subdirectory(io)
+add_subdirectory(config)
 add_subdirectory(runtime)
 add_subdirectory(audio)
 add_subdirectory(geometry)

@@ -1,10 +1,11 @@
 include(GoogleTest)
 
 # A unit test: one GoogleTest executable per file, each test its own ctest entry.
+# A hung test fails after 5 minutes, named, instead of stalling the suite.
 function(daf_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock daf_warnings ${DAF_TEST_LIBS})
-  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+  gtest_discover_tests(${name} PROPERTIES LABELS unit TIMEOUT 300 DISCOVERY_TIMEOUT 30)
 endfunction()
 
 set(DAF_TEST_LIBS daf_runtime)

@@ -1,9 +1,3 @@
-# YAML configuration with errors that name file and key: no DDS, so the
-# simulator and other libraries use it too.
-add_library(daf_config src/config.cpp)
-target_include_directories(daf_config PUBLIC include)
-target_link_libraries(daf_config PUBLIC yaml-cpp PRIVATE daf_warnings)
-
 # The thin typed layer over Fast DDS that every process uses.
 add_library(daf_runtime
   src/node.cpp

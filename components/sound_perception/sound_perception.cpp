@@ -31,9 +31,9 @@ void SoundPerception::on_start() {
       renderer_ = std::make_unique<model::BeliefRenderer>(*model_);
     }
     if (!model_->generator && method_ != "daf")
-      throw runtime::ConfigError(dir + ": gradient inversion needs a model with a generator");
+      throw config::ConfigError(dir + ": gradient inversion needs a model with a generator");
   } catch (const model::ModelError& e) {
-    throw runtime::ConfigError(e.what());  // no model: the process cannot serve
+    throw config::ConfigError(e.what());  // no model: the process cannot serve
   }
   inference_out_ = output<daf_msgs::SoundInference>("inference", "latched");
   loss_map_out_ = output<daf_msgs::LossMap>("loss_map", "latched");

@@ -13,17 +13,17 @@ void VisionMapper::on_start() {
                      "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence", "min_object_probability"});
   const auto& c = config();
   const auto mode = c.get_or<std::string>("segmentation", "model");
-  if (mode != "model" && mode != "oracle") throw runtime::ConfigError(c.where("segmentation") + ": expected model or oracle, got '" + mode + "'");
+  if (mode != "model" && mode != "oracle") throw config::ConfigError(c.where("segmentation") + ": expected model or oracle, got '" + mode + "'");
   oracle_ = mode == "oracle";
   if (!oracle_) {
     model::configure_torch(c.get_or<int>("threads", 1));
     seg_scale_ = c.get_or<int>("segmentation_scale", seg_scale_);
-    if (seg_scale_ != 1 && seg_scale_ != 2) throw runtime::ConfigError(c.where("segmentation_scale") + ": expected 1 or 2");
+    if (seg_scale_ != 1 && seg_scale_ != 2) throw config::ConfigError(c.where("segmentation_scale") + ": expected 1 or 2");
     const auto dir = c.get_or<std::string>("model", std::string(DAF_MODELS_DIR) + "/seg");
     try {
       segmenter_ = std::make_unique<vision::Segmenter>(vision::Segmenter::load(dir));
     } catch (const model::ModelError& e) {
-      throw runtime::ConfigError(e.what());
+      throw config::ConfigError(e.what());
     }
   }
   map_config_.resolution = c.get_or<double>("resolution", map_config_.resolution);
@@ -37,7 +37,7 @@ void VisionMapper::on_start() {
   map_config_.min_object_probability =
       static_cast<float>(c.get_or<double>("min_object_probability", map_config_.min_object_probability));
   if (!(map_config_.resolution > 0) || map_config_.cells < 1 || map_config_.cells > 4096 || map_config_.stride < 1)
-    throw runtime::ConfigError(c.where() + ": resolution > 0, cells 1..4096 and stride >= 1 are needed");
+    throw config::ConfigError(c.where() + ": resolution > 0, cells 1..4096 and stride >= 1 are needed");
   map_ = std::make_unique<vision::TopDownMap>(map_config_);
   occupancy_out_ = output<daf_msgs::OccupancyGrid>("occupancy", "latched");
   semantic_out_ = output<daf_msgs::SemanticGrid>("semantic", "latched");

@@ -28,8 +28,8 @@ void SimBridge::on_start() {
   wait_for_agent_s_ = c.get_or<double>("wait_for_agent", wait_for_agent_s_);
   start_delay_s_ = c.get_or<double>("start_delay", start_delay_s_);
   repeat_period_s_ = c.get_or<double>("repeat_period", repeat_period_s_);
-  if (!(repeat_period_s_ >= 0)) throw runtime::ConfigError("repeat_period must be >= 0 s (0: never), got " + std::to_string(repeat_period_s_));
-  if (!(start_delay_s_ >= 0)) throw runtime::ConfigError("start_delay must be >= 0 s, got " + std::to_string(start_delay_s_));
+  if (!(repeat_period_s_ >= 0)) throw config::ConfigError("repeat_period must be >= 0 s (0: never), got " + std::to_string(repeat_period_s_));
+  if (!(start_delay_s_ >= 0)) throw config::ConfigError("start_delay must be >= 0 s, got " + std::to_string(start_delay_s_));
   publish_labels_ = c.get_or<bool>("labels", true);
   publish_truth_ = c.get_or<bool>("publish_truth", false);
   records_path_ = c.get_or<std::string>("records", "");
@@ -39,7 +39,7 @@ void SimBridge::on_start() {
   if (!records_path_.empty()) {
     io::make_parent_directories(records_path_);
     records_.open(records_path_, std::ios::app);
-    if (!records_) throw runtime::ConfigError(records_path_ + ": cannot write the episode records");
+    if (!records_) throw config::ConfigError(records_path_ + ": cannot write the episode records");
   }
   start_out_ = output<daf_msgs::EpisodeStart>("episode_start", "latched");
   pose_out_ = output<daf_msgs::Pose2D>("pose", "latched");

@@ -15,15 +15,15 @@
 
 #include "daf/io/atomic_file.hpp"
 #include "daf/audio/wav.hpp"
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/sim/parallel_jobs.hpp"
 #include "daf/sim/trial.hpp"
 
 namespace daf::sim {
 
 namespace fs = std::filesystem;
-using runtime::Config;
-using runtime::ConfigError;
+using config::Config;
+using config::ConfigError;
 
 DatasetConfig DatasetConfig::load(const std::string& yaml_file, const std::string& sim_config_dir) {
   const auto c = Config::load_file(yaml_file);

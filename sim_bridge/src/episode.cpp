@@ -5,13 +5,13 @@
 #include <random>
 #include <stdexcept>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 
 namespace daf::sim {
 
 EpisodeWorld EpisodeWorld::load(const std::string& dir, const std::vector<std::string>& families) {
   EpisodeWorld w;
-  if (families.empty()) throw runtime::ConfigError("episodes: no room families given");
+  if (families.empty()) throw config::ConfigError("episodes: no room families given");
   for (const auto& f : families) w.families.push_back(RoomFamily::load(dir + "/" + f + ".yaml"));
   w.catalog = ObjectCatalog::load(dir + "/objects.yaml");
   w.hrtf = std::make_unique<Hrtf>();
@@ -21,7 +21,7 @@ EpisodeWorld EpisodeWorld::load(const std::string& dir, const std::vector<std::s
 const RoomFamily& EpisodeWorld::family(const std::string& name) const {
   for (const auto& f : families)
     if (f.name == name) return f;
-  throw runtime::ConfigError("episodes: unknown room family '" + name + "'");
+  throw config::ConfigError("episodes: unknown room family '" + name + "'");
 }
 
 EpisodePlan plan_episode(const EpisodeConfig& c, const EpisodeWorld& w, std::uint64_t seed, std::size_t index) {

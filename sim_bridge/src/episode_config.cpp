@@ -5,7 +5,7 @@
 
 namespace daf::sim {
 
-CameraModel camera_from(const runtime::Config& cam) {
+CameraModel camera_from(const config::Config& cam) {
   CameraModel m;
   cam.require_only({"width", "height", "fov_deg", "mount_height", "tilt_deg"});
   m.width = cam.get_or<int>("width", m.width);
@@ -16,12 +16,12 @@ CameraModel camera_from(const runtime::Config& cam) {
   try {
     m.validate();
   } catch (const std::invalid_argument& err) {
-    throw runtime::ConfigError(cam.where() + ": " + err.what());
+    throw config::ConfigError(cam.where() + ": " + err.what());
   }
   return m;
 }
 
-EpisodeConfig episode_config_from(const runtime::Config& c) {
+EpisodeConfig episode_config_from(const config::Config& c) {
   EpisodeConfig e;
   e.families = c.get_or<std::vector<std::string>>("families", e.families);
   e.split = c.get_or<std::string>("split", e.split);
@@ -37,7 +37,7 @@ EpisodeConfig episode_config_from(const runtime::Config& c) {
   e.success.distance = c.get_or<double>("success_distance", e.success.distance);
   e.render_threads = c.get_or<int>("render_threads", e.render_threads);
   if (e.max_steps < 1 || e.max_found_claims < 1 || e.success.min_pixels < 1 || !(e.success.distance > 0) || e.render_threads < 1)
-    throw runtime::ConfigError(c.where() +
+    throw config::ConfigError(c.where() +
                                ": max_steps, max_found_claims, min_target_pixels, success_distance and render_threads must be positive");
   return e;
 }

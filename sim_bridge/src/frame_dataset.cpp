@@ -14,7 +14,7 @@
 
 #include "daf/io/atomic_file.hpp"
 #include "daf/formats/frame_files.hpp"
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/sim/agent_body.hpp"
 #include "daf/sim/episode.hpp"
 #include "daf/sim/episode_config.hpp"
@@ -26,7 +26,7 @@ namespace daf::sim {
 namespace fs = std::filesystem;
 
 FrameDatasetConfig FrameDatasetConfig::load(const std::string& yaml_file, const std::string& sim_config_dir) {
-  const auto c = runtime::Config::load_file(yaml_file);
+  const auto c = config::Config::load_file(yaml_file);
   c.require_only({"families", "counts", "seed", "camera", "aimed_share"});
   FrameDatasetConfig f;
   f.source = yaml_file;

@@ -2,7 +2,7 @@
 
 #include <map>
 
-#include "daf/runtime/joined.hpp"
+#include "daf/config/joined.hpp"
 
 namespace daf::sim {
 namespace {
@@ -39,7 +39,7 @@ const std::map<std::string, BandValues>& table() {
 const BandValues& material_absorption(const std::string& name) {
   const auto it = table().find(name);
   if (it != table().end()) return it->second;
-  throw AcousticsError("unknown material '" + name + "' (known: " + runtime::joined(material_names()) + ")");
+  throw AcousticsError("unknown material '" + name + "' (known: " + config::joined(material_names()) + ")");
 }
 
 std::vector<std::string> material_names() {

@@ -3,14 +3,14 @@
 #include <cmath>
 #include <cstring>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/sim/materials.hpp"
 #include "daf/sim/scene.hpp"
 
 namespace daf::sim {
 
-using runtime::Config;
-using runtime::ConfigError;
+using config::Config;
+using config::ConfigError;
 
 int size_bucket(double s) {
   const double edges[] = {0.05, 0.10, 0.20, 0.30, 0.50};

@@ -4,12 +4,12 @@
 #include <numeric>
 #include <random>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 
 namespace daf::sim {
 
-using runtime::Config;
-using runtime::ConfigError;
+using config::Config;
+using config::ConfigError;
 
 namespace {
 

@@ -27,10 +27,10 @@ add_library(fuzz_parsers
   ${ROOT}/components/io/src/atomic_file.cpp
   ${ROOT}/components/audio/src/wav.cpp
   ${ROOT}/components/io/src/npy.cpp
-  ${ROOT}/components/runtime/src/config.cpp
+  ${ROOT}/components/config/src/config.cpp
   ${ROOT}/components/runtime/src/message_validation.cpp
   ${ROOT}/tools/dafctl/launch_file.cpp)
-target_include_directories(fuzz_parsers PUBLIC ${ROOT}/components/io/include ${ROOT}/components/audio/include ${ROOT}/components/runtime/include ${ROOT}/components/taxonomy/include ${ROOT}/tools/dafctl)
+target_include_directories(fuzz_parsers PUBLIC ${ROOT}/components/io/include ${ROOT}/components/audio/include ${ROOT}/components/config/include ${ROOT}/components/runtime/include ${ROOT}/components/taxonomy/include ${ROOT}/tools/dafctl)
 target_link_libraries(fuzz_parsers PUBLIC daf_msgs yaml-cpp)
 
 enable_testing()

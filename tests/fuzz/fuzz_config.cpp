@@ -3,12 +3,12 @@
 #include <cstdint>
 #include <string>
 
-#include "daf/runtime/config.hpp"
-#include "daf/runtime/errors.hpp"
+#include "daf/config/config.hpp"
+#include "daf/config/config_error.hpp"
 
 namespace {
 
-void walk(const daf::runtime::Config& c, int depth) {
+void walk(const daf::config::Config& c, int depth) {
   if (depth > 8) return;
   if (c.is_sequence()) {
     for (const auto& e : c.elements()) walk(e, depth + 1);
@@ -21,7 +21,7 @@ void walk(const daf::runtime::Config& c, int depth) {
       (void)c.get_or<double>(k, 0.0);
       (void)c.get_or<int>(k, 0);
       (void)c.get_or<bool>(k, false);
-    } catch (const daf::runtime::ConfigError&) {
+    } catch (const daf::config::ConfigError&) {
     }
     walk(c.child(k), depth + 1);
   }
@@ -31,10 +31,10 @@ void walk(const daf::runtime::Config& c, int depth) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    auto c = daf::runtime::Config::parse(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
+    auto c = daf::config::Config::parse(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
     walk(c, 0);
     c.set_path("a.b", "1");
-  } catch (const daf::runtime::ConfigError&) {
+  } catch (const daf::config::ConfigError&) {
   }
   return 0;
 }

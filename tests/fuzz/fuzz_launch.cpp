@@ -4,14 +4,14 @@
 #include <cstdint>
 #include <string>
 
-#include "daf/runtime/errors.hpp"
+#include "daf/config/config_error.hpp"
 #include "launch_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const auto root = daf::runtime::Config::parse(std::string(reinterpret_cast<const char*>(data), size), "fuzz_launch.yaml");
+    const auto root = daf::config::Config::parse(std::string(reinterpret_cast<const char*>(data), size), "fuzz_launch.yaml");
     (void)daf::launch::parse_launch(root, "/tmp/fuzz_launch.yaml", {"/nonexistent"});
-  } catch (const daf::runtime::ConfigError&) {
+  } catch (const daf::config::ConfigError&) {
   }
   return 0;
 }

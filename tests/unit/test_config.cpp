@@ -2,10 +2,10 @@
 
 #include <fstream>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 
-using daf::runtime::Config;
-using daf::runtime::ConfigError;
+using daf::config::Config;
+using daf::config::ConfigError;
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <set>
 #include <string>
 
-#include "daf/runtime/errors.hpp"
+#include "daf/config/config_error.hpp"
 #include "launch_file.hpp"
 #include "topic_graph.hpp"
 
@@ -87,7 +87,7 @@ class LaunchFileTest : public ::testing::Test {
   std::string error(const std::string& yaml) {
     try {
       load(yaml);
-    } catch (const runtime::ConfigError& e) {
+    } catch (const config::ConfigError& e) {
       return e.what();
     }
     return "<no error>";
@@ -258,7 +258,7 @@ TEST_F(LaunchFileTest, NotFoundMessageWithoutSearchDirs) {
   try {
     load_launch_file(launch("components: [{name: a, executable: daf_foo}]"), {});
     FAIL() << "expected a ConfigError";
-  } catch (const runtime::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()), f() + ": components[0].executable: 'daf_foo' not found in PATH");
   }
 }

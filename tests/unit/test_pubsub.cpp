@@ -221,14 +221,14 @@ TEST(NodeOptions, DomainAndTransportAreChecked) {
   try {
     NodeOptions::from_environment("n");
     FAIL() << "no error for domain 233";
-  } catch (const daf::runtime::ConfigError& e) {
+  } catch (const daf::config::ConfigError& e) {
     EXPECT_STREQ(e.what(), "DAF_DOMAIN_ID: domain id '233' is not an integer in 0..232");
   }
   setenv("DAF_DOMAIN_ID", "12abc", 1);
-  EXPECT_THROW(NodeOptions::from_environment("n"), daf::runtime::ConfigError);
+  EXPECT_THROW(NodeOptions::from_environment("n"), daf::config::ConfigError);
   setenv("DAF_DOMAIN_ID", "12", 1);
   setenv("DAF_TRANSPORT", "carrier-pigeon", 1);
-  EXPECT_THROW(NodeOptions::from_environment("n"), daf::runtime::ConfigError);
+  EXPECT_THROW(NodeOptions::from_environment("n"), daf::config::ConfigError);
   unsetenv("DAF_TRANSPORT");
   EXPECT_EQ(NodeOptions::from_environment("n").domain_id, 12);
 }
@@ -236,11 +236,11 @@ TEST(NodeOptions, DomainAndTransportAreChecked) {
 TEST(NodeOptions, UnknownQosProfileAndBadQosFileAreErrors) {
   auto o = daf::test::isolated_options();
   Node a(o);
-  EXPECT_THROW(a.make_publisher<daf_msgs::Pose2D>("p", "nonexistent"), daf::runtime::ConfigError);
+  EXPECT_THROW(a.make_publisher<daf_msgs::Pose2D>("p", "nonexistent"), daf::config::ConfigError);
   const std::string bad = ::testing::TempDir() + "/bad_qos.xml";
   std::ofstream(bad) << "<dds><profiles><participant";
   o.qos_file = bad;
-  EXPECT_THROW(Node b(o), daf::runtime::ConfigError);
+  EXPECT_THROW(Node b(o), daf::config::ConfigError);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "daf/frames.hpp"
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/sim/trial.hpp"
 
 namespace {
@@ -69,7 +69,7 @@ TEST(Scenes, DeterministicAndSplitByInstance) {
   for (const char* split : {"train", "val", "test"})
     for (const int i : family("kitchen").split_instances(split)) EXPECT_TRUE(all.insert(i).second) << i;
   EXPECT_EQ(all.size(), 32u);
-  EXPECT_THROW(family("kitchen").split_instances("bogus"), daf::runtime::ConfigError);
+  EXPECT_THROW(family("kitchen").split_instances("bogus"), daf::config::ConfigError);
 }
 
 TEST(Scenes, BadFamilyFileNamesTheKey) {
@@ -79,7 +79,7 @@ TEST(Scenes, BadFamilyFileNamesTheKey) {
   try {
     RoomFamily::load(path);
     FAIL();
-  } catch (const daf::runtime::ConfigError& e) {
+  } catch (const daf::config::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()), path + ": size.height: expected [min, max] with 0 < min <= max");
   }
   std::ofstream(path) << "family: x\ninstances: 4\nsplits: {train: [0, 4]}\nsize: {length: [4, 5], width: [4, 5], height: [2, 3]}\n"
@@ -87,7 +87,7 @@ TEST(Scenes, BadFamilyFileNamesTheKey) {
   try {
     RoomFamily::load(path);
     FAIL();
-  } catch (const daf::runtime::ConfigError& e) {
+  } catch (const daf::config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("materials.floor: unknown material 'Cheese'"), std::string::npos) << e.what();
   }
 }

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "daf/runtime/errors.hpp"
+#include "daf/config/config_error.hpp"
 
 namespace daf::dafctl {
 namespace {
@@ -27,7 +27,7 @@ std::vector<std::string> comma_list(const std::string& text) {
 std::vector<std::string> comma_names(const std::string& text, const std::string& flag, std::size_t count) {
   auto out = parts(text);
   if (out.size() != count)
-    throw runtime::ConfigError(flag + " " + text + ": expected " + std::to_string(count) + " comma-separated names");
+    throw config::ConfigError(flag + " " + text + ": expected " + std::to_string(count) + " comma-separated names");
   return out;
 }
 
@@ -43,11 +43,11 @@ std::vector<double> comma_numbers(const std::string& text, const std::string& fl
       used = 0;
     }
     if (used != part.size() || part.empty() || !std::isfinite(v))
-      throw runtime::ConfigError(flag + " " + text + ": '" + part + "' is not a finite number");
+      throw config::ConfigError(flag + " " + text + ": '" + part + "' is not a finite number");
     out.push_back(v);
   }
   if (out.size() != count && (count_alt == 0 || out.size() != count_alt))
-    throw runtime::ConfigError(flag + " " + text + ": expected " + std::to_string(count) +
+    throw config::ConfigError(flag + " " + text + ": expected " + std::to_string(count) +
                                (count_alt ? " or " + std::to_string(count_alt) : "") + " comma-separated numbers");
   return out;
 }

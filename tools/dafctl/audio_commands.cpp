@@ -15,7 +15,7 @@ struct FeatureArgs {
 };
 
 int run_features(const FeatureArgs& a) {
-  if (a.stft.empty() && a.psd.empty()) throw runtime::ConfigError("features: give --stft and/or --psd");
+  if (a.stft.empty() && a.psd.empty()) throw config::ConfigError("features: give --stft and/or --psd");
   try {
     const auto audio = audio::read_wav(a.in);
     const auto f = audio::compute_features(audio, static_cast<int>(std::thread::hardware_concurrency()));
@@ -25,7 +25,7 @@ int run_features(const FeatureArgs& a) {
               << " Hz -> |STFT| " << f.stft.shape[0] << " x " << f.stft.shape[1] << " x " << f.stft.shape[2]
               << ", PSD " << f.psd.shape[0] << " x " << f.psd.shape[1] << "\n";
   } catch (const io::IoError& e) {  // audio::AudioError too
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   }
   return 0;
 }

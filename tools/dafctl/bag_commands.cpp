@@ -40,7 +40,7 @@ template <class T>
 std::vector<std::uint8_t> to_cdr(const T& m) {
   typename runtime::MessageTraits<T>::TypeSupport type;
   SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&m))());
-  if (!type.serialize(const_cast<T*>(&m), &payload)) throw runtime::ConfigError("cannot serialize a message");
+  if (!type.serialize(const_cast<T*>(&m), &payload)) throw config::ConfigError("cannot serialize a message");
   return {payload.data, payload.data + payload.length};
 }
 
@@ -121,7 +121,7 @@ runtime::NodeOptions named(runtime::NodeOptions o, const char* name) {
 }  // namespace
 
 int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ostream& out) {
-  if (r.topics.empty()) throw runtime::ConfigError("record: name at least one topic (--topics)");
+  if (r.topics.empty()) throw config::ConfigError("record: name at least one topic (--topics)");
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -141,7 +141,7 @@ int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ost
       if (readers.count(name)) continue;
       TopicInfo info;
       if (!discovery.wait_for_writer(name, info, 0.001, [] { return false; })) {
-        if (elapsed() > r.wait_s) throw runtime::ConfigError("record: no writer of '" + name + "' within " + std::to_string(r.wait_s) + " s");
+        if (elapsed() > r.wait_s) throw config::ConfigError("record: no writer of '" + name + "' within " + std::to_string(r.wait_s) + " s");
         continue;
       }
       const auto [read_profile, offered] = profiles_for(info);
@@ -152,7 +152,7 @@ int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ost
         bag.write(id, wall_ns(), cdr.data(), cdr.size());
         ++*count;
       });
-      if (!reader) throw runtime::ConfigError("record: '" + name + "' has type " + info.type + ", unknown to dafctl");
+      if (!reader) throw config::ConfigError("record: '" + name + "' has type " + info.type + ", unknown to dafctl");
       readers[name] = std::move(reader);
       subscribed_at[name] = elapsed();
     }
@@ -226,8 +226,8 @@ class AnsweredSteps {
 };
 
 int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream& out) {
-  if (!(p.rate > 0)) throw runtime::ConfigError("play: --rate must be > 0");
-  if (!(p.lockstep_timeout_s > 0)) throw runtime::ConfigError("play: --lockstep-timeout must be > 0");
+  if (!(p.rate > 0)) throw config::ConfigError("play: --rate must be > 0");
+  if (!(p.lockstep_timeout_s > 0)) throw config::ConfigError("play: --lockstep-timeout must be > 0");
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -239,22 +239,22 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
   for (const auto& t : bag.topics()) {
     if (!p.lockstep.empty() && t.name == p.lockstep) {
       if (t.type != runtime::MessageTraits<daf_msgs::AgentAction>::type_name)
-        throw runtime::ConfigError(p.file + ": --lockstep topic '" + t.name + "' holds " + t.type + ", not daf_msgs::AgentAction");
+        throw config::ConfigError(p.file + ": --lockstep topic '" + t.name + "' holds " + t.type + ", not daf_msgs::AgentAction");
       lockstep_id = t.id;
       ids.push_back(t.id);
       continue;
     }
     if (!p.topics.empty() && std::find(p.topics.begin(), p.topics.end(), t.name) == p.topics.end()) continue;
     auto w = make_writer(node, t.type, t.name, t.qos_profile.empty() ? "stream" : t.qos_profile);
-    if (!w) throw runtime::ConfigError(p.file + ": topic '" + t.name + "' has type " + t.type + ", unknown to dafctl");
+    if (!w) throw config::ConfigError(p.file + ": topic '" + t.name + "' has type " + t.type + ", unknown to dafctl");
     writers[t.id] = std::move(w);
     ids.push_back(t.id);
   }
   for (const auto& name : p.topics)
     if (std::none_of(bag.topics().begin(), bag.topics().end(), [&](const bag::TopicRecord& t) { return t.name == name; }))
-      throw runtime::ConfigError(p.file + ": no topic '" + name + "' was recorded");
-  if (!p.lockstep.empty() && lockstep_id < 0) throw runtime::ConfigError(p.file + ": no topic '" + p.lockstep + "' was recorded (--lockstep)");
-  if (!p.answers.empty() && p.lockstep.empty()) throw runtime::ConfigError("play: --answers needs --lockstep (the agent's actions it waits for)");
+      throw config::ConfigError(p.file + ": no topic '" + name + "' was recorded");
+  if (!p.lockstep.empty() && lockstep_id < 0) throw config::ConfigError(p.file + ": no topic '" + p.lockstep + "' was recorded (--lockstep)");
+  if (!p.answers.empty() && p.lockstep.empty()) throw config::ConfigError("play: --answers needs --lockstep (the agent's actions it waits for)");
   AnsweredSteps answered;
   std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> actions;
   if (lockstep_id >= 0) {
@@ -287,7 +287,7 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
   if (lockstep_id >= 0)
     bag.for_each({lockstep_id}, [&](const bag::MessageRecord& m) {
       daf_msgs::AgentAction a;
-      if (!from_cdr(m.data, a)) throw runtime::ConfigError(p.file + ": an AgentAction on '" + p.lockstep + "' does not deserialize");
+      if (!from_cdr(m.data, a)) throw config::ConfigError(p.file + ": an AgentAction on '" + p.lockstep + "' does not deserialize");
       const std::pair<std::uint64_t, std::uint32_t> step{a.header().episode_id(), a.step()};
       if (any && step.first != last.first && !after.count(step.first)) after[step.first] = last;
       recorded_steps.insert(step);

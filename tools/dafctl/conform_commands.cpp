@@ -30,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-using runtime::ConfigError;
+using config::ConfigError;
 
 // A child in a process group of its own, so that an agent that is a stack of
 // processes (dafctl launch) freezes, stops or dies as one.

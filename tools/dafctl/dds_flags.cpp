@@ -8,7 +8,7 @@
 
 namespace daf::dafctl {
 
-using runtime::ConfigError;
+using config::ConfigError;
 
 std::string DdsFlags::given() const {
   std::string s;

@@ -13,16 +13,16 @@
 #include <set>
 #include <sstream>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/runtime/dds_names.hpp"
-#include "daf/runtime/errors.hpp"
-#include "daf/runtime/joined.hpp"
+#include "daf/config/config_error.hpp"
+#include "daf/config/joined.hpp"
 
 namespace daf::launch {
 
 namespace fs = std::filesystem;
-using runtime::Config;
-using runtime::ConfigError;
+using config::Config;
+using config::ConfigError;
 
 namespace {
 
@@ -69,7 +69,7 @@ std::string resolve_executable(const Config& c, const std::string& exe, const fs
   for (const auto& dirs : {search_dirs, path_dirs()})
     for (const auto& dir : dirs)
       if (is_executable_file(fs::path(dir) / exe)) return absolute_normal(fs::path(dir) / exe).string();
-  const auto where = runtime::joined(search_dirs);
+  const auto where = config::joined(search_dirs);
   c.fail("executable", "'" + exe + "' not found in " + (where.empty() ? "" : where + " or ") + "PATH");
 }
 
@@ -286,8 +286,8 @@ void select_host(LaunchSpec& spec, const std::string& host) {
   for (auto& c : spec.components)
     if (c.host == host) mine.push_back(std::move(c));
   if (mine.empty()) {
-    const auto names = runtime::joined(hosts);
-    throw runtime::ConfigError(spec.file + ": no component names host '" + host + "' (hosts: " + (names.empty() ? "none" : names) + ")");
+    const auto names = config::joined(hosts);
+    throw config::ConfigError(spec.file + ": no component names host '" + host + "' (hosts: " + (names.empty() ? "none" : names) + ")");
   }
   spec.components = std::move(mine);
 }
@@ -305,7 +305,7 @@ std::vector<std::string> command_line(const ComponentSpec& c) {
   if (!c.config_file.empty()) argv.insert(argv.end(), {"--config", c.config_file});
   for (const auto& [k, v] : c.params) argv.insert(argv.end(), {"--set", k + "=" + v});
   for (const auto& [role, topic] : c.remap) argv.insert(argv.end(), {"--remap", role + "=" + topic});
-  const auto join = [](const std::vector<std::string>& v) { return runtime::joined(v, ","); };
+  const auto join = [](const std::vector<std::string>& v) { return config::joined(v, ","); };
   if (c.inputs) argv.insert(argv.end(), {"--inputs", join(*c.inputs)});
   if (c.outputs) argv.insert(argv.end(), {"--outputs", join(*c.outputs)});
   argv.insert(argv.end(), c.args.begin(), c.args.end());

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/runtime/dds_names.hpp"
 
 namespace daf::launch {
@@ -49,10 +49,10 @@ struct LaunchSpec {
 using runtime::kMaxDomainId;  // daf/runtime/dds_names.hpp
 
 // Loads and validates `file`. Bare executable names are looked up in
-// `search_dirs`, then PATH. Throws daf::runtime::ConfigError naming file and key.
+// `search_dirs`, then PATH. Throws daf::config::ConfigError naming file and key.
 LaunchSpec load_launch_file(const std::string& file, const std::vector<std::string>& search_dirs);
 // The same for a parsed file (relative paths are taken from `file`'s directory).
-LaunchSpec parse_launch(const runtime::Config& root, const std::string& file, const std::vector<std::string>& search_dirs);
+LaunchSpec parse_launch(const config::Config& root, const std::string& file, const std::vector<std::string>& search_dirs);
 
 // Keeps the components of `host` (a distributed launch: each host runs
 // dafctl launch FILE --host NAME). Throws a ConfigError naming the hosts

@@ -30,7 +30,7 @@ std::string command_path(const CLI::App& app) {
 void check_dds_flags(const CLI::App& app, const dafctl::DdsFlags& flags) {
   const std::string command = command_path(app);
   if (!kDdsCommands.count(command)) {
-    if (flags.any()) throw runtime::ConfigError(flags.given() + ": 'dafctl " + command + "' does not use DDS");
+    if (flags.any()) throw config::ConfigError(flags.given() + ": 'dafctl " + command + "' does not use DDS");
     return;
   }
   flags.apply();
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   try {
     check_dds_flags(app, flags);
     return action ? action() : 0;
-  } catch (const runtime::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     std::cerr << "dafctl: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -68,10 +68,10 @@ std::string terms_line(const std::map<std::string, double>& t) {
 }
 
 int run_train(const TrainArgs& a) {
-  auto cfg_file = runtime::Config::load_file(a.config);
+  auto cfg_file = config::Config::load_file(a.config);
   for (const auto& kv : a.set) {
     const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw runtime::ConfigError("--set " + kv + ": expected KEY=VALUE");
+    if (eq == std::string::npos) throw config::ConfigError("--set " + kv + ": expected KEY=VALUE");
     cfg_file.set_path(kv.substr(0, eq), kv.substr(eq + 1));
   }
   const auto cfg = model::TrainConfig::from(cfg_file);
@@ -99,9 +99,9 @@ int run_train(const TrainArgs& a) {
               << m.manifest.at("training").at("seconds").get<double>() << " s\n"
               << t.dump(2) << "\n";
   } catch (const model::ModelError& e) {
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   } catch (const std::runtime_error& e) {
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   }
   return 0;
 }
@@ -153,7 +153,7 @@ int run_lossmap(const LossMapArgs& a) {
     const auto input = model::make_sound_input(clip, m.config.input);
     const auto inf = model::infer(m, input);
     const model::BeliefRenderer renderer(m);
-    if (!renderer.has_loss_map()) throw runtime::ConfigError(a.model + ": a loss map needs a DAF (a generator with a PSD target)");
+    if (!renderer.has_loss_map()) throw config::ConfigError(a.model + ": a loss map needs a DAF (a generator with a PSD target)");
     const model::AgentPose agent{pose[0], pose[1], pose[2] * M_PI / 180};
     const auto t2 = std::chrono::steady_clock::now();
     model::LossMap map;
@@ -191,11 +191,11 @@ int run_lossmap(const LossMapArgs& a) {
       model::write_loss_map_png(map, a.png, truth, 5, belief ? &*belief : nullptr);
     }
   } catch (const model::ModelError& e) {
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   } catch (const model::ClipError& e) {
-    throw runtime::ConfigError(a.audio + ": " + e.what());
+    throw config::ConfigError(a.audio + ": " + e.what());
   } catch (const io::IoError& e) {  // audio::AudioError too
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   }
   return 0;
 }
@@ -214,7 +214,7 @@ int run_calibrate(const CalibrateArgs& a) {
     auto m = model::DafModel::load(a.model);
     const auto data = load_dataset(a.data, m.config.input);
     const auto idx = data.indices(a.split);
-    if (idx.empty()) throw runtime::ConfigError(a.data + ": no instances in split '" + a.split + "'");
+    if (idx.empty()) throw config::ConfigError(a.data + ": no instances in split '" + a.split + "'");
     if (a.split == "test") std::fprintf(stderr, "warning: calibrating on the test split; report figures of other rooms\n");
     const auto t0 = std::chrono::steady_clock::now();
     m.belief = model::fit_belief(m, data, idx);
@@ -223,7 +223,7 @@ int run_calibrate(const CalibrateArgs& a) {
                 m.belief->fit.at("sounds").get<std::size_t>(), a.split.c_str(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.belief->to_json().dump(2).c_str());
   } catch (const model::ModelError& e) {
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   }
   return 0;
 }
@@ -247,7 +247,7 @@ std::pair<std::string, std::vector<std::string>> parse_named_list(const std::str
     for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
   }
   if (eq == std::string::npos || eq == 0 || parts.size() != count)
-    throw runtime::ConfigError(option + " " + text + ": expected NAME=" + (count == 3 ? "DAF_DIR,MODULAR_DIR,DATA_DIR" : "MODEL_DIR"));
+    throw config::ConfigError(option + " " + text + ": expected NAME=" + (count == 3 ? "DAF_DIR,MODULAR_DIR,DATA_DIR" : "MODEL_DIR"));
   return {text.substr(0, eq), parts};
 }
 
@@ -287,7 +287,7 @@ nlohmann::json evaluate_split(const std::string& name, const std::string& daf_di
                               const model::SoundDataset& data, const EvalArgs& a, std::ostream* predictions) {
   nlohmann::json out;
   const auto idx = data.indices(a.split);
-  if (idx.empty()) throw runtime::ConfigError(data.dir + ": no instances in split '" + a.split + "'");
+  if (idx.empty()) throw config::ConfigError(data.dir + ": no instances in split '" + a.split + "'");
   auto record = [&](const std::string& method, const std::vector<model::SoundEstimate>& est,
                     const std::vector<std::size_t>& which) -> nlohmann::json& {
     const auto m = model::score(est, data, which);
@@ -356,7 +356,7 @@ int run_eval(const EvalArgs& a) {
     if (!a.predictions.empty()) {
       io::make_parent_directories(a.predictions);
       predictions = std::make_unique<std::ofstream>(a.predictions);
-      if (!*predictions) throw runtime::ConfigError(a.predictions + ": cannot write");
+      if (!*predictions) throw config::ConfigError(a.predictions + ": cannot write");
     }
     std::printf("%-18s %-19s %8s %8s %8s %8s %8s %6s\n", "split", "method", "pos mean", "median", "cat top3", "top1",
                 "material", "count");
@@ -414,9 +414,9 @@ int run_eval(const EvalArgs& a) {
     result["inversion_count"] = a.inversion_count;
     if (!a.json.empty()) io::write_file_atomically(a.json, result.dump(2) + "\n");
   } catch (const model::ModelError& e) {
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   } catch (const io::IoError& e) {  // audio::AudioError too
-    throw runtime::ConfigError(e.what());
+    throw config::ConfigError(e.what());
   }
   return 0;
 }

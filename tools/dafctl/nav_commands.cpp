@@ -34,13 +34,13 @@
 #include "dds_flags.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
-#include "daf/runtime/joined.hpp"
+#include "daf/config/joined.hpp"
 
 namespace daf::dafctl {
 namespace {
 
 namespace fs = std::filesystem;
-using runtime::ConfigError;
+using config::ConfigError;
 
 // The Gaussian prior of the modular predictor's belief search: the 2-D
 // isotropic Gaussian whose mean error, sigma sqrt(pi / 2), is the predictor's
@@ -81,12 +81,12 @@ struct NavTables {
     if (it == splits.end()) {
       std::vector<std::string> known;
       for (const auto& [n, s] : splits) known.push_back(n);
-      throw ConfigError("--split " + name + ": expected one of " + runtime::joined(known));
+      throw ConfigError("--split " + name + ": expected one of " + config::joined(known));
     }
     return it->second;
   }
   void check_variant(const std::string& name) const {
-    if (!settings.count(name)) throw ConfigError("--variants: unknown variant '" + name + "' (expected one of " + runtime::joined(variants) + ")");
+    if (!settings.count(name)) throw ConfigError("--variants: unknown variant '" + name + "' (expected one of " + config::joined(variants) + ")");
   }
 };
 
@@ -94,7 +94,7 @@ std::string in_source_tree(const std::string& path) { return path.empty() || pat
 
 NavTables load_nav_tables(const std::string& variants_file, const std::string& splits_file) {
   NavTables t;
-  const auto v = runtime::Config::load_file(variants_file);
+  const auto v = config::Config::load_file(variants_file);
   v.require_only({"variants"});
   const auto variants = v.child("variants");
   for (const auto& name : variants.keys()) {
@@ -104,14 +104,14 @@ NavTables load_nav_tables(const std::string& variants_file, const std::string& s
     t.variants.push_back(name);
     t.settings[name] = p;
   }
-  const auto s = runtime::Config::load_file(splits_file);
+  const auto s = config::Config::load_file(splits_file);
   s.require_only({"splits"});
   const auto splits = s.child("splits");
   for (const auto& name : splits.keys()) {
     const auto c = splits.child(name);
     c.require_only({"families", "rooms", "daf", "modular"});
     SplitSetup x;
-    x.families = "[" + runtime::joined(c.get<std::vector<std::string>>("families")) + "]";
+    x.families = "[" + config::joined(c.get<std::vector<std::string>>("families")) + "]";
     x.split = c.get<std::string>("rooms");
     x.daf_model = in_source_tree(c.get<std::string>("daf"));
     x.modular_model = in_source_tree(c.get<std::string>("modular"));

@@ -22,7 +22,7 @@ extern char** environ;
 namespace daf::dafctl {
 
 namespace fs = std::filesystem;
-using runtime::ConfigError;
+using config::ConfigError;
 
 namespace {
 

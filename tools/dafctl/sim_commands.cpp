@@ -33,7 +33,7 @@
 namespace daf::dafctl {
 namespace {
 
-using runtime::ConfigError;
+using config::ConfigError;
 
 struct RirArgs {
   std::string room, absorption, materials, source, listener, out, sofa = sim::kDefaultSofaFile;
@@ -200,7 +200,7 @@ cv::Vec3b label_colour(int label) {
 }
 
 int run_view(const ViewArgs& a) {
-  const auto cfg = runtime::Config::load_file(a.config);
+  const auto cfg = config::Config::load_file(a.config);
   const auto ec = sim::episode_config_from(cfg);
   const auto world = sim::EpisodeWorld::load(cfg.get_or<std::string>("sim_config_dir", DAF_SIM_CONFIG_DIR), ec.families);
   sim::Episode ep(world, ec, a.seed, a.index);

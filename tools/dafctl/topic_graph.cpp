@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "daf/runtime/dds_names.hpp"
-#include "daf/runtime/joined.hpp"
+#include "daf/config/joined.hpp"
 
 namespace daf::launch {
 namespace {
@@ -18,7 +18,7 @@ std::string topic_of(const ComponentSpec& c, const std::string& role, const std:
   return runtime::resolved_topic(topic, prefix);
 }
 
-std::string joined(const std::set<std::string>& s, const char* none) { return s.empty() ? none : runtime::joined(s); }
+std::string joined(const std::set<std::string>& s, const char* none) { return s.empty() ? none : config::joined(s); }
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 

@@ -75,10 +75,10 @@ std::unique_ptr<AnySubscription> subscribe_any(runtime::Node& node, TopicDiscove
                                                double timeout_s, const runtime::JsonOptions& o, JsonSink sink) {
   TopicInfo info;
   if (!discovery.wait_for_writer(topic, info, timeout_s, [] { return g_interrupted.load(); }))
-    throw runtime::ConfigError("topic '" + topic + "': no writer found (is the stack running on domain " +
+    throw config::ConfigError("topic '" + topic + "': no writer found (is the stack running on domain " +
                                std::to_string(node.options().domain_id) + "?)");
   const auto it = known_types().find(info.type);
-  if (it == known_types().end()) throw runtime::ConfigError("topic '" + topic + "': type " + info.type + " is not known to dafctl");
+  if (it == known_types().end()) throw config::ConfigError("topic '" + topic + "': type " + info.type + " is not known to dafctl");
   return it->second(node, topic, info.latched ? "latched" : "sensor", o, std::move(sink));
 }
 

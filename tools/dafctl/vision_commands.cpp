@@ -21,7 +21,7 @@
 namespace daf::dafctl {
 namespace {
 
-using runtime::ConfigError;
+using config::ConfigError;
 
 struct FramesArgs {
   std::string config, out, sim_config_dir = DAF_SIM_CONFIG_DIR;
@@ -87,7 +87,7 @@ void print_calibration(const vision::SegMetrics& m) {
 }
 
 int run_train_seg(const TrainSegArgs& a) {
-  auto yaml = runtime::Config::load_file(a.config);
+  auto yaml = config::Config::load_file(a.config);
   for (const auto& s : a.sets) {
     const auto eq = s.find('=');
     if (eq == std::string::npos) throw ConfigError("--set " + s + ": expected KEY=VALUE");

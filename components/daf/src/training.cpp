@@ -13,7 +13,7 @@ namespace daf::model {
 
 // ---- config ----
 
-TrainConfig TrainConfig::from(const runtime::Config& c) {
+TrainConfig TrainConfig::from(const config::Config& c) {
   c.require_only({"model", "loss_weights", "epochs", "batch_size", "learning_rate", "final_learning_rate_fraction",
                   "position_noise_m", "weight_decay", "augment_mirror", "seed", "threads", "train_split",
                   "val_split"});

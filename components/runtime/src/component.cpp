@@ -6,7 +6,7 @@
 
 #include <ctime>
 
-#include "daf/runtime/joined.hpp"
+#include "daf/config/joined.hpp"
 
 namespace daf::runtime {
 
@@ -81,7 +81,7 @@ void Component::parse_command_line(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     throw ConfigError(name_ + ": command line: " + e.what());
   }
-  config_ = config_file.empty() ? Config(YAML::Node(YAML::NodeType::Map), "--set") : Config::load_file(config_file);
+  config_ = config_file.empty() ? config::Config(YAML::Node(YAML::NodeType::Map), "--set") : config::Config::load_file(config_file);
   for (const auto& s : sets) {
     const auto [key, value] = split_setting(s, "--set");
     config_.set_path(key, value);
@@ -116,14 +116,14 @@ void Component::check_remaps_used() const {
   for (const auto& [role, topic] : remaps_) {
     if (roles_.count(role)) continue;
     throw ConfigError(name_ + ": --remap " + role + "=" + topic + ": no input or output named '" + role +
-                      "' (roles: " + joined(roles_) + ")");
+                      "' (roles: " + config::joined(roles_) + ")");
   }
 }
 
 // The roles the launch file declares must be the ones the process made: a
 // graph drawn from the file (dafctl launch --graph) is then the true one.
 void Component::check_declared_roles() const {
-  const auto list = [](const std::set<std::string>& s) { return "[" + joined(s) + "]"; };
+  const auto list = [](const std::set<std::string>& s) { return "[" + config::joined(s) + "]"; };
   const auto check = [&](const char* kind, const std::optional<std::set<std::string>>& declared,
                          const std::set<std::string>& made) {
     if (!declared || *declared == made) return;

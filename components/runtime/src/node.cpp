@@ -15,12 +15,16 @@
 // type, inside the library (ASan's new-delete-type-mismatch). Every process
 // that makes a Node loads it, so the check is off in those alone; tests and
 // fuzz targets without DDS keep it.
+// (GCC says ASan by __SANITIZE_ADDRESS__, clang by __has_feature.)
 #if defined(__SANITIZE_ADDRESS__)
-extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+#define DAF_WITH_ASAN 1
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+#define DAF_WITH_ASAN 1
 #endif
+#endif
+#ifdef DAF_WITH_ASAN
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
 #endif
 
 namespace daf::runtime {

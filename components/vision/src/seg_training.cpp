@@ -15,7 +15,7 @@ namespace daf::vision {
 
 namespace {
 
-ClassifierTrainConfig classifier_train_config(const runtime::Config& c) {
+ClassifierTrainConfig classifier_train_config(const config::Config& c) {
   c.require_only({"enabled", "crop", "channels", "hidden", "margin", "epochs", "batch_size", "learning_rate", "copies"});
   ClassifierTrainConfig t;
   t.enabled = c.get_or<bool>("enabled", t.enabled);
@@ -38,7 +38,7 @@ ClassifierTrainConfig classifier_train_config(const runtime::Config& c) {
 
 }  // namespace
 
-SegTrainConfig SegTrainConfig::from(const runtime::Config& c) {
+SegTrainConfig SegTrainConfig::from(const config::Config& c) {
   c.require_only({"model", "classifier", "epochs", "batch_size", "crop", "learning_rate", "final_learning_rate_fraction",
                   "weight_decay", "class_weight_power", "seed", "threads"});
   SegTrainConfig t;

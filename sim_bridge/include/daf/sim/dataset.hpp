@@ -22,7 +22,7 @@ struct DatasetConfig {
   std::string sim_config_dir;
   std::string source;         // the YAML file it came from
 
-  // Throws runtime::ConfigError naming the file and key.
+  // Throws config::ConfigError naming the file and key.
   static DatasetConfig load(const std::string& yaml_file, const std::string& sim_config_dir);
 };
 

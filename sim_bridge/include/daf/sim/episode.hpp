@@ -39,7 +39,7 @@ struct EpisodeWorld {
   std::vector<RoomFamily> families;
   ObjectCatalog catalog;
   std::unique_ptr<Hrtf> hrtf;
-  // Throws runtime::ConfigError naming the file.
+  // Throws config::ConfigError naming the file.
   static EpisodeWorld load(const std::string& sim_config_dir, const std::vector<std::string>& families);
   const RoomFamily& family(const std::string& name) const;
 };

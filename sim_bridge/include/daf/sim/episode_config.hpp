@@ -1,13 +1,13 @@
 #pragma once
 // Episode settings from YAML (config/sim/serve.yaml documents every key).
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/sim/episode.hpp"
 
 namespace daf::sim {
 
-// Throws runtime::ConfigError naming the file and key.
-EpisodeConfig episode_config_from(const runtime::Config& config);
+// Throws config::ConfigError naming the file and key.
+EpisodeConfig episode_config_from(const config::Config& config);
 // The camera block (width, height, fov_deg, mount_height, tilt_deg), validated.
-CameraModel camera_from(const runtime::Config& camera_block);
+CameraModel camera_from(const config::Config& camera_block);
 
 }  // namespace daf::sim

@@ -25,7 +25,7 @@ struct FrameDatasetConfig {
   double aimed_share = 0.7;
   std::string sim_config_dir;
   std::string source;
-  // Throws runtime::ConfigError naming the file and key.
+  // Throws config::ConfigError naming the file and key.
   static FrameDatasetConfig load(const std::string& yaml_file, const std::string& sim_config_dir);
 };
 

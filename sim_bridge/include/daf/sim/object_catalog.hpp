@@ -53,7 +53,7 @@ struct ObjectCatalog {
   std::map<std::string, MaterialProps> materials;
   std::map<std::string, FloorProps> floors;
 
-  // Throws runtime::ConfigError naming the file and key.
+  // Throws config::ConfigError naming the file and key.
   static ObjectCatalog load(const std::string& yaml_file);
   const MaterialProps& material(const std::string& name) const;
   const FloorProps& floor(const std::string& acoustic_material) const;

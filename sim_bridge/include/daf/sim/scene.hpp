@@ -29,7 +29,7 @@ struct RoomFamily {
   std::vector<FurnitureSpec> furniture;
   std::string source;  // the file it came from
 
-  // Throws runtime::ConfigError naming the file and key.
+  // Throws config::ConfigError naming the file and key.
   static RoomFamily load(const std::string& yaml_file);
   // Instance indices of a split (train, val, test); ConfigError if unknown.
   std::vector<int> split_instances(const std::string& split) const;

@@ -11,7 +11,7 @@
 #include "daf/model/daf_model.hpp"
 #include "daf/model/sound_dataset.hpp"
 #include "daf/model/sound_metrics.hpp"
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 
 namespace daf::model {
 
@@ -36,7 +36,7 @@ struct TrainConfig {
   std::string train_split = "train", val_split = "val";
 
   // Every key is checked: a mistyped one is an error naming file and key.
-  static TrainConfig from(const runtime::Config& c);
+  static TrainConfig from(const config::Config& c);
   nlohmann::json to_json() const;
 };
 

@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/runtime/node.hpp"
 
 namespace daf::runtime {
@@ -35,7 +35,7 @@ class Component {
   int run();
 
   const std::string& name() const { return name_; }
-  const Config& config() const { return config_; }
+  const config::Config& config() const { return config_; }
   Node& node() { return *node_; }
 
   // Records an error: logged once, counted, carried by the next heartbeat.
@@ -83,7 +83,7 @@ class Component {
   void check_declared_roles() const;
 
   std::string name_;
-  Config config_;
+  config::Config config_;
   std::map<std::string, std::string> remaps_;
   std::set<std::string> roles_;
   std::set<std::string> inputs_, outputs_;                    // the roles on_start created

@@ -4,13 +4,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "daf/config/config_error.hpp"
+
 namespace daf::runtime {
 
-// A configuration file, launch file or command-line setting is wrong.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// A component refuses its configuration with the config library's error.
+using config::ConfigError;
 
 // A DDS entity could not be created or used.
 class DdsError : public std::runtime_error {

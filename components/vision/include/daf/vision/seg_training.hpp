@@ -17,7 +17,7 @@
 #include <functional>
 #include <string>
 
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 #include "daf/vision/frame_set.hpp"
 #include "daf/vision/segmenter.hpp"
 
@@ -44,7 +44,7 @@ struct SegTrainConfig {
   double class_weight_power = 0.5;
   std::uint64_t seed = 1;
   int threads = 0;                 // 0: every core
-  static SegTrainConfig from(const runtime::Config& c);
+  static SegTrainConfig from(const config::Config& c);
   nlohmann::json to_json() const;
 };
 

@@ -2,7 +2,7 @@
 // A list of names as error messages print it: "a, b, c".
 #include <string>
 
-namespace daf::runtime {
+namespace daf::config {
 
 template <class Range>
 std::string joined(const Range& items, const std::string& separator = ", ") {
@@ -11,4 +11,4 @@ std::string joined(const Range& items, const std::string& separator = ", ") {
   return out;
 }
 
-}  // namespace daf::runtime
+}  // namespace daf::config

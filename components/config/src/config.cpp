@@ -1,12 +1,12 @@
-#include "daf/runtime/config.hpp"
+#include "daf/config/config.hpp"
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
-#include "daf/runtime/joined.hpp"
+#include "daf/config/joined.hpp"
 
-namespace daf::runtime {
+namespace daf::config {
 
 namespace detail {
 template <> const char* type_name<bool>() { return "a boolean"; }
@@ -129,4 +129,4 @@ void Config::set_path(const std::string& dotted_key, const std::string& value) {
   chain.back()[parts.back()] = parsed;
 }
 
-}  // namespace daf::runtime
+}  // namespace daf::config

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "daf/runtime/errors.hpp"
+#include "daf/config/config_error.hpp"
 
-namespace daf::runtime {
+namespace daf::config {
 
 class Config {
  public:
@@ -95,4 +95,4 @@ T Config::get_or(const std::string& key, const T& fallback) const {
   return get<T>(key);
 }
 
-}  // namespace daf::runtime
+}  // namespace daf::config
