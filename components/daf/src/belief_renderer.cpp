@@ -6,14 +6,7 @@ namespace daf::model {
 
 BeliefRenderer::BeliefRenderer(DafModel& model, const LossMapGrid& grid) : model_(model), grid_(grid) {
   if (model.generator && model.config.psd_target()) loss_maps_ = std::make_unique<LossMapRenderer>(model, grid);
-  std::vector<float> pos;
-  for (int r = 0; r < grid.cells; ++r)
-    for (int c = 0; c < grid.cells; ++c) {
-      const auto e = grid.cell_centre(c, r);
-      pos.push_back(static_cast<float>(e[0]));
-      pos.push_back(static_cast<float>(e[1]));
-    }
-  cells_ = torch::tensor(pos).view({1, -1, 2});
+  cells_ = torch::tensor(grid.cell_centres()).view({1, -1, 2});
 }
 
 BeliefTerms BeliefRenderer::terms(const Inference& inf, const std::vector<float>& spectra, double sigma, LossMap* map) const {

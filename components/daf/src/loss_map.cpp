@@ -14,6 +14,18 @@ std::array<double, 2> LossMapGrid::cell_centre(int col, int row) const {
   return {-half + (col + 0.5) * resolution, -half + (row + 0.5) * resolution};
 }
 
+std::vector<float> LossMapGrid::cell_centres() const {
+  std::vector<float> xy;
+  xy.reserve(2 * static_cast<std::size_t>(cells) * static_cast<std::size_t>(cells));
+  for (int r = 0; r < cells; ++r)
+    for (int c = 0; c < cells; ++c) {
+      const auto e = cell_centre(c, r);
+      xy.push_back(static_cast<float>(e[0]));
+      xy.push_back(static_cast<float>(e[1]));
+    }
+  return xy;
+}
+
 int LossMapGrid::cell_index(const std::array<double, 2>& ego) const {
   const double half = cells * resolution / 2;
   const double col = std::floor((ego[0] + half) / resolution), row = std::floor((ego[1] + half) / resolution);
@@ -80,14 +92,7 @@ LossMapRenderer::LossMapRenderer(DafModel& model, const LossMapGrid& grid, const
   if (!model.config.psd_target()) throw ModelError("a loss map compares PSDs; this model's target is " + model.config.target);
   torch::NoGradGuard no_grad;
   model.eval();
-  std::vector<float> pos;
-  for (int r = 0; r < grid.cells; ++r)
-    for (int c = 0; c < grid.cells; ++c) {
-      const auto e = grid.cell_centre(c, r);
-      pos.push_back(static_cast<float>(e[0]));
-      pos.push_back(static_cast<float>(e[1]));
-    }
-  position_features_ = model.generator->position_features(torch::tensor(pos).view({-1, 2})).contiguous();
+  position_features_ = model.generator->position_features(torch::tensor(grid.cell_centres()).view({-1, 2})).contiguous();
   const auto w = model.generator->output->weight;  // target size x width
   gram_ = torch::matmul(w.t().to(torch::kDouble), w.to(torch::kDouble)).to(torch::kFloat);
 }

@@ -27,6 +27,8 @@ struct LossMapGrid {
   double resolution = 0.2;  // m; the grid spans +-cells * resolution / 2 around the agent
   // Egocentric centre of cell (col, row): col along x (forward), row along y (left).
   std::array<double, 2> cell_centre(int col, int row) const;
+  // Every cell's centre as x0, y0, x1, y1, ... in cell-index order (row * cells + col).
+  std::vector<float> cell_centres() const;
   // row * cells + col of the cell holding an egocentric point; -1 off the map.
   int cell_index(const std::array<double, 2>& ego) const;
 };
