@@ -21,7 +21,7 @@
 #include "daf/io/atomic_file.hpp"
 #include "daf/runtime/errors.hpp"
 #include "dds_flags.hpp"
-#include "message_types.hpp"
+#include "daf/runtime/message_types.hpp"
 #include "topic_discovery.hpp"
 
 namespace daf::dafctl {
@@ -80,7 +80,7 @@ using Sink = std::function<void(std::vector<std::uint8_t>)>;
 std::unique_ptr<AnyEndpoint> make_reader(runtime::Node& node, const std::string& type, const std::string& topic,
                                          const std::string& profile, Sink sink) {
   std::unique_ptr<AnyEndpoint> out;
-  for_each_message_type([&](auto tag, int) {
+  runtime::for_each_message_type([&](auto tag, int) {
     using T = typename decltype(tag)::type;
     if (type != runtime::MessageTraits<T>::type_name) return;
     auto r = std::make_unique<RecordingReader<T>>();
@@ -94,7 +94,7 @@ std::unique_ptr<AnyEndpoint> make_reader(runtime::Node& node, const std::string&
 std::unique_ptr<AnyEndpoint> make_writer(runtime::Node& node, const std::string& type, const std::string& topic,
                                          const std::string& profile) {
   std::unique_ptr<AnyEndpoint> out;
-  for_each_message_type([&](auto tag, int) {
+  runtime::for_each_message_type([&](auto tag, int) {
     using T = typename decltype(tag)::type;
     if (type != runtime::MessageTraits<T>::type_name) return;
     auto w = std::make_unique<PlayingWriter<T>>();

@@ -1,6 +1,6 @@
 #include "topic_tools.hpp"
 
-#include "message_types.hpp"
+#include "daf/runtime/message_types.hpp"
 #include "topic_discovery.hpp"
 
 #include <atomic>
@@ -54,7 +54,7 @@ Factory factory() {
 const std::map<std::string, Factory>& known_types() {
   static const std::map<std::string, Factory> types = [] {
     std::map<std::string, Factory> m;
-    for_each_message_type([&](auto tag, int) {
+    runtime::for_each_message_type([&](auto tag, int) {
       using T = typename decltype(tag)::type;
       m[runtime::MessageTraits<T>::type_name] = factory<T>();
     });

@@ -1,12 +1,13 @@
 #pragma once
 // Every message type of the stack, once, for the tools that handle any of
-// them by name (topic echo, record, play) and for the message fuzzer.
+// them by name (topic echo, record, play), the message fuzzer and the
+// Python binding (python/src/dds_module.cpp).
 #include <tuple>
 #include <utility>
 
 #include "daf/runtime/messages.hpp"
 
-namespace daf::dafctl {
+namespace daf::runtime {
 
 template <class T>
 struct MessageTag {
@@ -34,4 +35,4 @@ void for_each_message_type(F&& f) {
   detail::visit_all(f, std::make_index_sequence<kMessageTypes>{});
 }
 
-}  // namespace daf::dafctl
+}  // namespace daf::runtime
