@@ -19,8 +19,10 @@ daf_unit_test(test_step_join unit/test_step_join.cpp)
 # The processes' shared libraries, read with ldd (no library of the project).
 set(DAF_TEST_LIBS "")
 daf_unit_test(test_link_graph unit/test_link_graph.cpp)
-target_compile_definitions(test_link_graph PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(test_link_graph daf_agent daf_vision_mapper daf_sound_perception daf_inversion daf_sim_bridge daf_probe_sink)
+target_compile_definitions(test_link_graph PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  DAF_PY_FEATURES="$<TARGET_FILE:_features>" DAF_PY_SIM="$<TARGET_FILE:_sim>" DAF_PY_MODEL="$<TARGET_FILE:_model>" DAF_PY_DDS="$<TARGET_FILE:_dds>")
+add_dependencies(test_link_graph daf_agent daf_vision_mapper daf_sound_perception daf_inversion daf_sim_bridge daf_probe_sink
+  _features _sim _model _dds)
 
 set(DAF_TEST_LIBS daf_audio)
 daf_unit_test(test_wav unit/test_wav.cpp)

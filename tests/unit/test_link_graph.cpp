@@ -29,9 +29,20 @@ std::vector<std::string> shared_libraries(const std::string& binary) {
 }
 
 struct Expectation {
-  const char* process;
+  std::string process;
   std::vector<std::string> needs, never;
 };
+
+// `dir` empty: the processes are full paths.
+void check(const std::string& dir, const std::vector<Expectation>& binaries) {
+  for (const auto& p : binaries) {
+    const auto libs = shared_libraries(dir.empty() ? p.process : dir + "/" + p.process);
+    ASSERT_FALSE(libs.empty()) << "ldd read no library of " << p.process;
+    const auto has = [&](const std::string& name) { return std::find(libs.begin(), libs.end(), name) != libs.end(); };
+    for (const auto& n : p.needs) EXPECT_TRUE(has(n)) << p.process << " does not load " << n << ": is the check reading the right file?";
+    for (const auto& n : p.never) EXPECT_FALSE(has(n)) << p.process << " loads " << n << ", which is not its concern";
+  }
+}
 
 TEST(LinkGraph, EveryProcessLoadsOnlyTheLibrariesOfItsConcern) {
   const std::vector<Expectation> processes = {
@@ -42,13 +53,25 @@ TEST(LinkGraph, EveryProcessLoadsOnlyTheLibrariesOfItsConcern) {
       {"daf_sim_bridge", {"libfastrtps", "libembree3", "libmysofa"}, {"libtorch_cpu", "libc10", "libompl"}},
       {"daf_probe_sink", {"libfastrtps"}, {"libtorch_cpu", "libembree3", "libmysofa", "libompl", "libopencv_core"}},
   };
-  for (const auto& p : processes) {
-    const auto libs = shared_libraries(std::string(DAF_BIN_DIR) + "/" + p.process);
-    ASSERT_FALSE(libs.empty()) << "ldd read no library of " << p.process;
-    const auto has = [&](const std::string& name) { return std::find(libs.begin(), libs.end(), name) != libs.end(); };
-    for (const auto& n : p.needs) EXPECT_TRUE(has(n)) << p.process << " does not load " << n << ": is the check reading the right file?";
-    for (const auto& n : p.never) EXPECT_FALSE(has(n)) << p.process << " loads " << n << ", which is not its concern";
-  }
+  check(DAF_BIN_DIR, processes);
+}
+
+// The Python package's extensions, one per concern: `import daf.sim` loads
+// no LibTorch and no DDS, `import daf.dds` no simulator and no LibTorch.
+TEST(LinkGraph, EveryPythonModuleLoadsOnlyTheLibrariesOfItsConcern) {
+  const std::vector<std::string> heavy = {"libtorch_cpu", "libc10", "libfastrtps", "libembree3", "libmysofa", "libompl"};
+  const auto but = [&](std::vector<std::string> allowed) {
+    std::vector<std::string> never;
+    for (const auto& h : heavy)
+      if (std::find(allowed.begin(), allowed.end(), h) == allowed.end()) never.push_back(h);
+    return never;
+  };
+  check("", {
+      {DAF_PY_FEATURES, {"libfftw3"}, but({})},
+      {DAF_PY_SIM, {"libembree3", "libmysofa"}, but({"libembree3", "libmysofa"})},
+      {DAF_PY_MODEL, {"libtorch_cpu"}, but({"libtorch_cpu", "libc10"})},
+      {DAF_PY_DDS, {"libfastrtps"}, but({"libfastrtps"})},
+  });
 }
 
 }  // namespace

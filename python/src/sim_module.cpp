@@ -1,0 +1,387 @@
+// daf.sim: the embedded simulator's library (sim_bridge/include/daf/sim)
+// from Python: room families and scenes, trials and their sound at the
+// ears, room impulse responses, episodes with their RGB-D views.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "arrays.hpp"
+#include "fftw_safety.hpp"
+#include "json_objects.hpp"
+#include "daf/config/config.hpp"
+#include "daf/io/io_error.hpp"
+#include "daf/sim/binaural_rir.hpp"
+#include "daf/sim/episode.hpp"
+#include "daf/sim/episode_config.hpp"
+#include "daf/sim/materials.hpp"
+#include "daf/sim/rt60.hpp"
+#include "daf/sim/scene.hpp"
+#include "daf/sim/success_rule.hpp"
+#include "daf/sim/trial.hpp"
+
+namespace daf::python {
+namespace {
+
+using namespace daf::sim;
+
+py::tuple tuple2(const Eigen::Vector2d& v) { return py::make_tuple(v.x(), v.y()); }
+py::tuple tuple3(const Eigen::Vector3d& v) { return py::make_tuple(v.x(), v.y(), v.z()); }
+
+Eigen::Vector3d vector3(const std::vector<double>& v, const char* what) {
+  if (v.size() != 3) throw py::value_error(std::string(what) + " must be 3 numbers (x, y, z), got " + std::to_string(v.size()));
+  return {v[0], v[1], v[2]};
+}
+
+std::string default_dir() { return DAF_SIM_CONFIG_DIR; }
+
+RoomFamily load_family(const std::string& name, const std::string& config_dir) {
+  return RoomFamily::load(config_dir + "/" + name + ".yaml");
+}
+
+ShoeboxRoom make_room(const std::vector<double>& size, py::object absorption, py::object materials) {
+  const auto dims = vector3(size, "size");
+  if (absorption.is_none() == materials.is_none())
+    throw py::value_error("give exactly one of absorption=A and materials=(floor, walls, ceiling)");
+  ShoeboxRoom room;
+  if (!absorption.is_none()) {
+    const double alpha = absorption.cast<double>();
+    if (!(alpha >= 0 && alpha <= 1)) throw py::value_error("absorption " + std::to_string(alpha) + ": must be in [0, 1]");
+    room = ShoeboxRoom::uniform_absorption(dims, alpha);
+  } else {
+    const auto m = materials.cast<std::vector<std::string>>();
+    if (m.size() != 3) throw py::value_error("materials must be 3 names: floor, walls, ceiling");
+    room = ShoeboxRoom::from_materials(dims, m[0], m[1], m[2]);
+  }
+  room.validate();
+  return room;
+}
+
+RirOptions rir_options(int order, bool late_tail, std::uint64_t seed, double duration_s) {
+  if (order < 0 || order > 150) throw py::value_error("order " + std::to_string(order) + ": must be in 0..150");
+  if (!(duration_s >= 0)) throw py::value_error("duration_s must be >= 0 (0: 1.2 x the longest T60)");
+  RirOptions o;
+  o.order = order;
+  o.late_tail = late_tail;
+  o.seed = seed;
+  o.duration_s = duration_s;
+  return o;
+}
+
+// Samples (frames x 2, float32) of a trial's sound, without a copy.
+py::array sound_samples(TrialSound&& s) {
+  const auto frames = static_cast<py::ssize_t>(s.interleaved.size() / 2);
+  return owning_array(std::move(s.interleaved), {frames, 2});
+}
+
+// A view as four arrays (copies: the episode reuses its buffers every step).
+py::dict view_arrays(const RgbdImage& v) {
+  const py::ssize_t h = v.height, w = v.width;
+  py::dict d;
+  d["rgb"] = py::array_t<std::uint8_t>({h, w, py::ssize_t{3}}, v.rgb.data());
+  d["depth"] = py::array_t<float>({h, w}, v.depth.data());
+  d["category"] = py::array_t<std::uint8_t>({h, w}, v.category.data());
+  d["instance"] = py::array_t<std::uint16_t>({h, w}, v.instance.data());
+  return d;
+}
+
+py::dict pose_dict(const AgentPose& p) {
+  py::dict d;
+  d["x"] = p.x;
+  d["y"] = p.y;
+  d["yaw"] = p.yaw;
+  return d;
+}
+
+Action action_from(const py::object& a) {
+  if (py::isinstance<Action>(a)) return a.cast<Action>();
+  if (py::isinstance<py::str>(a)) {
+    const auto s = a.cast<std::string>();
+    for (auto k : {Action::MoveForward, Action::TurnLeft, Action::TurnRight, Action::Found})
+      if (s == action_name(k)) return k;
+    throw py::value_error("unknown action '" + s + "': expected move_forward, turn_left, turn_right or found");
+  }
+  if (py::isinstance<py::int_>(a)) {
+    const long k = a.cast<long>();
+    if (k < 0 || k > 3) throw py::value_error("unknown action " + std::to_string(k) + ": expected 0..3 (move_forward, turn_left, turn_right, found)");
+    return static_cast<Action>(k);
+  }
+  throw py::type_error("an action is a daf.sim.Action, its name or its number 0..3, got " +
+                       py::str(py::type::of(a)).cast<std::string>());
+}
+
+void bind_scenes(py::module_& m) {
+  py::class_<RoomFamily>(m, "RoomFamily", "Rooms of a family, as config/sim/<family>.yaml describes them.")
+      .def_static("load", &RoomFamily::load, py::arg("yaml_file"))
+      .def_readonly("name", &RoomFamily::name)
+      .def_readonly("instances", &RoomFamily::instances)
+      .def_readonly("splits", &RoomFamily::splits)
+      .def_readonly("source", &RoomFamily::source)
+      .def("split_instances", &RoomFamily::split_instances, py::arg("split"));
+  m.def("family", &load_family, py::arg("name"), py::arg("config_dir") = default_dir(),
+        "The room family NAME (kitchen, study) from CONFIG_DIR/NAME.yaml.");
+
+  py::class_<Furniture>(m, "Furniture")
+      .def_readonly("type", &Furniture::type)
+      .def_property_readonly("min", [](const Furniture& f) { return tuple2(f.min); })
+      .def_property_readonly("max", [](const Furniture& f) { return tuple2(f.max); })
+      .def_readonly("height", &Furniture::height);
+  py::class_<Scene>(m, "Scene", "One room: a shoebox with its materials and furniture.")
+      .def_readonly("id", &Scene::id)
+      .def_readonly("family", &Scene::family)
+      .def_readonly("index", &Scene::index)
+      .def_property_readonly("size", [](const Scene& s) { return tuple3(s.room.size); })
+      .def_readonly("floor_material", &Scene::floor_material)
+      .def_readonly("wall_material", &Scene::wall_material)
+      .def_readonly("ceiling_material", &Scene::ceiling_material)
+      .def_readonly("furniture", &Scene::furniture)
+      .def("is_free", [](const Scene& s, double x, double y, double clearance) { return s.is_free({x, y}, clearance); },
+           py::arg("x"), py::arg("y"), py::arg("clearance") = 0.0)
+      .def("rt60", [](const Scene& s) { const auto t = eyring_rt60(s.room); return std::vector<double>(t.begin(), t.end()); },
+           "Eyring T60 per octave band (125 Hz .. 4 kHz), s.");
+  m.def("make_scene", &make_scene, py::arg("family"), py::arg("index"), "Room INDEX of a family: depends on (family, index) alone.");
+
+  py::class_<Category>(m, "Category")
+      .def_readonly("name", &Category::name)
+      .def_readonly("form", &Category::form)
+      .def_readonly("materials", &Category::materials);
+  py::class_<ObjectCatalog>(m, "ObjectCatalog", "The objects' categories and materials (config/sim/objects.yaml).")
+      .def_static("load", &ObjectCatalog::load, py::arg("yaml_file"))
+      .def_readonly("categories", &ObjectCatalog::categories)
+      .def_property_readonly("category_names", [](const ObjectCatalog& c) {
+        std::vector<std::string> n;
+        for (const auto& k : c.categories) n.push_back(k.name);
+        return n;
+      });
+  m.def("catalog", [](const std::string& dir) { return ObjectCatalog::load(dir + "/objects.yaml"); },
+        py::arg("config_dir") = default_dir());
+  py::class_<Hrtf>(m, "Hrtf", "A head-related transfer function from a SOFA file (libmysofa).")
+      .def(py::init<const std::string&, double>(), py::arg("sofa_file") = std::string(kDefaultSofaFile),
+           py::arg("sample_rate") = 44100.0);
+}
+
+void bind_trials(py::module_& m) {
+  py::class_<ObjectInstance>(m, "ObjectInstance")
+      .def_readonly("category", &ObjectInstance::category)
+      .def_readonly("material", &ObjectInstance::material)
+      .def_readonly("size", &ObjectInstance::size)
+      .def_readonly("mass", &ObjectInstance::mass)
+      .def_property_readonly("extent", [](const ObjectInstance& o) { return tuple3(o.extent); });
+  py::class_<Trial>(m, "Trial", "One Find-Fallen trial: the target, its fall, the distractors and the agent's start.")
+      .def_readonly("seed", &Trial::seed)
+      .def_readonly("target", &Trial::target)
+      .def_property_readonly("agent", [](const Trial& t) { return pose_dict(t.agent); })
+      .def_property_readonly("drop", [](const Trial& t) { return tuple2(t.drop); })
+      .def_readonly("drop_height", &Trial::drop_height)
+      .def_property_readonly("rest", [](const Trial& t) { return tuple2(t.rest()); })
+      .def_property_readonly("egocentric", [](const Trial& t) { return tuple2(t.egocentric()); })
+      .def_property_readonly("impacts", [](const Trial& t) { return t.fall.impacts.size(); })
+      .def_property_readonly("distractors", [](const Trial& t) {
+        py::list l;
+        for (const auto& d : t.distractors) l.append(py::make_tuple(d.object, tuple2(d.position)));
+        return l;
+      });
+  m.def("sample_trial",
+        [](const Scene& s, const ObjectCatalog& c, std::uint64_t seed) {
+          py::gil_scoped_release unlocked;
+          return sample_trial(s, c, seed);
+        },
+        py::arg("scene"), py::arg("catalog"), py::arg("seed"));
+  m.def("trial_sound",
+        [](const Trial& t, const Scene& s, const ObjectCatalog& c, const Hrtf& h) {
+          TrialSound sound;
+          {
+            py::gil_scoped_release unlocked;
+            sound = render_trial_sound(t, s, c, h);
+          }
+          const int rate = sound.sample_rate;
+          auto times = sound.impact_times_s;
+          return py::make_tuple(sound_samples(std::move(sound)), rate, times);
+        },
+        py::arg("trial"), py::arg("scene"), py::arg("catalog"), py::arg("hrtf"),
+        "The fall's sound at the agent's ears: (samples frames x 2 float32, sample_rate, impact times in s).");
+  m.def("impact",
+        [](const std::string& family, std::uint64_t seed, int room, const std::string& config_dir, const std::string& sofa) {
+          const auto fam = load_family(family, config_dir);
+          const auto catalog = ObjectCatalog::load(config_dir + "/objects.yaml");
+          const int index = room >= 0 ? room : static_cast<int>(seed % static_cast<std::uint64_t>(fam.instances));
+          if (index >= fam.instances)
+            throw py::value_error("room " + std::to_string(room) + ": the " + family + " family has rooms 0.." + std::to_string(fam.instances - 1));
+          nlohmann::json meta;
+          TrialSound sound;
+          {
+            py::gil_scoped_release unlocked;
+            const auto scene = make_scene(fam, index);
+            const auto trial = sample_trial(scene, catalog, seed);
+            const Hrtf hrtf(sofa);
+            sound = render_trial_sound(trial, scene, catalog, hrtf);
+            meta = trial_metadata(trial, scene, catalog, sound);
+          }
+          return py::make_tuple(sound_samples(std::move(sound)), to_python(meta));
+        },
+        py::arg("family"), py::arg("seed"), py::arg("room") = -1, py::arg("config_dir") = default_dir(),
+        py::arg("sofa_file") = std::string(kDefaultSofaFile),
+        "What `dafctl sim impact` writes: (samples frames x 2 float32 at 44.1 kHz, metadata dict). "
+        "The room is seed mod the family's rooms unless given.");
+}
+
+void bind_rirs(py::module_& m) {
+  m.def("room_impulse_response",
+        [](const std::vector<double>& size, const std::vector<double>& source, const std::vector<double>& listener,
+           py::object absorption, py::object materials, int order, bool late_tail, std::uint64_t seed, double duration_s) {
+          const auto room = make_room(size, absorption, materials);
+          const auto o = rir_options(order, late_tail, seed, duration_s);
+          std::vector<double> h;
+          {
+            py::gil_scoped_release unlocked;
+            h = sim::room_impulse_response(room, vector3(source, "source"), vector3(listener, "listener"), o);
+          }
+          const auto n = static_cast<py::ssize_t>(h.size());
+          return owning_array(std::move(h), {n});
+        },
+        py::arg("size"), py::arg("source"), py::arg("listener"), py::arg("absorption") = py::none(),
+        py::arg("materials") = py::none(), py::arg("order") = 3, py::arg("late_tail") = true, py::arg("seed") = 1,
+        py::arg("duration_s") = 0.0,
+        "Mono RIR of a shoebox (float64 at 44.1 kHz), as `dafctl sim rir` writes it.");
+  m.def("binaural_room_impulse_response",
+        [](const std::vector<double>& size, const std::vector<double>& source, const std::vector<double>& listener,
+           double yaw_deg, const Hrtf& hrtf, py::object absorption, py::object materials, int order, bool late_tail,
+           std::uint64_t seed, double duration_s) {
+          const auto room = make_room(size, absorption, materials);
+          const auto o = rir_options(order, late_tail, seed, duration_s);
+          BinauralRir h;
+          {
+            py::gil_scoped_release unlocked;
+            h = sim::binaural_room_impulse_response(room, vector3(source, "source"), vector3(listener, "listener"),
+                                                    yaw_deg * M_PI / 180, hrtf, o);
+          }
+          std::vector<double> both(2 * h.left.size());
+          for (std::size_t i = 0; i < h.left.size(); ++i) both[2 * i] = h.left[i], both[2 * i + 1] = h.right[i];
+          const auto n = static_cast<py::ssize_t>(h.left.size());
+          return owning_array(std::move(both), {n, 2});
+        },
+        py::arg("size"), py::arg("source"), py::arg("listener"), py::arg("yaw_deg"), py::arg("hrtf"),
+        py::arg("absorption") = py::none(), py::arg("materials") = py::none(), py::arg("order") = 3,
+        py::arg("late_tail") = true, py::arg("seed") = 1, py::arg("duration_s") = 0.0,
+        "Binaural RIR (frames x 2 float64, left then right) for a listener looking YAW_DEG from +x.");
+}
+
+void bind_episodes(py::module_& m) {
+  py::enum_<Action>(m, "Action")
+      .value("MOVE_FORWARD", Action::MoveForward)
+      .value("TURN_LEFT", Action::TurnLeft)
+      .value("TURN_RIGHT", Action::TurnRight)
+      .value("FOUND", Action::Found);
+  m.def("action", &action_from, py::arg("action"), "An Action from itself, its name (move_forward, ...) or number 0..3.");
+
+  py::class_<EpisodeConfig>(m, "EpisodeConfig", "Episode settings (config/sim/serve.yaml documents every key).")
+      .def_static("load",
+                  [](const std::string& yaml) { return episode_config_from(config::Config::load_file(yaml)); },
+                  py::arg("yaml_file"))
+      .def_readwrite("families", &EpisodeConfig::families)
+      .def_readwrite("split", &EpisodeConfig::split)
+      .def_readwrite("max_steps", &EpisodeConfig::max_steps)
+      .def_readwrite("max_found_claims", &EpisodeConfig::max_found_claims)
+      .def_readwrite("render_threads", &EpisodeConfig::render_threads)
+      .def_property_readonly("camera", [](const EpisodeConfig& c) {
+        py::dict d;
+        d["width"] = c.camera.width;
+        d["height"] = c.camera.height;
+        d["fov_deg"] = c.camera.horizontal_fov * 180 / M_PI;
+        d["mount_height"] = c.camera.mount_height;
+        d["tilt_deg"] = c.camera.tilt * 180 / M_PI;
+        d["fx"] = c.camera.fx();
+        d["cx"] = c.camera.cx();
+        d["cy"] = c.camera.cy();
+        return d;
+      });
+  m.def("default_episode_config", [] { return EpisodeConfig{}; }, "The built-in settings (as the benchmarks use).");
+
+  py::class_<EpisodeWorld>(m, "EpisodeWorld", "What every episode shares: room families, objects, the HRTF.")
+      .def_static("load", &EpisodeWorld::load, py::arg("sim_config_dir") = default_dir(),
+                  py::arg("families") = std::vector<std::string>{"kitchen", "study"},
+                  py::call_guard<py::gil_scoped_release>())
+      .def_readonly("catalog", &EpisodeWorld::catalog);
+
+  py::class_<Episode>(m, "Episode", "One Find-Fallen episode of the embedded simulator, without DDS. "
+                                   "Deterministic in (seed, index).")
+      .def(py::init<const EpisodeWorld&, const EpisodeConfig&, std::uint64_t, std::size_t>(), py::arg("world"),
+           py::arg("config"), py::arg("seed"), py::arg("index"), py::keep_alive<1, 2>(),
+           py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("episode_id", [](const Episode& e) { return e.plan().episode_id; })
+      .def_property_readonly("scene", &Episode::scene)
+      .def_property_readonly("trial", &Episode::trial)
+      .def_property_readonly("sound", [](const Episode& e) {
+        auto copy = e.sound().interleaved;
+        const auto frames = static_cast<py::ssize_t>(copy.size() / 2);
+        return owning_array(std::move(copy), {frames, 2});
+      }, "The sound at the step-0 pose (frames x 2, float32, 44.1 kHz).")
+      .def_property_readonly("sample_rate", [](const Episode& e) { return e.sound().sample_rate; })
+      .def_property_readonly("step", &Episode::step)
+      .def_property_readonly("pose", [](const Episode& e) { return pose_dict(e.pose()); })
+      .def_property_readonly("view", [](const Episode& e) { return view_arrays(e.view()); },
+                             "The current RGB-D view: rgb (H x W x 3 uint8), depth (m, float32), category and instance labels.")
+      .def_property_readonly("camera_pose", [](const Episode& e) {
+        const auto c = e.camera();
+        const auto q = c.quaternion();
+        return py::make_tuple(tuple3(c.position), py::make_tuple(q.w(), q.x(), q.y(), q.z()));
+      }, "((x, y, z), (qw, qx, qy, qz)) of the camera in the world (body axes x forward, y left, z up).")
+      .def_property_readonly("target_distance", [](const Episode& e) { return target_distance(e.pose(), e.target()); })
+      .def_property_readonly("target_pixels", [](const Episode& e) { return e.view().count(kInstanceTarget); })
+      .def_property_readonly("done", &Episode::done)
+      .def("act",
+           [](Episode& e, const py::object& a) {
+             const auto action = action_from(a);
+             if (e.done()) throw py::value_error("the episode is over (" + e.result().reason + "): reset it");
+             Episode::StepOutcome o;
+             {
+               py::gil_scoped_release unlocked;
+               o = e.act(action);
+             }
+             py::dict d;
+             d["collided"] = o.collided;
+             d["claim"] = o.claim;
+             d["claim_succeeded"] = o.claim_succeeded;
+             return d;
+           },
+           py::arg("action"), "Applies an action and renders the new view: {'collided', 'claim', 'claim_succeeded'}.")
+      .def_property_readonly("result", [](const Episode& e) {
+        const auto& r = e.result();
+        py::dict d;
+        d["done"] = r.done;
+        d["success"] = r.success;
+        d["reason"] = r.reason;
+        d["spl"] = r.score.spl;
+        d["sna"] = r.score.sna;
+        d["spl_toolkit"] = r.score.spl_toolkit;
+        d["sna_toolkit"] = r.score.sna_toolkit;
+        d["path_length"] = r.path_length;
+        d["shortest_path"] = r.shortest_path;
+        d["final_distance"] = r.final_distance;
+        d["actions"] = r.actions;
+        d["min_actions"] = r.min_actions;
+        d["collisions"] = r.collisions;
+        d["found_claims"] = r.found_claims;
+        return d;
+      })
+      .def("record", [](const Episode& e) { return to_python(e.record()); },
+           "The per-episode record the simulator writes (plan, target, start, actions, path, claims, outcome).")
+      .def("record_json", [](const Episode& e) { return e.record().dump(2); });
+}
+
+}  // namespace
+}  // namespace daf::python
+
+PYBIND11_MODULE(_sim, m) {
+  using namespace daf::python;
+  m.doc() = "The embedded simulator (docs/python.md, docs/simulator.md).";
+  m.attr("CONFIG_DIR") = default_dir();
+  m.attr("DEFAULT_SOFA_FILE") = std::string(kDefaultSofaFile);
+  errors_as_value_error<daf::config::ConfigError, daf::sim::AcousticsError, daf::io::IoError>();
+  make_fftw_planner_thread_safe();
+  bind_scenes(m);
+  bind_trials(m);
+  bind_rirs(m);
+  bind_episodes(m);
+}
