@@ -4,8 +4,10 @@
 // position refinement of one sound. Threads: the benchmark's argument.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 
+#include "daf/model/clip_check.hpp"
 #include "daf/model/inference.hpp"
 #include "daf/model/inversion.hpp"
 #include "daf/model/loss_map.hpp"
@@ -45,6 +47,24 @@ void BM_LossMap(benchmark::State& state) {
   const auto p = probe(m);
   for (auto _ : state) benchmark::DoNotOptimize(r.render(p.inf, p.psd, {}).values.data());
   state.counters["GFLOP/s"] = benchmark::Counter(r.flops_per_map() * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// A clip to a loss map, every step the Python binding's Model.loss_map takes
+// (clip check, features, encoder, map): what tools/bench_python.py compares
+// it with. A decaying noise burst of 1.5 s: the cost depends on the length only.
+void BM_SoundToLossMap(benchmark::State& state) {
+  configure_torch(static_cast<int>(state.range(0)));
+  auto& m = shipped();
+  const LossMapRenderer r(m);
+  daf::audio::Audio clip{44100, 2, std::vector<float>(2 * 66150)};
+  std::mt19937 rng(5);
+  std::normal_distribution<float> n;
+  for (std::size_t i = 0; i < clip.samples.size(); ++i) clip.samples[i] = 0.3f * n(rng) * std::exp(-static_cast<float>(i / 2) / 8000.f);
+  for (auto _ : state) {
+    check_clip(clip);
+    const auto input = make_sound_input(clip, m.config.input);
+    benchmark::DoNotOptimize(r.render(infer(m, input), input.psd, {}).values.data());
+  }
 }
 
 // The whole generator, output layer and all, on the 10 000 cells: what the
@@ -127,6 +147,7 @@ void BM_Jacobian(benchmark::State& state) {
 
 BENCHMARK(BM_Jacobian)->Name("daf/generator_jacobian_one_point")->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_LossMap)->Name("daf/loss_map_80x80/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SoundToLossMap)->Name("daf/sound_to_loss_map/threads")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GeneratorOnGrid)->Name("daf/full_generator_on_grid/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Generator512OnGrid)->Name("daf/generator_512_on_grid/threads")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_Matmul)->Name("torch/mm/threads/rows/inner")->Args({2, 10000, 64})->Args({2, 10000, 512})->Args({2, 1024, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""The Python binding's cost against the C++ it wraps, measured in one run:
+daf.env's step against the C++ episode step (bench_sim sim/episode_step, the
+same episodes and actions), and daf.model's clip-to-loss-map against the same
+path in C++ (bench_daf daf/sound_to_loss_map, one thread). Rounds alternate
+C++ and Python so that a noisy machine's drift hits both; the figure is the
+median of the per-round ratios.
+
+    PYTHONPATH=build/release/python tools/bench_python.py build/release [--rounds 5] [--json OUT]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def cpp_ms(binary, name):
+    out = subprocess.run([binary, f"--benchmark_filter=^{name}$", "--benchmark_format=json",
+                          "--benchmark_min_time=2"], check=True, capture_output=True, text=True).stdout
+    run = json.loads(out)["benchmarks"][0]
+    scale = {"ms": 1.0, "us": 1e-3, "ns": 1e-6, "s": 1e3}[run["time_unit"]]
+    return run["real_time"] * scale
+
+
+def python_step_ms(env, steps=300):
+    """Steps as BM_EpisodeStep takes them: episode k of seed 1 all forward when k % 3 == 0, else all left,
+    a new episode after 190 actions; resets are not timed."""
+    import daf.env
+    times, k = [], 0
+    env.reset(seed=1, options={"index": 0})
+    for _ in range(steps):
+        if env.episode.done or env.episode.step >= 190:
+            k += 1
+            env.reset(options={"index": k})
+        action = daf.env.MOVE_FORWARD if k % 3 == 0 else daf.env.TURN_LEFT
+        t0 = time.perf_counter()
+        env.step(action)
+        times.append(time.perf_counter() - t0)
+    return 1e3 * statistics.mean(times)
+
+
+def python_loss_map_ms(model, clip, calls=40):
+    model.loss_map(clip)  # warm
+    t0 = time.perf_counter()
+    for _ in range(calls):
+        model.loss_map(clip)
+    return 1e3 * (time.perf_counter() - t0) / calls
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("build")
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--json")
+    a = ap.parse_args()
+    sys.path.insert(0, os.path.join(a.build, "python"))
+    import daf
+    import daf.env
+    import daf.model
+
+    env = daf.env.FindFallenEnv()  # the built-in settings, as bench_sim
+    model = daf.model.Model(os.path.join(daf.SOURCE_DIR, "models", "daf"), threads=1)
+    rng = np.random.default_rng(5)
+    decay = np.exp(-np.arange(66150) / 8000.0)[:, None]
+    clip = (0.3 * rng.standard_normal((66150, 2)) * decay).astype(np.float32)  # as BM_SoundToLossMap's
+
+    rows = {"step": [], "loss_map": []}
+    bench_sim, bench_daf = os.path.join(a.build, "bin", "bench_sim"), os.path.join(a.build, "bin", "bench_daf")
+    for r in range(a.rounds):
+        c_step, p_step = cpp_ms(bench_sim, "sim/episode_step"), python_step_ms(env)
+        c_map, p_map = cpp_ms(bench_daf, "daf/sound_to_loss_map/threads:1/real_time"), python_loss_map_ms(model, clip)
+        rows["step"].append((c_step, p_step))
+        rows["loss_map"].append((c_map, p_map))
+        print(f"round {r + 1}: step C++ {c_step:.3f} ms, daf.env {p_step:.3f} ms ({p_step / c_step:.3f});"
+              f" loss map C++ {c_map:.2f} ms, daf.model {p_map:.2f} ms ({p_map / c_map:.3f})", flush=True)
+    summary = {}
+    for key, pairs in rows.items():
+        ratio = statistics.median(p / c for c, p in pairs)
+        summary[key] = {"cpp_ms": [c for c, _ in pairs], "python_ms": [p for _, p in pairs], "median_ratio": ratio}
+        print(f"{key}: Python / C++ median ratio {ratio:.3f} over {a.rounds} rounds (target <= 1.10)")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(summary, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
