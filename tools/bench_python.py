@@ -20,16 +20,17 @@ import numpy as np
 
 
 def cpp_ms(binary, name):
+    """(ms per iteration, iterations) of one Google Benchmark."""
     out = subprocess.run([binary, f"--benchmark_filter=^{name}$", "--benchmark_format=json",
                           "--benchmark_min_time=2"], check=True, capture_output=True, text=True).stdout
     run = json.loads(out)["benchmarks"][0]
     scale = {"ms": 1.0, "us": 1e-3, "ns": 1e-6, "s": 1e3}[run["time_unit"]]
-    return run["real_time"] * scale
+    return run["real_time"] * scale, run["iterations"]
 
 
-def python_step_ms(env, steps=300):
-    """Steps as BM_EpisodeStep takes them: episode k of seed 1 all forward when k % 3 == 0, else all left,
-    a new episode after 190 actions; resets are not timed."""
+def python_step_ms(env, steps):
+    """STEPS steps as BM_EpisodeStep takes them (the same count, so the same mix): episode k of seed 1 all
+    forward when k % 3 == 0, else all left, a new episode after 190 actions; resets are not timed."""
     import daf.env
     times, k = [], 0
     env.reset(seed=1, options={"index": 0})
@@ -44,8 +45,9 @@ def python_step_ms(env, steps=300):
     return 1e3 * statistics.mean(times)
 
 
-def python_loss_map_ms(model, clip, calls=40):
-    model.loss_map(clip)  # warm
+def python_loss_map_ms(model, clip, calls):
+    for _ in range(5):  # warm
+        model.loss_map(clip)
     t0 = time.perf_counter()
     for _ in range(calls):
         model.loss_map(clip)
@@ -72,17 +74,22 @@ def main():
     rows = {"step": [], "loss_map": []}
     bench_sim, bench_daf = os.path.join(a.build, "bin", "bench_sim"), os.path.join(a.build, "bin", "bench_daf")
     for r in range(a.rounds):
-        c_step, p_step = cpp_ms(bench_sim, "sim/episode_step"), python_step_ms(env)
-        c_map, p_map = cpp_ms(bench_daf, "daf/sound_to_loss_map/threads:1/real_time"), python_loss_map_ms(model, clip)
+        c_step, steps = cpp_ms(bench_sim, "sim/episode_step")
+        p_step = python_step_ms(env, steps)
+        c_map, calls = cpp_ms(bench_daf, "daf/sound_to_loss_map/threads/1/real_time")
+        p_map = python_loss_map_ms(model, clip, calls)
         rows["step"].append((c_step, p_step))
+        rows.setdefault("iterations", []).append((steps, calls))
         rows["loss_map"].append((c_map, p_map))
         print(f"round {r + 1}: step C++ {c_step:.3f} ms, daf.env {p_step:.3f} ms ({p_step / c_step:.3f});"
               f" loss map C++ {c_map:.2f} ms, daf.model {p_map:.2f} ms ({p_map / c_map:.3f})", flush=True)
     summary = {}
+    iterations = rows.pop("iterations")
     for key, pairs in rows.items():
         ratio = statistics.median(p / c for c, p in pairs)
         summary[key] = {"cpp_ms": [c for c, _ in pairs], "python_ms": [p for _, p in pairs], "median_ratio": ratio}
         print(f"{key}: Python / C++ median ratio {ratio:.3f} over {a.rounds} rounds (target <= 1.10)")
+    summary["iterations_per_round"] = iterations
     if a.json:
         with open(a.json, "w") as f:
             json.dump(summary, f, indent=2)
