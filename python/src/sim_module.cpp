@@ -365,6 +365,9 @@ void bind_episodes(py::module_& m) {
         d["found_claims"] = r.found_claims;
         return d;
       })
+      .def("abort", &Episode::abort, py::arg("reason"), "Ends the episode as a failure (the agent went silent, say).")
+      .def("count_ignored", &Episode::count_ignored, py::arg("kind"),
+           "Counts an action the simulator ignored (duplicate, stale_step, future_step, stale_episode, invalid) in the record.")
       .def("record", [](const Episode& e) { return to_python(e.record()); },
            "The per-episode record the simulator writes (plan, target, start, actions, path, claims, outcome).")
       .def("record_json", [](const Episode& e) { return e.record().dump(2); });
