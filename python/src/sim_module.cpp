@@ -140,7 +140,14 @@ void bind_scenes(py::module_& m) {
            py::arg("x"), py::arg("y"), py::arg("clearance") = 0.0)
       .def("rt60", [](const Scene& s) { const auto t = eyring_rt60(s.room); return std::vector<double>(t.begin(), t.end()); },
            "Eyring T60 per octave band (125 Hz .. 4 kHz), s.");
-  m.def("make_scene", &make_scene, py::arg("family"), py::arg("index"), "Room INDEX of a family: depends on (family, index) alone.");
+  m.def("make_scene",
+        [](const RoomFamily& f, int index) {
+          if (index < 0 || index >= f.instances)
+            throw py::value_error("room " + std::to_string(index) + ": the " + f.name + " family has rooms 0.." +
+                                  std::to_string(f.instances - 1));
+          return make_scene(f, index);
+        },
+        py::arg("family"), py::arg("index"), "Room INDEX of a family: depends on (family, index) alone.");
 
   py::class_<Category>(m, "Category")
       .def_readonly("name", &Category::name)

@@ -73,3 +73,25 @@ def test_an_episode_view_is_rgbd_with_labels():
     assert v["instance"].dtype == np.uint16 and int((v["instance"] == 1).sum()) == ep.target_pixels
     ep.act("turn_left")
     assert ep.step == 1 and abs(ep.pose["yaw"] - ep.trial.agent["yaw"]) > 0.1
+
+
+def test_bad_arguments_are_named():
+    kitchen = sim.family("kitchen")
+    with pytest.raises(ValueError, match=r"room 32: the kitchen family has rooms 0\.\.31"):
+        sim.make_scene(kitchen, 32)
+    with pytest.raises(ValueError, match="attic.yaml: cannot open file"):
+        sim.family("attic")
+    with pytest.raises(ValueError, match=r"source \(9, 1, 1\) is not inside the room"):
+        sim.room_impulse_response((5, 4, 3), (9, 1, 1), (1, 1, 1), absorption=0.3)
+    with pytest.raises(ValueError, match="give exactly one of"):
+        sim.room_impulse_response((5, 4, 3), (1, 1, 1), (2, 2, 2))
+    with pytest.raises(ValueError, match="unknown material 'velvet'"):
+        sim.room_impulse_response((5, 4, 3), (1, 1, 1), (2, 2, 2), materials=("velvet", "PlasterSmooth", "Carpet"))
+    with pytest.raises(ValueError, match="cannot read the SOFA HRTF file"):
+        sim.Hrtf("/nonexistent.sofa")
+    config = sim.default_episode_config()
+    config.max_steps = 0
+    with pytest.raises(ValueError, match="max_steps must be positive, got 0"):
+        sim.Episode(sim.EpisodeWorld.load(), config, 1, 0)
+    with pytest.raises(TypeError, match="an action is"):
+        sim.action(1.5)

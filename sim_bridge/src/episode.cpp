@@ -55,9 +55,21 @@ std::vector<RenderObject> trial_objects(const Trial& trial) {
   return out;
 }
 
+void EpisodeConfig::validate() const {
+  camera.validate();
+  auto positive = [](const char* name, auto v) {
+    if (!(v > 0)) throw std::invalid_argument(std::string(name) + " must be positive, got " + std::to_string(v));
+  };
+  positive("max_steps", max_steps);
+  positive("max_found_claims", max_found_claims);
+  positive("min_target_pixels", success.min_pixels);
+  positive("success_distance", success.distance);
+  positive("render_threads", render_threads);
+}
+
 Episode::Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::uint64_t seed, std::size_t index)
     : config_(config), catalog_(&world.catalog), plan_(plan_episode(config, world, seed, index)) {
-  config_.camera.validate();
+  config_.validate();
   scene_ = make_scene(world.family(plan_.family), plan_.room);
   const auto look = scene_look(scene_);
   // A trial whose target cannot be reached and seen within the action budget

@@ -36,9 +36,11 @@ EpisodeConfig episode_config_from(const config::Config& c) {
   e.success.min_pixels = c.get_or<int>("min_target_pixels", e.success.min_pixels);
   e.success.distance = c.get_or<double>("success_distance", e.success.distance);
   e.render_threads = c.get_or<int>("render_threads", e.render_threads);
-  if (e.max_steps < 1 || e.max_found_claims < 1 || e.success.min_pixels < 1 || !(e.success.distance > 0) || e.render_threads < 1)
-    throw config::ConfigError(c.where() +
-                               ": max_steps, max_found_claims, min_target_pixels, success_distance and render_threads must be positive");
+  try {
+    e.validate();
+  } catch (const std::invalid_argument& bad) {
+    throw config::ConfigError(c.where() + ": " + bad.what());
+  }
   return e;
 }
 

@@ -32,6 +32,10 @@ struct EpisodeConfig {
   int max_steps = 200;         // actions, found claims included
   int max_found_claims = 2;
   int render_threads = 1;      // for each view; the image does not depend on it
+
+  // Throws std::invalid_argument naming the first setting out of range
+  // (the camera's included); the Episode checks its config with it.
+  void validate() const;
 };
 
 // What every episode shares: the room families, the objects and the HRTF.
