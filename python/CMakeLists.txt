@@ -58,7 +58,15 @@ if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
 endif()
 foreach(t features sim env model dds examples)
   add_test(NAME python.${t}
-    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
-  set_tests_properties(python.${t} PROPERTIES LABELS python TIMEOUT 600
+    # A temporary folder of its own: pytest's shared /tmp/pytest-of-USER would be
+    # pruned by one test while another runs beside it.
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest/${t}
+      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
+  # The multi-process ones also count as integration tests (the flakiness benchmark runs that label).
+  set(labels python)
+  if(t STREQUAL "dds" OR t STREQUAL "examples")
+    list(APPEND labels integration)
+  endif()
+  set_tests_properties(python.${t} PROPERTIES LABELS "${labels}" TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${DAF_PYTHON_DIR};DAFCTL=$<TARGET_FILE:dafctl>;DAF_SIM_BRIDGE=$<TARGET_FILE:daf_sim_bridge>;DAF_SOURCE_DIR=${DAF_SOURCE_DIR};OMP_NUM_THREADS=1;${sanitizer_env}")
 endforeach()
