@@ -56,6 +56,7 @@ if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
   set(sanitizer_env "LD_PRELOAD=${asan_lib}:${ubsan_lib};ASAN_OPTIONS=detect_leaks=0")
 endif()
+file(MAKE_DIRECTORY ${DAF_PYTHON_DIR}/pytest)  # pytest makes --basetemp, not its parent
 foreach(t features sim env model dds examples)
   add_test(NAME python.${t}
     # A temporary folder of its own: pytest's shared /tmp/pytest-of-USER would be
