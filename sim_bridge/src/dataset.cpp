@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <random>
 #include <set>
@@ -39,6 +40,20 @@ DatasetConfig DatasetConfig::load(const std::string& yaml_file, const std::strin
   d.count = c.get_or<std::size_t>("count", 8000);
   d.seed = c.get_or<std::uint64_t>("seed", 1);
   return d;
+}
+
+Shard Shard::parse(const std::string& spec) {
+  const auto slash = spec.find('/');
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 9)
+      throw ConfigError("--shard " + spec + ": expected K/N with whole numbers, K in 0..N-1");
+    return static_cast<std::size_t>(std::stoul(part));
+  };
+  if (slash == std::string::npos) throw ConfigError("--shard " + spec + ": expected K/N, K in 0..N-1");
+  Shard s{number(spec.substr(0, slash)), number(spec.substr(slash + 1))};
+  if (s.count == 0) throw ConfigError("--shard " + spec + ": N must be at least 1");
+  if (s.index >= s.count) throw ConfigError("--shard " + spec + ": K must be in 0.." + std::to_string(s.count - 1));
+  return s;
 }
 
 DatasetItem plan_item(const DatasetConfig& config, const std::vector<RoomFamily>& families, std::size_t index) {
@@ -100,17 +115,22 @@ std::size_t generate_dataset(const DatasetConfig& config, const std::string& out
     for (const auto& f : families) f.split_instances(config.split);  // unknown split: ConfigError now
   const auto catalog = ObjectCatalog::load(config.sim_config_dir + "/objects.yaml");
   // What made this directory, for the manifests of models trained on it.
-  const nlohmann::json description = {{"families", config.families}, {"rooms", config.all_rooms ? "all" : "split"},
-                                      {"count", config.count}, {"seed", config.seed}, {"split", config.split},
-                                      {"config", config.source}};
+  nlohmann::json description = {{"families", config.families}, {"rooms", config.all_rooms ? "all" : "split"},
+                                {"count", config.count}, {"seed", config.seed}, {"split", config.split},
+                                {"config", config.source}};
+  if (!config.shard.whole()) description["shard"] = config.shard.str();  // a whole run's stays as it was
   io::write_file_atomically(out_dir + "/dataset.json", description.dump(2) + "\n");
   const std::string index_file = out_dir + "/index.jsonl";
   const auto done = read_done(index_file);
   std::vector<std::size_t> todo;
-  for (std::size_t k = 0; k < config.count; ++k)
+  std::size_t held = 0;
+  for (std::size_t k = 0; k < config.count; ++k) {
+    if (!config.shard.holds(k)) continue;
+    ++held;
     if (!done.count(k)) todo.push_back(k);
-  progress.total = config.count;
-  progress.already = config.count - todo.size();
+  }
+  progress.total = held;
+  progress.already = held - todo.size();
 
   std::ofstream index(index_file, std::ios::app);
   if (!index) throw ConfigError(index_file + ": cannot write");
@@ -141,6 +161,99 @@ std::size_t generate_dataset(const DatasetConfig& config, const std::string& out
       },
       report);
   return progress.done;
+}
+
+namespace {
+
+nlohmann::json read_json(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file + ": cannot read it (is its folder a dataset part?)");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file + ": not JSON (" + std::string(e.what()) + ")");
+  }
+}
+
+// Index -> line of a part's index.jsonl (a torn last line is not counted).
+std::map<std::size_t, std::string> index_lines(const std::string& dir) {
+  std::map<std::size_t, std::string> lines;
+  std::ifstream in(dir + "/index.jsonl");
+  for (std::string line; std::getline(in, line) && !in.eof();) {
+    try {
+      lines[nlohmann::json::parse(line).at("index").get<std::size_t>()] = line;
+    } catch (const std::exception&) {
+      break;
+    }
+  }
+  return lines;
+}
+
+}  // namespace
+
+std::size_t merge_datasets(const std::vector<std::string>& parts, const std::string& out_dir) {
+  if (parts.empty()) throw ConfigError("merge: no parts given");
+  nlohmann::json common;
+  std::vector<Shard> shards(parts.size());
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    auto d = read_json(parts[p] + "/dataset.json");
+    if (!d.contains("shard")) throw ConfigError(parts[p] + ": not a shard (its dataset.json has no \"shard\")");
+    shards[p] = Shard::parse(d["shard"].get<std::string>());
+    d.erase("shard");
+    if (p == 0) common = d;
+    for (const auto& [key, value] : common.items())
+      if (d.value(key, nlohmann::json()) != value)
+        throw ConfigError(parts[p] + " was made with another " + key + " than " + parts[0] + ": " + d.value(key, nlohmann::json()).dump() +
+                          " against " + value.dump());
+  }
+  const std::size_t n = shards[0].count, count = common.at("count").get<std::size_t>();
+  std::vector<int> owner(n, -1);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    if (shards[p].count != n)
+      throw ConfigError(parts[p] + " is shard " + shards[p].str() + ", " + parts[0] + " is one of " + std::to_string(n));
+    if (owner[shards[p].index] >= 0)
+      throw ConfigError("shard " + shards[p].str() + " is given twice: " + parts[static_cast<std::size_t>(owner[shards[p].index])] + " and " + parts[p]);
+    owner[shards[p].index] = static_cast<int>(p);
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (owner[k] < 0) throw ConfigError("shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
+  std::map<std::size_t, std::pair<std::string, std::string>> merged;  // index -> (part, line)
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    std::size_t expected = 0;
+    for (std::size_t k = 0; k < count; ++k) expected += shards[p].holds(k);
+    const auto lines = index_lines(parts[p]);
+    std::size_t have = 0;
+    for (const auto& [k, line] : lines) {
+      if (k >= count || !shards[p].holds(k))
+        throw ConfigError(parts[p] + ": instance " + std::to_string(k) + " does not belong to shard " + shards[p].str());
+      merged[k] = {parts[p], line};
+      ++have;
+    }
+    if (have != expected)
+      throw ConfigError(parts[p] + " holds " + std::to_string(have) + " of its " + std::to_string(expected) +
+                        " instances: rerun `dafctl dataset ... --shard " + shards[p].str() + " --out " + parts[p] + "` to finish it");
+  }
+  for (const auto& [k, part_line] : merged) {
+    const auto wav = part_line.first + "/" + nlohmann::json::parse(part_line.second).at("wav").get<std::string>();
+    if (!fs::is_regular_file(wav)) throw ConfigError(wav + ": missing, though its index line is there");
+  }
+  if (fs::exists(out_dir + "/index.jsonl") || fs::exists(out_dir + "/dataset.json"))
+    throw ConfigError(out_dir + ": already holds a dataset; merge into a new folder");
+
+  fs::create_directories(out_dir + "/audio");
+  std::string index;
+  for (const auto& [k, part_line] : merged) {
+    const auto wav = nlohmann::json::parse(part_line.second).at("wav").get<std::string>();
+    const auto from = part_line.first + "/" + wav, to = out_dir + "/" + wav;
+    std::error_code ec;
+    fs::remove(to, ec);
+    fs::create_hard_link(from, to, ec);
+    if (ec) fs::copy_file(from, to, fs::copy_options::overwrite_existing);  // another file system
+    index += part_line.second + "\n";
+  }
+  io::write_file_atomically(out_dir + "/index.jsonl", index);
+  io::write_file_atomically(out_dir + "/dataset.json", common.dump(2) + "\n");
+  return merged.size();
 }
 
 }  // namespace daf::sim

@@ -124,7 +124,7 @@ int run_impact(const ImpactArgs& a) {
 }
 
 struct DatasetArgs {
-  std::string config, out, split, sim_config_dir = DAF_SIM_CONFIG_DIR;
+  std::string config, out, split, shard, sim_config_dir = DAF_SIM_CONFIG_DIR;
   std::size_t count = 0;
   unsigned long long seed = 0;
   bool seed_given = false;
@@ -136,6 +136,7 @@ int run_dataset(const DatasetArgs& a) {
   if (a.count > 0) cfg.count = a.count;
   if (a.seed_given) cfg.seed = a.seed;
   cfg.split = a.split;
+  if (!a.shard.empty()) cfg.shard = sim::Shard::parse(a.shard);
   if (!a.split.empty() && a.split != "train" && a.split != "val" && a.split != "test")
     throw ConfigError("--split " + a.split + ": expected train, val or test");
   const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -153,10 +154,25 @@ int run_dataset(const DatasetArgs& a) {
   const nlohmann::json manifest = {{"config", a.config}, {"families", cfg.families}, {"rooms", cfg.all_rooms ? "all" : "split"},
                                    {"count", cfg.count}, {"seed", cfg.seed}, {"split", cfg.split.empty() ? "mixed 6:1:1" : cfg.split},
                                    {"sim_config_dir", cfg.sim_config_dir}, {"generated_this_run", made},
-                                   {"seconds_this_run", secs}, {"jobs", jobs}};
+                                   {"seconds_this_run", secs}, {"jobs", jobs}, {"shard", cfg.shard.str()}};
   write_text(a.out + "/manifest.json", manifest.dump(2) + "\n");
-  std::cout << a.out << ": " << progress.already + made << " instances (" << made << " made in " << secs << " s with "
+  std::cout << a.out << ": " << progress.already + made << " instances" << (cfg.shard.whole() ? "" : " of shard " + cfg.shard.str()) << " (" << made << " made in " << secs << " s with "
             << jobs << " threads, " << progress.already << " already there)\n";
+  return 0;
+}
+
+struct MergeArgs {
+  std::string out;
+  std::vector<std::string> parts;
+};
+
+int run_merge(const MergeArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto n = sim::merge_datasets(a.parts, a.out);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json manifest = {{"merged_from", a.parts}, {"count", n}, {"seconds", secs}};
+  write_text(a.out + "/manifest.json", manifest.dump(2) + "\n");
+  std::cout << a.out << ": " << n << " instances merged from " << a.parts.size() << " shards in " << secs << " s\n";
   return 0;
 }
 
@@ -338,6 +354,7 @@ struct SimCommands final : CommandFamily {
   ViewArgs vw;
   ShapesArgs sh;
   DatasetArgs d;
+  MergeArgs m;
   void add(CLI::App& app, std::function<int()>& action) override {
     auto* sim = app.add_subcommand("sim", "The embedded simulator's offline commands");
     sim->require_subcommand(1);
@@ -402,8 +419,13 @@ struct SimCommands final : CommandFamily {
     ds->add_option("--split", d.split, "draw every instance from this split's rooms: train | val | test");
     ds->add_option("--jobs", d.jobs, "threads (default: all cores)");
     ds->add_option("--sim-config-dir", d.sim_config_dir, "directory of the room families and objects")->capture_default_str();
+    ds->add_option("--shard", d.shard, "make only part K of N (K in 0..N-1): the instances k with k mod N == K");
     ds->footer("Rerunning with the same --out makes only what is missing; an interrupted run loses nothing it wrote.");
     ds->callback([this, &action] { action = as_command([this] { return run_dataset(d); }); });
+    auto* mg = app.add_subcommand("merge", "Join the shards of a dataset (dafctl dataset --shard K/N) into one");
+    mg->add_option("--out", m.out, "output directory (new): index.jsonl, audio/*.wav, dataset.json, manifest.json")->required();
+    mg->add_option("parts", m.parts, "the shards' directories, every K of N once")->required();
+    mg->callback([this, &action] { action = as_command([this] { return run_merge(m); }); });
   }
 };
 

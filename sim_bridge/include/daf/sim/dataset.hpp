@@ -13,6 +13,18 @@
 
 namespace daf::sim {
 
+// Part K of N of a dataset (K in 0..N-1): the instances k with k mod N == K,
+// so that N machines (a Slurm job array, say) make disjoint parts that
+// merge_datasets joins into what one run would have made.
+struct Shard {
+  std::size_t index = 0, count = 1;
+  bool whole() const { return count == 1; }
+  bool holds(std::size_t k) const { return k % count == index; }
+  std::string str() const { return std::to_string(index) + "/" + std::to_string(count); }
+  // "K/N"; config::ConfigError naming the spec when it is malformed or K >= N.
+  static Shard parse(const std::string& spec);
+};
+
 struct DatasetConfig {
   std::vector<std::string> families{"kitchen", "study"};
   bool all_rooms = false;     // rooms: all
@@ -21,6 +33,7 @@ struct DatasetConfig {
   std::string split;          // "" (mixed 6:1:1 by index) or train | val | test
   std::string sim_config_dir;
   std::string source;         // the YAML file it came from
+  Shard shard;                // the part of the instances this run makes
 
   // Throws config::ConfigError naming the file and key.
   static DatasetConfig load(const std::string& yaml_file, const std::string& sim_config_dir);
@@ -42,10 +55,19 @@ struct DatasetProgress {
   std::atomic<std::size_t> done{0};
 };
 
-// Generates the missing instances with `jobs` threads. `progress` is updated
+// Generates the missing instances of the config's shard with `jobs` threads. `progress` is updated
 // as instances finish; `report` (optional) is called about every 200 ms
 // from a thread of its own, and once more at the end. Returns the number generated in this run.
 std::size_t generate_dataset(const DatasetConfig& config, const std::string& out_dir, int jobs,
                              DatasetProgress& progress, const std::function<void()>& report = {});
+
+// Joins the parts of a sharded dataset into OUT: every shard 0..N-1 once,
+// made with one config and seed, each complete; OUT gets the index lines
+// in index order, the WAV files (hard links where the file system allows)
+// and the dataset.json of the unsharded run. Anything wrong (a missing,
+// repeated or incomplete part, another config or seed, OUT already a
+// dataset) is a config::ConfigError naming it, and nothing is written.
+// Returns the number of instances.
+std::size_t merge_datasets(const std::vector<std::string>& parts, const std::string& out_dir);
 
 }  // namespace daf::sim
