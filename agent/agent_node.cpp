@@ -207,7 +207,7 @@ void AgentNode::on_step(runtime::StepJoin::Step& s, const daf_msgs::Pose2D& pose
     episode_ = id;
     answered_ = -1;
     const int claims = s.locked([&] { return s.episode_start() ? s.episode_start()->max_found_claims() : 2; });
-    policy_->reset(claims);
+    policy_->reset(claims, id);
   }
   await_step_inputs(s, step);
   agent::Grid grid;

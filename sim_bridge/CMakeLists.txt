@@ -19,6 +19,7 @@ add_library(daf_sim
   src/mode_table.cpp
   src/impact_synthesis.cpp
   src/scene.cpp
+  src/shard.cpp
   src/triangle_mesh.cpp
   src/object_shape.cpp
   src/object_catalog.cpp

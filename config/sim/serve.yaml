@@ -2,6 +2,7 @@
 # component). Every key is optional; these are the defaults.
 episodes: 10
 seed: 1
+shard: "0/1"                # play only the episodes k with k mod N == K ("K/N"; dafctl eval-nav --shard)
 split: test                 # rooms of this split of each family (config/sim/<family>.yaml)
 families: [kitchen, study]  # each episode picks one at random
 camera:                     # the agent's head camera (pinhole, square pixels)

@@ -18,11 +18,12 @@ SimBridge::SimBridge(int argc, char** argv) : Component("sim_bridge", argc, argv
 void SimBridge::on_start() {
   allow_config_keys({"episodes", "seed", "split", "families", "camera", "body", "max_steps", "max_found_claims",
                      "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent", "start_delay", "repeat_period",
-                     "records", "labels", "publish_truth", "sim_config_dir", "render_threads"});
+                     "records", "labels", "publish_truth", "sim_config_dir", "render_threads", "shard"});
   const auto& c = config();
   episode_config_ = sim::episode_config_from(c);
   episodes_ = c.get_or<std::size_t>("episodes", 1);
   seed_ = c.get_or<std::uint64_t>("seed", 1);
+  shard_ = sim::Shard::parse(c.get_or<std::string>("shard", "0/1"));
   step_timeout_s_ = c.get_or<double>("step_timeout", step_timeout_s_);
   start_timeout_s_ = c.get_or<double>("start_timeout", start_timeout_s_);
   wait_for_agent_s_ = c.get_or<double>("wait_for_agent", wait_for_agent_s_);
@@ -92,6 +93,7 @@ void SimBridge::play_all() {
         start_delay_s_);
   std::optional<std::pair<std::size_t, std::uint64_t>> last;  // the last episode recorded: index, id
   for (std::size_t i = recover_interrupted(); i < episodes_ && !shutdown_requested(); ++i) {
+    if (!shard_.holds(i)) continue;  // another part's (dafctl eval-nav --shard)
     try {
       last = {i, play(i)};
     } catch (const std::exception& e) {
@@ -146,7 +148,7 @@ void SimBridge::write_note(std::size_t index, std::uint64_t episode_id, const ch
   if (records_path_.empty()) return;
   records_.flush();
   auto note = records_identity(records_path_);
-  note.update({{"state", state}, {"index", index}, {"episode_id", episode_id}, {"seed", seed_}, {"episodes", episodes_}});
+  note.update({{"state", state}, {"index", index}, {"episode_id", episode_id}, {"seed", seed_}, {"episodes", episodes_}, {"shard", shard_.str()}});
   io::write_file_atomically(records_path_ + ".playing", note.dump());
 }
 
@@ -163,8 +165,9 @@ std::size_t SimBridge::recover_interrupted() {
     return 0;
   }
   const auto index = note.value("index", std::size_t{0});
-  if (note.value("seed", seed_ + 1) != seed_ || note.value("episodes", std::size_t{0}) != episodes_ || index >= episodes_) {
-    report_error(note_path + " belongs to another run (seed or episode count differ): ignored; starting from episode 0");
+  if (note.value("seed", seed_ + 1) != seed_ || note.value("episodes", std::size_t{0}) != episodes_ || index >= episodes_ ||
+      note.value("shard", std::string("0/1")) != shard_.str()) {
+    report_error(note_path + " belongs to another run (seed, episode count or shard differ): ignored; starting from episode 0");
     return 0;
   }
   // The note must describe the records file as it is now: a file deleted,

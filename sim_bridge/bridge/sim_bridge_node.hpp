@@ -34,6 +34,7 @@
 #include "daf/runtime/component.hpp"
 #include "daf/runtime/messages.hpp"
 #include "daf/sim/episode.hpp"
+#include "daf/sim/shard.hpp"
 
 namespace daf::sim_bridge {
 
@@ -66,6 +67,7 @@ class SimBridge : public runtime::Component {
   std::unique_ptr<sim::EpisodeWorld> world_;
   std::size_t episodes_ = 1;
   std::uint64_t seed_ = 1;
+  sim::Shard shard_;  // the episodes this run plays: index mod N == K
   double step_timeout_s_ = 10, start_timeout_s_ = 60, wait_for_agent_s_ = 30, start_delay_s_ = 0, repeat_period_s_ = 2;
   bool publish_labels_ = true, publish_truth_ = false;
   std::string records_path_;

@@ -42,20 +42,6 @@ DatasetConfig DatasetConfig::load(const std::string& yaml_file, const std::strin
   return d;
 }
 
-Shard Shard::parse(const std::string& spec) {
-  const auto slash = spec.find('/');
-  auto number = [&](const std::string& part) {
-    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 9)
-      throw ConfigError("--shard " + spec + ": expected K/N with whole numbers, K in 0..N-1");
-    return static_cast<std::size_t>(std::stoul(part));
-  };
-  if (slash == std::string::npos) throw ConfigError("--shard " + spec + ": expected K/N, K in 0..N-1");
-  Shard s{number(spec.substr(0, slash)), number(spec.substr(slash + 1))};
-  if (s.count == 0) throw ConfigError("--shard " + spec + ": N must be at least 1");
-  if (s.index >= s.count) throw ConfigError("--shard " + spec + ": K must be in 0.." + std::to_string(s.count - 1));
-  return s;
-}
-
 DatasetItem plan_item(const DatasetConfig& config, const std::vector<RoomFamily>& families, std::size_t index) {
   std::mt19937_64 rng(stable_seed("dataset/" + std::to_string(config.seed), index));
   DatasetItem item;
@@ -206,17 +192,8 @@ std::size_t merge_datasets(const std::vector<std::string>& parts, const std::str
         throw ConfigError(parts[p] + " was made with another " + key + " than " + parts[0] + ": " + d.value(key, nlohmann::json()).dump() +
                           " against " + value.dump());
   }
-  const std::size_t n = shards[0].count, count = common.at("count").get<std::size_t>();
-  std::vector<int> owner(n, -1);
-  for (std::size_t p = 0; p < parts.size(); ++p) {
-    if (shards[p].count != n)
-      throw ConfigError(parts[p] + " is shard " + shards[p].str() + ", " + parts[0] + " is one of " + std::to_string(n));
-    if (owner[shards[p].index] >= 0)
-      throw ConfigError("shard " + shards[p].str() + " is given twice: " + parts[static_cast<std::size_t>(owner[shards[p].index])] + " and " + parts[p]);
-    owner[shards[p].index] = static_cast<int>(p);
-  }
-  for (std::size_t k = 0; k < n; ++k)
-    if (owner[k] < 0) throw ConfigError("shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
+  check_every_shard_once(parts, shards);
+  const std::size_t count = common.at("count").get<std::size_t>();
   std::map<std::size_t, std::pair<std::string, std::string>> merged;  // index -> (part, line)
   for (std::size_t p = 0; p < parts.size(); ++p) {
     std::size_t expected = 0;

@@ -24,10 +24,12 @@ const RoomFamily& EpisodeWorld::family(const std::string& name) const {
   throw config::ConfigError("episodes: unknown room family '" + name + "'");
 }
 
+std::uint64_t episode_id_of(std::uint64_t seed, std::size_t index) { return seed * 100000 + index + 1; }
+
 EpisodePlan plan_episode(const EpisodeConfig& c, const EpisodeWorld& w, std::uint64_t seed, std::size_t index) {
   std::mt19937_64 rng(stable_seed("episode:" + std::to_string(seed), index));
   EpisodePlan p;
-  p.episode_id = seed * 100000 + index + 1;
+  p.episode_id = episode_id_of(seed, index);
   p.family = c.families[std::uniform_int_distribution<std::size_t>(0, c.families.size() - 1)(rng)];
   const auto rooms = w.family(p.family).split_instances(c.split);
   p.room = rooms[std::uniform_int_distribution<std::size_t>(0, rooms.size() - 1)(rng)];

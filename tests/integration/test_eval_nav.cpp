@@ -68,4 +68,79 @@ TEST(EvalNav, FourEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
   fs::remove_all(dir);
 }
 
+// A sharded evaluation (eval-nav --shard K/N, docs/slurm.md): the parts
+// merged give the unsharded run's metrics and, but for the wall times, its
+// records line for line; each episode plays the same whatever came before
+// it (the agent's random draws restart from the seed and the episode's id:
+// the random agent, which draws at every exploration goal, shows it).
+std::vector<nlohmann::json> records_without_timing(const fs::path& file) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    auto r = nlohmann::json::parse(line);
+    r.erase("wall_seconds");
+    out.push_back(r);
+  }
+  return out;
+}
+
+daf::test::ProcessResult eval_nav(const fs::path& out, const std::string& shard) {
+  return daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "3", "--seed", "5", "--split", "val",
+                                 "--variants", "random", "--segmentation", "oracle", "--out", out.string(), "--shard", shard},
+                                300);
+}
+
+TEST(EvalNav, TwoShardsMergedEqualTheUnshardedRunAndBadPartsAreRefused) {
+  (void)daf::test::isolated_options();
+  const fs::path dir = fs::temp_directory_path() / ("eval_nav_shards_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  for (const char* spec : {"2/2", "0/0", "1", "x/2"}) {  // refused before anything is written
+    const auto r = eval_nav(dir / "bad", spec);
+    EXPECT_EQ(r.exit_code, 2) << spec;
+    EXPECT_NE(r.output.find(std::string("--shard ") + spec), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad")) << spec;
+  }
+  for (const auto& [out, shard] : {std::pair{"whole", "0/1"}, {"part0", "0/2"}, {"part1", "1/2"}}) {
+    const auto r = eval_nav(dir / out, shard);
+    ASSERT_EQ(r.exit_code, 0) << shard << "\n" << r.output;
+  }
+  const std::string dafctl = std::string(DAF_BIN_DIR) + "/dafctl";
+  const auto m = daf::test::run_process({dafctl, "merge", "--out", (dir / "merged").string(), (dir / "part1").string(), (dir / "part0").string()}, 60);
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  std::ifstream whole_in(dir / "whole" / "evaluation.json"), merged_in(dir / "merged" / "evaluation.json");
+  const auto whole = nlohmann::json::parse(whole_in).at("splits").at("val").at("random");
+  const auto merged = nlohmann::json::parse(merged_in).at("splits").at("val").at("random");
+  for (const char* k : {"sr", "spl", "sna", "spl_toolkit", "sna_toolkit", "episodes", "timeouts", "wrong_claims", "episodes_without_claim",
+                        "objects_seen_within_2m", "objects_with_candidate_within_2m", "objects_with_top1_within_2m"})
+    EXPECT_EQ(merged.at(k), whole.at(k)) << k;
+  EXPECT_EQ(records_without_timing(dir / "merged" / "val_random.jsonl"), records_without_timing(dir / "whole" / "val_random.jsonl"));
+
+  auto refused = [&](const std::vector<std::string>& parts, const std::string& why) {
+    std::vector<std::string> argv{dafctl, "merge", "--out", (dir / "refused").string()};
+    argv.insert(argv.end(), parts.begin(), parts.end());
+    const auto r = daf::test::run_process(argv, 60);
+    EXPECT_EQ(r.exit_code, 2) << why;
+    EXPECT_NE(r.output.find(why), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "refused")) << why;
+  };
+  refused({(dir / "part0").string()}, "shard 1/2 is missing");
+  refused({(dir / "part0").string(), (dir / "part0").string()}, "shard 0/2 is given twice");
+  // A part of another seed: part 1's settings, edited.
+  fs::copy(dir / "part1", dir / "seed9");
+  std::ifstream e_in(dir / "seed9" / "evaluation.json");
+  auto e = nlohmann::json::parse(e_in);
+  e["seed"] = 9;
+  std::ofstream(dir / "seed9" / "evaluation.json") << e.dump();
+  refused({(dir / "part0").string(), (dir / "seed9").string()}, "was evaluated with other settings");
+  // A part short of an episode: part 0's records without their last line.
+  fs::copy(dir / "part0", dir / "short");
+  auto lines = records_without_timing(dir / "part0" / "val_random.jsonl");
+  lines.pop_back();
+  std::ofstream short_out(dir / "short" / "val_random.jsonl");
+  for (const auto& r : lines) short_out << r.dump() << "\n";
+  short_out.close();
+  refused({(dir / "short").string(), (dir / "part1").string()}, "holds 1 of its shard's 2 episodes");
+  fs::remove_all(dir);
+}
+
 }  // namespace

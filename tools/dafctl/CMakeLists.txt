@@ -26,7 +26,7 @@ target_link_libraries(daf_topic_tools PUBLIC daf_runtime PRIVATE daf_warnings)
 
 add_library(daf_sim_commands OBJECT sim_commands.cpp)
 target_include_directories(daf_sim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(daf_sim_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_arg_lists daf_sim daf_sim_bridge_node daf_audio daf_io daf_runtime opencv_imgcodecs opencv_imgproc daf_warnings)
+target_link_libraries(daf_sim_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_arg_lists daf_evaluation daf_sim daf_sim_bridge_node daf_audio daf_io daf_runtime opencv_imgcodecs opencv_imgproc daf_warnings)
 target_compile_definitions(daf_sim_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
 add_library(daf_audio_commands OBJECT audio_commands.cpp)
@@ -43,9 +43,14 @@ target_include_directories(daf_vision_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(daf_vision_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_vision daf_sim daf_io daf_runtime daf_warnings)
 target_compile_definitions(daf_vision_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
+# An evaluation's figures, table and the merge of its shards (no DDS).
+add_library(daf_evaluation evaluation.cpp)
+target_include_directories(daf_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_evaluation PUBLIC nlohmann_json::nlohmann_json PRIVATE daf_sim daf_episode_metrics daf_config daf_io daf_warnings)
+
 add_library(daf_nav_commands OBJECT nav_commands.cpp)
 target_include_directories(daf_nav_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(daf_nav_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_arg_lists daf_launch daf_agent_lib daf_agent_messages daf_episode_metrics daf_runtime daf_io opencv_imgcodecs opencv_imgproc daf_warnings)
+target_link_libraries(daf_nav_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_arg_lists daf_launch daf_agent_lib daf_agent_messages daf_evaluation daf_sim daf_runtime daf_io opencv_imgcodecs opencv_imgproc daf_warnings)
 target_compile_definitions(daf_nav_commands PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 
 add_library(daf_bag bag_file.cpp)

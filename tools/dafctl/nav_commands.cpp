@@ -24,7 +24,7 @@
 
 #include "arg_lists.hpp"
 #include "daf/agent/from_messages.hpp"
-#include "daf/sim/episode_metrics.hpp"
+#include "daf/sim/shard.hpp"
 #include "daf/agent/search_policy.hpp"
 #include "daf/io/atomic_file.hpp"
 #include "daf/runtime/errors.hpp"
@@ -32,6 +32,7 @@
 #include "daf/runtime/node.hpp"
 #include "daf/runtime/subscriber.hpp"
 #include "dds_flags.hpp"
+#include "evaluation.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
 #include "daf/config/joined.hpp"
@@ -123,7 +124,7 @@ NavTables load_nav_tables(const std::string& variants_file, const std::string& s
 struct NavArgs {
   std::size_t episodes = 10;
   std::uint64_t seed = 1;
-  std::string split = "test", variants = "full", json, figures, out = "results/eval_nav";
+  std::string split = "test", variants = "full", json, figures, out = "results/eval_nav", shard = "0/1";
   std::string launch = DAF_SOURCE_DIR "/config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
   std::size_t figure_episodes = 3;
   std::vector<std::string> agent_params;  // KEY=VALUE, over the variant's
@@ -185,11 +186,6 @@ struct Watcher {
 // close_view_range), those with a candidate within kMatchRadius on the
 // episode's last candidates, and those whose candidate's likeliest category
 // is theirs.
-double ratio(std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
-
-struct FusionCount {
-  std::size_t seen = 0, found = 0, right = 0;
-};
 constexpr std::size_t kSeenPixels = 50;
 constexpr double kMatchRadius = 0.3;  // m
 
@@ -372,10 +368,19 @@ int run_eval_nav(const NavArgs& a) {
   const auto tables = load_nav_tables(a.variants_file, a.splits_file);
   for (const auto& v : variants) tables.check_variant(v);
   for (const auto& sp : splits) (void)tables.split(sp);
+  const auto shard = sim::Shard::parse(a.shard);  // before anything is written
   fs::create_directories(a.out);
   if (!a.figures.empty()) fs::create_directories(a.figures);
+  nlohmann::json table_order = nlohmann::json::array(), variant_settings = nlohmann::json::object();
+  for (const auto& v : tables.variants)
+    if (std::find(variants.begin(), variants.end(), v) != variants.end()) table_order.push_back(v);
+  for (const auto& sp : splits)
+    for (const auto& v : variants) variant_settings[sp][v] = tables.agent_params(v, tables.split(sp));
+  // What a part of a sharded run must share with the others (dafctl merge).
+  const nlohmann::json settings = {{"launch", a.launch}, {"agent_params", a.agent_params}, {"variant_settings", variant_settings}};
   nlohmann::json result = {{"splits", nlohmann::json::object()}, {"episodes", a.episodes}, {"seed", a.seed},
-                           {"segmentation", a.segmentation}, {"planner", a.planner}};
+                           {"segmentation", a.segmentation}, {"planner", a.planner}, {"variants", table_order},
+                           {"settings", settings}, {"shard", shard.str()}};
   for (const auto& split : splits) {
     const auto& setup = tables.split(split);
     for (const auto& variant : variants) {
@@ -393,6 +398,7 @@ int run_eval_nav(const NavArgs& a) {
         if (c.name == "sim_bridge") {
           set(c, "episodes", std::to_string(a.episodes));
           set(c, "seed", std::to_string(a.seed));
+          set(c, "shard", shard.str());
           set(c, "families", setup.families);
           set(c, "split", setup.split);
           set(c, "records", stem + ".jsonl");
@@ -424,58 +430,30 @@ int run_eval_nav(const NavArgs& a) {
       if (log < 0) throw ConfigError(stem + ".log: cannot write");
       launch::SupervisorOptions opts;
       opts.output_fd = log;
-      std::fprintf(stderr, "eval-nav: %s / %s: %zu episodes (log %s.log)\n", split.c_str(), variant.c_str(), a.episodes, stem.c_str());
+      std::fprintf(stderr, "eval-nav: %s / %s: %zu episodes%s (log %s.log)\n", split.c_str(), variant.c_str(), shard.size_of(a.episodes),
+                   shard.whole() ? "" : (" of shard " + shard.str() + " of " + std::to_string(a.episodes)).c_str(), stem.c_str());
       const auto t0 = std::chrono::steady_clock::now();
       const int rc = launch::Supervisor(std::move(spec), opts).run();
       ::close(log);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::vector<nlohmann::json> records;
-      std::ifstream in(stem + ".jsonl");
-      for (std::string line; std::getline(in, line);) records.push_back(nlohmann::json::parse(line));
-      if (rc != 0 || records.size() != a.episodes)
+      const auto records = read_records(stem + ".jsonl");
+      if (rc != 0 || records.size() != shard.size_of(a.episodes))
         throw ConfigError(split + " / " + variant + ": the stack ended with code " + std::to_string(rc) + " after " +
-                          std::to_string(records.size()) + " of " + std::to_string(a.episodes) + " episodes (see " + stem + ".log)");
-      std::vector<sim::EpisodeScore> scores;
-      double wall = 0, wall_full = 0;
-      std::size_t full = 0;  // episodes that used every action (200)
-      std::size_t wrong_claims = 0, never_claimed = 0;
+                          std::to_string(records.size()) + " of " + std::to_string(shard.size_of(a.episodes)) + " episodes (see " + stem + ".log)");
       FusionCount fusion;
-      for (const auto& r : records) {
-        count_fusion(r, *watcher, fusion);
-        const auto& o = r["outcome"];
-        wall += r.value("wall_seconds", 0.0);
-        if (o["reason"].get<std::string>() == "max_steps") {
-          wall_full += r.value("wall_seconds", 0.0);
-          ++full;
-        }
-        std::size_t claims = 0;
-        if (r.contains("found_claims"))
-          for (const auto& claim : r["found_claims"]) {
-            ++claims;
-            wrong_claims += claim["success"] == false;
-          }
-        never_claimed += claims == 0;
-        scores.push_back({o["success"].get<bool>(), o["spl"].get<double>(), o["sna"].get<double>(),
-                          o["spl_toolkit"].get<double>(), o["sna_toolkit"].get<double>()});
-      }
-      const double n = static_cast<double>(records.size());
-      const auto m = sim::aggregate(scores);
-      result["splits"][split][variant] = {{"sr", m.sr}, {"spl", m.spl}, {"sna", m.sna}, {"spl_toolkit", m.spl_toolkit},
-                                          {"sna_toolkit", m.sna_toolkit}, {"episodes", records.size()}, {"seconds", secs},
-                                          {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
-                                          {"full_length_episode_seconds_mean", full ? wall_full / static_cast<double>(full) : 0.0},
-                                          {"timeouts", full}, {"wrong_claims", wrong_claims}, {"episodes_without_claim", never_claimed},
-                                          {"seconds_per_full_episode", full ? wall_full / static_cast<double>(full) : 0.0},
-                                          {"records", stem + ".jsonl"},
-                                          {"objects_seen_within_2m", fusion.seen},
-                                          {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
-                                          {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};
+      for (const auto& r : records) count_fusion(r, *watcher, fusion);
+      const auto figures = summarise_variant(records, fusion, secs, stem + ".jsonl");
+      result["splits"][split][variant] = figures;
+      const auto full = figures["full_length_episodes"].get<std::size_t>();
+      const auto wall_full = figures["full_length_episode_seconds_mean"].get<double>();
       const std::string full_text =
-          full ? fmt::format("; {} used every action, {:.2f} s each", full, wall_full / static_cast<double>(full)) : std::string();
+          full ? fmt::format("; {} used every action, {:.2f} s each", full, wall_full) : std::string();
       std::fprintf(stderr, "eval-nav: %s / %s: SR %.3f SPL %.3f SNA %.3f in %.1f s (%.2f s per episode%s); %zu wrong claims\n", split.c_str(),
-                   variant.c_str(), m.sr, m.spl, m.sna, secs, wall / n, full_text.c_str(), wrong_claims);
+                   variant.c_str(), figures["sr"].get<double>(), figures["spl"].get<double>(), figures["sna"].get<double>(), secs,
+                   figures["episode_seconds_mean"].get<double>(), full_text.c_str(), figures["wrong_claims"].get<std::size_t>());
       std::fprintf(stderr, "eval-nav: %s / %s: %zu objects seen within 2 m, %.3f with a candidate, %.3f with one of their category\n",
-                   split.c_str(), variant.c_str(), fusion.seen, ratio(fusion.found, fusion.seen), ratio(fusion.right, fusion.seen));
+                   split.c_str(), variant.c_str(), fusion.seen, figures["candidate_found_within_2m"].get<double>(),
+                   figures["candidate_top1_within_2m"].get<double>());
       // The first N episodes whose maps the watcher saw; a file is named by
       // its episode's place in the run. Discovery on a loaded machine can
       // take longer than the start delay, so the first episode may be missed
@@ -486,17 +464,8 @@ int run_eval_nav(const NavArgs& a) {
     }
   }
   // The paper's table IV layout, then the toolkit's variant.
-  for (const auto& [split, table] : result["splits"].items()) {
-    std::printf("\n%s (%zu episodes per variant, seed %llu, %s segmentation, %s)\n", split.c_str(), a.episodes,
-                static_cast<unsigned long long>(a.seed), a.segmentation.c_str(), a.planner.c_str());
-    std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
-                "wrong claims");
-    for (const auto& v : tables.variants)
-      if (table.contains(v))
-        std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu\n", v.c_str(), table[v]["sr"].get<double>(),
-                    table[v]["spl"].get<double>(), table[v]["sna"].get<double>(), table[v]["spl_toolkit"].get<double>(),
-                    table[v]["sna_toolkit"].get<double>(), table[v]["timeouts"].get<std::size_t>(), table[v]["wrong_claims"].get<std::size_t>());
-  }
+  print_tables(result);
+  io::write_file_atomically(a.out + "/evaluation.json", result.dump(2) + "\n");  // for dafctl merge
   if (!a.json.empty()) io::write_file_atomically(a.json, result.dump(2) + "\n");
   if (!a.figures.empty()) std::printf("\nfigures in %s/\n", a.figures.c_str());
   std::printf("per-episode records and logs in %s/\n", a.out.c_str());
@@ -520,7 +489,9 @@ struct NavCommands final : CommandFamily {
     ev->add_option("--json", a.json, "write {\"splits\": {SPLIT: {VARIANT: {sr, spl, sna, episodes}}}}");
     ev->add_option("--figures", a.figures, "directory for figure-5 pictures (loss map, semantic map, path, the object)");
     ev->add_option("--figure-episodes", a.figure_episodes, "pictures of the first N episodes of each variant whose maps were seen")->capture_default_str();
-    ev->add_option("--out", a.out, "per-episode records (JSON lines) and the stack's logs")->capture_default_str();
+    ev->add_option("--out", a.out, "per-episode records (JSON lines), evaluation.json and the stack's logs")->capture_default_str();
+    ev->add_option("--shard", a.shard, "play only part K of N (K in 0..N-1): the episodes k with k mod N == K; dafctl merge joins the parts")
+        ->capture_default_str();
     ev->add_option("--launch", a.launch, "the stack's launch file")->capture_default_str();
     ev->add_option("--segmentation", a.segmentation, "model | oracle")->capture_default_str();
     ev->add_option("--planner", a.planner, "astar | ompl_prmstar | ompl_rrtstar")->capture_default_str();

@@ -17,6 +17,7 @@
 #include "daf/sim/rt60.hpp"
 #include "daf/sim/dataset.hpp"
 #include "daf/sim/scene.hpp"
+#include "evaluation.hpp"
 #include "progress_bar.hpp"
 
 #include <thread>
@@ -32,6 +33,8 @@
 
 namespace daf::dafctl {
 namespace {
+
+namespace fs = std::filesystem;
 
 using config::ConfigError;
 
@@ -166,8 +169,18 @@ struct MergeArgs {
   std::vector<std::string> parts;
 };
 
+// A dataset's shards (DIR/dataset.json) or an evaluation's parts (DIR/evaluation.json).
 int run_merge(const MergeArgs& a) {
+  if (a.parts.empty()) throw ConfigError("merge: no parts given");
   const auto t0 = std::chrono::steady_clock::now();
+  if (fs::exists(a.parts[0] + "/evaluation.json")) {
+    const auto result = merge_evaluations(a.parts, a.out);
+    print_tables(result);
+    std::cout << "\n" << a.out << ": an evaluation merged from " << a.parts.size() << " parts\n";
+    return 0;
+  }
+  if (!fs::exists(a.parts[0] + "/dataset.json"))
+    throw ConfigError(a.parts[0] + ": neither a dataset shard (dataset.json) nor an evaluation part (evaluation.json)");
   const auto n = sim::merge_datasets(a.parts, a.out);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json manifest = {{"merged_from", a.parts}, {"count", n}, {"seconds", secs}};
@@ -422,9 +435,9 @@ struct SimCommands final : CommandFamily {
     ds->add_option("--shard", d.shard, "make only part K of N (K in 0..N-1): the instances k with k mod N == K");
     ds->footer("Rerunning with the same --out makes only what is missing; an interrupted run loses nothing it wrote.");
     ds->callback([this, &action] { action = as_command([this] { return run_dataset(d); }); });
-    auto* mg = app.add_subcommand("merge", "Join the shards of a dataset (dafctl dataset --shard K/N) into one");
-    mg->add_option("--out", m.out, "output directory (new): index.jsonl, audio/*.wav, dataset.json, manifest.json")->required();
-    mg->add_option("parts", m.parts, "the shards' directories, every K of N once")->required();
+    auto* mg = app.add_subcommand("merge", "Join the shards of a dataset (dafctl dataset --shard K/N) or of an evaluation (dafctl eval-nav --shard K/N) into one");
+    mg->add_option("--out", m.out, "output directory (new): a dataset's index.jsonl, audio/*.wav, dataset.json, manifest.json; an evaluation's evaluation.json and records")->required();
+    mg->add_option("parts", m.parts, "the shards' directories (--out of each), every K of N once")->required();
     mg->callback([this, &action] { action = as_command([this] { return run_merge(m); }); });
   }
 };

@@ -136,7 +136,10 @@ class SearchPolicy {
  public:
   explicit SearchPolicy(const PolicyConfig& config);
   // A new episode: forgets everything; `claims` found claims are allowed.
-  void reset(int claims = 2);
+  // The random draws start again from the seed and the episode's id, so an
+  // episode plays the same whichever episodes came before it (a part of a
+  // sharded evaluation, dafctl eval-nav --shard, equals the whole run).
+  void reset(int claims = 2, std::uint64_t episode_id = 0);
   Decision decide(const AgentState& agent, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
                   const SoundBelief& sound, const LossField* loss);
   const PolicyConfig& config() const { return config_; }

@@ -10,20 +10,9 @@
 #include <vector>
 
 #include "daf/sim/scene.hpp"
+#include "daf/sim/shard.hpp"
 
 namespace daf::sim {
-
-// Part K of N of a dataset (K in 0..N-1): the instances k with k mod N == K,
-// so that N machines (a Slurm job array, say) make disjoint parts that
-// merge_datasets joins into what one run would have made.
-struct Shard {
-  std::size_t index = 0, count = 1;
-  bool whole() const { return count == 1; }
-  bool holds(std::size_t k) const { return k % count == index; }
-  std::string str() const { return std::to_string(index) + "/" + std::to_string(count); }
-  // "K/N"; config::ConfigError naming the spec when it is malformed or K >= N.
-  static Shard parse(const std::string& spec);
-};
 
 struct DatasetConfig {
   std::vector<std::string> families{"kitchen", "study"};

@@ -55,6 +55,8 @@ struct EpisodePlan {
   int room = 0;
   std::uint64_t trial_seed = 0;
 };
+// The id of episode `index` of a run with `seed`: seed * 100000 + index + 1.
+std::uint64_t episode_id_of(std::uint64_t seed, std::size_t index);
 EpisodePlan plan_episode(const EpisodeConfig& config, const EpisodeWorld& world, std::uint64_t seed, std::size_t index);
 
 struct EpisodeResult {

@@ -1,0 +1,184 @@
+#include "evaluation.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "daf/config/config.hpp"
+#include "daf/io/atomic_file.hpp"
+#include "daf/sim/episode.hpp"
+#include "daf/sim/episode_metrics.hpp"
+#include "daf/sim/shard.hpp"
+
+namespace daf::dafctl {
+
+namespace fs = std::filesystem;
+using config::ConfigError;
+
+namespace {
+double ratio(std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
+}  // namespace
+
+nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
+                                 const std::string& records_file) {
+  std::vector<sim::EpisodeScore> scores;
+  double wall = 0, wall_full = 0;
+  std::size_t full = 0;  // episodes that used every action (200)
+  std::size_t wrong_claims = 0, never_claimed = 0;
+  for (const auto& r : records) {
+    const auto& o = r["outcome"];
+    wall += r.value("wall_seconds", 0.0);
+    if (o["reason"].get<std::string>() == "max_steps") {
+      wall_full += r.value("wall_seconds", 0.0);
+      ++full;
+    }
+    std::size_t claims = 0;
+    for (const auto& claim : r.value("found_claims", nlohmann::json::array())) {
+      ++claims;
+      wrong_claims += claim["success"] == false;
+    }
+    never_claimed += claims == 0;
+    scores.push_back({o["success"].get<bool>(), o["spl"].get<double>(), o["sna"].get<double>(), o["spl_toolkit"].get<double>(),
+                      o["sna_toolkit"].get<double>()});
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(records.size()));
+  const double full_mean = full ? wall_full / static_cast<double>(full) : 0.0;
+  const auto m = sim::aggregate(scores);
+  return {{"sr", m.sr}, {"spl", m.spl}, {"sna", m.sna}, {"spl_toolkit", m.spl_toolkit}, {"sna_toolkit", m.sna_toolkit},
+          {"episodes", records.size()}, {"seconds", seconds}, {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
+          {"full_length_episode_seconds_mean", full_mean}, {"timeouts", full}, {"wrong_claims", wrong_claims},
+          {"episodes_without_claim", never_claimed}, {"seconds_per_full_episode", full_mean}, {"records", records_file},
+          {"objects_seen_within_2m", fusion.seen}, {"objects_with_candidate_within_2m", fusion.found},
+          {"objects_with_top1_within_2m", fusion.right}, {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
+          {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};
+}
+
+std::vector<nlohmann::json> read_records(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file + ": cannot read the episode records");
+  std::vector<nlohmann::json> records;
+  std::size_t line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    try {
+      records.push_back(nlohmann::json::parse(line));
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError(file + ":" + std::to_string(line_no) + ": not a JSON record (" + e.what() + ")");
+    }
+  }
+  return records;
+}
+
+void print_tables(const nlohmann::json& result) {
+  for (const auto& [split, table] : result["splits"].items()) {
+    std::printf("\n%s (%zu episodes per variant, seed %llu, %s segmentation, %s)\n", split.c_str(), result["episodes"].get<std::size_t>(),
+                result["seed"].get<unsigned long long>(), result["segmentation"].get<std::string>().c_str(),
+                result["planner"].get<std::string>().c_str());
+    std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
+                "wrong claims");
+    for (const auto& v : result["variants"]) {
+      const auto name = v.get<std::string>();
+      if (!table.contains(name)) continue;
+      const auto& t = table[name];
+      std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu\n", name.c_str(), t["sr"].get<double>(), t["spl"].get<double>(),
+                  t["sna"].get<double>(), t["spl_toolkit"].get<double>(), t["sna_toolkit"].get<double>(), t["timeouts"].get<std::size_t>(),
+                  t["wrong_claims"].get<std::size_t>());
+    }
+  }
+}
+
+namespace {
+
+nlohmann::json read_evaluation(const std::string& part) {
+  const auto file = part + "/evaluation.json";
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file + ": missing (not an eval-nav --out directory)");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file + ": not JSON (" + e.what() + ")");
+  }
+}
+
+// What every part must share: everything but the shard and the figures.
+nlohmann::json settings_of(nlohmann::json e) {
+  e.erase("shard");
+  for (auto& [split, table] : e["splits"].items())
+    for (auto& [variant, figures] : table.items()) figures = nullptr;
+  return e;
+}
+
+// The records of one variant of one part, checked to be its shard's episodes, all of them.
+std::vector<nlohmann::json> part_records(const std::string& part, const nlohmann::json& figures, const sim::Shard& shard,
+                                         std::size_t episodes, std::uint64_t seed) {
+  const auto file = part + "/" + fs::path(figures.at("records").get<std::string>()).filename().string();
+  auto records = read_records(file);
+  std::set<std::uint64_t> expected, seen;
+  for (std::size_t k = 0; k < episodes; ++k)
+    if (shard.holds(k)) expected.insert(sim::episode_id_of(seed, k));
+  for (const auto& r : records) {
+    const auto id = r.at("episode_id").get<std::uint64_t>();
+    if (!expected.count(id)) throw ConfigError(file + ": episode " + std::to_string(id) + " does not belong to shard " + shard.str());
+    if (!seen.insert(id).second) throw ConfigError(file + ": episode " + std::to_string(id) + " is recorded twice");
+  }
+  if (seen.size() != expected.size())
+    throw ConfigError(file + " holds " + std::to_string(seen.size()) + " of its shard's " + std::to_string(expected.size()) +
+                      " episodes: rerun its eval-nav --shard " + shard.str());
+  return records;
+}
+
+}  // namespace
+
+nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir) {
+  if (parts.empty()) throw ConfigError("merge: no parts given");
+  std::vector<nlohmann::json> evals;
+  std::vector<sim::Shard> shards;
+  for (const auto& p : parts) {
+    evals.push_back(read_evaluation(p));
+    if (!evals.back().contains("shard")) throw ConfigError(p + "/evaluation.json: no \"shard\" (made by an older dafctl)");
+    shards.push_back(sim::Shard::parse(evals.back()["shard"].get<std::string>()));
+    if (settings_of(evals.back()) != settings_of(evals[0]))
+      throw ConfigError(p + " was evaluated with other settings than " + parts[0] + " (seed, episodes, variants, splits or agent)");
+  }
+  sim::check_every_shard_once(parts, shards);
+  if (fs::exists(out_dir + "/evaluation.json")) throw ConfigError(out_dir + ": holds an evaluation already; merge into a new directory");
+  auto result = evals[0];
+  result.erase("shard");
+  const auto episodes = result.at("episodes").get<std::size_t>();
+  const auto seed = result.at("seed").get<std::uint64_t>();
+  std::map<std::string, std::vector<nlohmann::json>> merged;  // file name -> records in episode order
+  for (auto& [split, table] : result["splits"].items())
+    for (auto& [variant, figures] : table.items()) {
+      std::vector<nlohmann::json> records;
+      FusionCount fusion;
+      double seconds = 0;
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        const auto& f = evals[p]["splits"][split][variant];
+        auto r = part_records(parts[p], f, shards[p], episodes, seed);
+        records.insert(records.end(), r.begin(), r.end());
+        fusion.seen += f.at("objects_seen_within_2m").get<std::size_t>();
+        fusion.found += f.at("objects_with_candidate_within_2m").get<std::size_t>();
+        fusion.right += f.at("objects_with_top1_within_2m").get<std::size_t>();
+        seconds += f.at("seconds").get<double>();  // machine time: the parts may have run side by side
+      }
+      std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a["episode_id"] < b["episode_id"]; });
+      const auto name = split + "_" + variant + ".jsonl";
+      figures = summarise_variant(records, fusion, seconds, out_dir + "/" + name);
+      merged[name] = std::move(records);
+    }
+  result["merged_from"] = parts;
+  fs::create_directories(out_dir);
+  for (const auto& [name, records] : merged) {
+    std::string text;
+    for (const auto& r : records) text += r.dump() + "\n";
+    io::write_file_atomically(out_dir + "/" + name, text);
+  }
+  io::write_file_atomically(out_dir + "/evaluation.json", result.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace daf::dafctl

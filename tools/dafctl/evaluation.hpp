@@ -1,0 +1,43 @@
+#pragma once
+// What a navigation evaluation (dafctl eval-nav) writes and reads back: the
+// figures of one variant on one split from its per-episode records, the
+// paper's table of them, and the merge of the parts of a sharded evaluation
+// (eval-nav --shard K/N) into what one run would have made.
+//
+// OUT/evaluation.json is {"splits": {SPLIT: {VARIANT: figures}}, "episodes",
+// "seed", "segmentation", "planner", "variants" (the table's order), the
+// settings, "shard"}; OUT/SPLIT_VARIANT.jsonl the records, one line each.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace daf::dafctl {
+
+// Objects seen close in an episode's views and what the candidates made of
+// them (docs/vision.md); sums over episodes, so parts add up.
+struct FusionCount {
+  std::size_t seen = 0, found = 0, right = 0;
+};
+
+// The figures of one variant: SR, SPL, SNA, timeouts, claims, timings, fusion.
+nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
+                                 const std::string& records_file);
+
+// One line per record of a JSON-lines file; config::ConfigError naming the
+// file and line when one is not JSON.
+std::vector<nlohmann::json> read_records(const std::string& file);
+
+// The paper's table IV layout, a table per split, the rows in result["variants"]'s order.
+void print_tables(const nlohmann::json& result);
+
+// Joins the parts (eval-nav --out directories, each made with --shard K/N,
+// every K of one N once, the same settings) into out_dir: evaluation.json and
+// the records, whose metrics are those of the unsharded run. Returns the
+// result. config::ConfigError naming what is wrong (a part of other
+// settings, a missing or doubled shard, a part short of episodes), with
+// nothing written.
+nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir);
+
+}  // namespace daf::dafctl
