@@ -96,10 +96,10 @@ daf_integration_test(test_dafctl_flags TIMEOUT 180 DEPENDS dafctl LIBS daf_runti
 daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
 daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
 # Sharded batch work on a real engine: a single-node Slurm of the test's own (root; ./daf setup installs it).
-add_test(NAME Slurm.AFourTaskArrayMakesTheDatasetTheUnshardedRunMakes
+add_test(NAME Slurm.FourTaskArraysMakeTheDatasetAndTheEvaluationTheUnshardedRunsMake
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_slurm.sh $<TARGET_FILE:dafctl> ${DAF_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_test)
-set_tests_properties(Slurm.AFourTaskArrayMakesTheDatasetTheUnshardedRunMakes PROPERTIES LABELS "integration;slurm" TIMEOUT 400
-  PASS_REGULAR_EXPRESSION "pass: the merged shards equal" FAIL_REGULAR_EXPRESSION "FAIL")
+set_tests_properties(Slurm.FourTaskArraysMakeTheDatasetAndTheEvaluationTheUnshardedRunsMake PROPERTIES LABELS "integration;slurm" TIMEOUT 400
+  PASS_REGULAR_EXPRESSION "pass: the merged shards equal the unsharded dataset .* and evaluation" FAIL_REGULAR_EXPRESSION "FAIL")
 daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
 daf_integration_test(test_record_replay TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_bag daf_runtime)

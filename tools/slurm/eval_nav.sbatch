@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# A navigation evaluation by a Slurm job array: task K of N plays the
+# episodes k with k mod N == K (eval-nav --shard K/N) into OUT/part_K; then
+# `dafctl merge` joins the parts into the unsharded run's figures
+# (docs/slurm.md). Each task starts the whole stack of its own (sim_bridge,
+# the sound models, vision_mapper, the agent) on DDS topics of its own
+# (eval-nav prefixes them with its process id), so tasks on one node never
+# hear each other.
+#
+#   sbatch --array=0-3 tools/slurm/eval_nav.sbatch DAFCTL OUT [dafctl eval-nav options...]
+#   dafctl merge --out OUT/merged OUT/part_0 ... OUT/part_3
+#SBATCH --job-name=daf-eval-nav
+#SBATCH --cpus-per-task=1
+#SBATCH --output=%x-%A_%a.out
+set -euo pipefail
+dafctl=$1 out=$2
+shift 2
+: "${SLURM_ARRAY_TASK_ID:?run it as a job array: sbatch --array=0-(N-1)}"
+unset DAF_TOPIC_PREFIX  # one prefix for every task would join their stacks
+"$dafctl" eval-nav --out "$out/part_$SLURM_ARRAY_TASK_ID" --shard "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT" "$@"
