@@ -4,4 +4,6 @@ add_library(daf_audio src/wav.cpp src/spectral.cpp src/features.cpp)
 target_include_directories(daf_audio PUBLIC include)
 target_link_libraries(daf_audio PUBLIC daf_io Threads::Threads PRIVATE fftw3 daf_warnings)
 # The feature loops are the DAF's hot path: let the compiler vectorise them fully.
-set_source_files_properties(src/spectral.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+# -fno-math-errno: sqrt vectorises (no errno on a negative argument, which a
+# squared magnitude never is); no -ffast-math, so the results stay scipy's.
+set_source_files_properties(src/spectral.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

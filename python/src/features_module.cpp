@@ -85,6 +85,15 @@ PYBIND11_MODULE(_features, m) {
         "(channels x samples) -> (..., 257, frames) float32.");
   m.def("welch", &welch, py::arg("x"), py::arg("fs") = 44100.0,
         "scipy.signal.welch(x, fs) (Hann 256, overlap 128, density): float32 1-D or 2-D -> (..., 129) float32.");
+  m.def("simd_path", [] { return std::string(daf::audio::simd_path_in_use()); },
+        "Which compiled loops compute the features: 'avx2' (the CPU has it) or 'portable'.");
+  m.def(
+      "use_simd_path",
+      [](const std::string& path) {
+        if (path != "best" && path != "portable") throw py::value_error("use_simd_path: expected 'best' or 'portable', got '" + path + "'");
+        daf::audio::use_simd_path(path == "best" ? daf::audio::SimdPath::best : daf::audio::SimdPath::portable);
+      },
+      py::arg("path"), "'best' (the default: AVX2 where the CPU has it) or 'portable'; the results are the same bits.");
   m.def("clip_features", &clip_features, py::arg("clip"), py::arg("sample_rate") = 44100,
         "A binaural clip (frames x 2, float32) -> {'stft': 2 x 257 x frames, 'psd': 2 x 129}, as `dafctl features` writes them.");
 }

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "daf/audio/features.hpp"
+#include "daf/audio/spectral.hpp"
 
 namespace {
 
@@ -28,7 +29,28 @@ void BM_Features(benchmark::State& state) {
   }
 }
 
+// Each half alone, one channel: where the time goes.
+void BM_Stft(benchmark::State& state) {
+  const auto a = clip();
+  std::vector<float> out(257 * daf::audio::stft_frames(88200));
+  for (auto _ : state) {
+    daf::audio::stft_magnitude_into(a.samples.data(), 88200, 2, out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
+void BM_Welch(benchmark::State& state) {
+  const auto a = clip();
+  std::vector<float> out(129);
+  for (auto _ : state) {
+    daf::audio::welch_psd_into(a.samples.data(), 88200, 2, 44100, out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_Stft)->Name("features/stft_1ch_2s")->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Welch)->Name("features/welch_1ch_2s")->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Features)->Name("features/stft_and_welch_2ch_2s/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
