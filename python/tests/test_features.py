@@ -55,3 +55,42 @@ def test_bad_signals_are_named():
         features.welch(np.zeros(100, np.float32))
     with pytest.raises(ValueError, match="fs must be positive"):
         features.welch(np.zeros(1000, np.float32), -1.0)
+
+
+def wide_range_signal(scale):
+    """A decaying 2 kHz tone over noise 120 dB below it, times `scale`: bins
+    from the peak to far below it, as an impact sound has them."""
+    rng = np.random.default_rng(11)
+    t = np.arange(30000) / 44100.0
+    x = np.sin(2 * np.pi * 2000 * t) * np.exp(-t / 0.05) + 1e-6 * rng.standard_normal(t.size)
+    return (np.stack([x, x[::-1]]) * scale).astype(np.float32)
+
+
+# Ordinary levels, and levels whose magnitudes leave the range the float
+# square root handles (spectral.cpp: below 2.5e-29, above 4e9), which take
+# the double root.
+@pytest.mark.parametrize("scale", [0.5, 1e-27, 1e13])
+def test_the_portable_and_the_vector_loops_give_the_same_bits_and_scipy(scale):
+    x = wide_range_signal(scale)
+    _, _, z = signal.stft(x.astype(np.float64), 44100, nperseg=512, noverlap=384)
+    _, p = signal.welch(x.astype(np.float64), 44100)
+    try:
+        best = features.simd_path()
+        fast = (features.stft(x), features.welch(x))
+        features.use_simd_path("portable")
+        assert features.simd_path() == "portable"
+        portable = (features.stft(x), features.welch(x))
+    finally:
+        features.use_simd_path("best")
+    assert features.simd_path() == best
+    for ours in (fast, portable):
+        assert_close(ours[0], np.abs(z))
+        if p.max() > 1e-30:  # at 1e-27 the PSD (about 1e-58) is below what a float holds: zeros, as before
+            assert_close(ours[1], p)
+    np.testing.assert_array_equal(fast[0], portable[0])
+    np.testing.assert_array_equal(fast[1], portable[1])
+
+
+def test_an_unknown_loop_path_is_named():
+    with pytest.raises(ValueError, match="expected 'best' or 'portable', got 'sse9'"):
+        features.use_simd_path("sse9")
