@@ -3,13 +3,15 @@
 # launch of config/launch/find_fallen.yaml, the full agent, the learned
 # segmenter), sampling every SAMPLE seconds each component's resident
 # memory and open file descriptors, and the number of Fast DDS files in
-# /dev/shm. Writes results/soak/samples.csv and prints the verdict:
-# resident memory flat within 5 % after warm-up (the first 10 % of the run),
-# no growth of descriptors or shared-memory files.
-#   tools/soak.sh [EPISODES=500] [SAMPLE=5]
+# /dev/shm. Writes results/soak/samples.csv and the curve (soak_curve.png:
+# each component's resident memory against the episodes played), and prints
+# the verdict: each process's resident memory within 2 % of its value after
+# WARM episodes (100, or a tenth of a shorter run) to the end, no growth of
+# descriptors or shared-memory files, no restart.
+#   tools/soak.sh [EPISODES=2000] [SAMPLE=5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-EPISODES=${1:-500}
+EPISODES=${1:-2000}
 SAMPLE=${2:-5}
 BIN=build/release/bin
 OUT=results/soak
@@ -38,28 +40,51 @@ while kill -0 $launch 2>/dev/null; do
 done
 wait $launch || { echo "soak: the launch failed (see $OUT/launch.log)"; exit 1; }
 echo "soak: $(wc -l < "$OUT/episodes.jsonl") episodes in $(( $(date +%s) - t0 )) s; Fast DDS files in /dev/shm after: $(shm_files)"
-/usr/bin/python3 - "$OUT/samples.csv" <<'PY'
+/usr/bin/python3 - "$OUT/samples.csv" "$EPISODES" "$OUT/soak_curve.png" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-end = max(int(r["t_s"]) for r in rows)
+episodes = int(sys.argv[2])
+warm_at = min(100, max(1, episodes // 10))  # the reference: the value after this many episodes
 ok = True
-print(f"{'component':18} {'restarts':>8} {'RSS after warm-up kB':>21} {'RSS end kB':>11} {'change':>7} {'fds':>9} ")
+print(f"reference: each process after {warm_at} episodes; milestones in MB")
+marks = [m for m in (100, 250, 500, 1000, 1500, 2000, 3000, 5000) if m <= episodes and m >= warm_at]
+print(f"{'component':18} {'restarts':>8} " + " ".join(f"{m:>7d}" for m in marks) + f" {'end':>7} {'change':>7} {'max dev':>7} {'fds':>9}")
+curves = {}
 for name in sorted({r["component"] for r in rows}):
     rs = [r for r in rows if r["component"] == name]
     pids = {r["pid"] for r in rs}
-    warm = [r for r in rs if int(r["t_s"]) >= 0.1 * end]
-    first, last = warm[:3], warm[-3:]
-    rss0 = sum(int(r["rss_kb"]) for r in first) / len(first)
-    rss1 = sum(int(r["rss_kb"]) for r in last) / len(last)
-    change = (rss1 - rss0) / rss0
-    fd0, fd1 = int(first[0]["fds"]), int(last[-1]["fds"])
-    flat = abs(change) <= 0.05 and fd1 <= fd0 and len(pids) == 1
+    warm = [r for r in rs if int(r["episodes"]) >= warm_at]
+    if not warm:
+        print(f"{name:18} no sample after {warm_at} episodes"); ok = False; continue
+    ref = int(warm[0]["rss_kb"])
+    at = lambda m: next((int(r["rss_kb"]) for r in warm if int(r["episodes"]) >= m), int(warm[-1]["rss_kb"]))
+    end = sum(int(r["rss_kb"]) for r in warm[-3:]) / len(warm[-3:])
+    dev = max(abs(int(r["rss_kb"]) - ref) / ref for r in warm)
+    fd0, fd1 = int(warm[0]["fds"]), int(warm[-1]["fds"])
+    flat = dev <= 0.02 and fd1 <= fd0 and len(pids) == 1
     ok &= flat
-    print(f"{name:18} {len(pids) - 1:8d} {rss0:21.0f} {rss1:11.0f} {100 * change:+6.1f}% {fd0:4d}->{fd1:<4d} {'' if flat else 'NOT FLAT'}")
-shm = [int(r["shm_files"]) for r in rows if int(r["t_s"]) >= 0.1 * end]
-shm_flat = shm[-1] <= shm[0]
+    curves[name] = [(int(r["episodes"]), int(r["rss_kb"]) / 1024) for r in rs]
+    print(f"{name:18} {len(pids) - 1:8d} " + " ".join(f"{at(m) / 1024:7.1f}" for m in marks) +
+          f" {end / 1024:7.1f} {100 * (end - ref) / ref:+6.1f}% {100 * dev:6.1f}% {fd0:4d}->{fd1:<4d} {'' if flat else 'NOT FLAT'}")
+shm = [int(r["shm_files"]) for r in rows if int(r["episodes"]) >= warm_at]
+shm_flat = bool(shm) and shm[-1] <= shm[0]
 ok &= shm_flat
-print(f"Fast DDS files in /dev/shm after warm-up: {shm[0]} at first, {min(shm)} to {max(shm)}, {shm[-1]} at the end"
-      f"{'' if shm_flat else ' GREW'}")
+if shm:
+    print(f"Fast DDS files in /dev/shm after warm-up: {shm[0]} at first, {min(shm)} to {max(shm)}, {shm[-1]} at the end"
+          f"{'' if shm_flat else ' GREW'}")
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for name, c in curves.items():
+        ax.plot([e for e, _ in c], [m for _, m in c], label=name)
+    ax.axvline(warm_at, color="grey", linestyle=":", label=f"reference ({warm_at} episodes)")
+    ax.set_xlabel("episodes played"); ax.set_ylabel("resident memory (MB)"); ax.legend(fontsize=8); ax.grid(alpha=0.3)
+    ax.set_title(f"soak: {episodes} episodes, the whole stack")
+    fig.tight_layout(); fig.savefig(sys.argv[3], dpi=100)
+    print("curve:", sys.argv[3])
+except ImportError:
+    print("no matplotlib (python3-matplotlib): no curve drawn")
 print("verdict:", "flat" if ok else "NOT flat")
 PY

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -155,6 +156,14 @@ struct Watcher {
   std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occ_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in, belief_in;
   std::unique_ptr<runtime::Subscriber<daf_msgs::ObjectCandidates>> cand_in;
+  // The step's clock (docs/performance.md): when the simulator sent each
+  // step's pose (after its physics and render), the mapper its maps (the
+  // candidates, its last message), the agent its action; the first of each,
+  // as a step unanswered is sent again. Stamps are CLOCK_MONOTONIC of one
+  // machine: every process of an eval-nav stack runs on it.
+  StepClock clock;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> action_in;
   // Reliable and latched: best effort lost every map of a short first
   // episode on a loaded machine, and a late match still gets the latest.
   Watcher(int domain, const std::string& prefix) {
@@ -177,7 +186,53 @@ struct Watcher {
       if (!belief_last.count(id) || m.header().seq() >= belief_last[id].header().seq()) belief_last[id] = m;
     });
     cand_in = node->make_subscriber<daf_msgs::ObjectCandidates>("candidates", "latched");
-    cand_in->on_message([this](const daf_msgs::ObjectCandidates& m) { std::lock_guard<std::mutex> l(mutex); candidates[m.header().episode_id()] = m; });
+    cand_in->on_message([this](const daf_msgs::ObjectCandidates& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      candidates[m.header().episode_id()] = m;
+      clock.note(clock.maps, m.header().episode_id(), m.header().seq(), m.header().stamp_ns());
+    });
+    pose_in = node->make_subscriber<daf_msgs::Pose2D>("pose", "latched");
+    pose_in->on_message([this](const daf_msgs::Pose2D& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      clock.note(clock.pose, m.header().episode_id(), m.header().seq(), m.header().stamp_ns());
+    });
+    action_in = node->make_subscriber<daf_msgs::AgentAction>("action", "command");
+    action_in->on_message([this](const daf_msgs::AgentAction& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      clock.note(clock.action, m.header().episode_id(), m.step(), m.header().stamp_ns());
+    });
+  }
+};
+
+// Where a step's time goes, from the stamps of its messages: the pose of
+// step k to the maps of step k (the RGB-D frame's hop, segmentation and
+// mapping), the maps to the action (the maps' hop and the decision), the
+// action to the pose of step k + 1 (the action's hop, physics and render).
+// The first step of an episode (it waits for the sound's inference) is left
+// out. Medians in ms.
+struct StepClock {
+  using Key = std::pair<std::uint64_t, std::uint32_t>;  // episode id, step
+  std::map<Key, std::int64_t> pose, maps, action;
+  static void note(std::map<Key, std::int64_t>& m, std::uint64_t episode, std::uint32_t step, std::int64_t ns) { m.emplace(Key{episode, step}, ns); }
+
+  nlohmann::json summary(const std::set<std::uint64_t>& episodes) const {
+    std::vector<double> mapper, agent, sim, whole;
+    for (const auto& [key, t_pose] : pose) {
+      if (key.second == 0 || !episodes.count(key.first)) continue;
+      const auto m = maps.find(key), a = action.find(key), next = pose.find({key.first, key.second + 1});
+      if (m == maps.end() || a == action.end() || next == pose.end()) continue;
+      mapper.push_back(1e-6 * static_cast<double>(m->second - t_pose));
+      agent.push_back(1e-6 * static_cast<double>(a->second - m->second));
+      sim.push_back(1e-6 * static_cast<double>(next->second - a->second));
+      whole.push_back(1e-6 * static_cast<double>(next->second - t_pose));
+    }
+    auto median = [](std::vector<double> v) {
+      if (v.empty()) return 0.0;
+      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    return {{"steps", whole.size()}, {"step_ms", median(whole)}, {"frame_to_maps_ms", median(mapper)},
+            {"maps_to_action_ms", median(agent)}, {"action_to_next_frame_ms", median(sim)}};
   }
 };
 
@@ -441,8 +496,20 @@ int run_eval_nav(const NavArgs& a) {
         throw ConfigError(split + " / " + variant + ": the stack ended with code " + std::to_string(rc) + " after " +
                           std::to_string(records.size()) + " of " + std::to_string(shard.size_of(a.episodes)) + " episodes (see " + stem + ".log)");
       FusionCount fusion;
-      for (const auto& r : records) count_fusion(r, *watcher, fusion);
-      const auto figures = summarise_variant(records, fusion, secs, stem + ".jsonl");
+      std::set<std::uint64_t> ids;
+      for (const auto& r : records) {
+        count_fusion(r, *watcher, fusion);
+        ids.insert(r["episode_id"].get<std::uint64_t>());
+      }
+      auto figures = summarise_variant(records, fusion, secs, stem + ".jsonl");
+      {
+        std::lock_guard<std::mutex> lock(watcher->mutex);
+        figures["step_clock"] = watcher->clock.summary(ids);
+      }
+      const auto& sc = figures["step_clock"];
+      std::fprintf(stderr, "eval-nav: %s / %s: a step %.1f ms (median of %zu): frame to maps %.1f, maps to action %.1f, action to next frame %.1f\n",
+                   split.c_str(), variant.c_str(), sc["step_ms"].get<double>(), sc["steps"].get<std::size_t>(), sc["frame_to_maps_ms"].get<double>(),
+                   sc["maps_to_action_ms"].get<double>(), sc["action_to_next_frame_ms"].get<double>());
       result["splits"][split][variant] = figures;
       const auto full = figures["full_length_episodes"].get<std::size_t>();
       const auto wall_full = figures["full_length_episode_seconds_mean"].get<double>();
