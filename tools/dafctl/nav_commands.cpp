@@ -142,68 +142,6 @@ void set(launch::ComponentSpec& c, const std::string& key, const std::string& va
   c.params.emplace_back(key, value);
 }
 
-// What the figures and the fusion count need, kept from the live topics:
-// each episode's last semantic and occupancy maps, loss map and candidates.
-struct Watcher {
-  std::mutex mutex;
-  std::map<std::uint64_t, daf_msgs::SemanticGrid> semantic;
-  std::map<std::uint64_t, daf_msgs::OccupancyGrid> occupancy;
-  std::map<std::uint64_t, daf_msgs::LossMap> loss;
-  std::map<std::uint64_t, daf_msgs::ObjectCandidates> candidates;
-  std::map<std::uint64_t, daf_msgs::LossMap> belief_first, belief_last;  // the agent's, by step
-  std::unique_ptr<runtime::Node> node;
-  std::unique_ptr<runtime::Subscriber<daf_msgs::SemanticGrid>> sem_in;
-  std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occ_in;
-  std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in, belief_in;
-  std::unique_ptr<runtime::Subscriber<daf_msgs::ObjectCandidates>> cand_in;
-  // The step's clock (docs/performance.md): when the simulator sent each
-  // step's pose (after its physics and render), the mapper its maps (the
-  // candidates, its last message), the agent its action; the first of each,
-  // as a step unanswered is sent again. Stamps are CLOCK_MONOTONIC of one
-  // machine: every process of an eval-nav stack runs on it.
-  StepClock clock;
-  std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in;
-  std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> action_in;
-  // Reliable and latched: best effort lost every map of a short first
-  // episode on a loaded machine, and a late match still gets the latest.
-  Watcher(int domain, const std::string& prefix) {
-    runtime::NodeOptions o;
-    o.name = "eval_nav";
-    o.domain_id = domain;
-    o.topic_prefix = prefix;
-    node = std::make_unique<runtime::Node>(o);
-    sem_in = node->make_subscriber<daf_msgs::SemanticGrid>("semantic", "latched");
-    sem_in->on_message([this](const daf_msgs::SemanticGrid& m) { std::lock_guard<std::mutex> l(mutex); semantic[m.header().episode_id()] = m; });
-    occ_in = node->make_subscriber<daf_msgs::OccupancyGrid>("occupancy", "latched");
-    occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
-    loss_in = node->make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
-    loss_in->on_message([this](const daf_msgs::LossMap& m) { std::lock_guard<std::mutex> l(mutex); loss[m.header().episode_id()] = m; });
-    belief_in = node->make_subscriber<daf_msgs::LossMap>("belief", "latched");
-    belief_in->on_message([this](const daf_msgs::LossMap& m) {
-      std::lock_guard<std::mutex> l(mutex);
-      const auto id = m.header().episode_id();
-      if (!belief_first.count(id) || m.header().seq() < belief_first[id].header().seq()) belief_first[id] = m;
-      if (!belief_last.count(id) || m.header().seq() >= belief_last[id].header().seq()) belief_last[id] = m;
-    });
-    cand_in = node->make_subscriber<daf_msgs::ObjectCandidates>("candidates", "latched");
-    cand_in->on_message([this](const daf_msgs::ObjectCandidates& m) {
-      std::lock_guard<std::mutex> l(mutex);
-      candidates[m.header().episode_id()] = m;
-      clock.note(clock.maps, m.header().episode_id(), m.header().seq(), m.header().stamp_ns());
-    });
-    pose_in = node->make_subscriber<daf_msgs::Pose2D>("pose", "latched");
-    pose_in->on_message([this](const daf_msgs::Pose2D& m) {
-      std::lock_guard<std::mutex> l(mutex);
-      clock.note(clock.pose, m.header().episode_id(), m.header().seq(), m.header().stamp_ns());
-    });
-    action_in = node->make_subscriber<daf_msgs::AgentAction>("action", "command");
-    action_in->on_message([this](const daf_msgs::AgentAction& m) {
-      std::lock_guard<std::mutex> l(mutex);
-      clock.note(clock.action, m.header().episode_id(), m.step(), m.header().stamp_ns());
-    });
-  }
-};
-
 // Where a step's time goes, from the stamps of its messages: the pose of
 // step k to the maps of step k (the RGB-D frame's hop, segmentation and
 // mapping), the maps to the action (the maps' hop and the decision), the
@@ -233,6 +171,68 @@ struct StepClock {
     };
     return {{"steps", whole.size()}, {"step_ms", median(whole)}, {"frame_to_maps_ms", median(mapper)},
             {"maps_to_action_ms", median(agent)}, {"action_to_next_frame_ms", median(sim)}};
+  }
+};
+
+// What the figures and the fusion count need, kept from the live topics:
+// each episode's last semantic and occupancy maps, loss map and candidates.
+struct Watcher {
+  std::mutex mutex;
+  std::map<std::uint64_t, daf_msgs::SemanticGrid> semantic;
+  std::map<std::uint64_t, daf_msgs::OccupancyGrid> occupancy;
+  std::map<std::uint64_t, daf_msgs::LossMap> loss;
+  std::map<std::uint64_t, daf_msgs::ObjectCandidates> candidates;
+  std::map<std::uint64_t, daf_msgs::LossMap> belief_first, belief_last;  // the agent's, by step
+  std::unique_ptr<runtime::Node> node;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::SemanticGrid>> sem_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::OccupancyGrid>> occ_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::LossMap>> loss_in, belief_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::ObjectCandidates>> cand_in;
+  // The step's clock (docs/performance.md): when the simulator sent each
+  // step's pose (after its physics and render), the mapper its maps (the
+  // candidates, its last message), the agent its action; the first of each,
+  // as a step unanswered is sent again. Stamps are CLOCK_MONOTONIC of one
+  // machine: every process of an eval-nav stack runs on it.
+  StepClock step_clock;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::Pose2D>> pose_in;
+  std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> action_in;
+  // Reliable and latched: best effort lost every map of a short first
+  // episode on a loaded machine, and a late match still gets the latest.
+  Watcher(int domain, const std::string& prefix) {
+    runtime::NodeOptions o;
+    o.name = "eval_nav";
+    o.domain_id = domain;
+    o.topic_prefix = prefix;
+    node = std::make_unique<runtime::Node>(o);
+    sem_in = node->make_subscriber<daf_msgs::SemanticGrid>("semantic", "latched");
+    sem_in->on_message([this](const daf_msgs::SemanticGrid& m) { std::lock_guard<std::mutex> l(mutex); semantic[m.header().episode_id()] = m; });
+    occ_in = node->make_subscriber<daf_msgs::OccupancyGrid>("occupancy", "latched");
+    occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
+    loss_in = node->make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
+    loss_in->on_message([this](const daf_msgs::LossMap& m) { std::lock_guard<std::mutex> l(mutex); loss[m.header().episode_id()] = m; });
+    belief_in = node->make_subscriber<daf_msgs::LossMap>("belief", "latched");
+    belief_in->on_message([this](const daf_msgs::LossMap& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      const auto id = m.header().episode_id();
+      if (!belief_first.count(id) || m.header().seq() < belief_first[id].header().seq()) belief_first[id] = m;
+      if (!belief_last.count(id) || m.header().seq() >= belief_last[id].header().seq()) belief_last[id] = m;
+    });
+    cand_in = node->make_subscriber<daf_msgs::ObjectCandidates>("candidates", "latched");
+    cand_in->on_message([this](const daf_msgs::ObjectCandidates& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      candidates[m.header().episode_id()] = m;
+      step_clock.note(step_clock.maps, m.header().episode_id(), m.header().seq(), m.header().stamp_ns());
+    });
+    pose_in = node->make_subscriber<daf_msgs::Pose2D>("pose", "latched");
+    pose_in->on_message([this](const daf_msgs::Pose2D& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      step_clock.note(step_clock.pose, m.header().episode_id(), m.header().seq(), m.header().stamp_ns());
+    });
+    action_in = node->make_subscriber<daf_msgs::AgentAction>("action", "command");
+    action_in->on_message([this](const daf_msgs::AgentAction& m) {
+      std::lock_guard<std::mutex> l(mutex);
+      step_clock.note(step_clock.action, m.header().episode_id(), m.step(), m.header().stamp_ns());
+    });
   }
 };
 
@@ -504,7 +504,7 @@ int run_eval_nav(const NavArgs& a) {
       auto figures = summarise_variant(records, fusion, secs, stem + ".jsonl");
       {
         std::lock_guard<std::mutex> lock(watcher->mutex);
-        figures["step_clock"] = watcher->clock.summary(ids);
+        figures["step_clock"] = watcher->step_clock.summary(ids);
       }
       const auto& sc = figures["step_clock"];
       std::fprintf(stderr, "eval-nav: %s / %s: a step %.1f ms (median of %zu): frame to maps %.1f, maps to action %.1f, action to next frame %.1f\n",
