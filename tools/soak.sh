@@ -22,7 +22,17 @@ sed -e "s|episodes: 3, seed: 1, records: results/find_fallen/episodes.jsonl|epis
 # The launch file's relative paths are taken from its own directory.
 sed -i -e "s|config: ../sim/serve.yaml|config: $PWD/config/sim/serve.yaml|" -e "s|model: models/|model: $PWD/models/|" "$OUT/stack.yaml"
 shm_files() { ls /dev/shm | grep -c -E '^(sem\.)?fast(rtps|_datasharing)' || true; }
-echo "t_s,component,pid,rss_kb,fds,shm_files,episodes" > "$OUT/samples.csv"
+# glibc's malloc arenas: heaps of 64 MiB reserved at 64 MiB-aligned addresses
+# (one per thread that allocates, up to 8 per core), counted as the
+# anonymous read-write mappings starting at such an address. Memory that
+# grows in steps with this count is allocator spread across threads, not a leak.
+arenas() {
+  local n=0 a
+  while read -r a; do (( 16#$a % 67108864 == 0 )) && n=$((n + 1)); done < <(
+    awk '$2 == "rw-p" && NF == 5 && $5 == 0 { split($1, r, "-"); print r[1] }' "/proc/$1/maps" 2>/dev/null)
+  echo "$n"
+}
+echo "t_s,component,pid,rss_kb,fds,shm_files,episodes,arenas" > "$OUT/samples.csv"
 "$BIN/dafctl" launch "$OUT/stack.yaml" > "$OUT/launch.log" 2>&1 &
 launch=$!
 t0=$(date +%s)
@@ -35,7 +45,7 @@ while kill -0 $launch 2>/dev/null; do
     name=$(tr '\0' '\n' < /proc/$pid/environ 2>/dev/null | sed -n 's/^DAF_COMPONENT_NAME=//p')
     rss=$(awk '/^VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null || echo 0)
     fds=$(ls /proc/$pid/fd 2>/dev/null | wc -l)
-    [ -n "$name" ] && echo "$t,$name,$pid,$rss,$fds,$shm,$done_eps" >> "$OUT/samples.csv"
+    [ -n "$name" ] && echo "$t,$name,$pid,$rss,$fds,$shm,$done_eps,$(arenas "$pid")" >> "$OUT/samples.csv"
   done
 done
 wait $launch || { echo "soak: the launch failed (see $OUT/launch.log)"; exit 1; }
@@ -48,7 +58,7 @@ warm_at = min(100, max(1, episodes // 10))  # the reference: the value after thi
 ok = True
 print(f"reference: each process after {warm_at} episodes; milestones in MB")
 marks = [m for m in (100, 250, 500, 1000, 1500, 2000, 3000, 5000) if m <= episodes and m >= warm_at]
-print(f"{'component':18} {'restarts':>8} " + " ".join(f"{m:>7d}" for m in marks) + f" {'end':>7} {'change':>7} {'max dev':>7} {'fds':>9}")
+print(f"{'component':18} {'restarts':>8} " + " ".join(f"{m:>7d}" for m in marks) + f" {'end':>7} {'change':>7} {'max dev':>7} {'fds':>9} {'arenas':>7}")
 curves = {}
 for name in sorted({r["component"] for r in rows}):
     rs = [r for r in rows if r["component"] == name]
@@ -65,7 +75,7 @@ for name in sorted({r["component"] for r in rows}):
     ok &= flat
     curves[name] = [(int(r["episodes"]), int(r["rss_kb"]) / 1024) for r in rs]
     print(f"{name:18} {len(pids) - 1:8d} " + " ".join(f"{at(m) / 1024:7.1f}" for m in marks) +
-          f" {end / 1024:7.1f} {100 * (end - ref) / ref:+6.1f}% {100 * dev:6.1f}% {fd0:4d}->{fd1:<4d} {'' if flat else 'NOT FLAT'}")
+          f" {end / 1024:7.1f} {100 * (end - ref) / ref:+6.1f}% {100 * dev:6.1f}% {fd0:4d}->{fd1:<4d} {warm[0]['arenas']:>3}->{warm[-1]['arenas']:<3} {'' if flat else 'NOT FLAT'}")
 shm = [int(r["shm_files"]) for r in rows if int(r["episodes"]) >= warm_at]
 shm_flat = bool(shm) and shm[-1] <= shm[0]
 ok &= shm_flat
