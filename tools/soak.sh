@@ -5,9 +5,11 @@
 # memory and open file descriptors, and the number of Fast DDS files in
 # /dev/shm. Writes results/soak/samples.csv and the curve (soak_curve.png:
 # each component's resident memory against the episodes played), and prints
-# the verdict: each process's resident memory within 2 % of its value after
-# WARM episodes (100, or a tenth of a shorter run) to the end, no growth of
-# descriptors or shared-memory files, no restart.
+# the verdict: each process's resident memory at the end (the mean of the
+# last three samples) within 2 % of its value after 100 episodes (a tenth of
+# a shorter run), no growth of descriptors or shared-memory files, no
+# restart. The largest deviation on the way is printed too: a passing peak
+# (a large room's sound, say) is not growth.
 #   tools/soak.sh [EPISODES=2000] [SAMPLE=5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -71,7 +73,7 @@ for name in sorted({r["component"] for r in rows}):
     end = sum(int(r["rss_kb"]) for r in warm[-3:]) / len(warm[-3:])
     dev = max(abs(int(r["rss_kb"]) - ref) / ref for r in warm)
     fd0, fd1 = int(warm[0]["fds"]), int(warm[-1]["fds"])
-    flat = dev <= 0.02 and fd1 <= fd0 and len(pids) == 1
+    flat = abs(end - ref) / ref <= 0.02 and fd1 <= fd0 and len(pids) == 1  # the end against the reference; dev also counts passing peaks
     ok &= flat
     curves[name] = [(int(r["episodes"]), int(r["rss_kb"]) / 1024) for r in rs]
     print(f"{name:18} {len(pids) - 1:8d} " + " ".join(f"{at(m) / 1024:7.1f}" for m in marks) +

@@ -25,6 +25,16 @@ for i in $(seq 0 231); do
 done
 [ -n "${DAF_DOMAIN_ID:-}" ] || { echo "FAIL: every DDS domain is held by a running test"; exit 1; }
 unset DAF_TOPIC_PREFIX
+# Waits up to 300 s for the job array $1 to leave the queue.
+wait_for_array() {
+  for _ in $(seq 1 600); do
+    [ -z "$(squeue -h -j "$1" 2>/dev/null)" ] && return
+    sleep 0.5
+  done
+  echo "FAIL: the array $1 did not finish in 300 s"
+  squeue
+  exit 1
+}
 eval_args=(--episodes "$episodes" --seed 5 --split val --variants random --segmentation oracle)
 
 "$dafctl" dataset --config "$config" --out "$work/whole" --count "$count" --jobs "$(nproc)" >"$work/whole.log"
@@ -36,11 +46,7 @@ eval "$("$src/tools/slurm/local_cluster.sh" start "$work/cluster" "$port")"
 trap '"$src/tools/slurm/local_cluster.sh" stop "$work/cluster"' EXIT
 t2=$(date +%s.%N)
 job=$(cd "$work" && sbatch --parsable --array=0-3 "$src/tools/slurm/dataset.sbatch" "$dafctl" "$config" "$work/sharded" --count "$count")
-for _ in $(seq 1 600); do
-  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break
-  sleep 0.5
-done
-[ -z "$(squeue -h -j "$job")" ] || { echo "FAIL: the array $job did not finish in 300 s"; squeue; exit 1; }
+wait_for_array "$job"
 t3=$(date +%s.%N)
 "$dafctl" merge --out "$work/sharded/merged" "$work"/sharded/part_{0,1,2,3}
 
@@ -50,11 +56,7 @@ t_eval=$(date +%s.%N)
 "$dafctl" eval-nav "${eval_args[@]}" --out "$work/eval_whole" >"$work/eval_whole.log" 2>&1 || { echo "FAIL: the unsharded eval-nav"; tail "$work/eval_whole.log"; exit 1; }
 t4=$(date +%s.%N)
 job=$(cd "$work" && sbatch --parsable --array=0-3 "$src/tools/slurm/eval_nav.sbatch" "$dafctl" "$work/eval_sharded" "${eval_args[@]}")
-for _ in $(seq 1 600); do
-  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break
-  sleep 0.5
-done
-[ -z "$(squeue -h -j "$job")" ] || { echo "FAIL: the array $job did not finish in 300 s"; squeue; exit 1; }
+wait_for_array "$job"
 t5=$(date +%s.%N)
 "$dafctl" merge --out "$work/eval_sharded/merged" "$work"/eval_sharded/part_{0,1,2,3} >"$work/eval_merge.log" 2>&1 ||
   { echo "FAIL: the evaluation's parts did not merge"; cat "$work/eval_merge.log" "$work"/daf-eval-nav-*.out; exit 1; }

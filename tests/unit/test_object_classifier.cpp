@@ -158,5 +158,35 @@ TEST_F(Flat, SaveAndLoadKeepTheClassifier) {
   EXPECT_EQ(a.category_prob, b.category_prob);
 }
 
+// The segmenter pads the regions of a view to batches of one size (so that
+// LibTorch keeps kernels for one shape only: docs/performance.md, "Soak"):
+// that must not change any region's answer. A trained-looking network
+// (random weights, batch-norm statistics of its own) in eval mode answers a
+// region alike alone, among others, or beside zero padding.
+TEST(ObjectClassifier, ARegionsAnswerDoesNotDependOnItsBatch) {
+  model::configure_torch(1);
+  torch::manual_seed(3);
+  ClassifierConfig cc;
+  ObjectClassifier k(cc);
+  torch::NoGradGuard no_grad;
+  k->train();
+  (void)k->forward(torch::randn({16, kRegionChannels, cc.crop, cc.crop}), torch::randn({16, kRegionScalars}));  // running statistics
+  k->eval();
+  const auto crops = torch::randn({3, kRegionChannels, cc.crop, cc.crop});
+  const auto scalars = torch::randn({3, kRegionScalars});
+  const auto together = k->forward(crops, scalars);
+  auto padded_crops = torch::zeros({8, kRegionChannels, cc.crop, cc.crop});
+  auto padded_scalars = torch::zeros({8, kRegionScalars});
+  padded_crops.narrow(0, 0, 3).copy_(crops);
+  padded_scalars.narrow(0, 0, 3).copy_(scalars);
+  const auto padded = k->forward(padded_crops, padded_scalars).narrow(0, 0, 3);
+  for (std::int64_t r = 0; r < 3; ++r) {
+    const auto alone = k->forward(crops.narrow(0, r, 1), scalars.narrow(0, r, 1));
+    EXPECT_TRUE(torch::allclose(alone[0], together[r], 1e-5, 1e-5)) << "region " << r << " alone against among three";
+    EXPECT_TRUE(torch::allclose(padded[r], together[r], 1e-5, 1e-5)) << "region " << r << " padded to 8 against among three";
+  }
+  EXPECT_GT((together[0] - together[1]).abs().max().item<float>(), 1e-3) << "the regions' answers differ at all";
+}
+
 }  // namespace
 }  // namespace daf::vision

@@ -131,6 +131,8 @@ void Segmenter::set_classifier(const ClassifierConfig& c, ObjectClassifier n) {
 
 namespace {
 
+constexpr std::int64_t kRegionBatch = 8;
+
 // Replaces the pixel network's answer on each object region by the object
 // classifier's: P(object) of the region, P(c | object) from its categories;
 // the non-object mass is split between background and furniture as the
@@ -145,13 +147,21 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
   std::vector<int> id(px, -1);
   for (std::size_t r = 0; r < regions.size(); ++r)
     for (auto p : regions[r].pixels) id[p] = static_cast<int>(r);
+  // The network sees batches of one size only, the regions padded with
+  // zeros to a whole number of kRegionBatch: each batch size it met kept
+  // LibTorch's kernels and buffers for that shape, and a process that met
+  // every count from 1 to 40 grew by 50 MB in 300 episodes (the soak).
   const auto n = static_cast<std::int64_t>(regions.size());
-  auto crops = torch::empty({n, kRegionChannels, c.crop, c.crop});
-  auto scalars = torch::empty({n, kRegionScalars});
+  const auto padded = (n + kRegionBatch - 1) / kRegionBatch * kRegionBatch;
+  auto crops = torch::zeros({padded, kRegionChannels, c.crop, c.crop});
+  auto scalars = torch::zeros({padded, kRegionScalars});
   for (std::size_t r = 0; r < regions.size(); ++r)
     region_input(f, regions[r], static_cast<int>(r), id, w, scale, c, crops[static_cast<std::int64_t>(r)].data_ptr<float>(),
                  scalars[static_cast<std::int64_t>(r)].data_ptr<float>());
-  const auto p = torch::softmax(net->forward(crops, scalars) / c.temperature, 1).contiguous();
+  std::vector<torch::Tensor> answers;
+  for (std::int64_t b = 0; b < padded; b += kRegionBatch)
+    answers.push_back(net->forward(crops.narrow(0, b, kRegionBatch), scalars.narrow(0, b, kRegionBatch)));
+  const auto p = torch::softmax(torch::cat(answers, 0) / c.temperature, 1).contiguous();
   const float* q = p.data_ptr<float>();
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const float* pr = q + r * kRegionClasses;
