@@ -110,9 +110,13 @@ TEST(EvalNav, TwoShardsMergedEqualTheUnshardedRunAndBadPartsAreRefused) {
   std::ifstream whole_in(dir / "whole" / "evaluation.json"), merged_in(dir / "merged" / "evaluation.json");
   const auto whole = nlohmann::json::parse(whole_in).at("splits").at("val").at("random");
   const auto merged = nlohmann::json::parse(merged_in).at("splits").at("val").at("random");
-  for (const char* k : {"sr", "spl", "sna", "spl_toolkit", "sna_toolkit", "episodes", "timeouts", "wrong_claims", "episodes_without_claim",
-                        "objects_seen_within_2m", "objects_with_candidate_within_2m", "objects_with_top1_within_2m"})
+  for (const char* k : {"sr", "spl", "sna", "spl_toolkit", "sna_toolkit", "episodes", "timeouts", "wrong_claims", "episodes_without_claim"})
     EXPECT_EQ(merged.at(k), whole.at(k)) << k;
+  // The fusion counts are what eval-nav saw live: equal when neither run
+  // missed an episode's last candidates (a loaded machine can: nav_commands.cpp).
+  if (merged.at("fusion_episodes_missed") == 0 && whole.at("fusion_episodes_missed") == 0)
+    for (const char* k : {"objects_seen_within_2m", "objects_with_candidate_within_2m", "objects_with_top1_within_2m"})
+      EXPECT_EQ(merged.at(k), whole.at(k)) << k;
   EXPECT_EQ(records_without_timing(dir / "merged" / "val_random.jsonl"), records_without_timing(dir / "whole" / "val_random.jsonl"));
 
   auto refused = [&](const std::vector<std::string>& parts, const std::string& why) {

@@ -72,8 +72,12 @@ n=$(wc -l <"$work/sharded/merged/index.jsonl")
 /usr/bin/python3 - "$work/eval_whole" "$work/eval_sharded/merged" <<'PY' || fail=1
 import json, sys
 whole, merged = (json.load(open(d + "/evaluation.json"))["splits"]["val"]["random"] for d in sys.argv[1:])
-keys = ["sr", "spl", "sna", "spl_toolkit", "sna_toolkit", "episodes", "timeouts", "wrong_claims", "episodes_without_claim",
-        "objects_seen_within_2m", "objects_with_candidate_within_2m", "objects_with_top1_within_2m"]
+keys = ["sr", "spl", "sna", "spl_toolkit", "sna_toolkit", "episodes", "timeouts", "wrong_claims", "episodes_without_claim"]
+# The fusion counts are what eval-nav saw live: compared when neither run missed an episode's last candidates.
+if whole["fusion_episodes_missed"] == 0 and merged["fusion_episodes_missed"] == 0:
+    keys += ["objects_seen_within_2m", "objects_with_candidate_within_2m", "objects_with_top1_within_2m"]
+else:
+    print(f"note: fusion counts not compared ({whole['fusion_episodes_missed']} and {merged['fusion_episodes_missed']} episodes missed)")
 bad = [k for k in keys if whole[k] != merged[k]]
 def records(d):
     out = [json.loads(line) for line in open(d + "/val_random.jsonl")]

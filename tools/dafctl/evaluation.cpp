@@ -52,7 +52,7 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
           {"full_length_episode_seconds_mean", full_mean}, {"timeouts", full}, {"wrong_claims", wrong_claims},
           {"episodes_without_claim", never_claimed}, {"seconds_per_full_episode", full_mean}, {"records", records_file},
           {"objects_seen_within_2m", fusion.seen}, {"objects_with_candidate_within_2m", fusion.found},
-          {"objects_with_top1_within_2m", fusion.right}, {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
+          {"objects_with_top1_within_2m", fusion.right}, {"fusion_episodes_missed", fusion.missed}, {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
           {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};
 }
 
@@ -163,6 +163,7 @@ nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const st
         fusion.seen += f.at("objects_seen_within_2m").get<std::size_t>();
         fusion.found += f.at("objects_with_candidate_within_2m").get<std::size_t>();
         fusion.right += f.at("objects_with_top1_within_2m").get<std::size_t>();
+        fusion.missed += f.at("fusion_episodes_missed").get<std::size_t>();
         seconds += f.at("seconds").get<double>();  // machine time: the parts may have run side by side
       }
       std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a["episode_id"] < b["episode_id"]; });

@@ -16,9 +16,10 @@
 namespace daf::dafctl {
 
 // Objects seen close in an episode's views and what the candidates made of
-// them (docs/vision.md); sums over episodes, so parts add up.
+// them (docs/vision.md); sums over episodes, so parts add up. `missed`:
+// episodes left out because eval-nav did not get their last candidates.
 struct FusionCount {
-  std::size_t seen = 0, found = 0, right = 0;
+  std::size_t seen = 0, found = 0, right = 0, missed = 0;
 };
 
 // The figures of one variant: SR, SPL, SNA, timeouts, claims, timings, fusion.

@@ -244,13 +244,21 @@ struct Watcher {
 constexpr std::size_t kSeenPixels = 50;
 constexpr double kMatchRadius = 0.3;  // m
 
+// An episode counts only when the watcher holds the candidates of its last
+// view (the step the final action answered): a watcher that matched the
+// mapper late, or a last sample still unacknowledged when the stack ended
+// (seen on a loaded machine), leaves an episode out, counted as missed.
 void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
   std::lock_guard<std::mutex> lock(w.mutex);
   const auto it = w.candidates.find(rec["episode_id"].get<std::uint64_t>());
+  const auto last_view = rec["outcome"]["actions"].get<long>() - 1;
+  if (it == w.candidates.end() || static_cast<long>(it->second.header().seq()) != last_view) {
+    ++n.missed;
+    return;
+  }
   for (const auto& o : rec.value("objects", nlohmann::json::array())) {
     if (o["close_view_pixels"].get<std::size_t>() < kSeenPixels) continue;
     ++n.seen;
-    if (it == w.candidates.end()) continue;
     const Eigen::Vector2d at(o["position"][0].get<double>(), o["position"][1].get<double>());
     const daf_msgs::ObjectCandidate* nearest = nullptr;
     double best = kMatchRadius;
@@ -521,6 +529,9 @@ int run_eval_nav(const NavArgs& a) {
       std::fprintf(stderr, "eval-nav: %s / %s: %zu objects seen within 2 m, %.3f with a candidate, %.3f with one of their category\n",
                    split.c_str(), variant.c_str(), fusion.seen, figures["candidate_found_within_2m"].get<double>(),
                    figures["candidate_top1_within_2m"].get<double>());
+      if (fusion.missed)
+        std::fprintf(stderr, "eval-nav: %s / %s: %zu episodes left out of those counts: their last candidates did not reach eval-nav\n",
+                     split.c_str(), variant.c_str(), fusion.missed);
       // The first N episodes whose maps the watcher saw; a file is named by
       // its episode's place in the run. Discovery on a loaded machine can
       // take longer than the start delay, so the first episode may be missed
