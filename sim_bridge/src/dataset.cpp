@@ -196,8 +196,7 @@ std::size_t merge_datasets(const std::vector<std::string>& parts, const std::str
   const std::size_t count = common.at("count").get<std::size_t>();
   std::map<std::size_t, std::pair<std::string, std::string>> merged;  // index -> (part, line)
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    std::size_t expected = 0;
-    for (std::size_t k = 0; k < count; ++k) expected += shards[p].holds(k);
+    const std::size_t expected = shards[p].size_of(count);
     const auto lines = index_lines(parts[p]);
     std::size_t have = 0;
     for (const auto& [k, line] : lines) {
