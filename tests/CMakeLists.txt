@@ -57,7 +57,7 @@ set(DAF_TEST_LIBS daf_agent_lib)
 daf_unit_test(test_agent_planning unit/test_agent_planning.cpp)
 daf_unit_test(test_object_belief unit/test_object_belief.cpp)
 
-set(DAF_TEST_LIBS daf_bag sqlite3)
+set(DAF_TEST_LIBS daf_bag sqlite3)  # and MCAP
 daf_unit_test(test_bag_file unit/test_bag_file.cpp)
 
 set(DAF_TEST_LIBS daf_model_file)
@@ -103,6 +103,8 @@ set_tests_properties(Slurm.FourTaskArraysMakeTheDatasetAndTheEvaluationTheUnshar
 daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
 daf_integration_test(test_record_replay TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_bag daf_runtime)
+# Recordings read by clients no one here wrote (tests/node: @mcap/core, Foxglove's IDL reader; ./daf setup installs them).
+daf_integration_test(test_mcap_recording TIMEOUT 300 DEPENDS dafctl daf_probe_source daf_probe_sink)
 daf_integration_test(test_faults TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_runtime)
 daf_integration_test(test_hostile_input TIMEOUT 400 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent

@@ -53,13 +53,14 @@ target_include_directories(daf_nav_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_nav_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_arg_lists daf_launch daf_agent_lib daf_agent_messages daf_evaluation daf_sim daf_runtime daf_io opencv_imgcodecs opencv_imgproc daf_warnings)
 target_compile_definitions(daf_nav_commands PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 
-add_library(daf_bag bag_file.cpp)
+# Recordings (no DDS): rosbag2's SQLite layout and MCAP.
+add_library(daf_bag recording.cpp bag_file.cpp mcap_file.cpp)
 target_include_directories(daf_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(daf_bag PRIVATE sqlite3 daf_warnings)
+target_link_libraries(daf_bag PRIVATE sqlite3 z daf_warnings)
 
 add_library(daf_bag_commands OBJECT bag_commands.cpp)
 target_include_directories(daf_bag_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(daf_bag_commands PRIVATE daf_command_family daf_arg_lists daf_launch daf_bag daf_io daf_runtime nlohmann_json::nlohmann_json daf_warnings)
+target_link_libraries(daf_bag_commands PRIVATE daf_command_family daf_arg_lists daf_launch daf_bag daf_idl_text daf_io daf_runtime nlohmann_json::nlohmann_json daf_warnings)
 
 add_library(daf_security_commands OBJECT security_commands.cpp)
 target_include_directories(daf_security_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -16,8 +16,9 @@
 #include <thread>
 
 #include "arg_lists.hpp"
-#include "bag_file.hpp"
+#include "recording.hpp"
 #include "command_family.hpp"
+#include "daf/idl_text.hpp"
 #include "daf/io/atomic_file.hpp"
 #include "daf/runtime/errors.hpp"
 #include "dds_flags.hpp"
@@ -125,7 +126,9 @@ int record(const runtime::NodeOptions& options, const RecordOptions& r, std::ost
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  bag::BagWriter bag(r.out);
+  // A type's schema is the IDL of every type; its name picks the type out.
+  const auto bag_ptr = bag::create_recording(r.out, bag::format_named(r.format), [](const std::string&) { return idl::flattened(); });
+  auto& bag = *bag_ptr;
   TopicDiscovery discovery;
   runtime::Node node(named(options, "dafctl_record"), &discovery);
   // From here on nothing a writer publishes is missed: scripts and tests wait for this line.
@@ -231,7 +234,8 @@ int play(const runtime::NodeOptions& options, const PlayOptions& p, std::ostream
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const bag::BagReader bag(p.file);
+  const auto bag_ptr = bag::open_recording(p.file);
+  const auto& bag = *bag_ptr;
   runtime::Node node(named(options, "dafctl_play"));
   std::map<std::int64_t, std::unique_ptr<AnyEndpoint>> writers;
   std::vector<std::int64_t> ids;
@@ -334,23 +338,28 @@ namespace {
 
 struct BagCommands final : CommandFamily {
   dafctl::RecordOptions r;
+  bool format_given = false;
   std::string record_topics;
   dafctl::PlayOptions p;
   std::string play_topics;
   void add(CLI::App& app, std::function<int()>& action) override {
-    auto* rec = app.add_subcommand("record", "Record topics to an SQLite file laid out like rosbag2's (topics, messages: CDR)");
-    rec->add_option("--out", r.out, "the recording (.db3; must not exist)")->required();
+    auto* rec = app.add_subcommand("record", "Record topics (CDR) to an SQLite file laid out like rosbag2's, or to MCAP");
+    rec->add_option("--out", r.out, "the recording (.db3 or .mcap; must not exist)")->required();
+    rec->add_option("--format", r.format, "sqlite or mcap (default: mcap for a .mcap file, else sqlite)")
+        ->check(CLI::IsMember({"sqlite", "mcap"}))
+        ->each([this](const std::string&) { format_given = true; });
     rec->add_option("--topics", record_topics, "comma-separated full topic names (as topic list shows them)")->required();
     rec->add_option("--duration", r.duration_s, "seconds to record (default: until SIGINT/SIGTERM)");
     rec->add_option("--wait", r.wait_s, "seconds to wait for each topic's first writer")->capture_default_str();
     rec->callback([this, &action] {
       action = [this] {
         r.topics = dafctl::comma_list(record_topics);
+        if (!format_given) r.format = r.out.size() >= 5 && r.out.compare(r.out.size() - 5, 5, ".mcap") == 0 ? "mcap" : "sqlite";
         return dafctl::record(dafctl_node_options(), r, std::cout);
       };
     });
     auto* play = app.add_subcommand("play", "Publish a recording again with its original timing");
-    play->add_option("file", p.file, "a recording of dafctl record")->required();
+    play->add_option("file", p.file, "a recording of dafctl record (SQLite or MCAP, told apart by its first bytes)")->required();
     play->add_option("--rate", p.rate, "speed factor (2: twice as fast)")->capture_default_str();
     play->add_option("--topics", play_topics, "comma-separated topics to play (default: all)");
     play->add_option("--wait", p.wait_s, "seconds to wait for readers of every topic first")->capture_default_str();

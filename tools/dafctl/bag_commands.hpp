@@ -10,7 +10,8 @@
 namespace daf::dafctl {
 
 struct RecordOptions {
-  std::string out;                  // the .db3 file (must not exist)
+  std::string out;                  // the .db3 or .mcap file (must not exist)
+  std::string format = "sqlite";    // or "mcap" (recording.hpp)
   std::vector<std::string> topics;  // full names, prefix included (as topic list shows them)
   double duration_s = 0;            // 0: until SIGINT/SIGTERM
   double wait_s = 10;               // for each topic's first writer, from the start

@@ -9,44 +9,28 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "recording.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;
 
 namespace daf::bag {
 
-class BagError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct TopicRecord {
-  std::int64_t id = 0;
-  std::string name, type, serialization_format = "cdr", qos_profile;
-  std::int64_t messages = 0;
-};
-
-struct MessageRecord {
-  std::int64_t topic_id = 0;
-  std::int64_t timestamp_ns = 0;
-  std::vector<std::uint8_t> data;
-};
-
-class BagWriter {
+class BagWriter final : public Writer {
  public:
   // Creates `path`; an existing file is an error (nothing is overwritten).
   explicit BagWriter(const std::string& path);
-  ~BagWriter();
+  ~BagWriter() override;
   BagWriter(const BagWriter&) = delete;
   BagWriter& operator=(const BagWriter&) = delete;
 
-  std::int64_t add_topic(const std::string& name, const std::string& type, const std::string& qos_profile);
+  std::int64_t add_topic(const std::string& name, const std::string& type, const std::string& qos_profile) override;
   // Thread-safe. Commits in batches; close() (or the destructor) commits the rest.
-  void write(std::int64_t topic_id, std::int64_t timestamp_ns, const std::uint8_t* data, std::size_t size);
-  void close();
+  void write(std::int64_t topic_id, std::int64_t timestamp_ns, const std::uint8_t* data, std::size_t size) override;
+  void close() override;
 
  private:
   void exec(const char* sql);
@@ -58,17 +42,16 @@ class BagWriter {
   std::unique_ptr<Lock> lock_;
 };
 
-class BagReader {
+class BagReader final : public Reader {
  public:
   // Opens read-only; a file that is not such a bag is a BagError naming it.
   explicit BagReader(const std::string& path);
-  ~BagReader();
+  ~BagReader() override;
   BagReader(const BagReader&) = delete;
   BagReader& operator=(const BagReader&) = delete;
 
-  const std::vector<TopicRecord>& topics() const { return topics_; }
-  // Every message of the chosen topics (all when empty), oldest first.
-  void for_each(const std::vector<std::int64_t>& topic_ids, const std::function<bool(const MessageRecord&)>& f) const;
+  const std::vector<TopicRecord>& topics() const override { return topics_; }
+  void for_each(const std::vector<std::int64_t>& topic_ids, const std::function<bool(const MessageRecord&)>& f) const override;
 
  private:
   std::string path_;
