@@ -82,12 +82,17 @@ target_link_libraries(daf_isolated_main PRIVATE daf_test_support daf_warnings)
 # Multi-process tests: they start the built processes (DEPENDS), found in
 # DAF_BIN_DIR; each test case may take up to TIMEOUT seconds.
 function(daf_integration_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "DEPENDS;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT;LABEL" "DEPENDS;LIBS" ${ARGN})
   add_executable(${name} integration/${name}.cpp)
   target_link_libraries(${name} PRIVATE daf_isolated_main daf_test_support nlohmann_json::nlohmann_json daf_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE DAF_BIN_DIR="${CMAKE_BINARY_DIR}/bin" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
   add_dependencies(${name} ${T_DEPENDS})
-  gtest_discover_tests(${name} PROPERTIES LABELS integration TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 30)
+  # One label a test (a list would not survive gtest_discover_tests' PROPERTIES): integration unless told.
+  set(label integration)
+  if(T_LABEL)
+    set(label ${T_LABEL})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 30)
 endfunction()
 
 daf_integration_test(test_launch_pipeline TIMEOUT 400 DEPENDS dafctl daf_probe_source daf_probe_relay daf_probe_sink)
@@ -104,7 +109,10 @@ daf_integration_test(test_component TIMEOUT 120 DEPENDS daf_probe_sink)
 daf_integration_test(test_record_replay TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_bag daf_runtime)
 # Recordings read by clients no one here wrote (tests/node: @mcap/core, Foxglove's IDL reader; ./daf setup installs them).
-daf_integration_test(test_mcap_recording TIMEOUT 300 DEPENDS dafctl daf_probe_source daf_probe_sink)
+daf_integration_test(test_mcap_recording TIMEOUT 300 LABEL browser DEPENDS dafctl daf_probe_source daf_probe_sink)
+# The Foxglove bridge and the web view on a running stack: a Node.js client and headless Chromium.
+daf_integration_test(test_foxglove TIMEOUT 400 LABEL browser DEPENDS dafctl daf_probe_source daf_sim_bridge daf_sound_perception
+                     daf_vision_mapper daf_agent)
 daf_integration_test(test_faults TIMEOUT 300 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent
                      LIBS daf_runtime)
 daf_integration_test(test_hostile_input TIMEOUT 400 DEPENDS dafctl daf_sim_bridge daf_sound_perception daf_vision_mapper daf_agent

@@ -15,6 +15,7 @@ struct StackYaml {
   std::string records;         // the simulator's episode records file
   std::string sim_params;      // more simulator params, ", key: value" each
   std::string per_component;   // added to every component, e.g. ", restart: on-failure"
+  std::string agent_params;    // more agent params, ", key: value" each
   std::string header;          // top-level lines before components:
   std::map<std::string, std::string> hosts;  // component -> host
 };
@@ -40,7 +41,7 @@ inline std::string stack_yaml(const StackYaml& s) {
     << "  - {name: vision_mapper" << host("vision_mapper") << ", executable: daf_vision_mapper, params: {segmentation: model, threads: 1}"
     << s.per_component << "}\n"
     << "  - {name: agent" << host("agent")
-    << ", executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true}" << s.per_component << "}\n";
+    << ", executable: daf_agent, params: {position_source: daf, category_source: daf, use_loss_map: true" << s.agent_params << "}" << s.per_component << "}\n";
   return y.str();
 }
 

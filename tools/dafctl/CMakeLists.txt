@@ -62,6 +62,22 @@ add_library(daf_bag_commands OBJECT bag_commands.cpp)
 target_include_directories(daf_bag_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_bag_commands PRIVATE daf_command_family daf_arg_lists daf_launch daf_bag daf_idl_text daf_io daf_runtime nlohmann_json::nlohmann_json daf_warnings)
 
+# The Foxglove WebSocket server (Boost.Beast) and the views in Foxglove's schemas (no DDS).
+add_library(daf_foxglove foxglove_server.cpp foxglove_views.cpp)
+target_include_directories(daf_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(daf_foxglove PUBLIC daf_msgs PRIVATE nlohmann_json::nlohmann_json daf_taxonomy Threads::Threads daf_warnings)
+# The live web view (tools/web), embedded so that dafctl serves it from anywhere.
+file(GLOB DAF_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/web/*)
+set(web_embedded ${CMAKE_CURRENT_BINARY_DIR}/web_files.cpp)
+add_custom_command(
+  OUTPUT ${web_embedded}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${web_embedded} "-DFILES=${DAF_WEB_FILES}" -DNAMESPACE=daf::web -DFUNCTION=files
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${DAF_WEB_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "embedding the web view" VERBATIM)
+add_library(daf_foxglove_commands OBJECT foxglove_commands.cpp ${web_embedded})
+target_link_libraries(daf_foxglove_commands PRIVATE daf_command_family daf_arg_lists daf_foxglove daf_idl_text daf_io daf_runtime nlohmann_json::nlohmann_json daf_warnings)
+
 add_library(daf_security_commands OBJECT security_commands.cpp)
 target_include_directories(daf_security_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_security_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_launch daf_runtime daf_warnings)
@@ -72,6 +88,6 @@ target_include_directories(daf_conform_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(daf_conform_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_launch daf_runtime nlohmann_json::nlohmann_json daf_warnings)
 
 add_executable(dafctl main.cpp)
-target_link_libraries(dafctl PRIVATE daf_command_family daf_launch_commands daf_topic_commands daf_bag_commands daf_security_commands
+target_link_libraries(dafctl PRIVATE daf_command_family daf_launch_commands daf_topic_commands daf_bag_commands daf_foxglove_commands daf_security_commands
   daf_sim_commands daf_conform_commands daf_audio_commands daf_model_commands daf_vision_commands daf_nav_commands
   daf_launch daf_runtime CLI11::CLI11 daf_warnings)

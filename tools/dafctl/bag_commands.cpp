@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "arg_lists.hpp"
+#include "cdr_bytes.hpp"
 #include "recording.hpp"
 #include "command_family.hpp"
 #include "daf/idl_text.hpp"
@@ -29,30 +30,11 @@ namespace daf::dafctl {
 namespace {
 
 using namespace std::chrono;
-using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
 std::int64_t wall_ns() { return duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count(); }
-
-// A message's CDR bytes, exactly as the type support puts them on the wire.
-template <class T>
-std::vector<std::uint8_t> to_cdr(const T& m) {
-  typename runtime::MessageTraits<T>::TypeSupport type;
-  SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&m))());
-  if (!type.serialize(const_cast<T*>(&m), &payload)) throw config::ConfigError("cannot serialize a message");
-  return {payload.data, payload.data + payload.length};
-}
-
-template <class T>
-bool from_cdr(const std::vector<std::uint8_t>& bytes, T& m) {
-  typename runtime::MessageTraits<T>::TypeSupport type;
-  SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<std::uint32_t>(bytes.size());
-  return type.deserialize(&payload, &m);
-}
 
 struct AnyEndpoint {
   virtual ~AnyEndpoint() = default;
@@ -103,15 +85,6 @@ std::unique_ptr<AnyEndpoint> make_writer(runtime::Node& node, const std::string&
     out = std::move(w);
   });
   return out;
-}
-
-// The profile a recorder reads a writer with, and the one a player offers
-// again: latched writers keep their last sample for late readers (read with
-// history, reliably); best-effort writers are sensors; the rest are streams.
-std::pair<std::string, std::string> profiles_for(const TopicInfo& t) {
-  if (t.latched) return {"record", "latched"};
-  if (!t.reliable) return {"sensor", "sensor"};
-  return {"stream", "stream"};
 }
 
 runtime::NodeOptions named(runtime::NodeOptions o, const char* name) {

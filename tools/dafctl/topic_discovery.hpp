@@ -9,6 +9,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 
 namespace daf::dafctl {
 
@@ -74,5 +75,15 @@ class TopicDiscovery : public eprosima::fastdds::dds::DomainParticipantListener 
   std::mutex mutex_;
   std::map<std::string, TopicInfo> topics_;
 };
+
+// The profile a tool reads a discovered writer with, and the one a player
+// offers again: latched writers keep their last sample for late readers
+// (read with history, reliably); best-effort writers are sensors; the rest
+// are streams.
+inline std::pair<std::string, std::string> profiles_for(const TopicInfo& t) {
+  if (t.latched) return {"record", "latched"};
+  if (!t.reliable) return {"sensor", "sensor"};
+  return {"stream", "stream"};
+}
 
 }  // namespace daf::dafctl
