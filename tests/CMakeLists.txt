@@ -60,6 +60,9 @@ daf_unit_test(test_object_belief unit/test_object_belief.cpp)
 set(DAF_TEST_LIBS daf_bag sqlite3)  # and MCAP
 daf_unit_test(test_bag_file unit/test_bag_file.cpp)
 
+set(DAF_TEST_LIBS daf_foxglove nlohmann_json::nlohmann_json)
+daf_unit_test(test_foxglove_views unit/test_foxglove_views.cpp)
+
 set(DAF_TEST_LIBS daf_model_file)
 daf_unit_test(test_checkpoint unit/test_checkpoint.cpp)
 

@@ -52,7 +52,18 @@ echo "== dafctl sim view: episode 0 of seed 1, after 5 turns and 15 steps (resul
 # mapper with the learned segmenter, agent: separate processes over DDS)
 # finds fallen objects in held-out rooms; the modular planning baseline
 # plays the same episodes beside it.
+# The live view (docs/live_view.md): the bridge serves the running stack to
+# a browser, and to Foxglove or Lichtblick, while the episodes play.
+"$BIN/dafctl" foxglove --port "${DAF_LIVE_PORT:-8765}" > results/demo/foxglove.log 2>&1 &
+live=$!
+sleep 0.5
+if kill -0 $live 2>/dev/null; then
+  echo "== live view: open http://127.0.0.1:${DAF_LIVE_PORT:-8765}/ in a browser, or connect Foxglove / Lichtblick to ws://127.0.0.1:${DAF_LIVE_PORT:-8765} =="
+else
+  echo "== live view: not started (results/demo/foxglove.log: $(tail -n 1 results/demo/foxglove.log)) =="
+fi
 echo "== dafctl eval-nav: the full agent and the modular baseline, 10 episodes in held-out rooms (results/demo/nav/) =="
 "$BIN/dafctl" eval-nav --episodes 10 --seed 1 --variants modular_baseline,full --out results/demo/nav \
   --json results/demo/nav/eval_nav.json --figures results/demo/figures --figure-episodes 3 || status=1
+kill -INT $live 2>/dev/null && wait $live 2>/dev/null || true
 exit $status

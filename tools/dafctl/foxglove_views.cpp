@@ -32,7 +32,18 @@ struct Field {
   std::size_t size;          // bytes per value
 };
 
-json grid_json(const daf_msgs::MessageHeader& h, const daf_msgs::GridInfo& info, const std::vector<Field>& fields) {
+// `j` as JSON text with "data": the bytes in base64, appended by hand: a
+// JSON string of a few hundred kB costs several times more through the library's escaping.
+std::string with_data(const json& j, const std::uint8_t* data, std::size_t size) {
+  auto text = j.dump();
+  text.pop_back();  // the closing brace
+  text += ",\"data\":\"";
+  append_base64(text, data, size);
+  text += "\"}";
+  return text;
+}
+
+std::string grid_json(const daf_msgs::MessageHeader& h, const daf_msgs::GridInfo& info, const std::vector<Field>& fields) {
   const std::size_t cells = std::size_t{info.width()} * info.height();
   std::size_t stride = 0;
   json layout = json::array();
@@ -46,9 +57,10 @@ json grid_json(const daf_msgs::MessageHeader& h, const daf_msgs::GridInfo& info,
     for (std::size_t c = 0; c < cells; ++c) std::memcpy(&data[c * stride + offset], f.data + c * f.size, f.size);
     offset += f.size;
   }
-  return {{"timestamp", stamp(h.stamp_ns())}, {"frame_id", "world"}, {"pose", pose(info.origin_x(), info.origin_y(), 0, info.origin_yaw())},
-          {"column_count", info.width()}, {"cell_size", {{"x", info.resolution()}, {"y", info.resolution()}}},
-          {"row_stride", info.width() * stride}, {"cell_stride", stride}, {"fields", layout}, {"data", base64(data.data(), data.size())}};
+  return with_data({{"timestamp", stamp(h.stamp_ns())}, {"frame_id", "world"}, {"pose", pose(info.origin_x(), info.origin_y(), 0, info.origin_yaw())},
+                    {"column_count", info.width()}, {"cell_size", {{"x", info.resolution()}, {"y", info.resolution()}}},
+                    {"row_stride", info.width() * stride}, {"cell_stride", stride}, {"fields", layout}},
+                   data.data(), data.size());
 }
 
 template <class T>
@@ -80,10 +92,9 @@ const json kAnyArray = {{"type", "array"}};
 
 }  // namespace
 
-std::string base64(const std::uint8_t* data, std::size_t size) {
+void append_base64(std::string& out, const std::uint8_t* data, std::size_t size) {
   static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
+  out.reserve(out.size() + (size + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < size; i += 3) {
     const std::uint32_t v = (std::uint32_t{data[i]} << 16) | (std::uint32_t{data[i + 1]} << 8) | data[i + 2];
@@ -96,6 +107,11 @@ std::string base64(const std::uint8_t* data, std::size_t size) {
     out.push_back(i + 1 < size ? kDigits[(v >> 6) & 63] : '=');
     out.push_back('=');
   }
+}
+
+std::string base64(const std::uint8_t* data, std::size_t size) {
+  std::string out;
+  append_base64(out, data, size);
   return out;
 }
 
@@ -121,9 +137,9 @@ std::string raw_image(const daf_msgs::RgbdFrame& m) {
   if (m.rgb().size() != std::size_t{3} * m.width() * m.height())
     throw std::invalid_argument("RgbdFrame: " + std::to_string(m.rgb().size()) + " rgb bytes for " + std::to_string(m.width()) + "x" +
                                 std::to_string(m.height()));
-  return json{{"timestamp", stamp(m.header().stamp_ns())}, {"frame_id", "camera"}, {"width", m.width()}, {"height", m.height()},
-              {"encoding", "rgb8"}, {"step", 3 * m.width()}, {"data", base64(m.rgb().data(), m.rgb().size())}}
-      .dump();
+  return with_data({{"timestamp", stamp(m.header().stamp_ns())}, {"frame_id", "camera"}, {"width", m.width()}, {"height", m.height()},
+                    {"encoding", "rgb8"}, {"step", 3 * m.width()}},
+                   m.rgb().data(), m.rgb().size());
 }
 
 std::string camera_transform(const daf_msgs::RgbdFrame& m) {
@@ -137,16 +153,14 @@ std::string grid(const daf_msgs::OccupancyGrid& m) {
   check_cells(m.info(), m.cells(), "OccupancyGrid cells");
   check_cells(m.info(), m.confidence(), "OccupancyGrid confidence");
   return grid_json(m.header(), m.info(), {{"occupancy", kUint8, m.cells().data(), 1},
-                                          {"confidence", kFloat32, reinterpret_cast<const std::uint8_t*>(m.confidence().data()), 4}})
-      .dump();
+                                          {"confidence", kFloat32, reinterpret_cast<const std::uint8_t*>(m.confidence().data()), 4}});
 }
 
 std::string grid(const daf_msgs::SemanticGrid& m) {
   check_cells(m.info(), m.category(), "SemanticGrid category");
   check_cells(m.info(), m.confidence(), "SemanticGrid confidence");
   return grid_json(m.header(), m.info(), {{"category", kUint8, m.category().data(), 1},
-                                          {"confidence", kFloat32, reinterpret_cast<const std::uint8_t*>(m.confidence().data()), 4}})
-      .dump();
+                                          {"confidence", kFloat32, reinterpret_cast<const std::uint8_t*>(m.confidence().data()), 4}});
 }
 
 std::string grid(const daf_msgs::LossMap& m) {
@@ -156,7 +170,7 @@ std::string grid(const daf_msgs::LossMap& m) {
     check_cells(m.info(), m.probability(), "LossMap probability");
     fields.push_back({"probability", kFloat32, reinterpret_cast<const std::uint8_t*>(m.probability().data()), 4});
   }
-  return grid_json(m.header(), m.info(), fields).dump();
+  return grid_json(m.header(), m.info(), fields);
 }
 
 std::string frame_transform(const daf_msgs::Pose2D& m) {

@@ -41,5 +41,6 @@ class PathView {
 };
 
 std::string base64(const std::uint8_t* data, std::size_t size);
+void append_base64(std::string& out, const std::uint8_t* data, std::size_t size);
 
 }  // namespace daf::foxglove

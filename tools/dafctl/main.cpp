@@ -14,7 +14,7 @@ namespace {
 using namespace daf;
 
 // The commands that join a DDS domain, themselves or through the processes they start.
-const std::set<std::string> kDdsCommands{"launch", "topic list", "topic echo", "topic hz", "record", "play", "sim serve", "sim conform", "eval-nav"};
+const std::set<std::string> kDdsCommands{"launch", "topic list", "topic echo", "topic hz", "record", "play", "sim serve", "sim conform", "eval-nav", "foxglove"};
 
 std::string command_path(const CLI::App& app) {
   std::string path;
