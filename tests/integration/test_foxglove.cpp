@@ -76,7 +76,7 @@ TEST(Foxglove, NodeClientAndChromiumSeeTheRunningStackAndBadClientsAreRefused) {
                                   "--set poses=0 --set audio=0 --set rate_hz=20 --set subscribers=0",
                                   dir / "source.log");
   daf::test::StackYaml stack;
-  stack.episodes = 6;
+  stack.episodes = 40;  // more than the test sees: the stack must outlive both clients (the test stops it)
   stack.max_steps = 120;
   stack.records = (dir / "episodes.jsonl").string();
   stack.sim_params = ", publish_truth: true";

@@ -54,7 +54,12 @@ std::string grid_json(const daf_msgs::MessageHeader& h, const daf_msgs::GridInfo
   std::vector<std::uint8_t> data(cells * stride);
   std::size_t offset = 0;
   for (const auto& f : fields) {
-    for (std::size_t c = 0; c < cells; ++c) std::memcpy(&data[c * stride + offset], f.data + c * f.size, f.size);
+    std::uint8_t* to = data.data() + offset;
+    const std::uint8_t* from = f.data;
+    if (f.size == 1)
+      for (std::size_t c = 0; c < cells; ++c) to[c * stride] = from[c];
+    else
+      for (std::size_t c = 0; c < cells; ++c) std::memcpy(to + c * stride, from + 4 * c, 4);
     offset += f.size;
   }
   return with_data({{"timestamp", stamp(h.stamp_ns())}, {"frame_id", "world"}, {"pose", pose(info.origin_x(), info.origin_y(), 0, info.origin_yaw())},
@@ -92,20 +97,27 @@ const json kAnyArray = {{"type", "array"}};
 
 }  // namespace
 
+// Written through a pointer into space made first: a character at a time
+// through push_back cost about 3 ms a step for a camera image and two maps.
 void append_base64(std::string& out, const std::uint8_t* data, std::size_t size) {
   static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  out.reserve(out.size() + (size + 2) / 3 * 4);
+  const std::size_t start = out.size();
+  out.resize(start + (size + 2) / 3 * 4);
+  char* o = &out[start];
   std::size_t i = 0;
-  for (; i + 2 < size; i += 3) {
+  for (; i + 2 < size; i += 3, o += 4) {
     const std::uint32_t v = (std::uint32_t{data[i]} << 16) | (std::uint32_t{data[i + 1]} << 8) | data[i + 2];
-    for (int k = 3; k >= 0; --k) out.push_back(kDigits[(v >> (6 * k)) & 63]);
+    o[0] = kDigits[v >> 18];
+    o[1] = kDigits[(v >> 12) & 63];
+    o[2] = kDigits[(v >> 6) & 63];
+    o[3] = kDigits[v & 63];
   }
   if (i < size) {
     const std::uint32_t v = (std::uint32_t{data[i]} << 16) | (i + 1 < size ? std::uint32_t{data[i + 1]} << 8 : 0);
-    out.push_back(kDigits[(v >> 18) & 63]);
-    out.push_back(kDigits[(v >> 12) & 63]);
-    out.push_back(i + 1 < size ? kDigits[(v >> 6) & 63] : '=');
-    out.push_back('=');
+    o[0] = kDigits[v >> 18];
+    o[1] = kDigits[(v >> 12) & 63];
+    o[2] = i + 1 < size ? kDigits[(v >> 6) & 63] : '=';
+    o[3] = '=';
   }
 }
 
