@@ -28,12 +28,7 @@ target_link_libraries(daf_msgs PUBLIC fastrtps fastcdr)
 
 # The IDL as text (daf/idl_text.hpp), embedded at build time: the schemas of MCAP files and of the Foxglove bridge.
 set(idl_embedded ${CMAKE_CURRENT_BINARY_DIR}/idl_files.cpp)
-add_custom_command(
-  OUTPUT ${idl_embedded}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${idl_embedded} "-DFILES=${DAF_IDL_FILES}" -DNAMESPACE=daf::idl -DFUNCTION=files
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  DEPENDS ${DAF_IDL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "embedding the IDL files as text" VERBATIM)
+daf_embed_files(${idl_embedded} daf::idl files ${DAF_IDL_FILES})
 add_library(daf_idl_text idl_text.cpp ${idl_embedded})
 target_include_directories(daf_idl_text PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(daf_idl_text PRIVATE daf_warnings)

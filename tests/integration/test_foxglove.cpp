@@ -28,24 +28,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using daf::test::run_process;
+using daf::test::read_text;
 using daf::test::spawn_process;
 
 const std::string kBin = DAF_BIN_DIR;
 const std::string kNodeTests = std::string(DAF_SOURCE_DIR) + "/tests/node";
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int stop(int pid, int sig = SIGINT) {
-  kill(pid, sig);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+int stop(int pid) { return daf::test::signal_and_wait(pid, SIGINT); }
 
 // `exe args...` with its output in `log`, through the shell.
 int spawn_logged(const std::string& command, const fs::path& log) {

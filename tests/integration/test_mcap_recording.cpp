@@ -26,23 +26,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using daf::test::run_process;
+using daf::test::read_text;
 using daf::test::spawn_process;
 
 const std::string kBin = DAF_BIN_DIR;
 const std::string kNodeTests = std::string(DAF_SOURCE_DIR) + "/tests/node";
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int wait_exit(int pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 TEST(McapRecording, ReadBackByMcapCoreWithItsSchemasAndPlayedAgainIntact) {
   const auto options = daf::test::isolated_options();  // exports DAF_DOMAIN_ID and DAF_TOPIC_PREFIX
@@ -65,10 +53,8 @@ TEST(McapRecording, ReadBackByMcapCoreWithItsSchemasAndPlayedAgainIntact) {
   for (int i = 0; i < 900 && read_text(dir / "source.log").find("published 20 frames") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_NE(read_text(dir / "source.log").find("published 20 frames"), std::string::npos) << read_text(dir / "source.log");
-  kill(source_pid, SIGINT);
-  wait_exit(source_pid);
-  kill(recorder, SIGINT);
-  ASSERT_EQ(wait_exit(recorder), 0) << read_text(log);
+  daf::test::signal_and_wait(source_pid, SIGINT);
+  ASSERT_EQ(daf::test::signal_and_wait(recorder, SIGINT), 0) << read_text(log);
   const auto rec = read_text(log);
   ASSERT_NE(rec.find(prefix + "frames: 20 messages"), std::string::npos) << rec;
   ASSERT_NE(rec.find(prefix + "poses: 100 messages"), std::string::npos) << rec;
@@ -86,7 +72,7 @@ TEST(McapRecording, ReadBackByMcapCoreWithItsSchemasAndPlayedAgainIntact) {
   const auto play = run_process({kBin + "/dafctl", "play", file, "--rate", "5", "--wait", "30"}, 120);
   EXPECT_EQ(play.exit_code, 0) << play.output;
   EXPECT_NE(play.output.find("played 122 messages from " + file), std::string::npos) << play.output;
-  EXPECT_EQ(wait_exit(sink_pid), 0) << read_text(dir / "sink.json");
+  EXPECT_EQ(daf::test::signal_and_wait(sink_pid, 0), 0) << read_text(dir / "sink.json");  // signal 0: only wait, the sink ends itself
   const auto report = nlohmann::json::parse(read_text(dir / "sink.json"));
   EXPECT_TRUE(report.at("ok").get<bool>()) << report.dump(2);
   fs::remove_all(dir);

@@ -30,4 +30,10 @@ double now_epoch_s();
 // DAF_DOMAIN_ID and DAF_TOPIC_PREFIX) and returns its pid, without waiting.
 int spawn_process(const std::string& executable, const std::vector<std::string>& args);
 
+// Sends `sig` to a child and waits for it: its exit code, 128 + signal if killed.
+int signal_and_wait(int pid, int sig);
+
+// A whole file as text ("" when it cannot be read).
+std::string read_text(const std::string& path);
+
 }  // namespace daf::test

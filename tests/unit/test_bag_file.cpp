@@ -35,6 +35,27 @@ std::vector<std::string> columns(sqlite3* db, const std::string& table) {
   return out;
 }
 
+// Both writers' tests write 452 messages: an action (topic 2) at 100 ns
+// after a pose at 300 ns, then 450 more from 1000 ns on.
+void expect_452_messages_in_time_order(const Reader& r) {
+  std::vector<std::int64_t> stamps;
+  r.for_each({}, [&](const MessageRecord& m) {
+    stamps.push_back(m.timestamp_ns);
+    return true;
+  });
+  ASSERT_EQ(stamps.size(), 452u);
+  EXPECT_EQ(stamps[0], 100);  // the action, written second, is oldest
+  EXPECT_EQ(stamps[1], 300);
+  EXPECT_TRUE(std::is_sorted(stamps.begin(), stamps.end()));
+  int actions = 0;
+  r.for_each({r.topics()[1].id}, [&](const MessageRecord& m) {
+    EXPECT_EQ(m.data, std::vector<std::uint8_t>{9});
+    ++actions;
+    return true;
+  });
+  EXPECT_EQ(actions, 1);
+}
+
 TEST(BagFile, LaidOutLikeRosbag2AndReadBackInTimeOrder) {
   const auto path = temp_bag("bag_layout");
   {
@@ -65,22 +86,7 @@ TEST(BagFile, LaidOutLikeRosbag2AndReadBackInTimeOrder) {
   EXPECT_EQ(r.topics()[0].serialization_format, "cdr");
   EXPECT_EQ(r.topics()[0].qos_profile, "latched");
   EXPECT_EQ(r.topics()[0].messages, 451);
-  std::vector<std::int64_t> stamps;
-  r.for_each({}, [&](const MessageRecord& m) {
-    stamps.push_back(m.timestamp_ns);
-    return true;
-  });
-  ASSERT_EQ(stamps.size(), 452u);
-  EXPECT_EQ(stamps[0], 100);  // the action, written second, is oldest
-  EXPECT_EQ(stamps[1], 300);
-  EXPECT_TRUE(std::is_sorted(stamps.begin(), stamps.end()));
-  int actions = 0;
-  r.for_each({r.topics()[1].id}, [&](const MessageRecord& m) {
-    EXPECT_EQ(m.data, std::vector<std::uint8_t>{9});
-    ++actions;
-    return true;
-  });
-  EXPECT_EQ(actions, 1);
+  expect_452_messages_in_time_order(r);
   fs::remove(path);
 }
 
@@ -163,22 +169,7 @@ TEST(McapFile, SpecBytesAndReadBackInTimeOrder) {
   EXPECT_EQ(r.topics()[2].messages, 225);
   EXPECT_EQ(r.schema_of(r.topics()[2].id).data, "// schema of daf_msgs::Pose2D");
   EXPECT_EQ(r.schema_of(r.topics()[1].id).encoding, "omgidl");
-  std::vector<std::int64_t> stamps;
-  r.for_each({}, [&](const MessageRecord& m) {
-    stamps.push_back(m.timestamp_ns);
-    return true;
-  });
-  ASSERT_EQ(stamps.size(), 452u);
-  EXPECT_EQ(stamps[0], 100);
-  EXPECT_EQ(stamps[1], 300);
-  EXPECT_TRUE(std::is_sorted(stamps.begin(), stamps.end()));
-  int actions = 0;
-  r.for_each({r.topics()[1].id}, [&](const MessageRecord& m) {
-    EXPECT_EQ(m.data, std::vector<std::uint8_t>{9});
-    ++actions;
-    return true;
-  });
-  EXPECT_EQ(actions, 1);
+  expect_452_messages_in_time_order(r);
   // open_recording tells the formats apart by their first bytes.
   EXPECT_EQ(open_recording(path)->topics().size(), 3u);
   fs::remove(path);

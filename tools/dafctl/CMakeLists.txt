@@ -69,12 +69,7 @@ target_link_libraries(daf_foxglove PUBLIC daf_msgs PRIVATE nlohmann_json::nlohma
 # The live web view (tools/web), embedded so that dafctl serves it from anywhere.
 file(GLOB DAF_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/web/*)
 set(web_embedded ${CMAKE_CURRENT_BINARY_DIR}/web_files.cpp)
-add_custom_command(
-  OUTPUT ${web_embedded}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${web_embedded} "-DFILES=${DAF_WEB_FILES}" -DNAMESPACE=daf::web -DFUNCTION=files
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  DEPENDS ${DAF_WEB_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "embedding the web view" VERBATIM)
+daf_embed_files(${web_embedded} daf::web files ${DAF_WEB_FILES})
 add_library(daf_foxglove_commands OBJECT foxglove_commands.cpp ${web_embedded})
 target_link_libraries(daf_foxglove_commands PRIVATE daf_command_family daf_arg_lists daf_foxglove daf_idl_text daf_io daf_runtime nlohmann_json::nlohmann_json daf_warnings)
 
