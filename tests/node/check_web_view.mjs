@@ -4,7 +4,7 @@
 // drawn the camera, the semantic map and the belief (or loss map), takes a
 // screenshot and checks its pixels (decoded with pngjs), panel by panel:
 //   camera:   mostly lit, many colours (a rendered room, not a blank canvas);
-//   semantic: floor grey and the blue path among its pixels;
+//   semantic: floor grey, the blue path and the green true object among its pixels;
 //   belief:   a spread of the colour map's colours.
 //   node check_web_view.mjs http://127.0.0.1:PORT/ SCREENSHOT.png [--seconds 90]
 import fs from "node:fs";
@@ -61,12 +61,14 @@ try {
   const figures = {
     camera_colours: colours(cam), camera_lit: share(cam, ([r, g, b]) => r + g + b > 30),
     semantic_floor: share(sem, (c) => near(c, [150, 150, 150], 4)), semantic_path: share(sem, (c) => near(c, [51, 170, 255], 30)),
+    semantic_truth: share(sem, (c) => near(c, [34, 238, 68], 30)),
     belief_colours: colours(bel),
   };
   if (figures.camera_colours < 30) fail(`camera panel: ${figures.camera_colours} colours`);
   if (figures.camera_lit < 0.5) fail(`camera panel: ${(100 * figures.camera_lit).toFixed(1)} % lit`);
   if (figures.semantic_floor < 0.02) fail(`semantic panel: ${(100 * figures.semantic_floor).toFixed(2)} % floor grey`);
   if (figures.semantic_path <= 0) fail("semantic panel: no pixel of the path");
+  if (figures.semantic_truth <= 0) fail("semantic panel: no pixel of the true object (the simulator publishes it in this test)");
   if (figures.belief_colours < 8) fail(`belief panel: ${figures.belief_colours} colours`);
   if (state.errors.length) fail(`the page reported errors: ${state.errors.join(" | ")}`);
   if (!/episode \d+/.test(state.text)) fail(`no episode line: '${state.text}'`);

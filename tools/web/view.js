@@ -100,7 +100,7 @@ const handlers = {
     later(drawBelief);  // its overlay moves with the agent; the belief itself comes once an episode
   },
   candidates(m) { state.candidates = m.candidates || []; },
-  truth(m) { state.truth = { episode: m.header.episode_id, at: [m.global_x, m.global_y] }; },
+  truth(m) { state.truth = { episode: m.header.episode_id, at: m.global }; },  // global: [x, y] in the world
   start(m) {
     if (m.header.episode_id !== state.episodeId) newEpisode(m.header.episode_id);
     view.episode = m.header.episode_id;
