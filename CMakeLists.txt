@@ -43,7 +43,6 @@ endif()
 set(DAF_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 
 enable_testing()
-include(cmake/EmbedFiles.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(components)

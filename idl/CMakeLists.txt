@@ -27,6 +27,7 @@ target_include_directories(daf_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${gen_dir
 target_link_libraries(daf_msgs PUBLIC fastrtps fastcdr)
 
 # The IDL as text (daf/idl_text.hpp), embedded at build time: the schemas of MCAP files and of the Foxglove bridge.
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/EmbedFiles.cmake)
 set(idl_embedded ${CMAKE_CURRENT_BINARY_DIR}/idl_files.cpp)
 daf_embed_files(${idl_embedded} daf::idl files ${DAF_IDL_FILES})
 add_library(daf_idl_text idl_text.cpp ${idl_embedded})

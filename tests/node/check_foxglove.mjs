@@ -42,7 +42,7 @@ const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
 const client = new FoxgloveClient({ ws });
 const readers = new Map(), kinds = new Map(), subscribedKinds = new Set();
 const received = Object.fromEntries(wanted.map(([, k]) => [k, new Map()]));  // kind -> stamp -> decoded
-let statusErrors = 0, messagesAfterGarbage = 0, garbageSentAt = null, serverName = null;
+let statusErrors = 0, messagesAfterGarbage = 0, garbageSentAt = null, serverName = null, slowSince = null;
 
 client.on("serverInfo", (info) => { serverName = info.name; });
 client.on("status", (s) => { if (s.level === 2) ++statusErrors; });
@@ -127,6 +127,7 @@ async function hostile() {
   mid.on("open", () => { mid._socket.write(Buffer.from([0x81, 0xfe, 0x10, 0x00, 1, 2, 3, 4, 65, 66])); mid._socket.destroy(); });
   mid.on("error", () => {});
   // A client that subscribes to the big channels and then never reads again.
+  slowSince = Date.now();
   const slow = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
   slow.on("message", (data, isBinary) => {
     if (isBinary) return;
@@ -148,6 +149,10 @@ const enough = () => pairs("probe_cdr", "probe_image").length >= 10 && pairs("rg
   pairs("occupancy_cdr", "occupancy_grid").length >= 3 && pairs("semantic_cdr", "semantic_grid").length >= 3 &&
   pairs("loss_cdr", "loss_grid").length >= 1 && pairs("pose_cdr", "pose_tf").length >= 3;
 while (Date.now() < deadline && !enough()) await sleep(200);
+// The client that stopped reading stays connected 3 s at least: long enough
+// to fill its socket's buffers (tens of MB a second go to it), so that the
+// bridge must drop for it while it serves us.
+while (Date.now() < Math.min(deadline, slowSince + 3000)) await sleep(100);
 
 // 2. Checks.
 if (!serverName) fail("no serverInfo");

@@ -28,14 +28,29 @@ try {
   page.on("console", (m) => logs.push(m.text()));
   page.on("pageerror", (e) => logs.push("page error: " + e.message));
   await page.goto(url);
-  try {
-    await page.waitForFunction(() => window.dafView && dafView.drawn.camera > 2 && dafView.drawn.semantic > 2 && dafView.drawn.belief > 0,
-      null, { timeout: seconds * 1000, polling: 200 });
-  } catch {
-    fail(`the page did not draw every panel within ${seconds} s: ${JSON.stringify(await page.evaluate(() => window.dafView))}; console: ${logs.join(" | ")}`);
+  // Every panel drawn and a path of a few poses; an episode that ends
+  // between the check and the screenshot (its path starts again) means another try.
+  const ready = () => window.dafView && dafView.drawn.camera > 2 && dafView.drawn.semantic > 2 && dafView.drawn.belief > 0 &&
+    dafView.pathPoints >= 5;
+  const snapshot = () => page.evaluate(() => ({ episode: dafView.episode, path: dafView.pathPoints }));
+  let png = null;
+  for (let attempt = 0; attempt < 5 && !png; ++attempt) {
+    try {
+      await page.waitForFunction(ready, null, { timeout: seconds * 1000, polling: 100 });
+    } catch {
+      fail(`the page did not draw every panel and a path within ${seconds} s: ${JSON.stringify(await page.evaluate(() => window.dafView))}; console: ${logs.join(" | ")}`);
+      break;
+    }
+    const before = await snapshot();
+    const bytes = await page.screenshot({ path: shot });
+    const after = await snapshot();
+    if (after.episode === before.episode && after.path >= before.path) png = PNG.sync.read(bytes);
   }
-  await page.waitForTimeout(1000);  // a second more of episode: the path grows
-  const png = PNG.sync.read(await page.screenshot({ path: shot }));
+  if (!png) {
+    if (!failures.length) fail("every screenshot fell on an episode's start");
+    console.log("FAIL:\n  " + failures.join("\n  "));
+    throw new Error("no screenshot to check");  // the browser is closed below, then node exits non-zero
+  }
   const boxes = await page.evaluate(() => Object.fromEntries(["camera", "semantic", "belief"].map((id) => {
     const r = document.getElementById(id).getBoundingClientRect();
     return [id, { x: Math.round(r.x), y: Math.round(r.y), w: Math.round(r.width), h: Math.round(r.height) }];

@@ -67,6 +67,7 @@ add_library(daf_foxglove foxglove_server.cpp foxglove_views.cpp)
 target_include_directories(daf_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_foxglove PUBLIC daf_msgs PRIVATE nlohmann_json::nlohmann_json daf_taxonomy Threads::Threads daf_warnings)
 # The live web view (tools/web), embedded so that dafctl serves it from anywhere.
+include(${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake)
 file(GLOB DAF_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/web/*)
 set(web_embedded ${CMAKE_CURRENT_BINARY_DIR}/web_files.cpp)
 daf_embed_files(${web_embedded} daf::web files ${DAF_WEB_FILES})

@@ -62,7 +62,8 @@ std::string resolve_executable(const Config& c, const std::string& exe, const fs
   if (exe.empty()) c.fail("executable", "must not be empty");
   if (exe.find('/') != std::string::npos) {
     const fs::path p = absolute_normal(fs::path(exe).is_absolute() ? fs::path(exe) : base / exe);
-    if (!fs::exists(p)) c.fail("executable", "'" + p.string() + "' does not exist");
+    std::error_code ec;
+    if (!fs::exists(p, ec)) c.fail("executable", "'" + p.string() + "' does not exist");
     if (!is_executable_file(p)) c.fail("executable", "'" + p.string() + "' is not an executable file");
     return p.string();
   }
@@ -179,7 +180,8 @@ ComponentSpec parse_component(const Config& c, const fs::path& base, const std::
   s.executable = resolve_executable(c, c.get<std::string>("executable"), base, search_dirs);
   if (c.has("config")) {
     const fs::path p = absolute_normal(base / c.get<std::string>("config"));
-    if (!fs::is_regular_file(p)) c.fail("config", "file '" + p.string() + "' does not exist");
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) c.fail("config", "file '" + p.string() + "' does not exist");
     s.config_file = p.string();
   }
   const Config params = map_or_empty(c, "params");
@@ -258,7 +260,8 @@ LaunchSpec parse_launch(const Config& root, const std::string& file, const std::
   const fs::path base = absolute_normal(file).parent_path();
   if (const char* d = std::getenv("DAF_SECURITY_DIR"); d && *d) spec.security_dir = absolute_normal(d).string();  // dafctl --security
   if (root.has("security")) spec.security_dir = (base / root.get<std::string>("security")).lexically_normal().string();
-  if (!spec.security_dir.empty() && !fs::is_directory(spec.security_dir))
+  std::error_code ec;  // a name too long to look up is no directory either (the fuzzer's case), not an exception
+  if (!spec.security_dir.empty() && !fs::is_directory(spec.security_dir, ec))
     root.fail("security", "'" + spec.security_dir + "' is not a directory (create it with dafctl security init DIR)");
   spec.stop_timeout_s = non_negative(root, "stop_timeout", spec.stop_timeout_s);
 

@@ -6,7 +6,7 @@
 // drawn, for tests.
 "use strict";
 
-const view = (window.dafView = { drawn: { camera: 0, semantic: 0, belief: 0 }, episode: null, outcome: null, errors: [] });
+const view = (window.dafView = { drawn: { camera: 0, semantic: 0, belief: 0 }, episode: null, outcome: null, pathPoints: 0, errors: [] });
 const wanted = {
   camera: "rgbd/image", semantic: "semantic/grid", occupancy: "occupancy/grid", belief: "belief/grid",
   loss: "loss_map/grid", pose: "pose/json", candidates: "candidates/json", truth: "truth/json",
@@ -97,6 +97,7 @@ const handlers = {
     if (m.header.episode_id !== state.episodeId) newEpisode(m.header.episode_id);
     state.pose = m;
     state.path.push([m.x, m.y]);
+    view.pathPoints = state.path.length;
     later(drawBelief);  // its overlay moves with the agent; the belief itself comes once an episode
   },
   candidates(m) { state.candidates = m.candidates || []; },
