@@ -62,6 +62,11 @@ daf_unit_test(test_bag_file unit/test_bag_file.cpp)
 
 set(DAF_TEST_LIBS daf_foxglove nlohmann_json::nlohmann_json)
 daf_unit_test(test_foxglove_views unit/test_foxglove_views.cpp)
+# The server against Foxglove's protocol library from Node.js (tests/node).
+add_executable(test_foxglove_server unit/test_foxglove_server.cpp)
+target_link_libraries(test_foxglove_server PRIVATE GTest::gtest_main daf_foxglove daf_test_support daf_warnings)
+target_compile_definitions(test_foxglove_server PRIVATE DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
+gtest_discover_tests(test_foxglove_server PROPERTIES LABELS browser TIMEOUT 200 DISCOVERY_TIMEOUT 30)
 
 set(DAF_TEST_LIBS daf_model_file)
 daf_unit_test(test_checkpoint unit/test_checkpoint.cpp)

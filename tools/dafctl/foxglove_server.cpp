@@ -86,7 +86,7 @@ class Session : public std::enable_shared_from_this<Session> {
   // A Message Data frame for this client, if it is subscribed to the channel.
   void deliver(std::uint32_t channel, std::uint64_t timestamp_ns, const std::shared_ptr<const std::string>& payload) {
     const auto it = by_channel_.find(channel);
-    if (!ws_ || it == by_channel_.end()) return;
+    if (!open_ || it == by_channel_.end()) return;
     std::string head(13, '\0');
     head[0] = 0x01;
     for (int i = 0; i < 4; ++i) head[1 + i] = static_cast<char>((it->second >> (8 * i)) & 0xff);
@@ -106,13 +106,21 @@ class Session : public std::enable_shared_from_this<Session> {
     write_next();
   }
 
+  // Nothing is written before the handshake is over (a write during the
+  // accept broke the connection of a client that came while topics appeared).
   void send_text(const json& j) {
-    if (!ws_) return;
+    if (!open_) return;
     queue_.push_back({j.dump(), nullptr, 0, true});
     write_next();
   }
 
-  void advertise(const json& channels) { send_text({{"op", "advertise"}, {"channels", channels}}); }
+  // A channel added after this client's first advertisement; those up to
+  // advertised_ it has (channels are numbered in the order they are added).
+  void advertise(std::uint32_t id, const json& channel) {
+    if (!open_ || id <= advertised_) return;
+    advertised_ = id;
+    send_text({{"op", "advertise"}, {"channels", json::array({channel})}});
+  }
 
   void close() {
     beast::error_code ec;
@@ -185,6 +193,7 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec) return end();
     ++server_.clients;
     counted_ = true;
+    open_ = true;
     send_text({{"op", "serverInfo"}, {"name", server_.options.name}, {"capabilities", json::array()},
                {"supportedEncodings", json::array()}, {"metadata", json::object()},
                {"sessionId", std::to_string(std::chrono::system_clock::now().time_since_epoch().count())}});
@@ -192,8 +201,9 @@ class Session : public std::enable_shared_from_this<Session> {
     {
       std::lock_guard<std::mutex> lock(server_.mutex);
       for (std::size_t i = 0; i < server_.channels.size(); ++i) all.push_back(channel_json(static_cast<std::uint32_t>(i + 1), server_.channels[i]));
+      advertised_ = static_cast<std::uint32_t>(server_.channels.size());
     }
-    if (!all.empty()) advertise(all);
+    if (!all.empty()) send_text({{"op", "advertise"}, {"channels", all}});
     read_next();
   }
 
@@ -255,7 +265,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void write_next() {
-    if (writing_ || queue_.empty() || !ws_) return;
+    if (writing_ || queue_.empty() || !open_) return;
     writing_ = true;
     auto& out = queue_.front();
     ws_->text(out.text);
@@ -278,6 +288,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void end() {
     if (ended_) return;
     ended_ = true;
+    open_ = false;
     for (const auto& [id, channel] : subscriptions_) server_.subscribe_count(channel, -1);
     subscriptions_.clear();
     by_channel_.clear();
@@ -292,7 +303,8 @@ class Session : public std::enable_shared_from_this<Session> {
   beast::flat_buffer buffer_, read_buffer_;
   http::request<http::string_body> request_;
   std::deque<Out> queue_;
-  bool writing_ = false, ended_ = false, counted_ = false;
+  bool writing_ = false, ended_ = false, counted_ = false, open_ = false;
+  std::uint32_t advertised_ = 0;
   std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel
   std::map<std::uint32_t, std::uint32_t> by_channel_;     // channel -> subscription id
   std::map<std::uint32_t, std::size_t> queued_;           // channel -> frames queued
@@ -352,7 +364,7 @@ std::uint32_t Server::add_channel(const Channel& channel) {
     id = static_cast<std::uint32_t>(impl_->channels.size());
   }
   net::post(impl_->io, [this, id, channel] {
-    for (const auto& s : impl_->sessions) s->advertise(json::array({channel_json(id, channel)}));
+    for (const auto& s : impl_->sessions) s->advertise(id, channel_json(id, channel));
   });
   return id;
 }
