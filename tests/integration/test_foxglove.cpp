@@ -74,10 +74,12 @@ TEST(Foxglove, NodeClientAndChromiumSeeTheRunningStackAndBadClientsAreRefused) {
   const int launch = spawn_logged("'" + kBin + "/dafctl' launch '" + (dir / "stack.yaml").string() + "'", dir / "launch.log");
 
   const auto client = run_process({"/usr/bin/node", kNodeTests + "/check_foxglove.mjs", ws, "--seconds", "120"}, 180);
+  std::ofstream(dir / "client.log") << client.output;  // kept with the rest when the test fails
   EXPECT_EQ(client.exit_code, 0) << client.output;
   EXPECT_NE(client.output.find("foxglove ok"), std::string::npos) << client.output;
   const auto shot = (dir / "web_view.png").string();
   const auto browser = run_process({"/usr/bin/node", kNodeTests + "/check_web_view.mjs", http, shot, "--seconds", "120"}, 180);
+  std::ofstream(dir / "browser.log") << browser.output << "\nexit code " << browser.exit_code << "\n";
   EXPECT_EQ(browser.exit_code, 0) << browser.output;
   EXPECT_NE(browser.output.find("web view ok"), std::string::npos) << browser.output;
   // A screenshot to look at: kept beside the build when asked (DAF_KEEP_SCREENSHOT=path).

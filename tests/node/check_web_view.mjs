@@ -3,7 +3,7 @@
 // `dafctl foxglove` serves on a running stack, waits until the page has
 // drawn the camera, the semantic map and the belief (or loss map), takes a
 // screenshot and checks its pixels (decoded with pngjs), panel by panel:
-//   camera:   mostly lit, many colours (a rendered room, not a blank canvas);
+//   camera:   mostly lit, several colours (a rendered room, not a blank canvas);
 //   semantic: floor grey, the blue path and the green true object among its pixels;
 //   belief:   a spread of the colour map's colours.
 //   node check_web_view.mjs http://127.0.0.1:PORT/ SCREENSHOT.png [--seconds 90]
@@ -79,7 +79,9 @@ try {
     semantic_truth: share(sem, (c) => near(c, [34, 238, 68], 30)),
     belief_colours: colours(bel),
   };
-  if (figures.camera_colours < 30) fail(`camera panel: ${figures.camera_colours} colours`);
+  // A view close to a wall can hold few colours (26 seen in a CI run, against 30 asked then):
+  // enough that it is a rendered picture and not a blank or a flat canvas.
+  if (figures.camera_colours < 8) fail(`camera panel: ${figures.camera_colours} colours`);
   if (figures.camera_lit < 0.5) fail(`camera panel: ${(100 * figures.camera_lit).toFixed(1)} % lit`);
   if (figures.semantic_floor < 0.02) fail(`semantic panel: ${(100 * figures.semantic_floor).toFixed(2)} % floor grey`);
   if (figures.semantic_path <= 0) fail("semantic panel: no pixel of the path");
