@@ -207,12 +207,11 @@ class Bridges {
   template <class T>
   void add_typed(const std::string& topic, const std::string& profile, bool latched) {
     const std::string type = runtime::MessageTraits<T>::type_name;
-    latched_ = latched;
     std::vector<View<T>> views = {{server_.add_channel({topic, "cdr", type, idl::flattened(), "omgidl", latched}), [](const T& m) {
                                      const auto cdr = to_cdr(m);
                                      return std::string(cdr.begin(), cdr.end());
                                    }}};
-    for (auto& v : views_of<T>(topic)) views.push_back(std::move(v));
+    for (auto& v : views_of<T>(topic, latched)) views.push_back(std::move(v));
     auto b = std::make_unique<Bridge<T>>(server_, std::move(views), latched, max_rate_hz_, bad_, throttled_, topic);
     b->make = [this, topic, profile](std::function<void(const T&)> f) {
       auto sub = node_.make_subscriber<T>("/" + topic, profile);
@@ -223,26 +222,26 @@ class Bridges {
     bridges_.push_back(std::move(b));
   }
 
-  std::uint32_t channel(const std::string& topic, const std::string& schema) {
-    return server_.add_channel({topic, "json", schema, foxglove::json_schema(schema), "jsonschema", latched_});
+  std::uint32_t channel(const std::string& topic, const std::string& schema, bool latched) {
+    return server_.add_channel({topic, "json", schema, foxglove::json_schema(schema), "jsonschema", latched});
   }
 
   // The Foxglove views of a topic of type T, each on "<topic>/<view>".
   template <class T>
-  std::vector<View<T>> views_of(const std::string& topic) {
+  std::vector<View<T>> views_of(const std::string& topic, bool latched) {
     std::vector<View<T>> v;
     if constexpr (std::is_same_v<T, daf_msgs::RgbdFrame>) {
-      v.push_back({channel(topic + "/image", "foxglove.RawImage"), [](const T& m) { return foxglove::raw_image(m); }});
-      v.push_back({channel(topic + "/tf", "foxglove.FrameTransform"), [](const T& m) { return foxglove::camera_transform(m); }});
+      v.push_back({channel(topic + "/image", "foxglove.RawImage", latched), [](const T& m) { return foxglove::raw_image(m); }});
+      v.push_back({channel(topic + "/tf", "foxglove.FrameTransform", latched), [](const T& m) { return foxglove::camera_transform(m); }});
     } else if constexpr (std::is_same_v<T, daf_msgs::OccupancyGrid> || std::is_same_v<T, daf_msgs::SemanticGrid> ||
                          std::is_same_v<T, daf_msgs::LossMap>) {
-      v.push_back({channel(topic + "/grid", "foxglove.Grid"), [](const T& m) { return foxglove::grid(m); }});
+      v.push_back({channel(topic + "/grid", "foxglove.Grid", latched), [](const T& m) { return foxglove::grid(m); }});
     } else if constexpr (std::is_same_v<T, daf_msgs::Pose2D>) {
-      v.push_back({channel(topic + "/tf", "foxglove.FrameTransform"), [](const T& m) { return foxglove::frame_transform(m); }});
+      v.push_back({channel(topic + "/tf", "foxglove.FrameTransform", latched), [](const T& m) { return foxglove::frame_transform(m); }});
       auto path = std::make_shared<foxglove::PathView>();
-      v.push_back({channel(topic + "/path", "foxglove.SceneUpdate"), [path](const T& m) { return path->add(m); }});
+      v.push_back({channel(topic + "/path", "foxglove.SceneUpdate", latched), [path](const T& m) { return path->add(m); }});
     } else if constexpr (std::is_same_v<T, daf_msgs::ObjectCandidates> || std::is_same_v<T, daf_msgs::SoundInference>) {
-      v.push_back({channel(topic + "/scene", "foxglove.SceneUpdate"), [](const T& m) { return foxglove::scene(m); }});
+      v.push_back({channel(topic + "/scene", "foxglove.SceneUpdate", latched), [](const T& m) { return foxglove::scene(m); }});
     }
     // The small messages also as plain JSON, as topic echo shows them (the web view reads the episode's from these).
     if constexpr (std::is_same_v<T, daf_msgs::EpisodeStart> || std::is_same_v<T, daf_msgs::EpisodeStatus> ||
@@ -251,7 +250,7 @@ class Bridges {
                   std::is_same_v<T, daf_msgs::ObjectCandidates>) {
       const std::string type = runtime::MessageTraits<T>::type_name;
       const auto schema = json{{"title", type}, {"type", "object"}, {"$comment", "as dafctl topic echo shows it"}}.dump();
-      const auto id = server_.add_channel({topic + "/json", "json", type, schema, "jsonschema", latched_});
+      const auto id = server_.add_channel({topic + "/json", "json", type, schema, "jsonschema", latched});
       v.push_back({id, [](const T& m) { return runtime::to_json(m, {true}).dump(); }});
     }
     return v;
@@ -262,7 +261,6 @@ class Bridges {
   std::vector<std::unique_ptr<AnyBridge>> bridges_;
   double max_rate_hz_;
   std::atomic<std::uint64_t> bad_{0}, throttled_{0};
-  bool latched_ = false;  // of the topic whose channels are being added
 };
 
 bool wanted(const std::string& topic, const std::vector<std::string>& filters) {
