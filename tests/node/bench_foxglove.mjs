@@ -9,6 +9,8 @@
 import fs from "node:fs";
 import WebSocket from "ws";
 import pkg from "@foxglove/ws-protocol";
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
 
 const { FoxgloveClient } = pkg;
 const arg = (name, fallback) => { const i = process.argv.indexOf(name); return i > 0 ? process.argv[i + 1] : fallback; };
@@ -19,11 +21,12 @@ const nowNs = () => BigInt(Math.round((performance.timeOrigin + performance.now(
 
 const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
 const client = new FoxgloveClient({ ws });
-const subs = new Map(), stats = new Map();
+const subs = new Map(), stats = new Map(), readers = new Map();
 client.on("advertise", (channels) => {
   for (const ch of channels) {
     if (!patterns.some((p) => p.test(ch.topic)) || [...subs.values()].some((s) => s.id === ch.id)) continue;
     subs.set(client.subscribe(ch.id), ch);
+    if (ch.encoding === "cdr") readers.set(ch.id, new MessageReader(ch.schemaName, parseIDL(ch.schema)));
     stats.set(ch.topic, { messages: 0, bytes: 0, latency_ms: [], stamps: [] });
   }
 });
@@ -34,7 +37,8 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   s.bytes += data.byteLength;
   s.latency_ms.push(Number(nowNs() - timestamp) / 1e6);
   if (camera && camera.test(ch.topic)) {
-    const m = JSON.parse(new TextDecoder().decode(data));  // decoded, as a viewer must
+    const reader = readers.get(ch.id);  // decoded, as a viewer must
+    const m = reader ? reader.readMessage(data) : JSON.parse(new TextDecoder().decode(data));
     s.stamps.push(m.timestamp.sec * 1e9 + m.timestamp.nsec);
   }
 });

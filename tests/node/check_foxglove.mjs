@@ -1,8 +1,9 @@
 // A client of `dafctl foxglove` built on Foxglove's own protocol library
 // (@foxglove/ws-protocol) on a running stack beside the probe source. It
 // decodes the CDR channels with the OMG IDL schemas the bridge advertises
-// (@foxglove/omgidl-parser, -serialization) and the Foxglove views (images,
-// grids, transforms) from their JSON, and checks them:
+// (@foxglove/omgidl-parser, -serialization), the image and grid views (CDR
+// too) also with Foxglove's own IDL of their schemas (@foxglove/schemas:
+// both decodings must agree), the transforms from their JSON, and checks them:
 //   - the probe's frames, CDR and image, against the probe's formulas;
 //   - the stack's camera, occupancy, semantic map, loss map and pose: each
 //     view equal to the CDR message of the same stamp, cell by cell;
@@ -16,6 +17,8 @@ import pkg from "@foxglove/ws-protocol";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import { checkFrame } from "./probe_pattern.mjs";
+import { foxgloveIdl } from "./foxglove_idl.mjs";
+import { isDeepStrictEqual } from "node:util";
 
 const { FoxgloveClient } = pkg;
 const url = process.argv[2];
@@ -40,7 +43,7 @@ const kindOf = (topic) => {
 
 const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
 const client = new FoxgloveClient({ ws });
-const readers = new Map(), kinds = new Map(), subscribedKinds = new Set();
+const readers = new Map(), foxgloveReaders = new Map(), kinds = new Map(), subscribedKinds = new Set();
 const received = Object.fromEntries(wanted.map(([, k]) => [k, new Map()]));  // kind -> stamp -> decoded
 let statusErrors = 0, messagesAfterGarbage = 0, garbageSentAt = null, serverName = null, slowSince = null;
 
@@ -53,6 +56,10 @@ client.on("advertise", (channels) => {
     if (ch.encoding === "cdr") {
       if (ch.schemaEncoding !== "omgidl") fail(`${ch.topic}: CDR with a ${ch.schemaEncoding} schema`);
       readers.set(ch.id, new MessageReader(ch.schemaName, parseIDL(ch.schema)));
+      if (kind.endsWith("_image") || kind.endsWith("_grid")) {
+        if (!["foxglove::RawImage", "foxglove::Grid"].includes(ch.schemaName)) fail(`${ch.topic}: schema ${ch.schemaName}`);
+        else foxgloveReaders.set(ch.id, new MessageReader(ch.schemaName, parseIDL(foxgloveIdl(ch.schemaName))));
+      }
     }
     subscribedKinds.add(kind);
     kinds.set(client.subscribe(ch.id), { kind, channel: ch });
@@ -65,19 +72,20 @@ client.on("message", ({ subscriptionId, data }) => {
   let m;
   if (s.channel.encoding === "cdr") m = readers.get(s.channel.id).readMessage(data);
   else m = JSON.parse(new TextDecoder().decode(data));
-  const stamp = s.channel.encoding === "cdr" ? BigInt(m.header.stamp_ns) : BigInt(m.timestamp.sec) * 1000000000n + BigInt(m.timestamp.nsec);
+  const theirs = foxgloveReaders.get(s.channel.id);
+  if (theirs && !isDeepStrictEqual(theirs.readMessage(data), m)) fail(`${s.channel.topic}: Foxglove's IDL decodes it otherwise than the advertised one`);
+  const stamp = m.header ? BigInt(m.header.stamp_ns) : BigInt(m.timestamp.sec) * 1000000000n + BigInt(m.timestamp.nsec);
   const map = received[s.kind];
   if (map.size < 400) map.set(stamp, m);
 });
 
-const bytesOf = (b64) => new Uint8Array(Buffer.from(b64, "base64"));
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 // A foxglove.Grid's field as numbers.
 function gridField(g, name) {
   const f = g.fields.find((x) => x.name === name);
   if (!f) return undefined;
-  const b = bytesOf(g.data), dv = new DataView(b.buffer, b.byteOffset, b.byteLength);
+  const b = g.data, dv = new DataView(b.buffer, b.byteOffset, b.byteLength);
   const rows = b.length / g.row_stride, out = [];
   for (let r = 0; r < rows; ++r)
     for (let c = 0; c < g.column_count; ++c) {
@@ -86,6 +94,9 @@ function gridField(g, name) {
     }
   return out;
 }
+
+// A map's confidence as its view carries it: a byte, 255 for 1, rounded half up (the product in double, as the bridge takes it).
+const in255ths = (v) => Array.from(v, (c) => Math.round(255 * Math.min(1, Math.max(0, c))));
 
 function sameArray(a, b) {
   if (!a || !b || a.length !== b.length) return false;
@@ -105,7 +116,7 @@ function checkGrid(cdr, g, what, fields) {
   if (g.column_count !== info.width || g.cell_size.x !== info.resolution || g.pose.position.x !== info.origin_x ||
       g.pose.position.y !== info.origin_y || g.frame_id !== "world")
     return fail(`${what}: the grid's geometry differs from the message's`);
-  if (bytesOf(g.data).length / g.row_stride !== info.height) fail(`${what}: ${bytesOf(g.data).length / g.row_stride} rows, not ${info.height}`);
+  if (g.data.length / g.row_stride !== info.height) fail(`${what}: ${g.data.length / g.row_stride} rows, not ${info.height}`);
   for (const [field, values] of fields) if (!sameArray(gridField(g, field), Array.from(values))) fail(`${what}: field ${field} differs from the message`);
 }
 
@@ -159,14 +170,14 @@ if (!serverName) fail("no serverInfo");
 for (const m of received.probe_cdr.values()) { const why = checkFrame(m); if (why) fail("probe CDR " + why); }
 for (const [cdr, img] of pairs("probe_cdr", "probe_image")) {
   if (img.encoding !== "rgb8" || img.width !== cdr.width || img.height !== cdr.height || img.step !== 3 * cdr.width) fail("probe image: wrong geometry");
-  if (!sameArray(bytesOf(img.data), cdr.rgb)) fail(`probe image of frame ${cdr.header.seq}: pixels differ from the probe's`);
+  if (!sameArray(img.data, cdr.rgb)) fail(`probe image of frame ${cdr.header.seq}: pixels differ from the probe's`);
 }
-for (const [cdr, img] of pairs("rgbd_cdr", "rgbd_image")) if (!sameArray(bytesOf(img.data), cdr.rgb)) fail(`camera image ${cdr.header.seq}: pixels differ from the RgbdFrame's`);
+for (const [cdr, img] of pairs("rgbd_cdr", "rgbd_image")) if (!sameArray(img.data, cdr.rgb)) fail(`camera image ${cdr.header.seq}: pixels differ from the RgbdFrame's`);
 for (const [cdr, g] of pairs("occupancy_cdr", "occupancy_grid")) {
-  checkGrid(cdr, g, `occupancy ${cdr.header.seq}`, [["occupancy", cdr.cells], ["confidence", cdr.confidence]]);
+  checkGrid(cdr, g, `occupancy ${cdr.header.seq}`, [["occupancy", cdr.cells], ["confidence", in255ths(cdr.confidence)]]);
   if (!Array.from(cdr.cells).every((c) => c === 0 || c === 100 || c === 255)) fail(`occupancy ${cdr.header.seq}: a cell neither free, occupied nor unknown`);
 }
-for (const [cdr, g] of pairs("semantic_cdr", "semantic_grid")) checkGrid(cdr, g, `semantic ${cdr.header.seq}`, [["category", cdr.category], ["confidence", cdr.confidence]]);
+for (const [cdr, g] of pairs("semantic_cdr", "semantic_grid")) checkGrid(cdr, g, `semantic ${cdr.header.seq}`, [["category", cdr.category], ["confidence", in255ths(cdr.confidence)]]);
 for (const [cdr, g] of pairs("loss_cdr", "loss_grid")) {
   const fields = [["loss", cdr.values]];
   if (cdr.probability.length) fields.push(["probability", cdr.probability]);

@@ -1,6 +1,7 @@
-// The Foxglove views against hand-computed cases: base64 against RFC 4648's
-// test vectors, a 2 x 2 grid's interleaved cells and pose, an image's bytes,
-// a transform's quaternion, and bad sizes refused by name.
+// The Foxglove views against hand-computed cases: a 2 x 2 grid's CDR, its
+// interleaved cells and pose, an image's CDR, a transform's quaternion, and
+// bad sizes refused by name. (tests/node/check_foxglove.mjs decodes the CDR
+// with Foxglove's own IDL and reader.)
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -14,19 +15,35 @@ namespace {
 
 using nlohmann::json;
 
-std::string b64(const std::string& s) { return base64(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()); }
+// CDR (XCDR1, little-endian) by hand: each value aligned to its size from
+// the end of the 4-byte encapsulation header.
+struct Bytes {
+  std::string b = std::string("\x00\x01\x00\x00", 4);
+  void align(std::size_t n) {
+    while ((b.size() - 4) % n) b.push_back('\0');
+  }
+  template <class T>
+  Bytes& put(T v) {
+    align(sizeof v);
+    char c[sizeof v];
+    std::memcpy(c, &v, sizeof v);
+    b.append(c, sizeof v);
+    return *this;
+  }
+  Bytes& str(const std::string& s) {
+    put(static_cast<std::uint32_t>(s.size() + 1));
+    b += s;
+    b.push_back('\0');
+    return *this;
+  }
+  Bytes& raw(const std::string& s) {
+    put(static_cast<std::uint32_t>(s.size()));
+    b += s;
+    return *this;
+  }
+};
 
-TEST(FoxgloveViews, Base64IsRfc4648) {
-  EXPECT_EQ(b64(""), "");
-  EXPECT_EQ(b64("f"), "Zg==");
-  EXPECT_EQ(b64("fo"), "Zm8=");
-  EXPECT_EQ(b64("foo"), "Zm9v");
-  EXPECT_EQ(b64("foob"), "Zm9vYg==");
-  EXPECT_EQ(b64("fooba"), "Zm9vYmE=");
-  EXPECT_EQ(b64("foobar"), "Zm9vYmFy");
-}
-
-TEST(FoxgloveViews, AGridInterleavesItsFieldsCellByCell) {
+TEST(FoxgloveViews, AGridInterleavesItsFieldsCellByCellInFoxglovesCdr) {
   daf_msgs::SemanticGrid m;
   m.header().stamp_ns(1500000000);
   m.info().resolution(0.5);
@@ -37,30 +54,18 @@ TEST(FoxgloveViews, AGridInterleavesItsFieldsCellByCell) {
   m.info().height(2);
   m.category({3, 255, 7, 0});
   m.confidence({0.5f, 0.0f, 1.0f, 0.25f});
-  const auto j = json::parse(grid(m));
-  EXPECT_EQ(j["timestamp"]["sec"], 1);
-  EXPECT_EQ(j["timestamp"]["nsec"], 500000000);
-  EXPECT_EQ(j["frame_id"], "world");
-  EXPECT_EQ(j["column_count"], 2);
-  EXPECT_EQ(j["cell_stride"], 5);  // a byte and a float
-  EXPECT_EQ(j["row_stride"], 10);
-  EXPECT_DOUBLE_EQ(j["cell_size"]["x"].get<double>(), 0.5);
-  EXPECT_DOUBLE_EQ(j["pose"]["position"]["x"].get<double>(), -1.0);
-  EXPECT_NEAR(j["pose"]["orientation"]["z"].get<double>(), std::sqrt(0.5), 1e-12);
-  EXPECT_NEAR(j["pose"]["orientation"]["w"].get<double>(), std::sqrt(0.5), 1e-12);
-  EXPECT_EQ(j["fields"][0], (json{{"name", "category"}, {"offset", 0}, {"type", 1}}));
-  EXPECT_EQ(j["fields"][1], (json{{"name", "confidence"}, {"offset", 1}, {"type", 7}}));
-  // The bytes by hand: per cell the category, then the float's 4 little-endian bytes.
-  std::string cells;
-  const std::uint8_t cat[4] = {3, 255, 7, 0};
-  const float conf[4] = {0.5f, 0.0f, 1.0f, 0.25f};
-  for (int i = 0; i < 4; ++i) {
-    cells.push_back(static_cast<char>(cat[i]));
-    char f[4];
-    std::memcpy(f, &conf[i], 4);
-    cells.append(f, 4);
-  }
-  EXPECT_EQ(j["data"], b64(cells));
+  // Per cell the category, then the confidence in 255ths (0.5 -> 127.5 -> 128, 0.25 -> 63.75 -> 64).
+  const std::string cells = std::string("\x03\x80\xff\x00\x07\xff\x00\x40", 8);
+  Bytes want;
+  want.put<std::uint32_t>(1).put<std::uint32_t>(500000000).str("world");                       // timestamp, frame_id
+  want.put(-1.0).put(2.0).put(0.0).put(0.0).put(0.0).put(std::sin(M_PI / 4)).put(std::cos(M_PI / 4));  // pose
+  want.put<std::uint32_t>(2).put(0.5).put(0.5).put<std::uint32_t>(4).put<std::uint32_t>(2);  // columns, cell size, strides
+  want.put<std::uint32_t>(2).str("category").put<std::uint32_t>(0).put<std::uint32_t>(1);     // UINT8
+  want.str("confidence").put<std::uint32_t>(1).put<std::uint32_t>(1);                          // UINT8
+  want.raw(cells);
+  EXPECT_EQ(grid(m), want.b);
+  EXPECT_NE(omgidl_schema("foxglove::Grid").find("struct Grid {"), std::string::npos);
+  EXPECT_THROW(omgidl_schema("foxglove::Nothing"), std::invalid_argument);
 }
 
 TEST(FoxgloveViews, AnImageTransformsAndBadSizes) {
@@ -68,10 +73,11 @@ TEST(FoxgloveViews, AnImageTransformsAndBadSizes) {
   f.width(2);
   f.height(1);
   f.rgb({1, 2, 3, 4, 5, 6});
-  const auto img = json::parse(raw_image(f));
-  EXPECT_EQ(img["encoding"], "rgb8");
-  EXPECT_EQ(img["step"], 6);
-  EXPECT_EQ(img["data"], "AQIDBAUG");
+  f.header().stamp_ns(7);
+  Bytes img;
+  img.put<std::uint32_t>(0).put<std::uint32_t>(7).str("camera").put<std::uint32_t>(2).put<std::uint32_t>(1).str("rgb8").put<std::uint32_t>(6);
+  img.raw("\x01\x02\x03\x04\x05\x06");
+  EXPECT_EQ(raw_image(f), img.b);
   daf_msgs::Pose2D p;
   p.x(1.5);
   p.y(-2);

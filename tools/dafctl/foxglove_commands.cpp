@@ -225,17 +225,20 @@ class Bridges {
   std::uint32_t channel(const std::string& topic, const std::string& schema, bool latched) {
     return server_.add_channel({topic, "json", schema, foxglove::json_schema(schema), "jsonschema", latched});
   }
+  std::uint32_t cdr_channel(const std::string& topic, const std::string& schema, bool latched) {
+    return server_.add_channel({topic, "cdr", schema, foxglove::omgidl_schema(schema), "omgidl", latched});
+  }
 
   // The Foxglove views of a topic of type T, each on "<topic>/<view>".
   template <class T>
   std::vector<View<T>> views_of(const std::string& topic, bool latched) {
     std::vector<View<T>> v;
     if constexpr (std::is_same_v<T, daf_msgs::RgbdFrame>) {
-      v.push_back({channel(topic + "/image", "foxglove.RawImage", latched), [](const T& m) { return foxglove::raw_image(m); }});
+      v.push_back({cdr_channel(topic + "/image", "foxglove::RawImage", latched), [](const T& m) { return foxglove::raw_image(m); }});
       v.push_back({channel(topic + "/tf", "foxglove.FrameTransform", latched), [](const T& m) { return foxglove::camera_transform(m); }});
     } else if constexpr (std::is_same_v<T, daf_msgs::OccupancyGrid> || std::is_same_v<T, daf_msgs::SemanticGrid> ||
                          std::is_same_v<T, daf_msgs::LossMap>) {
-      v.push_back({channel(topic + "/grid", "foxglove.Grid", latched), [](const T& m) { return foxglove::grid(m); }});
+      v.push_back({cdr_channel(topic + "/grid", "foxglove::Grid", latched), [](const T& m) { return foxglove::grid(m); }});
     } else if constexpr (std::is_same_v<T, daf_msgs::Pose2D>) {
       v.push_back({channel(topic + "/tf", "foxglove.FrameTransform", latched), [](const T& m) { return foxglove::frame_transform(m); }});
       auto path = std::make_shared<foxglove::PathView>();

@@ -186,6 +186,10 @@ class Session : public std::enable_shared_from_this<Session> {
       res.set(http::field::server, name);
     }));
     ws_->read_message_max(kMaxClientMessage);
+    // A message in one frame, written at once: Beast's default cuts it into
+    // frames of 4 kB, a system call each (50 for a camera image) and as many
+    // frames for the client to join.
+    ws_->auto_fragment(false);
     ws_->async_accept(request_, [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
   }
 

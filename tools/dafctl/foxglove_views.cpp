@@ -1,7 +1,10 @@
 #include "foxglove_views.hpp"
 
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -32,25 +35,40 @@ struct Field {
   std::size_t size;          // bytes per value
 };
 
-// `j` as JSON text with "data": the bytes in base64, appended by hand: a
-// JSON string of a few hundred kB costs several times more through the library's escaping.
-std::string with_data(const json& j, const std::uint8_t* data, std::size_t size) {
-  auto text = j.dump();
-  text.pop_back();  // the closing brace
-  text += ",\"data\":\"";
-  append_base64(text, data, size);
-  text += "\"}";
-  return text;
-}
+// A message of Foxglove's OMG IDL schemas (omgidl_schema below) in CDR
+// (XCDR1, little-endian, the encapsulation header first), written by the
+// DDS vendor's serializer into a string sized for it: the bulk bytes go
+// through once, as they are (no base64, no JSON for the client to parse).
+class CdrWriter {
+ public:
+  explicit CdrWriter(std::size_t bulk) : text_(bulk + 1024, '\0'), buffer_(text_.data(), text_.size()),
+      cdr_(buffer_, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR) {
+    cdr_.serialize_encapsulation();
+  }
+  CdrWriter& u32(std::uint32_t v) { cdr_ << v; return *this; }
+  CdrWriter& f64(double v) { cdr_ << v; return *this; }
+  CdrWriter& str(const std::string& v) { cdr_ << v; return *this; }
+  CdrWriter& time(std::int64_t ns) { return u32(static_cast<std::uint32_t>(ns / 1000000000)).u32(static_cast<std::uint32_t>(ns % 1000000000)); }
+  CdrWriter& bytes(const std::uint8_t* data, std::size_t size) {
+    u32(static_cast<std::uint32_t>(size));
+    cdr_.serializeArray(data, size);
+    return *this;
+  }
+  std::string done() {
+    text_.resize(cdr_.getSerializedDataLength());
+    return std::move(text_);
+  }
 
-std::string grid_json(const daf_msgs::MessageHeader& h, const daf_msgs::GridInfo& info, const std::vector<Field>& fields) {
+ private:
+  std::string text_;
+  eprosima::fastcdr::FastBuffer buffer_;
+  eprosima::fastcdr::Cdr cdr_;
+};
+
+std::string grid_cdr(const daf_msgs::MessageHeader& h, const daf_msgs::GridInfo& info, const std::vector<Field>& fields) {
   const std::size_t cells = std::size_t{info.width()} * info.height();
   std::size_t stride = 0;
-  json layout = json::array();
-  for (const auto& f : fields) {
-    layout.push_back({{"name", f.name}, {"offset", stride}, {"type", f.type}});
-    stride += f.size;
-  }
+  for (const auto& f : fields) stride += f.size;
   std::vector<std::uint8_t> data(cells * stride);
   std::size_t offset = 0;
   for (const auto& f : fields) {
@@ -62,10 +80,28 @@ std::string grid_json(const daf_msgs::MessageHeader& h, const daf_msgs::GridInfo
       for (std::size_t c = 0; c < cells; ++c) std::memcpy(to + c * stride, from + 4 * c, 4);
     offset += f.size;
   }
-  return with_data({{"timestamp", stamp(h.stamp_ns())}, {"frame_id", "world"}, {"pose", pose(info.origin_x(), info.origin_y(), 0, info.origin_yaw())},
-                    {"column_count", info.width()}, {"cell_size", {{"x", info.resolution()}, {"y", info.resolution()}}},
-                    {"row_stride", info.width() * stride}, {"cell_stride", stride}, {"fields", layout}},
-                   data.data(), data.size());
+  CdrWriter w(data.size() + 64 * fields.size());
+  const double yaw = info.origin_yaw();
+  w.time(h.stamp_ns()).str("world");
+  w.f64(info.origin_x()).f64(info.origin_y()).f64(0).f64(0).f64(0).f64(std::sin(yaw / 2)).f64(std::cos(yaw / 2));  // pose
+  w.u32(info.width()).f64(info.resolution()).f64(info.resolution()).u32(static_cast<std::uint32_t>(info.width() * stride))
+      .u32(static_cast<std::uint32_t>(stride));
+  w.u32(static_cast<std::uint32_t>(fields.size()));
+  offset = 0;
+  for (const auto& f : fields) {
+    w.str(f.name).u32(static_cast<std::uint32_t>(offset)).u32(static_cast<std::uint32_t>(f.type));  // an enum is 4 bytes in XCDR1
+    offset += f.size;
+  }
+  return w.bytes(data.data(), data.size()).done();
+}
+
+// A confidence in [0, 1] as a byte, 255 for 1: what a panel colours by, in a
+// fifth of the bytes (a map's cells are most of what a viewer takes; the
+// topic's own CDR channel keeps the floats).
+std::vector<std::uint8_t> in_255ths(const std::vector<float>& v) {
+  std::vector<std::uint8_t> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = static_cast<std::uint8_t>(255.0 * std::clamp(v[i], 0.0f, 1.0f) + 0.5);  // rounded half up
+  return out;
 }
 
 template <class T>
@@ -89,52 +125,14 @@ json object(const json& properties) { return {{"type", "object"}, {"properties",
 const json kTime = object({{"sec", {{"type", "integer"}}}, {"nsec", {{"type", "integer"}}}});
 const json kVec3 = object({{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"z", {{"type", "number"}}}});
 const json kQuat = object({{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"z", {{"type", "number"}}}, {"w", {{"type", "number"}}}});
-const json kPose = object({{"position", kVec3}, {"orientation", kQuat}});
 const json kString = {{"type", "string"}};
-const json kBytes = {{"type", "string"}, {"contentEncoding", "base64"}};
-const json kInt = {{"type", "integer"}};
 const json kAnyArray = {{"type", "array"}};
 
 }  // namespace
 
-// Written through a pointer into space made first: a character at a time
-// through push_back cost about 3 ms a step for a camera image and two maps.
-void append_base64(std::string& out, const std::uint8_t* data, std::size_t size) {
-  static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const std::size_t start = out.size();
-  out.resize(start + (size + 2) / 3 * 4);
-  char* o = &out[start];
-  std::size_t i = 0;
-  for (; i + 2 < size; i += 3, o += 4) {
-    const std::uint32_t v = (std::uint32_t{data[i]} << 16) | (std::uint32_t{data[i + 1]} << 8) | data[i + 2];
-    o[0] = kDigits[v >> 18];
-    o[1] = kDigits[(v >> 12) & 63];
-    o[2] = kDigits[(v >> 6) & 63];
-    o[3] = kDigits[v & 63];
-  }
-  if (i < size) {
-    const std::uint32_t v = (std::uint32_t{data[i]} << 16) | (i + 1 < size ? std::uint32_t{data[i + 1]} << 8 : 0);
-    o[0] = kDigits[v >> 18];
-    o[1] = kDigits[(v >> 12) & 63];
-    o[2] = i + 1 < size ? kDigits[(v >> 6) & 63] : '=';
-    o[3] = '=';
-  }
-}
-
-std::string base64(const std::uint8_t* data, std::size_t size) {
-  std::string out;
-  append_base64(out, data, size);
-  return out;
-}
-
 std::string json_schema(const std::string& name) {
   json s;
-  if (name == "foxglove.RawImage")
-    s = object({{"timestamp", kTime}, {"frame_id", kString}, {"width", kInt}, {"height", kInt}, {"encoding", kString}, {"step", kInt}, {"data", kBytes}});
-  else if (name == "foxglove.Grid")
-    s = object({{"timestamp", kTime}, {"frame_id", kString}, {"pose", kPose}, {"column_count", kInt}, {"cell_size", kVec3},
-                {"row_stride", kInt}, {"cell_stride", kInt}, {"fields", kAnyArray}, {"data", kBytes}});
-  else if (name == "foxglove.FrameTransform")
+  if (name == "foxglove.FrameTransform")
     s = object({{"timestamp", kTime}, {"parent_frame_id", kString}, {"child_frame_id", kString}, {"translation", kVec3}, {"rotation", kQuat}});
   else if (name == "foxglove.SceneUpdate")
     s = object({{"deletions", kAnyArray}, {"entities", kAnyArray}});
@@ -145,13 +143,37 @@ std::string json_schema(const std::string& name) {
   return s.dump();
 }
 
+// Foxglove's definitions (github.com/foxglove/foxglove-sdk, schemas/omgidl/foxglove),
+// comments left out and the includes resolved: a schema of a channel is whole.
+std::string omgidl_schema(const std::string& name) {
+  static const std::string kTimeIdl = "module foxglove {\nstruct Time {\n  uint32 sec;\n  uint32 nsec;\n};\n};\n";
+  static const std::string kPoseIdl =
+      "module foxglove {\nstruct Vector3 {\n  double x;\n  double y;\n  double z;\n};\n};\n"
+      "module foxglove {\nstruct Quaternion {\n  double x;\n  double y;\n  double z;\n  double w;\n};\n};\n"
+      "module foxglove {\nstruct Pose {\n  Vector3 position;\n  Quaternion orientation;\n};\n};\n";
+  if (name == "foxglove::RawImage")
+    return kTimeIdl +
+           "module foxglove {\nstruct RawImage {\n  Time timestamp;\n  string frame_id;\n  uint32 width;\n  uint32 height;\n"
+           "  string encoding;\n  uint32 step;\n  sequence<uint8> data;\n};\n};\n";
+  if (name == "foxglove::Grid")
+    return kTimeIdl + kPoseIdl +
+           "module foxglove {\nstruct Vector2 {\n  double x;\n  double y;\n};\n};\n"
+           "module foxglove {\nenum NumericType {\n  UNKNOWN,\n  UINT8,\n  INT8,\n  UINT16,\n  INT16,\n  UINT32,\n  INT32,\n  FLOAT32,\n"
+           "  FLOAT64\n};\n};\n"
+           "module foxglove {\nstruct PackedElementField {\n  string name;\n  uint32 offset;\n  NumericType type;\n};\n};\n"
+           "module foxglove {\nstruct Grid {\n  Time timestamp;\n  string frame_id;\n  Pose pose;\n  uint32 column_count;\n"
+           "  Vector2 cell_size;\n  uint32 row_stride;\n  uint32 cell_stride;\n  sequence<PackedElementField> fields;\n"
+           "  sequence<uint8> data;\n};\n};\n";
+  throw std::invalid_argument("no OMG IDL schema for '" + name + "'");
+}
+
 std::string raw_image(const daf_msgs::RgbdFrame& m) {
   if (m.rgb().size() != std::size_t{3} * m.width() * m.height())
     throw std::invalid_argument("RgbdFrame: " + std::to_string(m.rgb().size()) + " rgb bytes for " + std::to_string(m.width()) + "x" +
                                 std::to_string(m.height()));
-  return with_data({{"timestamp", stamp(m.header().stamp_ns())}, {"frame_id", "camera"}, {"width", m.width()}, {"height", m.height()},
-                    {"encoding", "rgb8"}, {"step", 3 * m.width()}},
-                   m.rgb().data(), m.rgb().size());
+  CdrWriter w(m.rgb().size());
+  w.time(m.header().stamp_ns()).str("camera").u32(m.width()).u32(m.height()).str("rgb8").u32(3 * m.width());
+  return w.bytes(m.rgb().data(), m.rgb().size()).done();
 }
 
 std::string camera_transform(const daf_msgs::RgbdFrame& m) {
@@ -164,15 +186,15 @@ std::string camera_transform(const daf_msgs::RgbdFrame& m) {
 std::string grid(const daf_msgs::OccupancyGrid& m) {
   check_cells(m.info(), m.cells(), "OccupancyGrid cells");
   check_cells(m.info(), m.confidence(), "OccupancyGrid confidence");
-  return grid_json(m.header(), m.info(), {{"occupancy", kUint8, m.cells().data(), 1},
-                                          {"confidence", kFloat32, reinterpret_cast<const std::uint8_t*>(m.confidence().data()), 4}});
+  const auto confidence = in_255ths(m.confidence());
+  return grid_cdr(m.header(), m.info(), {{"occupancy", kUint8, m.cells().data(), 1}, {"confidence", kUint8, confidence.data(), 1}});
 }
 
 std::string grid(const daf_msgs::SemanticGrid& m) {
   check_cells(m.info(), m.category(), "SemanticGrid category");
   check_cells(m.info(), m.confidence(), "SemanticGrid confidence");
-  return grid_json(m.header(), m.info(), {{"category", kUint8, m.category().data(), 1},
-                                          {"confidence", kFloat32, reinterpret_cast<const std::uint8_t*>(m.confidence().data()), 4}});
+  const auto confidence = in_255ths(m.confidence());
+  return grid_cdr(m.header(), m.info(), {{"category", kUint8, m.category().data(), 1}, {"confidence", kUint8, confidence.data(), 1}});
 }
 
 std::string grid(const daf_msgs::LossMap& m) {
@@ -182,7 +204,7 @@ std::string grid(const daf_msgs::LossMap& m) {
     check_cells(m.info(), m.probability(), "LossMap probability");
     fields.push_back({"probability", kFloat32, reinterpret_cast<const std::uint8_t*>(m.probability().data()), 4});
   }
-  return grid_json(m.header(), m.info(), fields);
+  return grid_cdr(m.header(), m.info(), fields);
 }
 
 std::string frame_transform(const daf_msgs::Pose2D& m) {

@@ -1,8 +1,10 @@
 #pragma once
 // The stack's messages converted to Foxglove's published schemas
-// (https://docs.foxglove.dev/docs/sdk/schemas), JSON-encoded, so Foxglove's
-// and Lichtblick's panels draw them: the camera as foxglove.RawImage, the
-// maps and the loss map / belief as foxglove.Grid, the agent's pose as
+// (https://docs.foxglove.dev/docs/sdk/schemas), so Foxglove's and
+// Lichtblick's panels draw them: the camera as foxglove::RawImage and the
+// maps and the loss map / belief as foxglove::Grid, in CDR with Foxglove's
+// OMG IDL (the bulk of what a viewer takes: no base64, no JSON to parse);
+// the small ones JSON-encoded: the agent's pose as
 // foxglove.FrameTransform, its path, the object candidates and the sound's
 // estimate or the true object as foxglove.SceneUpdate. Frames: "world" (the
 // maps' frame), "base_link" (the agent), "camera". No DDS here.
@@ -17,14 +19,16 @@
 
 namespace daf::foxglove {
 
-// The JSON Schema of a schema named here ("foxglove.Grid", ...), for the channel's advertisement.
+// The JSON Schema of a JSON view's schema ("foxglove.SceneUpdate", ...), for the channel's advertisement.
 std::string json_schema(const std::string& name);
+// The OMG IDL of a CDR view's schema ("foxglove::RawImage", "foxglove::Grid"), every type it uses included.
+std::string omgidl_schema(const std::string& name);
 
-std::string raw_image(const daf_msgs::RgbdFrame& m);        // foxglove.RawImage, rgb8
+std::string raw_image(const daf_msgs::RgbdFrame& m);        // CDR foxglove::RawImage, rgb8
 std::string camera_transform(const daf_msgs::RgbdFrame& m);  // foxglove.FrameTransform world -> camera
-std::string grid(const daf_msgs::OccupancyGrid& m);          // foxglove.Grid: occupancy (uint8), confidence (float32)
-std::string grid(const daf_msgs::SemanticGrid& m);           // foxglove.Grid: category (uint8), confidence (float32)
-std::string grid(const daf_msgs::LossMap& m);                // foxglove.Grid: loss (float32)[, probability (float32)]
+std::string grid(const daf_msgs::OccupancyGrid& m);          // CDR foxglove::Grid: occupancy, confidence (uint8, 255 for 1)
+std::string grid(const daf_msgs::SemanticGrid& m);           // CDR foxglove::Grid: category, confidence (uint8, 255 for 1)
+std::string grid(const daf_msgs::LossMap& m);                // CDR foxglove::Grid: loss (float32)[, probability (float32)]
 std::string frame_transform(const daf_msgs::Pose2D& m);      // foxglove.FrameTransform world -> base_link
 std::string scene(const daf_msgs::ObjectCandidates& m);      // foxglove.SceneUpdate: a cube and a label per candidate
 std::string scene(const daf_msgs::SoundInference& m);        // foxglove.SceneUpdate: a sphere at its world position
@@ -39,8 +43,5 @@ class PathView {
   std::uint64_t episode_ = ~std::uint64_t{0};
   std::vector<std::pair<double, double>> points_;
 };
-
-std::string base64(const std::uint8_t* data, std::size_t size);
-void append_base64(std::string& out, const std::uint8_t* data, std::size_t size);
 
 }  // namespace daf::foxglove

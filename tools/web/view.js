@@ -1,6 +1,7 @@
 // The live view: a client of the Foxglove WebSocket protocol (dafctl
 // foxglove serves this page and the protocol on one port). It subscribes to
-// the views dafctl foxglove makes (foxglove.RawImage, foxglove.Grid, JSON)
+// the views dafctl foxglove makes (foxglove::RawImage and foxglove::Grid in
+// CDR, decoded here by hand; the small ones in JSON)
 // and draws the camera, the semantic map with the path, and the belief or
 // loss map. Plain JavaScript, no build step. window.dafView holds what was
 // drawn, for tests.
@@ -68,20 +69,41 @@ function subscribeWanted() {
 function onData(dv) {
   if (dv.getUint8(0) !== 1) return;  // only Message Data
   const key = bySub.get(dv.getUint32(1, true));
-  const m = JSON.parse(new TextDecoder().decode(new Uint8Array(dv.buffer, dv.byteOffset + 13, dv.byteLength - 13)));
-  handlers[key]?.(m);
+  const payload = new DataView(dv.buffer, dv.byteOffset + 13, dv.byteLength - 13);
+  const decode = cdrViews[key];
+  handlers[key]?.(decode ? decode(new Cdr(payload)) : JSON.parse(new TextDecoder().decode(payload)));
 }
 
-function bytesOf(b64) {
-  const s = atob(b64);
-  const out = new Uint8Array(s.length);
-  for (let i = 0; i < s.length; ++i) out[i] = s.charCodeAt(i);
-  return out;
+// CDR as dafctl foxglove writes it (XCDR1, little-endian): each value
+// aligned to its size, counted from the end of the 4-byte encapsulation header.
+class Cdr {
+  constructor(dv) {
+    if (dv.getUint8(1) !== 1) throw new Error("not little-endian CDR");
+    this.dv = dv; this.at = 4;
+  }
+  align(n) { this.at += (n - ((this.at - 4) % n)) % n; }
+  u32() { this.align(4); const v = this.dv.getUint32(this.at, true); this.at += 4; return v; }
+  f64() { this.align(8); const v = this.dv.getFloat64(this.at, true); this.at += 8; return v; }
+  bytes() { const n = this.u32(); const b = new Uint8Array(this.dv.buffer, this.dv.byteOffset + this.at, n); this.at += n; return b; }
+  str() { const b = this.bytes(); return new TextDecoder().decode(b.subarray(0, b.length - 1)); }  // less its NUL
+  time() { return { sec: this.u32(), nsec: this.u32() }; }
+  vec(...names) { return Object.fromEntries(names.map((k) => [k, this.f64()])); }
 }
+
+// foxglove::RawImage and foxglove::Grid, field after field as Foxglove's IDL has them.
+const rawImage = (c) => ({ timestamp: c.time(), frame_id: c.str(), width: c.u32(), height: c.u32(), encoding: c.str(), step: c.u32(), data: c.bytes() });
+const foxgloveGrid = (c) => {
+  const g = { timestamp: c.time(), frame_id: c.str(), pose: { position: c.vec("x", "y", "z"), orientation: c.vec("x", "y", "z", "w") },
+    column_count: c.u32(), cell_size: c.vec("x", "y"), row_stride: c.u32(), cell_stride: c.u32(), fields: [] };
+  for (let n = c.u32(); n > 0; --n) g.fields.push({ name: c.str(), offset: c.u32(), type: c.u32() });
+  g.data = c.bytes();
+  return g;
+};
+const cdrViews = { camera: rawImage, semantic: foxgloveGrid, occupancy: foxgloveGrid, belief: foxgloveGrid, loss: foxgloveGrid };
 
 const handlers = {
   camera(m) {
-    const rgb = bytesOf(m.data);
+    const rgb = m.data;
     const img = new ImageData(m.width, m.height);
     for (let i = 0, j = 0; i < m.width * m.height; ++i, j += 3) {
       img.data[4 * i] = rgb[j]; img.data[4 * i + 1] = rgb[j + 1]; img.data[4 * i + 2] = rgb[j + 2]; img.data[4 * i + 3] = 255;
@@ -135,10 +157,10 @@ function later(f) {
 
 function episodeLine(text) { document.getElementById("episode").textContent = text; }
 
-// A foxglove.Grid decoded: its fields by name, as arrays of numbers.
+// A foxglove::Grid's fields by name, as arrays of numbers.
 function grid(m) {
-  const data = bytesOf(m.data);
-  const dv = new DataView(data.buffer);
+  const data = m.data;
+  const dv = new DataView(data.buffer, data.byteOffset, data.byteLength);
   const cols = m.column_count, rows = Math.floor(data.length / m.row_stride);
   const fields = {};
   for (const f of m.fields) {
