@@ -98,8 +98,8 @@ INSTANTIATE_TEST_SUITE_P(BothPositions, DafctlFlags, ::testing::Bool(),
 TEST(DafctlFlagErrors, BadValuesAreNamedBeforeAnythingStarts) {
   const Flags f;
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
-      {{"--domain", "300"}, "--domain '300' is not an integer in 0..232"},
-      {{"--domain", "7x"}, "--domain '7x' is not an integer"},
+      {{"--domain", "300"}, "--domain '300' is neither an integer in 0..232 nor 'free'"},
+      {{"--domain", "7x"}, "--domain '7x' is neither an integer"},
       {{"--prefix", "run 7/"}, "--prefix 'run 7/' holds ' '"},
       {{"--transport", "carrier_pigeon"}, "--transport 'carrier_pigeon' is not one of"},
       {{"--security", "/nonexistent/pki"}, "--security '/nonexistent/pki' is not a directory"}};
@@ -119,6 +119,21 @@ TEST(DafctlFlagErrors, BadValuesAreNamedBeforeAnythingStarts) {
   const auto r = daf::test::run_process({kDafctl, "topic", "list", "--wait", "30"}, 20, {"DAF_DOMAIN_ID=999"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("DAF_DOMAIN_ID"), std::string::npos) << r.output;
+}
+
+// --domain free: a domain no other process on this host holds (the test's
+// own is held), said on stderr, and the command runs in it.
+TEST(DafctlDomainFree, LeasesADomainNoOneHereHolds) {
+  const Flags f;
+  const auto r = daf::test::run_process({kDafctl, "--domain", "free", "topic", "list", "--wait", "1"}, 30);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string said = "dafctl: --domain free: DDS domain ";
+  const auto at = r.output.find(said);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const int domain = std::stoi(r.output.substr(at + said.size()));
+  EXPECT_GE(domain, 1);
+  EXPECT_LE(domain, 232);
+  EXPECT_NE(domain, daf::test::test_domain());
 }
 
 TEST(DafctlFlagErrors, ADdsFlagOnACommandWithoutDdsIsRefused) {

@@ -3,23 +3,17 @@
 // that no other test on this machine holds, and its own topic prefix, both
 // exported for child processes.
 //
-// A domain is claimed by an exclusive flock on DIR/domain_N.lock (DIR is
-// $DAF_TEST_DOMAIN_DIR or /tmp/daf_test_domains). The descriptor is kept
-// open for the life of the process and is inherited by its children, so a
-// domain stays taken until the test and everything it started have exited;
-// a crashed test frees it by dying. A hash of the test's name and pid picks
-// where the search starts, so tests spread over the ids.
-#include <fcntl.h>
+// A domain is leased as daf/runtime/domain_lease.hpp says (a flock held
+// until the test and everything it started have exited). A hash of the
+// test's name and pid picks where the search starts, so tests spread over the ids.
 #include <gtest/gtest.h>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <functional>
-#include <stdexcept>
 #include <string>
 
+#include "daf/runtime/domain_lease.hpp"
 #include "daf/runtime/node.hpp"
 
 namespace daf::test {
@@ -30,23 +24,8 @@ inline std::size_t test_seed() {
   return std::hash<std::string>{}(name) ^ (static_cast<std::size_t>(getpid()) * 2654435761u);
 }
 
-// The first free domain in 1..232 from `start` on (domain 0 is left to people
-// running the stack by hand); throws when all are held.
-inline int claim_domain(std::size_t start) {
-  const char* env = std::getenv("DAF_TEST_DOMAIN_DIR");
-  const std::string dir = env && *env ? env : "/tmp/daf_test_domains";
-  ::mkdir(dir.c_str(), 01777);
-  ::chmod(dir.c_str(), 01777);  // shared by every user's tests
-  for (int i = 0; i < runtime::kMaxDomainId; ++i) {
-    const int domain = 1 + static_cast<int>((start + static_cast<std::size_t>(i)) % runtime::kMaxDomainId);
-    const std::string file = dir + "/domain_" + std::to_string(domain) + ".lock";
-    const int fd = ::open(file.c_str(), O_RDWR | O_CREAT, 0666);  // no O_CLOEXEC: children hold it too
-    if (fd < 0) throw std::runtime_error("cannot open the domain lock " + file);
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;
-    ::close(fd);
-  }
-  throw std::runtime_error("every DDS domain 1.." + std::to_string(runtime::kMaxDomainId) + " is held by a running test");
-}
+// A domain no other test or stack on this host holds (daf/runtime/domain_lease.hpp).
+inline int claim_domain(std::size_t start) { return runtime::lease_free_domain(start); }
 
 // This process's domain, claimed on first use.
 inline int test_domain() {

@@ -1,8 +1,12 @@
 #include "dds_flags.hpp"
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
+#include "daf/runtime/domain_lease.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/node.hpp"
 
@@ -18,7 +22,11 @@ std::string DdsFlags::given() const {
   return s;
 }
 
-void DdsFlags::apply() const {
+void DdsFlags::apply() {
+  if (domain == "free") {  // a domain of this process's own, held until it and its children exit
+    domain = std::to_string(runtime::lease_free_domain(static_cast<std::size_t>(getpid()) * 2654435761u));
+    std::cerr << "dafctl: --domain free: DDS domain " << domain << "\n";
+  }
   if (!domain.empty()) {
     std::size_t used = 0;
     int id = -1;
@@ -28,7 +36,7 @@ void DdsFlags::apply() const {
       used = 0;
     }
     if (used != domain.size() || id < 0 || id > runtime::kMaxDomainId)
-      throw ConfigError("--domain '" + domain + "' is not an integer in 0.." + std::to_string(runtime::kMaxDomainId));
+      throw ConfigError("--domain '" + domain + "' is neither an integer in 0.." + std::to_string(runtime::kMaxDomainId) + " nor 'free'");
   }
   if (!transport.empty() && !runtime::is_transport(transport))
     throw ConfigError("--transport '" + transport + "' is not one of " + runtime::kTransports);

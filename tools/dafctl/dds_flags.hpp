@@ -20,7 +20,9 @@ struct DdsFlags {
   // Checks every given value (a named ConfigError before anything starts)
   // and exports it to the environment, which components, the launcher's
   // children and NodeOptions::from_environment read.
-  void apply() const;
+  // --domain free leases a domain no other process on this host holds
+  // (daf/runtime/domain_lease.hpp) and becomes its number.
+  void apply();
   // The flags given override a launch file's values.
   void override_spec(launch::LaunchSpec& spec) const;
 };

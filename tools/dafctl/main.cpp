@@ -27,7 +27,7 @@ std::string command_path(const CLI::App& app) {
 
 // A DDS flag on a command without DDS is an error, not silently dropped;
 // every value is checked (flags and environment) before anything starts.
-void check_dds_flags(const CLI::App& app, const dafctl::DdsFlags& flags) {
+void check_dds_flags(const CLI::App& app, dafctl::DdsFlags& flags) {
   const std::string command = command_path(app);
   if (!kDdsCommands.count(command)) {
     if (flags.any()) throw config::ConfigError(flags.given() + ": 'dafctl " + command + "' does not use DDS");
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       "      --source 1,1,1.2 --listener 4,3,1.6,90 --binaural --out rir.wav\n"
       "See docs/dafctl.md.");
   auto& flags = dafctl::dds_flags();  // exported before any command runs
-  app.add_option("--domain", flags.domain, "DDS domain id 0..232 (flag, else $DAF_DOMAIN_ID, else 0)");
+  app.add_option("--domain", flags.domain, "DDS domain id 0..232, or free: one no other process on this host holds (flag, else $DAF_DOMAIN_ID, else 0)");
   app.add_option("--prefix", flags.prefix, "topic prefix: letters, digits, _ and / (flag, else $DAF_TOPIC_PREFIX)");
   app.add_option("--transport", flags.transport, "loopback | udp | lan | lan_udp (flag, else $DAF_TRANSPORT, else loopback)");
   app.add_option("--security", flags.security,

@@ -28,6 +28,7 @@
 #include "daf/sim/shard.hpp"
 #include "daf/agent/search_policy.hpp"
 #include "daf/io/atomic_file.hpp"
+#include "daf/runtime/domain_lease.hpp"
 #include "daf/runtime/errors.hpp"
 #include "daf/runtime/messages.hpp"
 #include "daf/runtime/node.hpp"
@@ -448,11 +449,11 @@ int run_eval_nav(const NavArgs& a) {
     const auto& setup = tables.split(split);
     for (const auto& variant : variants) {
       auto spec = launch::load_launch_file(a.launch, {launch::executable_dir()});
-      // Each run on a domain of its own unless --domain or $DAF_DOMAIN_ID names one.
+      // Each run on a domain of its own, leased on this host, unless --domain or $DAF_DOMAIN_ID names one.
       const auto env = runtime::NodeOptions::from_environment("eval-nav");
       spec.domain_id = std::getenv("DAF_DOMAIN_ID") ? env.domain_id
-                                                    : 1 + static_cast<int>((static_cast<unsigned>(getpid()) * 7919u +
-                                                                            std::hash<std::string>{}(split + variant)) % 232u);
+                                                    : runtime::lease_free_domain(static_cast<unsigned>(getpid()) * 7919u +
+                                                                                 std::hash<std::string>{}(split + variant));
       spec.topic_prefix = std::getenv("DAF_TOPIC_PREFIX") ? env.topic_prefix : "evalnav" + std::to_string(getpid()) + "/";
       dafctl::dds_flags().override_spec(spec);
       const std::string stem = a.out + "/" + split + "_" + variant;
