@@ -1,3 +1,4 @@
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
@@ -5,6 +6,8 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <cmath>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 
@@ -14,6 +17,71 @@ namespace daf::agent {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
+
+namespace {
+
+constexpr double kStartEscape = 0.15;  // m: the start may sit in an inflated cell (the map grew around the agent)
+
+Eigen::Vector2d point_of(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  return {v->values[0], v->values[1]};
+}
+
+// A motion is valid when every cell its segment crosses is traversable, or
+// the part in that cell lies within the start's escape: exact on the grid.
+// Points checked every 5 mm could step over a corner the segment clips (a
+// path of RRT* through an inflated cell, in 1 of the test's CI runs).
+class GridMotionValidator : public ob::MotionValidator {
+ public:
+  GridMotionValidator(const ob::SpaceInformationPtr& si, const CostGrid& cg, Eigen::Vector2d start)
+      : ob::MotionValidator(si), cg_(cg), start_(std::move(start)) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override { return free(point_of(s1), point_of(s2)); }
+
+  // For planners that ask where a motion stops being valid (not PRM* or
+  // RRT*): conservatively at its start.
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    if (free(point_of(s1), point_of(s2))) return true;
+    if (last.first) si_->copyState(last.first, s1);
+    last.second = 0;
+    return false;
+  }
+
+ private:
+  // The cells from a to b in order (Amanatides and Woo's traversal), each
+  // with the part of the segment inside it, [t0, t1] of a + t (b - a).
+  bool free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const auto& g = cg_.grid();
+    const Eigen::Vector2d u = (a - g.origin) / g.resolution, d = (b - a) / g.resolution;
+    int c = static_cast<int>(std::floor(u.x())), r = static_cast<int>(std::floor(u.y()));
+    const int step_c = d.x() > 0 ? 1 : -1, step_r = d.y() > 0 ? 1 : -1;
+    constexpr double kNever = std::numeric_limits<double>::infinity();
+    double next_c = d.x() != 0 ? ((step_c > 0 ? c + 1 : c) - u.x()) / d.x() : kNever;
+    double next_r = d.y() != 0 ? ((step_r > 0 ? r + 1 : r) - u.y()) / d.y() : kNever;
+    const double delta_c = d.x() != 0 ? 1.0 / std::abs(d.x()) : kNever, delta_r = d.y() != 0 ? 1.0 / std::abs(d.y()) : kNever;
+    double t0 = 0;
+    for (int guard = 0; guard < 4 * (g.width + g.height) + 4; ++guard) {
+      const double t1 = std::min({next_c, next_r, 1.0});
+      if (!cg_.traversable(c, r) && !((a + t0 * (b - a) - start_).norm() < kStartEscape && (a + t1 * (b - a) - start_).norm() < kStartEscape))
+        return false;
+      if (t1 >= 1.0) return true;
+      t0 = t1;
+      if (next_c < next_r) {
+        c += step_c;
+        next_c += delta_c;
+      } else {
+        r += step_r;
+        next_r += delta_r;
+      }
+    }
+    return false;
+  }
+
+  const CostGrid& cg_;
+  const Eigen::Vector2d start_;
+};
+
+}  // namespace
 
 OmplPlanner::OmplPlanner(const OmplOptions& options) : options_(options) {
   if (options_.planner != "prmstar" && options_.planner != "rrtstar")
@@ -38,14 +106,12 @@ std::optional<Path> OmplPlanner::plan(const CostGrid& cg, const Eigen::Vector2d&
   bounds.setHigh(1, g.origin.y() + g.height * g.resolution);
   space->setBounds(bounds);
   og::SimpleSetup ss(space);
-  // The start may sit in an inflated cell (the map grew around the agent): a
-  // short escape from it is allowed.
+  // A short escape from the start is allowed (kStartEscape).
   ss.setStateValidityChecker([&cg, start](const ob::State* s) {
-    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-    const Eigen::Vector2d p(v->values[0], v->values[1]);
-    return cg.traversable(p) || (p - start).norm() < 0.15;
+    const Eigen::Vector2d p = point_of(s);
+    return cg.traversable(p) || (p - start).norm() < kStartEscape;
   });
-  ss.getSpaceInformation()->setStateValidityCheckingResolution(0.05 * g.resolution / space->getMaximumExtent());  // every 5 mm
+  ss.getSpaceInformation()->setMotionValidator(std::make_shared<GridMotionValidator>(ss.getSpaceInformation(), cg, start));
   ob::ScopedState<> s(space), e(space);
   s[0] = start.x();
   s[1] = start.y();
