@@ -54,8 +54,9 @@ void print_metrics(const char* what, const vision::SegMetrics& m) {
   static const auto catalog = sim::ObjectCatalog::load(DAF_SIM_CONFIG_DIR "/objects.yaml");
   std::printf("%s: %zu frames, mean IoU %.3f (objects %.3f), pixel accuracy %.3f, any-object IoU %.3f\n", what, m.frames,
               m.mean_iou, m.mean_object_iou, m.pixel_accuracy, m.any_object_iou);
-  std::printf("  P(object) >= 0.5: IoU %.3f, recall %.3f, precision %.3f; on object pixels, category top-1 %.3f, top-3 %.3f\n",
-              m.objectness_iou, m.object_recall, m.object_precision, m.category_top1, m.category_top3);
+  std::printf("  P(object) >= 0.5: IoU %.3f, recall %.3f, precision %.3f (of the false, %.3f within 2 px of an object); "
+              "on object pixels, category top-1 %.3f, top-3 %.3f\n",
+              m.objectness_iou, m.object_recall, m.object_precision, m.false_object_near_share, m.category_top1, m.category_top3);
   for (int k = 0; k < vision::kSegClasses; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     if (!m.support[ks]) continue;

@@ -12,6 +12,7 @@ namespace {
 
 struct RegionSet {
   torch::Tensor crops, scalars, labels;
+  torch::Tensor masks;  // N x crop x crop: the truth of the mask head (the region's category's pixels); empty without one
   std::array<std::size_t, kRegionClasses> per_class{};
   std::size_t size() const { return static_cast<std::size_t>(labels.size(0)); }
 };
@@ -39,7 +40,10 @@ RegionSet region_set(Segmenter& seg, const FrameSet& f, const ClassifierConfig& 
   std::mt19937_64 rng(seed);
   const auto px = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
   const auto crop_floats = static_cast<std::size_t>(kRegionChannels * c.crop * c.crop);
+  const auto mask_bytes = static_cast<std::size_t>(c.crop * c.crop);
+  const bool with_mask = c.mask_channels > 0;
   std::vector<float> crops, scalars;
+  std::vector<std::uint8_t> masks;
   std::vector<std::int64_t> labels;
   RegionSet out;
   const float fx = f.fx > 0 ? f.fx : 0.5f * static_cast<float>(f.width);
@@ -55,8 +59,13 @@ RegionSet region_set(Segmenter& seg, const FrameSet& f, const ClassifierConfig& 
       for (int k = 0; k < copies; ++k) {
         crops.resize(crops.size() + crop_floats);
         scalars.resize(scalars.size() + kRegionScalars);
-        region_input(view, regions[r], static_cast<int>(r), id, s.width, kScale, c, &crops[crops.size() - crop_floats],
-                     &scalars[scalars.size() - kRegionScalars], k == 0 ? nullptr : &rng);
+        const RegionWindow w(regions[r], c, k == 0 ? nullptr : &rng);
+        region_input(view, regions[r], w, static_cast<int>(r), id, s.width, kScale, &crops[crops.size() - crop_floats],
+                     &scalars[scalars.size() - kRegionScalars]);
+        if (with_mask) {
+          masks.resize(masks.size() + mask_bytes);
+          region_mask_target(w, &f.labels[i * px], f.width, f.height, kLabelFirstCategory + label, &masks[masks.size() - mask_bytes]);
+        }
         labels.push_back(label);
         ++out.per_class[static_cast<std::size_t>(label)];
       }
@@ -67,6 +76,7 @@ RegionSet region_set(Segmenter& seg, const FrameSet& f, const ClassifierConfig& 
   out.crops = torch::from_blob(crops.data(), {n, kRegionChannels, c.crop, c.crop}).clone();
   out.scalars = torch::from_blob(scalars.data(), {n, kRegionScalars}).clone();
   out.labels = torch::from_blob(labels.data(), {n}, torch::kInt64).clone();
+  if (with_mask) out.masks = torch::from_blob(masks.data(), {n, c.crop, c.crop}, torch::kUInt8).clone();
   return out;
 }
 
@@ -90,6 +100,22 @@ double accuracy(ObjectClassifier& net, const RegionSet& set) {
   torch::NoGradGuard no_grad;
   net->eval();
   return net->forward(set.crops, set.scalars).argmax(1).eq(set.labels).to(torch::kFloat64).mean().item<double>();
+}
+
+// Cross-entropy of the categories; with a mask head, plus the mean binary
+// cross-entropy of the masks of the regions that are objects (Mask R-CNN's
+// rule: a false region has no mask to learn).
+torch::Tensor batch_loss(ObjectClassifier& net, const torch::Tensor& crops, const torch::Tensor& scalars, const torch::Tensor& labels,
+                         const torch::Tensor& masks, bool flipped) {
+  namespace F = torch::nn::functional;
+  if (!net->has_mask()) return F::cross_entropy(net->forward(crops, scalars), labels);
+  const auto rows = labels.ne(kNoObject).nonzero().squeeze(1);
+  auto [logits, mask_logits] = net->forward_with_mask(crops, scalars, rows);
+  auto loss = F::cross_entropy(logits, labels);
+  if (rows.numel() == 0) return loss;
+  auto target = masks.index_select(0, rows).to(torch::kFloat32);
+  if (flipped) target = target.flip({2});
+  return loss + F::binary_cross_entropy_with_logits(mask_logits, target);
 }
 
 }  // namespace
@@ -119,9 +145,11 @@ nlohmann::json train_object_classifier(Segmenter& seg, const FrameSet& train, co
     for (std::int64_t b = 0; b < n; b += c.batch_size, ++batches) {
       const auto idx = order.narrow(0, b, std::min<std::int64_t>(c.batch_size, n - b));
       auto crops = tr.crops.index_select(0, idx);
-      if (torch::rand({1}).item<float>() < 0.5f) crops = crops.flip({3});  // left-right: the categories have no handedness
+      const bool flip = torch::rand({1}).item<float>() < 0.5f;  // left-right: the categories have no handedness
+      if (flip) crops = crops.flip({3});
       opt.zero_grad();
-      auto loss = torch::nn::functional::cross_entropy(net->forward(crops, tr.scalars.index_select(0, idx)), tr.labels.index_select(0, idx));
+      auto loss = batch_loss(net, crops, tr.scalars.index_select(0, idx), tr.labels.index_select(0, idx),
+                             net->has_mask() ? tr.masks.index_select(0, idx) : torch::Tensor(), flip);
       loss.backward();
       opt.step();
       sum += loss.item<double>();

@@ -8,7 +8,8 @@
 namespace daf::vision {
 
 nlohmann::json to_json(const ClassifierConfig& c) {
-  return {{"crop", c.crop}, {"channels", c.channels}, {"hidden", c.hidden}, {"margin", c.margin}, {"temperature", c.temperature}};
+  return {{"crop", c.crop}, {"channels", c.channels}, {"hidden", c.hidden}, {"margin", c.margin}, {"temperature", c.temperature},
+          {"mask_channels", c.mask_channels}};
 }
 
 ClassifierConfig classifier_config_from_json(const nlohmann::json& j) {
@@ -18,8 +19,11 @@ ClassifierConfig classifier_config_from_json(const nlohmann::json& j) {
   c.hidden = j.value("hidden", c.hidden);
   c.margin = j.value("margin", c.margin);
   c.temperature = j.value("temperature", c.temperature);
-  if (c.channels.size() != 3 || c.crop < 8 || c.crop % 4 != 0 || c.hidden < 1 || !(c.temperature > 0))
-    throw model::ModelError("object classifier: 3 channel widths, a crop that is a multiple of 4, a positive temperature");
+  c.mask_channels = j.value("mask_channels", 0);  // absent in the models made before the mask head
+  if (c.channels.size() != 3 || c.crop < 8 || c.crop % 4 != 0 || c.hidden < 1 || !(c.temperature > 0) || c.mask_channels < 0 ||
+      c.mask_channels % 2 != 0)
+    throw model::ModelError(
+        "object classifier: 3 channel widths, a crop that is a multiple of 4, a positive temperature, an even mask_channels >= 0");
   return c;
 }
 
@@ -65,23 +69,43 @@ std::vector<ObjectRegion> object_regions(const std::vector<float>& object_prob, 
   return regions;
 }
 
-void region_input(const FrameView& f, const ObjectRegion& r, int id, const std::vector<int>& region_id, int plane_width, int scale,
-                  const ClassifierConfig& c, float* crop, float* scalars, std::mt19937_64* jitter) {
+RegionWindow::RegionWindow(const ObjectRegion& r, const ClassifierConfig& c, std::mt19937_64* jitter) : n(c.crop) {
   const float bw = static_cast<float>(r.x1 - r.x0 + 1), bh = static_cast<float>(r.y1 - r.y0 + 1);
-  float side = std::max(8.0f, std::max(bw, bh) * (1 + 2 * c.margin));
-  float cx = 0.5f * static_cast<float>(r.x0 + r.x1 + 1), cy = 0.5f * static_cast<float>(r.y0 + r.y1 + 1);
+  side = std::max(8.0f, std::max(bw, bh) * (1 + 2 * c.margin));
+  cx = 0.5f * static_cast<float>(r.x0 + r.x1 + 1), cy = 0.5f * static_cast<float>(r.y0 + r.y1 + 1);
   if (jitter) {
     std::uniform_real_distribution<float> u(-1, 1);
     side *= std::exp(0.2f * u(*jitter));
     cx += 0.1f * side * u(*jitter);
     cy += 0.1f * side * u(*jitter);
   }
-  const int n = c.crop;
+}
+
+int RegionWindow::sample(float centre, int k) const {
+  return static_cast<int>(std::floor(centre + (static_cast<float>(k) + 0.5f) / static_cast<float>(n) * side - 0.5f * side));
+}
+
+int RegionWindow::crop_of(float centre, int x) const {
+  return static_cast<int>(std::floor((static_cast<float>(x) + 0.5f - centre + 0.5f * side) / side * static_cast<float>(n)));
+}
+
+void region_mask_target(const RegionWindow& w, const std::uint8_t* labels, int fw, int fh, int label, std::uint8_t* target) {
+  for (int v = 0; v < w.n; ++v)
+    for (int u = 0; u < w.n; ++u) {
+      const int sx = w.frame_x(u), sy = w.frame_y(v);
+      const bool inside = sx >= 0 && sy >= 0 && sx < fw && sy < fh;
+      target[v * w.n + u] = inside && labels[static_cast<std::size_t>(sy) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(sx)] == label;
+    }
+}
+
+void region_input(const FrameView& f, const ObjectRegion& r, const RegionWindow& w, int id, const std::vector<int>& region_id,
+                  int plane_width, int scale, float* crop, float* scalars) {
+  const float bw = static_cast<float>(r.x1 - r.x0 + 1), bh = static_cast<float>(r.y1 - r.y0 + 1);
+  const int n = w.n;
   const auto plane = static_cast<std::size_t>(n * n);
   for (int v = 0; v < n; ++v)
     for (int u = 0; u < n; ++u) {
-      const int sx = static_cast<int>(std::floor(cx + (static_cast<float>(u) + 0.5f) / static_cast<float>(n) * side - 0.5f * side));
-      const int sy = static_cast<int>(std::floor(cy + (static_cast<float>(v) + 0.5f) / static_cast<float>(n) * side - 0.5f * side));
+      const int sx = w.frame_x(u), sy = w.frame_y(v);
       const auto o = static_cast<std::size_t>(v * n + u);
       if (sx < 0 || sy < 0 || sx >= f.width || sy >= f.height) {
         for (int k = 0; k < kRegionChannels; ++k) crop[static_cast<std::size_t>(k) * plane + o] = 0;
@@ -112,6 +136,21 @@ void add_block(torch::nn::Sequential& s, int in, int out, bool pool) {
   s->push_back(torch::nn::ReLU(torch::nn::ReLUOptions().inplace(true)));
   if (pool) s->push_back(torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions(2)));
 }
+
+torch::nn::Sequential block(int in, int out) {
+  torch::nn::Sequential s;
+  add_block(s, in, out, false);
+  return s;
+}
+
+torch::Tensor up2x(const torch::Tensor& x) {
+  return torch::nn::functional::interpolate(
+      x, torch::nn::functional::InterpolateFuncOptions().scale_factor(std::vector<double>{2, 2}).mode(torch::kNearest));
+}
+
+// Where in `features` the skips of the mask head are read: after the first
+// and the second block's ReLU (crop and 1/2), and after the third's (1/4).
+constexpr std::size_t kSkipCrop = 2, kSkipHalf = 6, kLastConv = 10;
 }  // namespace
 
 ObjectClassifierImpl::ObjectClassifierImpl(const ClassifierConfig& c) {
@@ -125,10 +164,35 @@ ObjectClassifierImpl::ObjectClassifierImpl(const ClassifierConfig& c) {
   head = register_module("head", torch::nn::Sequential(torch::nn::Linear(c.channels[2] + kRegionScalars, c.hidden),
                                                        torch::nn::ReLU(torch::nn::ReLUOptions().inplace(true)),
                                                        torch::nn::Linear(c.hidden, kRegionClasses)));
+  if (c.mask_channels == 0) return;
+  // A small decoder as in U-Net: up from 1/4 to 1/2 with the second block's
+  // features, then to the crop with the first's.
+  const int m = c.mask_channels;
+  mask_up1 = register_module("mask_up1", block(c.channels[2] + c.channels[1], m));
+  mask_up2 = register_module("mask_up2", block(m + c.channels[0], m / 2));
+  mask_out = register_module("mask_out", torch::nn::Conv2d(torch::nn::Conv2dOptions(m / 2, 1, 1)));
 }
 
 torch::Tensor ObjectClassifierImpl::forward(const torch::Tensor& crops, const torch::Tensor& scalars) {
   return head->forward(torch::cat({features->forward(crops), scalars}, 1));
+}
+
+std::pair<torch::Tensor, torch::Tensor> ObjectClassifierImpl::forward_with_mask(const torch::Tensor& crops, const torch::Tensor& scalars,
+                                                                                const torch::Tensor& mask_rows) {
+  if (!has_mask() || !mask_rows.defined()) return {forward(crops, scalars), torch::Tensor()};
+  torch::Tensor x = crops, at_crop, at_half, at_quarter;
+  std::size_t i = 0;
+  for (auto& layer : *features) {
+    x = layer.forward(x);
+    if (i == kSkipCrop) at_crop = x;
+    if (i == kSkipHalf) at_half = x;
+    if (i == kLastConv) at_quarter = x;
+    ++i;
+  }
+  const auto logits = head->forward(torch::cat({x, scalars}, 1));
+  auto h = mask_up1->forward(torch::cat({up2x(at_quarter.index_select(0, mask_rows)), at_half.index_select(0, mask_rows)}, 1));
+  h = mask_up2->forward(torch::cat({up2x(h), at_crop.index_select(0, mask_rows)}, 1));
+  return {logits, mask_out->forward(h).squeeze(1)};
 }
 
 }  // namespace daf::vision

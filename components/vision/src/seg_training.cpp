@@ -16,7 +16,7 @@ namespace daf::vision {
 namespace {
 
 ClassifierTrainConfig classifier_train_config(const config::Config& c) {
-  c.require_only({"enabled", "crop", "channels", "hidden", "margin", "epochs", "batch_size", "learning_rate", "copies"});
+  c.require_only({"enabled", "crop", "channels", "hidden", "margin", "mask_channels", "epochs", "batch_size", "learning_rate", "copies"});
   ClassifierTrainConfig t;
   t.enabled = c.get_or<bool>("enabled", t.enabled);
   t.model.crop = c.get_or<int>("crop", t.model.crop);
@@ -26,6 +26,8 @@ ClassifierTrainConfig classifier_train_config(const config::Config& c) {
   }
   t.model.hidden = c.get_or<int>("hidden", t.model.hidden);
   t.model.margin = static_cast<float>(c.get_or<double>("margin", t.model.margin));
+  t.model.mask_channels = c.get_or<int>("mask_channels", t.model.mask_channels);
+  if (t.model.mask_channels < 0 || t.model.mask_channels % 2 != 0) c.fail("mask_channels", "0 (no mask head) or an even width");
   t.epochs = c.get_or<int>("epochs", t.epochs);
   t.batch_size = c.get_or<int>("batch_size", t.batch_size);
   t.learning_rate = c.get_or<double>("learning_rate", t.learning_rate);
@@ -139,7 +141,7 @@ nlohmann::json to_json(const SegMetrics& m) {
     if (m.support[static_cast<std::size_t>(k)] > 0) iou[std::to_string(k)] = m.iou[static_cast<std::size_t>(k)];
   return {{"mean_iou", m.mean_iou}, {"mean_object_iou", m.mean_object_iou}, {"pixel_accuracy", m.pixel_accuracy}, {"any_object_iou", m.any_object_iou},
           {"objectness_iou", m.objectness_iou}, {"object_recall", m.object_recall}, {"object_precision", m.object_precision},
-          {"category_top1_given_object", m.category_top1}, {"category_top3_given_object", m.category_top3},
+          {"false_object_near_share", m.false_object_near_share}, {"category_top1_given_object", m.category_top1}, {"category_top3_given_object", m.category_top3},
           {"frames", m.frames}, {"iou_by_label", iou},
           {"objectness_calibration_error", calibration_error(m.objectness_reliability)},
           {"category_calibration_error", calibration_error(m.category_reliability)},
@@ -208,17 +210,30 @@ void score_objects(const std::uint8_t* labels, const float* depth, int w, int h,
   }
 }
 
+// True object pixels grown by `r` pixels (a square neighbourhood).
+std::vector<char> near_objects(const std::uint8_t* labels, int w, int h, int r) {
+  std::vector<char> near(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (labels[static_cast<std::size_t>(y * w + x)] < kLabelFirstCategory) continue;
+      for (int ny = std::max(0, y - r); ny <= std::min(h - 1, y + r); ++ny)
+        for (int nx = std::max(0, x - r); nx <= std::min(w - 1, x + r); ++nx) near[static_cast<std::size_t>(ny * w + nx)] = 1;
+    }
+  return near;
+}
+
 }  // namespace
 
 SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
   SegMetrics m;
   std::array<std::uint64_t, kSegClasses> inter{}, uni{}, support{};
   std::uint64_t correct = 0, total = 0, obj_inter = 0, obj_union = 0;
-  std::uint64_t soft_inter = 0, soft_true = 0, soft_pred = 0, top1 = 0, top3 = 0;
+  std::uint64_t soft_inter = 0, soft_true = 0, soft_pred = 0, top1 = 0, top3 = 0, false_near = 0;
   const auto px = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
   for (std::size_t i = 0; i < f.count; ++i) {
     const auto seg = s.segment(&f.rgb[i * px * 3], &f.depth[i * px], f.width, f.height, 1, f.fx);
     score_objects(&f.labels[i * px], &f.depth[i * px], f.width, f.height, seg, m);
+    const auto near = near_objects(&f.labels[i * px], f.width, f.height, 2);
     for (std::size_t p = 0; p < px; ++p) {
       const int t = f.labels[i * px + p], y = seg.labels[p];
       ++support[static_cast<std::size_t>(t)];
@@ -230,6 +245,7 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
       soft_inter += to && so;
       soft_true += to;
       soft_pred += so;
+      false_near += so && !to && near[p];
       add_reliability(m.objectness_reliability, seg.object_prob[p], to);
       if (to) {  // the rank of the true category in P(c | object)
         const float pt = seg.category_prob[static_cast<std::size_t>(t - kLabelFirstCategory) * px + p];
@@ -276,6 +292,7 @@ SegMetrics evaluate_segmenter(Segmenter& s, const FrameSet& f) {
   m.objectness_iou = ratio(soft_inter, soft_true + soft_pred - soft_inter);
   m.object_recall = ratio(soft_inter, soft_true);
   m.object_precision = ratio(soft_inter, soft_pred);
+  m.false_object_near_share = ratio(false_near, soft_pred - soft_inter);
   m.category_top1 = ratio(top1, soft_true);
   m.category_top3 = ratio(top3, soft_true);
   return m;

@@ -133,11 +133,23 @@ namespace {
 
 constexpr std::int64_t kRegionBatch = 8;
 
+// Sets pixel i to a region's answer: P(object) = (1 - P(no object)) * m,
+// its categories the region's scaled by m (m: the mask's probability that
+// the pixel is the region's object, 1 without a mask), the rest split
+// between background and furniture as the pixel network split them.
+void set_pixel(std::vector<float>& probs, std::size_t px, std::size_t i, const float* region, float m) {
+  const float none = 1 - m * (1 - region[kNoObject]);
+  const float bg = probs[i], furniture = probs[px + i], rest = bg + furniture;
+  probs[i] = rest > 0 ? none * bg / rest : none;
+  probs[px + i] = rest > 0 ? none * furniture / rest : 0;
+  for (int k = 0; k < kNumCategories; ++k) probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + i] = m * region[k];
+}
+
 // Replaces the pixel network's answer on each object region by the object
-// classifier's: P(object) of the region, P(c | object) from its categories;
-// the non-object mass is split between background and furniture as the
-// pixel network split it.
-void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const FrameView& f, int w, int h, int scale,
+// classifier's. With a mask head, every pixel of a region's window takes
+// the answer of the window whose object it most probably is; without, the
+// region's own pixels take its answer.
+void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const FrameView& f, int w, int h, int scale, bool use_mask,
                       std::vector<float>& probs) {
   const auto px = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   std::vector<float> object(px);
@@ -155,24 +167,53 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
   const auto padded = (n + kRegionBatch - 1) / kRegionBatch * kRegionBatch;
   auto crops = torch::zeros({padded, kRegionChannels, c.crop, c.crop});
   auto scalars = torch::zeros({padded, kRegionScalars});
-  for (std::size_t r = 0; r < regions.size(); ++r)
-    region_input(f, regions[r], static_cast<int>(r), id, w, scale, c, crops[static_cast<std::int64_t>(r)].data_ptr<float>(),
+  std::vector<RegionWindow> windows;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    windows.emplace_back(regions[r], c);
+    region_input(f, regions[r], windows.back(), static_cast<int>(r), id, w, scale, crops[static_cast<std::int64_t>(r)].data_ptr<float>(),
                  scalars[static_cast<std::int64_t>(r)].data_ptr<float>());
-  std::vector<torch::Tensor> answers;
-  for (std::int64_t b = 0; b < padded; b += kRegionBatch)
-    answers.push_back(net->forward(crops.narrow(0, b, kRegionBatch), scalars.narrow(0, b, kRegionBatch)));
+  }
+  const bool masked = use_mask && net->has_mask();
+  const auto all_rows = torch::arange(kRegionBatch, torch::kInt64);
+  std::vector<torch::Tensor> answers, masks;
+  for (std::int64_t b = 0; b < padded; b += kRegionBatch) {
+    auto [logits, mask] = net->forward_with_mask(crops.narrow(0, b, kRegionBatch), scalars.narrow(0, b, kRegionBatch),
+                                                 masked ? all_rows : torch::Tensor());
+    answers.push_back(logits);
+    if (masked) masks.push_back(torch::sigmoid(mask));
+  }
   const auto p = torch::softmax(torch::cat(answers, 0) / c.temperature, 1).contiguous();
   const float* q = p.data_ptr<float>();
-  for (std::size_t r = 0; r < regions.size(); ++r) {
-    const float* pr = q + r * kRegionClasses;
-    const float none = pr[kNoObject];
-    for (auto i : regions[r].pixels) {
-      const float bg = probs[i], furniture = probs[px + i], rest = bg + furniture;
-      probs[i] = rest > 0 ? none * bg / rest : none;
-      probs[px + i] = rest > 0 ? none * furniture / rest : 0;
-      for (int k = 0; k < kNumCategories; ++k) probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + i] = pr[k];
-    }
+  if (!masked) {
+    for (std::size_t r = 0; r < regions.size(); ++r)
+      for (auto i : regions[r].pixels) set_pixel(probs, px, i, q + r * kRegionClasses, 1.0f);
+    return;
   }
+  const auto m = torch::cat(masks, 0).contiguous();
+  const float* mq = m.data_ptr<float>();
+  const auto plane = static_cast<std::size_t>(c.crop * c.crop);
+  // Each pixel of a window: the window that makes it most probably an object.
+  std::vector<float> best(px, -1), best_mask(px, 0);
+  std::vector<int> owner(px, -1);
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const auto& win = windows[r];
+    const float p_object = 1 - q[r * kRegionClasses + kNoObject];
+    const int x0 = std::max(0, static_cast<int>(std::floor((win.cx - 0.5f * win.side) / static_cast<float>(scale))));
+    const int y0 = std::max(0, static_cast<int>(std::floor((win.cy - 0.5f * win.side) / static_cast<float>(scale))));
+    const int x1 = std::min(w - 1, static_cast<int>(std::ceil((win.cx + 0.5f * win.side) / static_cast<float>(scale))));
+    const int y1 = std::min(h - 1, static_cast<int>(std::ceil((win.cy + 0.5f * win.side) / static_cast<float>(scale))));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        // The plane pixel's centre in frame pixels.
+        const int u = win.crop_u(x * scale + scale / 2), v = win.crop_v(y * scale + scale / 2);
+        if (u < 0 || v < 0 || u >= c.crop || v >= c.crop) continue;
+        const float mk = mq[r * plane + static_cast<std::size_t>(v * c.crop + u)];
+        const auto i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+        if (p_object * mk > best[i]) best[i] = p_object * mk, best_mask[i] = mk, owner[i] = static_cast<int>(r);
+      }
+  }
+  for (std::size_t i = 0; i < px; ++i)
+    if (owner[i] >= 0) set_pixel(probs, px, i, q + static_cast<std::size_t>(owner[i]) * kRegionClasses, best_mask[i]);
 }
 
 }  // namespace
@@ -190,7 +231,7 @@ Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int
   if (has_classifier() && use_classifier) {
     classifier->eval();
     const FrameView f{rgb, depth, width, height, fx > 0 ? fx : 0.5f * static_cast<float>(width)};
-    classify_regions(classifier, classifier_config, f, s.width, s.height, scale, probs);
+    classify_regions(classifier, classifier_config, f, s.width, s.height, scale, use_mask, probs);
   }
   const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
   s.labels.resize(px);

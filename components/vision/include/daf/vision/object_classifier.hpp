@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "daf/vision/labels.hpp"
@@ -29,6 +30,7 @@ struct ClassifierConfig {
   int hidden = 64;
   float margin = 0.5f;                  // the window is the box grown by this fraction of its side, each side
   float temperature = 1.0f;             // logits / T; fitted on the validation regions
+  int mask_channels = 0;                // the mask head's width at 1/2 of the crop (half of it at the crop); 0: none
 };
 nlohmann::json to_json(const ClassifierConfig& c);
 ClassifierConfig classifier_config_from_json(const nlohmann::json& j);
@@ -52,19 +54,48 @@ struct FrameView {
   float fx;
 };
 
+// The square of frame pixels a region's crop is resampled from: centre and
+// side in frame pixels. Crop pixel (u, v) reads frame pixel `frame_x(u)`,
+// `frame_y(v)`; frame pixel (x, y) falls in crop pixel `crop_u(x)`, `crop_v(y)`.
+struct RegionWindow {
+  float cx = 0, cy = 0, side = 0;
+  int n = 0;  // crop pixels per side
+  RegionWindow(const ObjectRegion& r, const ClassifierConfig& c, std::mt19937_64* jitter = nullptr);
+  int frame_x(int u) const { return sample(cx, u); }
+  int frame_y(int v) const { return sample(cy, v); }
+  int crop_u(int x) const { return crop_of(cx, x); }
+  int crop_v(int y) const { return crop_of(cy, y); }
+
+ private:
+  int sample(float centre, int k) const;
+  int crop_of(float centre, int x) const;
+};
+
+// The mask head's target for one region: 1 where the crop's frame pixel is
+// labelled `label` (a frame label), 0 elsewhere and outside the frame.
+void region_mask_target(const RegionWindow& w, const std::uint8_t* labels, int frame_width, int frame_height, int label,
+                        std::uint8_t* target);
+
 // Writes one region's inputs: crop x crop x kRegionChannels floats (channel
 // planes) and kRegionScalars floats. `region_id` marks the region's pixels in
 // a plane of ids (w x h at `scale`, -1 elsewhere) for the mask channel. With
 // `jitter`, the window is moved and resized at random (training).
-void region_input(const FrameView& f, const ObjectRegion& r, int id, const std::vector<int>& region_id, int plane_width,
-                  int scale, const ClassifierConfig& c, float* crop, float* scalars, std::mt19937_64* jitter = nullptr);
+void region_input(const FrameView& f, const ObjectRegion& r, const RegionWindow& w, int id, const std::vector<int>& region_id,
+                  int plane_width, int scale, float* crop, float* scalars);
 
 struct ObjectClassifierImpl : torch::nn::Module {
   explicit ObjectClassifierImpl(const ClassifierConfig& c);
   // N x 5 x crop x crop, N x 5 -> N x kRegionClasses logits.
   torch::Tensor forward(const torch::Tensor& crops, const torch::Tensor& scalars);
+  // The logits, and the mask logits (M x crop x crop) of the rows `mask_rows`
+  // (M indices) when the model has a mask head and `mask_rows` is defined.
+  std::pair<torch::Tensor, torch::Tensor> forward_with_mask(const torch::Tensor& crops, const torch::Tensor& scalars,
+                                                            const torch::Tensor& mask_rows);
+  bool has_mask() const { return !mask_out.is_empty(); }
   torch::nn::Sequential features{nullptr};
   torch::nn::Sequential head{nullptr};
+  torch::nn::Sequential mask_up1{nullptr}, mask_up2{nullptr};
+  torch::nn::Conv2d mask_out{nullptr};
 };
 TORCH_MODULE(ObjectClassifier);
 

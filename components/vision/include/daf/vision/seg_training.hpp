@@ -59,6 +59,9 @@ struct SegMetrics {
   // P(object) >= 0.5, and its category distribution is P(c | object).
   double objectness_iou = 0, object_recall = 0, object_precision = 0;
   double category_top1 = 0, category_top3 = 0;  // on the true object pixels, from P(c | object)
+  // Of the pixels wrongly called object, the share within 2 px of a true
+  // object pixel: an object's rim drawn too wide, against false alarms.
+  double false_object_near_share = 0;
   std::size_t frames = 0;
   // Reliability, in ten bins of the predicted probability: P(object) on all
   // pixels against the truth being an object; the top P(c | object) on the

@@ -83,6 +83,7 @@ class Segmenter {
   ClassifierConfig classifier_config;
   ObjectClassifier classifier{nullptr};
   bool use_classifier = true;  // false: the pixel network alone (an ablation)
+  bool use_mask = true;        // false: a region's pixels as the pixel network drew them (an ablation)
   nlohmann::json manifest;
 };
 
