@@ -10,7 +10,8 @@ VisionMapper::VisionMapper(int argc, char** argv) : Component("vision_mapper", a
 
 void VisionMapper::on_start() {
   allow_config_keys({"segmentation", "model", "threads", "segmentation_scale", "resolution", "cells", "stride", "obstacle_min_height",
-                     "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence", "min_object_probability"});
+                     "obstacle_max_height", "max_depth", "min_obstacle_hits", "min_object_evidence", "min_object_share",
+                     "min_object_probability"});
   const auto& c = config();
   const auto mode = c.get_or<std::string>("segmentation", "model");
   if (mode != "model" && mode != "oracle") throw config::ConfigError(c.where("segmentation") + ": expected model or oracle, got '" + mode + "'");
@@ -34,6 +35,7 @@ void VisionMapper::on_start() {
   map_config_.max_depth = static_cast<float>(c.get_or<double>("max_depth", map_config_.max_depth));
   map_config_.min_obstacle_hits = c.get_or<int>("min_obstacle_hits", map_config_.min_obstacle_hits);
   map_config_.min_object_evidence = static_cast<float>(c.get_or<double>("min_object_evidence", map_config_.min_object_evidence));
+  map_config_.min_object_share = static_cast<float>(c.get_or<double>("min_object_share", map_config_.min_object_share));
   map_config_.min_object_probability =
       static_cast<float>(c.get_or<double>("min_object_probability", map_config_.min_object_probability));
   if (!(map_config_.resolution > 0) || map_config_.cells < 1 || map_config_.cells > 4096 || map_config_.stride < 1)

@@ -141,15 +141,19 @@ int run_train_seg(const TrainSegArgs& a) {
 struct EvalSegArgs {
   std::string model = "models/seg", data, split = "test", json;
   int threads = 0;
-  bool no_classifier = false, store_detector = false;
+  bool no_classifier = false, no_mask = false, store_detector = false;
 };
 
 int run_eval_seg(const EvalSegArgs& a) {
   model::configure_torch(a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   try {
     auto seg = vision::Segmenter::load(a.model);
-    if (a.store_detector && a.no_classifier) throw ConfigError("eval-seg: --store-detector measures the model as it runs, not with --no-classifier");
+    if (a.store_detector && (a.no_classifier || a.no_mask))
+      throw ConfigError("eval-seg: --store-detector measures the model as it runs, not with --no-classifier or --no-mask");
+    if (a.no_mask && !(seg.has_classifier() && seg.classifier->has_mask()))
+      throw ConfigError("eval-seg: --no-mask: " + a.model + " has no mask head");
     seg.use_classifier = !a.no_classifier;
+    seg.use_mask = !a.no_mask;
     const auto frames = vision::load_frames(a.data, a.split);
     const auto t0 = std::chrono::steady_clock::now();
     const auto m = vision::evaluate_segmenter(seg, frames);
@@ -164,6 +168,7 @@ int run_eval_seg(const EvalSegArgs& a) {
       j["split"] = a.split;
       j["ms_per_frame"] = ms;
       j["object_classifier"] = seg.has_classifier() && seg.use_classifier;
+      j["mask_head"] = seg.has_classifier() && seg.use_classifier && seg.classifier->has_mask() && seg.use_mask;
       j["weights"] = seg.manifest.value("weights", nlohmann::json());  // which model these figures are of (test_seg_accuracy)
       io::write_file_atomically(a.json, j.dump(2) + "\n");
     }
@@ -207,6 +212,7 @@ struct VisionCommands final : CommandFamily {
     ev->add_option("--json", e.json, "write the metrics here");
     ev->add_option("--threads", e.threads, "LibTorch threads (default: all cores)");
     ev->add_flag("--no-classifier", e.no_classifier, "the pixel network alone, without the object classifier (an ablation)");
+    ev->add_flag("--no-mask", e.no_mask, "each region's pixels as the pixel network drew them, without the mask head (an ablation)");
     ev->add_flag("--store-detector", e.store_detector, "store the detector model (detection by range and size) in the model's manifest");
     ev->callback([this, &action] { action = [this] { return run_eval_seg(e); }; });
   }

@@ -177,22 +177,36 @@ torch::Tensor ObjectClassifierImpl::forward(const torch::Tensor& crops, const to
   return head->forward(torch::cat({features->forward(crops), scalars}, 1));
 }
 
-std::pair<torch::Tensor, torch::Tensor> ObjectClassifierImpl::forward_with_mask(const torch::Tensor& crops, const torch::Tensor& scalars,
-                                                                                const torch::Tensor& mask_rows) {
-  if (!has_mask() || !mask_rows.defined()) return {forward(crops, scalars), torch::Tensor()};
-  torch::Tensor x = crops, at_crop, at_half, at_quarter;
+ObjectClassifierImpl::Features ObjectClassifierImpl::features_of(const torch::Tensor& crops) {
+  Features f;
+  torch::Tensor x = crops;
   std::size_t i = 0;
   for (auto& layer : *features) {
     x = layer.forward(x);
-    if (i == kSkipCrop) at_crop = x;
-    if (i == kSkipHalf) at_half = x;
-    if (i == kLastConv) at_quarter = x;
+    if (i == kSkipCrop) f.at_crop = x;
+    if (i == kSkipHalf) f.at_half = x;
+    if (i == kLastConv) f.at_quarter = x;
     ++i;
   }
-  const auto logits = head->forward(torch::cat({x, scalars}, 1));
-  auto h = mask_up1->forward(torch::cat({up2x(at_quarter.index_select(0, mask_rows)), at_half.index_select(0, mask_rows)}, 1));
-  h = mask_up2->forward(torch::cat({up2x(h), at_crop.index_select(0, mask_rows)}, 1));
-  return {logits, mask_out->forward(h).squeeze(1)};
+  f.pooled = x;
+  return f;
+}
+
+torch::Tensor ObjectClassifierImpl::logits(const Features& f, const torch::Tensor& scalars) {
+  return head->forward(torch::cat({f.pooled, scalars}, 1));
+}
+
+torch::Tensor ObjectClassifierImpl::mask_logits(const Features& f, const torch::Tensor& rows) {
+  auto h = mask_up1->forward(torch::cat({up2x(f.at_quarter.index_select(0, rows)), f.at_half.index_select(0, rows)}, 1));
+  h = mask_up2->forward(torch::cat({up2x(h), f.at_crop.index_select(0, rows)}, 1));
+  return mask_out->forward(h).squeeze(1);
+}
+
+std::pair<torch::Tensor, torch::Tensor> ObjectClassifierImpl::forward_with_mask(const torch::Tensor& crops, const torch::Tensor& scalars,
+                                                                                const torch::Tensor& mask_rows) {
+  if (!has_mask() || !mask_rows.defined()) return {forward(crops, scalars), torch::Tensor()};
+  const auto f = features_of(crops);
+  return {logits(f, scalars), mask_logits(f, mask_rows)};
 }
 
 }  // namespace daf::vision

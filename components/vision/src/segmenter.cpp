@@ -146,9 +146,9 @@ void set_pixel(std::vector<float>& probs, std::size_t px, std::size_t i, const f
 }
 
 // Replaces the pixel network's answer on each object region by the object
-// classifier's. With a mask head, every pixel of a region's window takes
-// the answer of the window whose object it most probably is; without, the
-// region's own pixels take its answer.
+// classifier's. With a mask head, every pixel of the window of a region
+// called an object takes the answer of the window whose object it most
+// probably is; the other regions' own pixels take their answer.
 void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const FrameView& f, int w, int h, int scale, bool use_mask,
                       std::vector<float>& probs) {
   const auto px = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
@@ -174,28 +174,31 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
                  scalars[static_cast<std::int64_t>(r)].data_ptr<float>());
   }
   const bool masked = use_mask && net->has_mask();
-  const auto all_rows = torch::arange(kRegionBatch, torch::kInt64);
-  std::vector<torch::Tensor> answers, masks;
+  std::vector<torch::Tensor> answers, masks(regions.size());  // masks: crop x crop probabilities, of the regions masked
   for (std::int64_t b = 0; b < padded; b += kRegionBatch) {
-    auto [logits, mask] = net->forward_with_mask(crops.narrow(0, b, kRegionBatch), scalars.narrow(0, b, kRegionBatch),
-                                                 masked ? all_rows : torch::Tensor());
-    answers.push_back(logits);
-    if (masked) masks.push_back(torch::sigmoid(mask));
+    if (!masked) {
+      answers.push_back(net->forward(crops.narrow(0, b, kRegionBatch), scalars.narrow(0, b, kRegionBatch)));
+      continue;
+    }
+    const auto features = net->features_of(crops.narrow(0, b, kRegionBatch));
+    answers.push_back(net->logits(features, scalars.narrow(0, b, kRegionBatch)));
+    // Masks only for the regions called objects: below 0.5, P(object) * m
+    // would stay below it too, and most regions are false alarms.
+    const auto p_object = 1 - torch::softmax(answers.back() / c.temperature, 1).select(1, kNoObject);
+    const auto real = torch::arange(kRegionBatch, torch::kInt64).lt(n - b);
+    const auto rows = p_object.ge(0.5f).logical_and(real).nonzero().squeeze(1);
+    if (rows.numel() == 0) continue;
+    const auto m = torch::sigmoid(net->mask_logits(features, rows));
+    for (std::int64_t k = 0; k < rows.numel(); ++k) masks[static_cast<std::size_t>(b + rows[k].item<std::int64_t>())] = m[k].contiguous();
   }
   const auto p = torch::softmax(torch::cat(answers, 0) / c.temperature, 1).contiguous();
   const float* q = p.data_ptr<float>();
-  if (!masked) {
-    for (std::size_t r = 0; r < regions.size(); ++r)
-      for (auto i : regions[r].pixels) set_pixel(probs, px, i, q + r * kRegionClasses, 1.0f);
-    return;
-  }
-  const auto m = torch::cat(masks, 0).contiguous();
-  const float* mq = m.data_ptr<float>();
-  const auto plane = static_cast<std::size_t>(c.crop * c.crop);
-  // Each pixel of a window: the window that makes it most probably an object.
+  // Each pixel of a masked window: the window that makes it most probably an object.
   std::vector<float> best(px, -1), best_mask(px, 0);
   std::vector<int> owner(px, -1);
   for (std::size_t r = 0; r < regions.size(); ++r) {
+    if (!masks[r].defined()) continue;
+    const float* mq = masks[r].data_ptr<float>();
     const auto& win = windows[r];
     const float p_object = 1 - q[r * kRegionClasses + kNoObject];
     const int x0 = std::max(0, static_cast<int>(std::floor((win.cx - 0.5f * win.side) / static_cast<float>(scale))));
@@ -207,11 +210,16 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
         // The plane pixel's centre in frame pixels.
         const int u = win.crop_u(x * scale + scale / 2), v = win.crop_v(y * scale + scale / 2);
         if (u < 0 || v < 0 || u >= c.crop || v >= c.crop) continue;
-        const float mk = mq[r * plane + static_cast<std::size_t>(v * c.crop + u)];
+        const float mk = mq[v * c.crop + u];
         const auto i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
         if (p_object * mk > best[i]) best[i] = p_object * mk, best_mask[i] = mk, owner[i] = static_cast<int>(r);
       }
   }
+  // The regions not masked keep their own pixels at their answer, unless a masked window took them.
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    if (!masks[r].defined())
+      for (auto i : regions[r].pixels)
+        if (owner[i] < 0) set_pixel(probs, px, i, q + r * kRegionClasses, 1.0f);
   for (std::size_t i = 0; i < px; ++i)
     if (owner[i] >= 0) set_pixel(probs, px, i, q + static_cast<std::size_t>(owner[i]) * kRegionClasses, best_mask[i]);
 }

@@ -91,6 +91,14 @@ struct ObjectClassifierImpl : torch::nn::Module {
   // (M indices) when the model has a mask head and `mask_rows` is defined.
   std::pair<torch::Tensor, torch::Tensor> forward_with_mask(const torch::Tensor& crops, const torch::Tensor& scalars,
                                                             const torch::Tensor& mask_rows);
+  // The same in steps, so that the mask rows can be chosen by the logits:
+  // the features with the mask head's skips, the logits, the masks.
+  struct Features {
+    torch::Tensor pooled, at_crop, at_half, at_quarter;
+  };
+  Features features_of(const torch::Tensor& crops);
+  torch::Tensor logits(const Features& f, const torch::Tensor& scalars);
+  torch::Tensor mask_logits(const Features& f, const torch::Tensor& rows);
   bool has_mask() const { return !mask_out.is_empty(); }
   torch::nn::Sequential features{nullptr};
   torch::nn::Sequential head{nullptr};
