@@ -42,7 +42,10 @@ struct MapConfig {
   float max_depth = 6.0f;            // m: farther returns are not mapped
   int min_obstacle_hits = 3;
   float min_object_evidence = 2.0f;  // summed pixel confidence for a cell to hold an object
-  float min_object_share = 0.3f;     // of the cell's evidence
+  // Of the cell's evidence. A small object fills a few per cent of a 0.1 m
+  // cell; 0.3 had held only with rims drawn too wide. Tuned on validation
+  // rooms for the segmenter with the mask head (docs/agent.md).
+  float min_object_share = 0.04f;
   float min_object_probability = 0.5f; // pixels less likely to be an object count as background
 };
 
