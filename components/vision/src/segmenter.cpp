@@ -174,24 +174,26 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
                  scalars[static_cast<std::int64_t>(r)].data_ptr<float>());
   }
   const bool masked = use_mask && net->has_mask();
-  std::vector<torch::Tensor> answers, masks(regions.size());  // masks: crop x crop probabilities, of the regions masked
+  // answers: each region's class probabilities; masks: crop x crop probabilities, of the regions masked.
+  std::vector<torch::Tensor> answers, masks(regions.size());
+  const auto probabilities = [&](const torch::Tensor& logits) { return torch::softmax(logits / c.temperature, 1); };
   for (std::int64_t b = 0; b < padded; b += kRegionBatch) {
     if (!masked) {
-      answers.push_back(net->forward(crops.narrow(0, b, kRegionBatch), scalars.narrow(0, b, kRegionBatch)));
+      answers.push_back(probabilities(net->forward(crops.narrow(0, b, kRegionBatch), scalars.narrow(0, b, kRegionBatch))));
       continue;
     }
     const auto features = net->features_of(crops.narrow(0, b, kRegionBatch));
-    answers.push_back(net->logits(features, scalars.narrow(0, b, kRegionBatch)));
+    answers.push_back(probabilities(net->logits(features, scalars.narrow(0, b, kRegionBatch))));
     // Masks only for the regions called objects: below 0.5, P(object) * m
     // would stay below it too, and most regions are false alarms.
-    const auto p_object = 1 - torch::softmax(answers.back() / c.temperature, 1).select(1, kNoObject);
+    const auto p_object = 1 - answers.back().select(1, kNoObject);
     const auto real = torch::arange(kRegionBatch, torch::kInt64).lt(n - b);
     const auto rows = p_object.ge(0.5f).logical_and(real).nonzero().squeeze(1);
     if (rows.numel() == 0) continue;
     const auto m = torch::sigmoid(net->mask_logits(features, rows));
     for (std::int64_t k = 0; k < rows.numel(); ++k) masks[static_cast<std::size_t>(b + rows[k].item<std::int64_t>())] = m[k].contiguous();
   }
-  const auto p = torch::softmax(torch::cat(answers, 0) / c.temperature, 1).contiguous();
+  const auto p = torch::cat(answers, 0).contiguous();
   const float* q = p.data_ptr<float>();
   // Each pixel of a masked window: the window that makes it most probably an object.
   std::vector<float> best(px, -1), best_mask(px, 0);

@@ -57,6 +57,7 @@ struct FrameView {
 // The square of frame pixels a region's crop is resampled from: centre and
 // side in frame pixels. Crop pixel (u, v) reads frame pixel `frame_x(u)`,
 // `frame_y(v)`; frame pixel (x, y) falls in crop pixel `crop_u(x)`, `crop_v(y)`.
+// With `jitter`, the window is moved and resized at random (training).
 struct RegionWindow {
   float cx = 0, cy = 0, side = 0;
   int n = 0;  // crop pixels per side
@@ -78,8 +79,9 @@ void region_mask_target(const RegionWindow& w, const std::uint8_t* labels, int f
 
 // Writes one region's inputs: crop x crop x kRegionChannels floats (channel
 // planes) and kRegionScalars floats. `region_id` marks the region's pixels in
-// a plane of ids (w x h at `scale`, -1 elsewhere) for the mask channel. With
-// `jitter`, the window is moved and resized at random (training).
+// a plane of ids (w x h at `scale`, -1 elsewhere) for the mask channel; the
+// crop is resampled from the window `w` (moved and resized at random in
+// training: RegionWindow's `jitter`).
 void region_input(const FrameView& f, const ObjectRegion& r, const RegionWindow& w, int id, const std::vector<int>& region_id,
                   int plane_width, int scale, float* crop, float* scalars);
 
