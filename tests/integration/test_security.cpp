@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -85,11 +86,14 @@ struct Intruder {
 // sent to a port of `domain`: RTPS gives domain d the 250 ports from
 // 7400 + 250 d (discovery and user data, multicast and unicast), so the
 // traffic of tests on other domains beside this one is not in the capture.
+// The last domain's range ends past the highest UDP port, 65535 (RTPS's own
+// ports there stay below it), and tshark refuses a range that does.
 class Capture {
  public:
   Capture(const fs::path& file, int domain) : file_(file) {
     const int first = 7400 + 250 * domain;
-    const std::string filter = "udp dst portrange " + std::to_string(first) + "-" + std::to_string(first + 249);
+    const int last = std::min(first + 249, 65535);
+    const std::string filter = "udp dst portrange " + std::to_string(first) + "-" + std::to_string(last);
     pid_ = daf::test::spawn_process("/usr/bin/tshark", {"-i", "lo", "-f", filter, "-w", file.string(), "-q"});
     for (int i = 0; i < 100 && !fs::exists(file); ++i) std::this_thread::sleep_for(100ms);
     EXPECT_TRUE(fs::exists(file)) << "tshark did not start capturing";

@@ -28,10 +28,13 @@ try {
   page.on("console", (m) => logs.push(m.text()));
   page.on("pageerror", (e) => logs.push("page error: " + e.message));
   await page.goto(url);
-  // Every panel drawn and a path of a few poses; an episode that ends
-  // between the check and the screenshot (its path starts again) means another try.
+  // Every panel drawn and a path that reaches a metre from the agent (the
+  // map draws a metre as some 20 px: a path that stays nearer, or poses
+  // turned in place, can hide under the agent's and the candidates' dots);
+  // an episode that ends between the check and the screenshot (its path
+  // starts again) means another try.
   const ready = () => window.dafView && dafView.drawn.camera > 2 && dafView.drawn.semantic > 2 && dafView.drawn.belief > 0 &&
-    dafView.pathPoints >= 5;
+    dafView.pathPoints >= 5 && dafView.pathReach >= 1.0;
   const snapshot = () => page.evaluate(() => ({ episode: dafView.episode, path: dafView.pathPoints }));
   let png = null;
   for (let attempt = 0; attempt < 5 && !png; ++attempt) {

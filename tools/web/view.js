@@ -7,7 +7,7 @@
 // drawn, for tests.
 "use strict";
 
-const view = (window.dafView = { drawn: { camera: 0, semantic: 0, belief: 0 }, episode: null, outcome: null, pathPoints: 0, errors: [] });
+const view = (window.dafView = { drawn: { camera: 0, semantic: 0, belief: 0 }, episode: null, outcome: null, pathPoints: 0, pathReach: 0, errors: [] });
 const wanted = {
   camera: "rgbd/image", semantic: "semantic/grid", occupancy: "occupancy/grid", belief: "belief/grid",
   loss: "loss_map/grid", pose: "pose/json", candidates: "candidates/json", truth: "truth/json",
@@ -119,8 +119,10 @@ const handlers = {
     if (m.header.episode_id !== state.episodeId) newEpisode(m.header.episode_id);
     state.pose = m;
     state.path.push([m.x, m.y]);
+    view.pathReach = Math.max(...state.path.map(([x, y]) => Math.hypot(x - m.x, y - m.y)));
     view.pathPoints = state.path.length;
     later(drawBelief);  // its overlay moves with the agent; the belief itself comes once an episode
+    later(drawSemantic);  // so does the map's, between two maps
   },
   candidates(m) { state.candidates = m.candidates || []; },
   truth(m) { state.truth = { episode: m.header.episode_id, at: m.global }; },  // global: [x, y] in the world
@@ -144,6 +146,7 @@ const handlers = {
 function newEpisode(id) {
   state.episodeId = id;
   state.path = [];
+  view.pathReach = 0;
   state.candidates = [];  // the belief stays until the episode's own arrives
 }
 
