@@ -2,6 +2,8 @@
 
 #include "daf/agent/from_messages.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -15,7 +17,7 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
-                     "claim_threshold", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "objects",
+                     "claim_threshold", "claim_distance", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "objects",
                      "fill_factor", "detection_by_size"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
@@ -78,6 +80,14 @@ void AgentNode::configure_belief_search() {
   p.belief_search = c.get_or<bool>("belief_search", false);
   p.sound_sigma = c.get_or<double>("sound_sigma", p.sound_sigma);
   p.claim_threshold = c.get_or<double>("claim_threshold", p.claim_threshold);
+  p.claim_distance = c.get_or<double>("claim_distance", p.claim_distance);
+  // Nearer than approach, a candidate faced from there could never be claimed;
+  // beyond 2 m (the benchmark's success distance) no claim succeeds.
+  if (!(p.claim_distance >= p.approach && p.claim_distance <= 2.0))
+    throw config::ConfigError(c.where("claim_distance") + ": must be from " + fmt::format("{:g}", p.approach) + " to 2 m, not " +
+                              fmt::format("{:g}", p.claim_distance));
+  p.late_claim_actions = c.get_or<int>("late_claim_actions", p.late_claim_actions);
+  if (p.late_claim_actions < 0) throw config::ConfigError(c.where("late_claim_actions") + ": must be 0 (off) or more actions");
   p.go_threshold = c.get_or<double>("go_threshold", p.go_threshold);
   p.view_claim_threshold = c.get_or<double>("view_claim_threshold", p.view_claim_threshold);
   p.fill_factor = c.get_or<double>("fill_factor", p.fill_factor);
@@ -206,8 +216,11 @@ void AgentNode::on_step(runtime::StepJoin::Step& s, const daf_msgs::Pose2D& pose
   if (id != episode_) {
     episode_ = id;
     answered_ = -1;
-    const int claims = s.locked([&] { return s.episode_start() ? s.episode_start()->max_found_claims() : 2; });
-    policy_->reset(claims, id);
+    const auto [claims, max_steps] = s.locked([&] {
+      const auto* start = s.episode_start();
+      return start ? std::pair{static_cast<int>(start->max_found_claims()), static_cast<int>(start->max_steps())} : std::pair{2, 0};
+    });
+    policy_->reset(claims, id, max_steps);
   }
   await_step_inputs(s, step);
   agent::Grid grid;

@@ -172,6 +172,13 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   return std::nullopt;
 }
 
+// 1 until the last late_claim_actions actions, then down to 0 at the episode's last.
+double SearchPolicy::claim_scale() const {
+  if (config_.late_claim_actions <= 0 || max_steps_ <= 0) return 1.0;
+  const int left = max_steps_ - steps_ + 1;  // this action included
+  return std::clamp(static_cast<double>(left - 1) / config_.late_claim_actions, 0.0, 1.0);
+}
+
 Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
                                      const SoundBelief& sound, const LossField* loss) {
   if (!belief_) start_belief(occupancy, sound, loss);
@@ -187,11 +194,12 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   };
   // 1. Claim the likeliest candidate in reach.
   const CandidateObs* claim = nullptr;
-  double claim_p = config_.claim_threshold;
+  const double scale = claim_scale();
+  double claim_p = scale * config_.claim_threshold;
   for (const auto& c : candidates) {
     if (blocked(c.position) || claims_left_ <= 0) continue;
-    if ((c.position - a.position()).norm() > config_.found_distance || std::abs(bearing_to(a, c.position)) > config_.found_angle) continue;
-    if (const double p = p_target(c); p >= claim_p) claim_p = p, claim = &c;
+    if ((c.position - a.position()).norm() > config_.claim_distance || std::abs(bearing_to(a, c.position)) > config_.found_angle) continue;
+    if (const double p = p_target(c); p >= claim_p && p > 0) claim_p = p, claim = &c;
   }
   if (claim) {
     --claims_left_;
@@ -201,10 +209,10 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   // the object there: small objects are often missed by the segmenter
   // (docs/vision.md), and the sound and the views around may still say where it is.
   if (claims_left_ > 0 && config_.view_claim_threshold < 1) {
-    const double in_front = belief_->mass_within(a.position(), config_.found_distance, [&](const Eigen::Vector2d& p) {
+    const double in_front = belief_->mass_within(a.position(), config_.claim_distance, [&](const Eigen::Vector2d& p) {
       return (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= config_.found_angle && !blocked(p);
     });
-    if (in_front >= config_.view_claim_threshold) {
+    if (in_front >= scale * config_.view_claim_threshold && in_front > 0) {
       --claims_left_;
       return {Move::Found, "found: the belief holds the object in front", std::nullopt, a.position()};
     }

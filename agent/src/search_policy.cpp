@@ -49,13 +49,14 @@ double CandidateObs::probability_of(const std::vector<int>& categories) const {
 
 SearchPolicy::SearchPolicy(const PolicyConfig& c) : config_(c), planner_(make_planner(c.planner, c.ompl_time_limit_s)), rng_(c.seed) {}
 
-void SearchPolicy::reset(int claims, std::uint64_t episode_id) {
+void SearchPolicy::reset(int claims, std::uint64_t episode_id, int max_steps) {
   rng_.seed(config_.seed ^ (episode_id * 0x9E3779B97F4A7C15ull));  // golden-ratio mixing: nearby ids, distant streams
   belief_.reset();
   view_goal_.reset();
   looked_.clear();
   passed_.clear();
   claims_left_ = claims;
+  max_steps_ = max_steps;
   steps_ = 0;
   look_around_left_ = -1;
   since_plan_ = 0;

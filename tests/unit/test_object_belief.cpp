@@ -222,6 +222,48 @@ TEST(BeliefSearch, ClaimsByCategoryOrByWhereTheSoundPutsIt) {
   EXPECT_NE(p.decide(a, s.grid, {{{3.2, 5.1}, 20, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
 }
 
+// claim_distance is the claim's reach: a box 1.3 m ahead is claimed with
+// the reach at 1.5 m; at 1.2 m the agent walks on towards it instead.
+TEST(BeliefSearch, ClaimsOnlyWithinTheClaimDistance) {
+  BeliefScript s;
+  s.config.claim_threshold = 0.5;
+  s.sound.position = Eigen::Vector2d(8.0, 8.0);
+  const AgentState a{2, 5, 0};
+  const std::vector<CandidateObs> box{{{3.3, 5.0}, 4, 0.9f, 3}};
+  SearchPolicy far(s.config);
+  far.reset(2);
+  EXPECT_EQ(far.decide(a, s.grid, box, s.sound, nullptr).move, Move::Found);
+  s.config.claim_distance = 1.2;
+  SearchPolicy near(s.config);
+  near.reset(2);
+  const auto d = near.decide(a, s.grid, box, s.sound, nullptr);
+  EXPECT_EQ(d.move, Move::Forward) << d.reason;
+  EXPECT_EQ(d.reason, "to a likely candidate");
+  // One step on (0.25 m), 1.05 m from it: claimed.
+  EXPECT_EQ(near.decide({2.25, 5, 0}, s.grid, box, s.sound, nullptr).move, Move::Found);
+}
+
+// A pen in front, unlikely to be the target (not a category the sound
+// names, far from where it puts the object): never claimed in an episode
+// of 100 actions until its last 20, where the thresholds fall to 0 (at
+// the last action any bet is better than none). Without late claims, never.
+TEST(BeliefSearch, LateInTheEpisodeAClaimLeftIsSpentOnTheBestBet) {
+  const auto first_claim = [](int late) {
+    BeliefScript s;
+    s.config.late_claim_actions = late;
+    s.sound.position = Eigen::Vector2d(8.0, 8.0);
+    SearchPolicy p(s.config);
+    p.reset(2, 0, 100);
+    for (int step = 1; step <= 100; ++step)
+      if (p.decide({2, 5, 0}, s.grid, {{{3.2, 5.0}, 20, 0.9f, 3}}, s.sound, nullptr).move == Move::Found) return step;
+    return 0;
+  };
+  const int late = first_claim(20);
+  EXPECT_GT(late, 80);
+  EXPECT_LE(late, 100);
+  EXPECT_EQ(first_claim(0), 0);
+}
+
 TEST(BeliefSearch, TheDafsBeliefIsThePriorWhenTheLossMapCarriesIt) {
   BeliefScript s;
   s.sound.position = Eigen::Vector2d(8.0, 8.0);  // the point says one corner...

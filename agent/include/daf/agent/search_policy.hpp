@@ -106,11 +106,18 @@ struct PolicyConfig {
   // P(a candidate is the target) = 1 - (1 - P(target category)) (1 - belief
   // mass within claim_radius of it).
   double claim_radius = 1.0;     // m
+  // The belief search's reach for a claim (m; the paper's rules use
+  // found_distance): at least approach, where it faces a candidate.
+  double claim_distance = 1.5;
   double claim_threshold = 0.25;  // to claim one in reach
   double go_threshold = 0.15;     // to walk to one
   // Belief mass in the claim's reach (found_distance, found_angle) to claim
   // with no candidate there; 1 turns it off.
   double view_claim_threshold = 0.35;
+  // A claim still held when the episode ends is worth nothing: over its
+  // last late_claim_actions actions both claim thresholds fall linearly to
+  // 0 at the last (the episode's max_steps, given to reset). 0: off.
+  int late_claim_actions = 0;
   // The target's detection by its likely apparent size: the largest
   // dimension of each category (m; all 0: unknown, detection by range only),
   // the camera's focal length (px) and the share of the square of that
@@ -139,7 +146,8 @@ class SearchPolicy {
   // The random draws start again from the seed and the episode's id, so an
   // episode plays the same whichever episodes came before it (a part of a
   // sharded evaluation, dafctl eval-nav --shard, equals the whole run).
-  void reset(int claims = 2, std::uint64_t episode_id = 0);
+  // `max_steps`: the episode's action budget (0: unknown).
+  void reset(int claims = 2, std::uint64_t episode_id = 0, int max_steps = 0);
   Decision decide(const AgentState& agent, const Grid& occupancy, const std::vector<CandidateObs>& candidates,
                   const SoundBelief& sound, const LossField* loss);
   const PolicyConfig& config() const { return config_; }
@@ -164,7 +172,8 @@ class SearchPolicy {
   PolicyConfig config_;
   std::unique_ptr<PathPlanner> planner_;
   std::mt19937_64 rng_;
-  int claims_left_ = 2, steps_ = 0, look_around_left_ = -1, since_plan_ = 0;
+  int claims_left_ = 2, max_steps_ = 0, steps_ = 0, look_around_left_ = -1, since_plan_ = 0;
+  double claim_scale() const;  // belief_search.cpp: late_claim_actions' factor on the thresholds
   bool reached_prediction_ = false;
   std::optional<AgentState> last_pose_;
   std::optional<Move> last_move_;
