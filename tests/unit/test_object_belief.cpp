@@ -205,6 +205,7 @@ TEST(BeliefSearch, WalksToTheSoundsPeakAndFacesIt) {
 TEST(BeliefSearch, ClaimsByCategoryOrByWhereTheSoundPutsIt) {
   BeliefScript s;
   s.config.claim_threshold = 0.5;
+  s.config.claim_distance = 1.5;  // the candidates below are 1.2 m away
   const AgentState a{2, 5, 0};
   // A box (a target category) in front, far from the sound's peak: claimed by its category.
   s.sound.position = Eigen::Vector2d(8.0, 8.0);
@@ -230,6 +231,7 @@ TEST(BeliefSearch, ClaimsOnlyWithinTheClaimDistance) {
   s.sound.position = Eigen::Vector2d(8.0, 8.0);
   const AgentState a{2, 5, 0};
   const std::vector<CandidateObs> box{{{3.3, 5.0}, 4, 0.9f, 3}};
+  s.config.claim_distance = 1.5;
   SearchPolicy far(s.config);
   far.reset(2);
   EXPECT_EQ(far.decide(a, s.grid, box, s.sound, nullptr).move, Move::Found);

@@ -108,8 +108,10 @@ struct PolicyConfig {
   double claim_radius = 1.0;     // m
   // The belief search's reach for a claim (m; the paper's rules use
   // found_distance): at least approach, where it faces a candidate.
-  double claim_distance = 1.5;
-  double claim_threshold = 0.25;  // to claim one in reach
+  // claim_distance and claim_threshold tuned on validation rooms for the
+  // segmenter with the mask head (docs/agent.md; 1.5 m and 0.25 before).
+  double claim_distance = 1.2;
+  double claim_threshold = 0.15;  // to claim one in reach
   double go_threshold = 0.15;     // to walk to one
   // Belief mass in the claim's reach (found_distance, found_angle) to claim
   // with no candidate there; 1 turns it off.
