@@ -226,6 +226,33 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
     if (owner[i] >= 0) set_pixel(probs, px, i, q + static_cast<std::size_t>(owner[i]) * kRegionClasses, best_mask[i]);
 }
 
+// Labels, confidences, P(object) and P(category | object) from the class
+// planes. Plane by plane, so that the loops run over contiguous pixels and
+// vectorise (pixel by pixel, each compare waited on the load of the best
+// class so far, a plane away: a quarter of a segmentation's time). The
+// same order of operations as pixel by pixel: the same bits.
+void summarise(const std::vector<float>& probs, Segmentation& s) {
+  const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
+  s.labels.assign(px, 0);
+  s.confidence.assign(probs.begin(), probs.begin() + static_cast<std::ptrdiff_t>(px));
+  s.object_prob.assign(px, 0.0f);
+  s.category_prob.resize(px * kNumCategories);
+  for (int k = 1; k < kSegClasses; ++k) {
+    const float* v = probs.data() + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p)
+      if (v[p] > s.confidence[p]) s.confidence[p] = v[p], s.labels[p] = static_cast<std::uint8_t>(k);
+  }
+  for (int k = kLabelFirstCategory; k < kSegClasses; ++k) {
+    const float* v = probs.data() + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) s.object_prob[p] += v[p];
+  }
+  for (int k = 0; k < kNumCategories; ++k) {
+    const float* v = probs.data() + static_cast<std::size_t>(kLabelFirstCategory + k) * px;
+    float* out = s.category_prob.data() + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) out[p] = v[p] / std::max(s.object_prob[p], 1e-12f);
+  }
+}
+
 }  // namespace
 
 Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale, float fx) {
@@ -243,26 +270,7 @@ Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int
     const FrameView f{rgb, depth, width, height, fx > 0 ? fx : 0.5f * static_cast<float>(width)};
     classify_regions(classifier, classifier_config, f, s.width, s.height, scale, use_mask, probs);
   }
-  const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
-  s.labels.resize(px);
-  s.confidence.resize(px);
-  s.object_prob.resize(px);
-  s.category_prob.resize(px * kNumCategories);
-  for (std::size_t p = 0; p < px; ++p) {
-    int best = 0;
-    float object = 0;
-    for (int k = 0; k < kSegClasses; ++k) {
-      const float v = probs[static_cast<std::size_t>(k) * px + p];
-      if (v > probs[static_cast<std::size_t>(best) * px + p]) best = k;
-      if (k >= kLabelFirstCategory) object += v;
-    }
-    s.labels[p] = static_cast<std::uint8_t>(best);
-    s.confidence[p] = probs[static_cast<std::size_t>(best) * px + p];
-    s.object_prob[p] = object;
-    for (int k = 0; k < kNumCategories; ++k)
-      s.category_prob[static_cast<std::size_t>(k) * px + p] =
-          probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + p] / std::max(object, 1e-12f);
-  }
+  summarise(probs, s);
   return s;
 }
 
