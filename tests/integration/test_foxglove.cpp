@@ -15,6 +15,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -80,6 +81,7 @@ TEST(Foxglove, NodeClientAndChromiumSeeTheRunningStackAndBadClientsAreRefused) {
   const auto shot = (dir / "web_view.png").string();
   const auto browser = run_process({"/usr/bin/node", kNodeTests + "/check_web_view.mjs", http, shot, "--seconds", "120"}, 180);
   std::ofstream(dir / "browser.log") << browser.output << "\nexit code " << browser.exit_code << "\n";
+  std::cout << browser.output;  // the panels' figures, to see how near their floors a passing run came
   EXPECT_EQ(browser.exit_code, 0) << browser.output;
   EXPECT_NE(browser.output.find("web view ok"), std::string::npos) << browser.output;
   // A screenshot to look at: kept beside the build when asked (DAF_KEEP_SCREENSHOT=path).

@@ -4,7 +4,9 @@
 // drawn the camera, the semantic map and the belief (or loss map), takes a
 // screenshot and checks its pixels (decoded with pngjs), panel by panel:
 //   camera:   mostly lit, several colours (a rendered room, not a blank canvas);
-//   semantic: floor grey, the blue path and the green true object among its pixels;
+//   semantic: floor grey where the map has free cells (at least half the
+//             share the page says they fill: the overlay covers some), the
+//             blue path and the green true object among its pixels;
 //   belief:   a spread of the colour map's colours.
 //   node check_web_view.mjs http://127.0.0.1:PORT/ SCREENSHOT.png [--seconds 90]
 import fs from "node:fs";
@@ -35,8 +37,8 @@ try {
   // starts again) means another try.
   const ready = () => window.dafView && dafView.drawn.camera > 2 && dafView.drawn.semantic > 2 && dafView.drawn.belief > 0 &&
     dafView.pathPoints >= 5 && dafView.pathReach >= 1.0;
-  const snapshot = () => page.evaluate(() => ({ episode: dafView.episode, path: dafView.pathPoints }));
-  let png = null;
+  const snapshot = () => page.evaluate(() => ({ episode: dafView.episode, path: dafView.pathPoints, floor: dafView.semanticFloorShare }));
+  let png = null, floorShare = 0;
   for (let attempt = 0; attempt < 5 && !png; ++attempt) {
     try {
       await page.waitForFunction(ready, null, { timeout: seconds * 1000, polling: 100 });
@@ -47,7 +49,10 @@ try {
     const before = await snapshot();
     const bytes = await page.screenshot({ path: shot });
     const after = await snapshot();
-    if (after.episode === before.episode && after.path >= before.path) png = PNG.sync.read(bytes);
+    if (after.episode === before.episode && after.path >= before.path) {
+      png = PNG.sync.read(bytes);
+      floorShare = Math.min(before.floor, after.floor);  // a map redrawn during the screenshot: the smaller
+    }
   }
   if (!png) {
     if (!failures.length) fail("every screenshot fell on an episode's start");
@@ -86,7 +91,11 @@ try {
   // enough that it is a rendered picture and not a blank or a flat canvas.
   if (figures.camera_colours < 8) fail(`camera panel: ${figures.camera_colours} colours`);
   if (figures.camera_lit < 0.5) fail(`camera panel: ${(100 * figures.camera_lit).toFixed(1)} % lit`);
-  if (figures.semantic_floor < 0.02) fail(`semantic panel: ${(100 * figures.semantic_floor).toFixed(2)} % floor grey`);
+  // Against the map the page drew, not a fixed share: a room seen from a corridor fills little of the panel.
+  figures.semantic_floor_expected = floorShare;
+  if (floorShare <= 0) fail("semantic panel: the map the page drew has no free cell");
+  if (figures.semantic_floor < 0.5 * floorShare)
+    fail(`semantic panel: ${(100 * figures.semantic_floor).toFixed(2)} % floor grey, the map's free cells fill ${(100 * floorShare).toFixed(2)} %`);
   if (figures.semantic_path <= 0) fail("semantic panel: no pixel of the path");
   if (figures.semantic_truth <= 0) fail("semantic panel: no pixel of the true object (the simulator publishes it in this test)");
   if (figures.belief_colours < 8) fail(`belief panel: ${figures.belief_colours} colours`);

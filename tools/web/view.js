@@ -7,7 +7,7 @@
 // drawn, for tests.
 "use strict";
 
-const view = (window.dafView = { drawn: { camera: 0, semantic: 0, belief: 0 }, episode: null, outcome: null, pathPoints: 0, pathReach: 0, errors: [] });
+const view = (window.dafView = { drawn: { camera: 0, semantic: 0, belief: 0 }, episode: null, outcome: null, pathPoints: 0, pathReach: 0, semanticFloorShare: 0, errors: [] });
 const wanted = {
   camera: "rgbd/image", semantic: "semantic/grid", occupancy: "occupancy/grid", belief: "belief/grid",
   loss: "loss_map/grid", pose: "pose/json", candidates: "candidates/json", truth: "truth/json",
@@ -188,7 +188,7 @@ function drawGrid(id, g, colour) {
       const o = 4 * ((g.rows - 1 - r) * g.cols + c);
       img.data[o] = R; img.data[o + 1] = G; img.data[o + 2] = B; img.data[o + 3] = 255;
     }
-  drawScaled(id, img);
+  return drawScaled(id, img);
 }
 
 function drawScaled(id, img) {
@@ -215,11 +215,15 @@ function drawSemantic() {
   if (!g) return;
   const occ = state.grids.occupancy && state.grids.occupancy.cols === g.cols ? state.grids.occupancy.fields.occupancy : null;
   const cat = state.grids.semantic ? state.grids.semantic.fields.category : null;
-  drawGrid("semantic", g, (i) => {
+  let floor = 0;
+  const s = drawGrid("semantic", g, (i) => {
     if (cat && cat[i] !== 255) return hue(cat[i]);
     const o = occ ? occ[i] : 255;
+    if (o === 0) ++floor;
     return o === 0 ? [150, 150, 150] : o === 100 ? [40, 40, 48] : [8, 8, 10];
   });
+  const canvas = document.getElementById("semantic");
+  view.semanticFloorShare = (floor * s * s) / (canvas.width * canvas.height);  // the panel's share the floor's cells fill
   overlay("semantic", g);
   view.drawn.semantic++;
 }
