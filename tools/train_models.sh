@@ -34,10 +34,13 @@ train daf_8k default "${PAPER[@]}"
 train modular_predictor_8k default "${PAPER[@]}" --set model.generator=false
 train daf_stft_target default "${PAPER[@]}" --set model.target=stft
 train daf_generator_512 default "${PAPER[@]}" --set model.generator_width=512
-train daf_kitchen kitchen_all "${PAPER[@]}"
-train modular_kitchen kitchen_all "${PAPER[@]}" --set model.generator=false
-train daf_study study_all "${PAPER[@]}"
-train modular_study study_all "${PAPER[@]}" --set model.generator=false
+# The cross-family models, as the shipped pair (belief head, range cues and
+# belief calibration on their own family's validation rooms): the agent's
+# belief search runs on them in eval-nav's cross-family splits.
+train daf_kitchen kitchen_all
+train modular_kitchen kitchen_all --set model.generator=false --set model.target=psd
+train daf_study study_all
+train modular_study study_all --set model.generator=false --set model.target=psd
 
 # The segmenter (docs/vision.md): rendered frames, the two stages, then its
 # detector model measured on the test frames and stored in its manifest.
