@@ -65,10 +65,14 @@ void BM_Candidates(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(map.candidates());
 }
 
+vision::Segmenter shipped_segmenter() {
+  const std::string dir = std::string(DAF_SOURCE_DIR) + "/models/seg";
+  return std::filesystem::exists(dir + "/manifest.json") ? vision::Segmenter::load(dir) : vision::Segmenter();
+}
+
 void BM_Segment(benchmark::State& state) {
   model::configure_torch(static_cast<int>(state.range(0)));
-  const std::string dir = std::string(DAF_SOURCE_DIR) + "/models/seg";
-  vision::Segmenter seg = std::filesystem::exists(dir + "/manifest.json") ? vision::Segmenter::load(dir) : vision::Segmenter();
+  vision::Segmenter seg = shipped_segmenter();
   const auto& v = views();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -77,8 +81,34 @@ void BM_Segment(benchmark::State& state) {
   }
 }
 
+// The two-stage segmenter stage by stage, at the mapper's settings (2
+// threads, scale 2): 0 the pixel network and the summary alone, 1 with the
+// region classifier but no masks, 2 as shipped. The differences are the
+// stages' costs.
+void BM_SegmentStages(benchmark::State& state) {
+  model::configure_torch(2);
+  vision::Segmenter seg = shipped_segmenter();
+  seg.use_classifier = state.range(0) >= 1;
+  seg.use_mask = state.range(0) >= 2;
+  const auto& v = views();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& img = v.images[i++ % v.images.size()];
+    benchmark::DoNotOptimize(seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, 2).labels.data());
+  }
+  // The regions the classifier meets per frame (the pixel network's, as classify_regions finds them).
+  seg.use_classifier = false;
+  double regions = 0;
+  for (const auto& img : v.images) {
+    const auto s = seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, 2);
+    regions += static_cast<double>(vision::object_regions(s.object_prob, s.width, s.height, 2, img.depth.data(), img.width).size());
+  }
+  state.counters["regions_per_frame"] = regions / static_cast<double>(v.images.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_SegmentStages)->Name("vision/segment_stages")->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MapUpdate)->Name("vision/map_update_stride")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Candidates)->Name("vision/candidates_200x200")->Unit(benchmark::kMillisecond);
 // Args: threads, scale (1: probabilities at the frame's resolution, 2: at the network's 1/2, as the mapper uses).
