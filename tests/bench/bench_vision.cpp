@@ -96,7 +96,8 @@ void BM_SegmentStages(benchmark::State& state) {
     const auto& img = v.images[i++ % v.images.size()];
     benchmark::DoNotOptimize(seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, 2).labels.data());
   }
-  // The regions the classifier meets per frame (the pixel network's, as classify_regions finds them).
+  // The regions the classifier meets per frame, from the pixel network's P(object) as the summary
+  // gives it (classify_regions takes 1 - P(background) - P(furniture): the same but for rounding).
   seg.use_classifier = false;
   double regions = 0;
   for (const auto& img : v.images) {
