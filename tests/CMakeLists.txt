@@ -76,6 +76,8 @@ set(DAF_TEST_LIBS daf_model)
 daf_unit_test(test_daf_model unit/test_daf_model.cpp)
 daf_unit_test(test_sound_input unit/test_sound_input.cpp)
 daf_unit_test(test_belief unit/test_belief.cpp)
+daf_unit_test(test_inversion unit/test_inversion.cpp)
+target_compile_definitions(test_inversion PRIVATE DAF_MODELS_DIR="${DAF_SOURCE_DIR}/models")
 
 set(DAF_TEST_LIBS daf_launch)
 daf_unit_test(test_launch_file unit/test_launch_file.cpp)
@@ -109,6 +111,7 @@ daf_integration_test(test_topic_tools TIMEOUT 120 DEPENDS dafctl daf_probe_sourc
 daf_integration_test(test_dafctl_flags TIMEOUT 180 DEPENDS dafctl LIBS daf_runtime)
 daf_integration_test(test_sim_commands TIMEOUT 120 DEPENDS dafctl LIBS daf_audio)
 daf_integration_test(test_dataset TIMEOUT 300 DEPENDS dafctl)
+daf_integration_test(test_eval_sound TIMEOUT 600 DEPENDS dafctl)
 # Sharded batch work on a real engine: a single-node Slurm of the test's own (root; ./daf setup installs it).
 add_test(NAME Slurm.FourTaskArraysMakeTheDatasetAndTheEvaluationTheUnshardedRunsMake
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_slurm.sh $<TARGET_FILE:dafctl> ${DAF_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_test)
@@ -162,3 +165,6 @@ target_link_libraries(bench_vision PRIVATE daf_vision daf_sim benchmark::benchma
 target_compile_definitions(bench_vision PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim" DAF_SOURCE_DIR="${DAF_SOURCE_DIR}")
 add_executable(bench_agent bench/bench_agent.cpp)
 target_link_libraries(bench_agent PRIVATE daf_agent_lib benchmark::benchmark daf_warnings)
+add_test(NAME reference.error_decomposition_by_hand
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_error_decomposition.py ${DAF_SOURCE_DIR}/tools/error_decomposition.py)
+set_tests_properties(reference.error_decomposition_by_hand PROPERTIES LABELS unit TIMEOUT 60 PASS_REGULAR_EXPRESSION "pass:")

@@ -244,6 +244,33 @@ TEST(Training, TheMixtureHeadLearnsAndTheBeliefIsCalibrated) {
   fs::remove_all(dir);
 }
 
+// A model whose generator makes an STFT renders no loss map, so its belief is
+// the encoder's alone: the recipe it publishes must be one its fit made.
+TEST(Training, AnStftTargetModelPublishesItsEncodersBelief) {
+  auto cfg = TrainConfig{};
+  cfg.model = small_config();
+  cfg.model.target = "stft";
+  cfg.model.position_mixture = 2;
+  cfg.weights.position_nll = 1.0;
+  cfg.epochs = 2;
+  cfg.batch_size = 16;
+  cfg.threads = 1;
+  const auto data = synthetic_dataset(200, cfg.model.input);
+  const auto dir = temp_dir("train_stft");
+  auto m = train_model(data, cfg, dir.string());
+  ASSERT_TRUE(m.generator);
+  ASSERT_TRUE(m.belief);
+  EXPECT_TRUE(m.belief->has("encoder"));
+  EXPECT_FALSE(m.belief->has("posterior"));
+  EXPECT_EQ(published_recipe(m), "encoder");
+  const BeliefRenderer renderer(m);
+  EXPECT_FALSE(renderer.has_loss_map());
+  const auto inf = infer(m, data, {3});
+  const auto b = renderer.render(inf[0], data.spectra_of(3), {}, published_recipe(m));
+  EXPECT_NO_THROW(check_belief(b.probability, 6400));
+  fs::remove_all(dir);
+}
+
 TEST(Training, LearnsIsDeterministicAndResumesToTheSameModel) {
   auto cfg = TrainConfig{};
   cfg.model = small_config();

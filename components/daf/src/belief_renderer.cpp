@@ -42,6 +42,10 @@ Belief BeliefRenderer::render(const Inference& inf, const std::vector<float>& sp
   return combine(terms(inf, spectra, cal.gaussian_sigma_m, map), cal.recipe(recipe), grid_, agent);
 }
 
-std::string published_recipe(const DafModel& model) { return model.generator ? "posterior" : "encoder"; }
+// A posterior needs a loss map, and only a generator of a PSD renders one: an
+// STFT-target model's belief is its encoder's (belief_fit fits no other).
+std::string published_recipe(const DafModel& model) {
+  return model.generator && model.config.psd_target() ? "posterior" : "encoder";
+}
 
 }  // namespace daf::model

@@ -135,12 +135,17 @@ InversionResult invert_target(DafModel& model, const torch::Tensor& target, cons
 
 InversionResult refine_position(DafModel& model, const Inference& inf, const std::vector<float>& psd,
                                 const std::vector<LossMinimum>& minima, const InversionOptions& opt) {
+  return refine_position_target(model, inf, observed_target(model, psd), minima, opt);
+}
+
+InversionResult refine_position_target(DafModel& model, const Inference& inf, const torch::Tensor& target,
+                                       const std::vector<LossMinimum>& minima, const InversionOptions& opt) {
   const std::vector<double> c(inf.estimate.category.begin(), inf.estimate.category.end()),
       m(inf.estimate.material.begin(), inf.estimate.material.end()), z(inf.mu.begin(), inf.mu.end());
   auto clamp = [&](double v) { return std::clamp(v, -opt.position_bound_m, opt.position_bound_m); };
   std::vector<Start> starts{{{clamp(inf.estimate.ego[0]), clamp(inf.estimate.ego[1])}, c, m, z}};
   for (const auto& mm : minima) starts.push_back({{clamp(mm.ego[0]), clamp(mm.ego[1])}, c, m, z});
-  auto r = solve(model, observed_target(model, psd), starts, true, opt);
+  auto r = solve(model, target.reshape({-1}), starts, true, opt);
   r.estimate.category = inf.estimate.category;  // the encoder's, unchanged
   r.estimate.material = inf.estimate.material;
   return r;

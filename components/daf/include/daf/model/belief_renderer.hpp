@@ -33,7 +33,8 @@ class BeliefRenderer {
   torch::Tensor cells_;  // 1 x cells^2 x 2, egocentric centres
 };
 
-// The recipe a model publishes: "posterior" with a generator, else "encoder".
+// The recipe a model publishes: "posterior" when its generator renders a loss
+// map (a PSD target), else "encoder".
 std::string published_recipe(const DafModel& model);
 
 }  // namespace daf::model

@@ -41,5 +41,8 @@ InversionResult invert_target(DafModel& model, const torch::Tensor& target, cons
 // from the encoder's estimate and each of `minima`.
 InversionResult refine_position(DafModel& model, const Inference& inference, const std::vector<float>& observed_psd,
                                 const std::vector<LossMinimum>& minima, const InversionOptions& options = {});
+// The same from the generator's normalised target.
+InversionResult refine_position_target(DafModel& model, const Inference& inference, const torch::Tensor& target,
+                                       const std::vector<LossMinimum>& minima, const InversionOptions& options = {});
 
 }  // namespace daf::model
