@@ -3,8 +3,10 @@
 # mixture head, then the range cues into the encoder, then the onset PSDs in
 # the generator's target), and the modular predictor with the same encoder;
 # trained on
-# data/default's training rooms and scored on its validation rooms (never
-# the test rooms: these choices are tuned here). Resumable: a finished model
+# data/default's training rooms and scored on its validation rooms (the
+# choices are tuned there); then, for the report only, every variant beside
+# the shipped models (tools/train_models.sh) on held-out test rooms of a
+# seed no choice saw. Resumable: a finished model
 # is skipped, an interrupted one resumes from its checkpoint.
 #   tools/ablate_belief.sh [DATA_DIR=data] [OUT=data/ablation]
 set -euo pipefail
@@ -37,3 +39,16 @@ train modular_a2 --set model.generator=false "${MIX[@]}" "${ONSET[@]}" "${CUES[@
   --ablation "a0_paper=$OUT/a0_paper" --ablation "a1_mixture=$OUT/a1_mixture" \
   --ablation "a2_mixture_cues=$OUT/a2_mixture_cues" \
   --ablation "modular_a2=$OUT/modular_a2"
+
+# The report: held-out test rooms of a fresh seed (docs/daf.md, Results).
+# a0's configuration is models/daf_8k's, a4's models/daf's, modular_a2's
+# models/modular_predictor's.
+"$DAFCTL" dataset --config config/dataset/large.yaml --split test --count 3000 --seed 1217 --out "$DATA/test_seed1217"
+mkdir -p results
+"$DAFCTL" eval-sound --model models/daf --modular models/modular_predictor --data "$DATA/test_seed1217" --split test \
+  --split-name test_seed1217 --inversion-count 100 --predictions results/predictions_seed1217.jsonl \
+  --json docs/eval/eval_sound_test_seed1217.json \
+  --ablation a0_paper=models/daf_8k --ablation modular_paper=models/modular_predictor_8k \
+  --ablation stft_target=models/daf_stft_target \
+  --ablation "a1_mixture=$OUT/a1_mixture" --ablation "a2_mixture_cues=$OUT/a2_mixture_cues"
+/usr/bin/python3 tools/error_decomposition.py results/predictions_seed1217.jsonl --json docs/eval/error_decomposition_seed1217.json

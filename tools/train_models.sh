@@ -26,8 +26,8 @@ train() {  # NAME DATASET [--set KEY=VALUE ...]
 train daf default
 train modular_predictor default --set model.generator=false --set model.target=psd
 # The paper's variants, in the paper's configuration (no belief head, no
-# range cues). Their shipped files predate the object shapes of 2026-12-16:
-# docs/daf.md's older tables; to be retrained on the new sounds.
+# range cues), trained again on the present objects on 2026-12-21 except
+# daf_generator_512, whose file predates the object shapes of 2026-12-16.
 PAPER=(--set model.position_mixture=0 --set loss_weights.position_nll=0 --set "model.input.onset_windows=[]"
        --set model.range_cue_bands=0 --set model.target=psd)
 train daf_8k default "${PAPER[@]}"

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "daf/model/belief_renderer.hpp"
 #include "daf/model/clip_check.hpp"
 #include "daf/model/inference.hpp"
 #include "daf/model/inversion.hpp"
@@ -64,6 +65,25 @@ void BM_SoundToLossMap(benchmark::State& state) {
     check_clip(clip);
     const auto input = make_sound_input(clip, m.config.input);
     benchmark::DoNotOptimize(r.render(infer(m, input), input.psd, {}).values.data());
+  }
+}
+
+// What daf_sound_perception does per sound since the belief (issue 15):
+// checks, features, encoder, loss map and the published belief over the map.
+void BM_SoundToBelief(benchmark::State& state) {
+  configure_torch(static_cast<int>(state.range(0)));
+  auto& m = shipped();
+  const BeliefRenderer r(m);
+  daf::audio::Audio clip{44100, 2, std::vector<float>(2 * 66150)};
+  std::mt19937 rng(5);
+  std::normal_distribution<float> n;
+  for (std::size_t i = 0; i < clip.samples.size(); ++i) clip.samples[i] = 0.3f * n(rng) * std::exp(-static_cast<float>(i / 2) / 8000.f);
+  const auto recipe = published_recipe(m);
+  for (auto _ : state) {
+    check_clip(clip);
+    const auto input = make_sound_input(clip, m.config.input);
+    LossMap map;
+    benchmark::DoNotOptimize(r.render(infer(m, input), input.psd, {}, recipe, &map).probability.data());
   }
 }
 
@@ -148,6 +168,7 @@ void BM_Jacobian(benchmark::State& state) {
 BENCHMARK(BM_Jacobian)->Name("daf/generator_jacobian_one_point")->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_LossMap)->Name("daf/loss_map_80x80/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SoundToLossMap)->Name("daf/sound_to_loss_map/threads")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SoundToBelief)->Name("daf/sound_to_belief/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GeneratorOnGrid)->Name("daf/full_generator_on_grid/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Generator512OnGrid)->Name("daf/generator_512_on_grid/threads")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_Matmul)->Name("torch/mm/threads/rows/inner")->Args({2, 10000, 64})->Args({2, 10000, 512})->Args({2, 1024, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();

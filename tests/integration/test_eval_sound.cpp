@@ -61,11 +61,11 @@ TEST(EvalSound, EveryMethodAndAblationIsScoredAndThePredictionsAgreeWithTheTable
   std::ifstream(json) >> j;
 
   const auto& test = j.at("splits").at("test");
-  for (const char* method : {"modular_predictor", "daf", "daf_posterior", "daf_encoder_posterior", "daf_refined",
-                             "daf_loss_map_minimum"})
+  for (const char* method : {"modular_predictor", "modular_posterior", "daf", "daf_posterior", "daf_encoder_posterior",
+                             "daf_refined", "daf_loss_map_minimum"})
     EXPECT_EQ(test.at(method).at("count").get<std::size_t>(), test_sounds) << method;
   EXPECT_EQ(test.at("gradient_inversion").at("count"), 2);
-  for (const char* method : {"modular_predictor", "daf", "daf_posterior"}) {
+  for (const char* method : {"modular_predictor", "modular_posterior", "daf", "daf_posterior"}) {
     const auto& m = test.at(method);
     const double h50 = m.at("hpd50_coverage"), h90 = m.at("hpd90_coverage"), pct = m.at("true_cell_percentile_mean");
     EXPECT_LE(h50, h90) << method << ": the 90 % region holds the 50 % one";
@@ -96,7 +96,7 @@ TEST(EvalSound, EveryMethodAndAblationIsScoredAndThePredictionsAgreeWithTheTable
     s.first += std::hypot(dx, dy);
     s.second += 1;
   }
-  for (const char* method : {"modular_predictor", "daf", "daf_posterior", "gradient_inversion"}) {
+  for (const char* method : {"modular_predictor", "modular_posterior", "daf", "daf_posterior", "gradient_inversion"}) {
     ASSERT_TRUE(sums.count(method)) << method;
     EXPECT_NEAR(sums[method].first / sums[method].second, test.at(method).at("position_error_mean_m").get<double>(), 1e-4)
         << method;

@@ -26,6 +26,7 @@ near(d["given_true_bearing_m"], 0, "given the bearing")
 near(d["given_true_range_m"], 4, "given the range")
 near(d["bearing_error_median_deg"], 180, "bearing")
 near(d["front_back_confusions"], 1, "confusion")
+near(d["front_back_resolved_m"], 0, "its mirror is the truth")
 
 # Right bearing, wrong range (1 m for 3 m), and a lateral source 90 degrees
 # off to the other side, whose front/back mirror is just as wrong: no confusion.
@@ -36,4 +37,5 @@ near(d["given_true_range_m"], (0 + math.hypot(2, 2)) / 2, "given the range")
 near(d["bearing_error_mean_deg"], 45, "bearing mean")
 near(d["front_back_confusions"], 0, "confusion")
 near(d["true_range_mean_m"], 2.5, "range")
+near(d["front_back_resolved_m"], (2 + math.hypot(2, 2)) / 2, "mirrors no nearer")
 print("pass: the decomposition equals the hand-computed cases")

@@ -309,10 +309,14 @@ nlohmann::json evaluate_split(const std::string& name, const std::string& daf_di
   if (std::filesystem::exists(modular_dir + "/manifest.json")) {
     auto mp = model::DafModel::load(modular_dir);
     record("modular_predictor", model::encoder_estimates(mp, data, idx), idx);
-    if (mp.belief)
-      record_belief("modular_predictor", model::belief_evaluations(mp, data, idx, {"encoder"}).at("encoder"));
-    else
+    if (mp.belief) {
+      const auto ev = model::belief_evaluations(mp, data, idx, {"encoder"}).at("encoder");
+      record_belief("modular_predictor", ev);
+      record("modular_posterior", ev.estimates, idx);  // its belief's point: daf_posterior's fair rival
+      record_belief("modular_posterior", ev);
+    } else {
       uncalibrated(modular_dir);
+    }
   } else {
     std::fprintf(stderr, "%s: no modular predictor at %s, skipped\n", name.c_str(), modular_dir.c_str());
   }
