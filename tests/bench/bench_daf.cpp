@@ -36,7 +36,7 @@ Probe probe(const DafModel& m) {
   for (auto& v : p.inf.estimate.material) v = n(rng);
   p.inf.mu.resize(static_cast<std::size_t>(m.config.latent_dim));
   for (auto& v : p.inf.mu) v = n(rng);
-  p.psd.resize(258);
+  p.psd.resize(static_cast<std::size_t>(m.config.input.spectra_size()));  // with the onset PSDs, if the model reads them
   for (auto& v : p.psd) v = 1e-6f * std::exp(n(rng));
   return p;
 }
