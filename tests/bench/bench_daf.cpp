@@ -50,17 +50,23 @@ void BM_LossMap(benchmark::State& state) {
   state.counters["GFLOP/s"] = benchmark::Counter(r.flops_per_map() * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// A clip to a loss map, every step the Python binding's Model.loss_map takes
-// (clip check, features, encoder, map): what tools/bench_python.py compares
-// it with. A decaying noise burst of 1.5 s: the cost depends on the length only.
-void BM_SoundToLossMap(benchmark::State& state) {
-  configure_torch(static_cast<int>(state.range(0)));
-  auto& m = shipped();
-  const LossMapRenderer r(m);
+// A decaying noise burst of 1.5 s: the cost depends on the length only.
+daf::audio::Audio noise_burst() {
   daf::audio::Audio clip{44100, 2, std::vector<float>(2 * 66150)};
   std::mt19937 rng(5);
   std::normal_distribution<float> n;
   for (std::size_t i = 0; i < clip.samples.size(); ++i) clip.samples[i] = 0.3f * n(rng) * std::exp(-static_cast<float>(i / 2) / 8000.f);
+  return clip;
+}
+
+// A clip to a loss map, every step the Python binding's Model.loss_map takes
+// (clip check, features, encoder, map): what tools/bench_python.py compares
+// it with.
+void BM_SoundToLossMap(benchmark::State& state) {
+  configure_torch(static_cast<int>(state.range(0)));
+  auto& m = shipped();
+  const LossMapRenderer r(m);
+  const auto clip = noise_burst();
   for (auto _ : state) {
     check_clip(clip);
     const auto input = make_sound_input(clip, m.config.input);
@@ -74,10 +80,7 @@ void BM_SoundToBelief(benchmark::State& state) {
   configure_torch(static_cast<int>(state.range(0)));
   auto& m = shipped();
   const BeliefRenderer r(m);
-  daf::audio::Audio clip{44100, 2, std::vector<float>(2 * 66150)};
-  std::mt19937 rng(5);
-  std::normal_distribution<float> n;
-  for (std::size_t i = 0; i < clip.samples.size(); ++i) clip.samples[i] = 0.3f * n(rng) * std::exp(-static_cast<float>(i / 2) / 8000.f);
+  const auto clip = noise_burst();
   const auto recipe = published_recipe(m);
   for (auto _ : state) {
     check_clip(clip);
