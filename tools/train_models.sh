@@ -26,9 +26,10 @@ train() {  # NAME DATASET [--set KEY=VALUE ...]
 train daf default
 train modular_predictor default --set model.generator=false --set model.target=psd
 # The same recipe on three times the sounds (docs/daf.md, "Three times the
-# sounds"): measured, to become the shipped pair once its modular
-# predictor is trained on the same sounds.
+# sounds"): measured, to become the shipped pair once the agent is
+# measured on it.
 train daf_large large
+train modular_large large --set model.generator=false --set model.target=psd
 # The paper's variants, in the paper's configuration (no belief head, no
 # range cues), trained again on the present objects on 2026-12-21 except
 # daf_generator_512, whose file predates the object shapes of 2026-12-16.
