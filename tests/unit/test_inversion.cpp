@@ -14,7 +14,9 @@
 //    figure is the method's and not a bug's (docs/daf.md, Baselines).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "daf/model/inversion.hpp"
 
@@ -86,15 +88,17 @@ TEST(GradientInversion, TheFullInversionStopsOnlyAtTrueLocalMinima) {
     const double start_cost = invert_target(model, target, at_truth).cost;
     const auto r = invert_target(model, target, options);
     const double err = std::hypot(r.estimate.ego[0] - c.x, r.estimate.ego[1] - c.y);
-    const bool right = err < 0.1 && argmax(r.estimate.category.data(), daf::kNumCategories) == c.category &&
-                       argmax(r.estimate.material.data(), daf::kNumMaterials) == c.material;
+    const long cat = argmax(r.estimate.category.data(), daf::kNumCategories);
+    const long mat = argmax(r.estimate.material.data(), daf::kNumMaterials);
+    const bool right = err < 0.1 && cat == c.category && mat == c.material;
     recovered += right;
     std::printf("truth (%.1f, %.1f) cat %d mat %d: found (%.2f, %.2f) cat %ld mat %ld, cost %.4f (start %.2f), %s\n", c.x, c.y,
-                c.category, c.material, r.estimate.ego[0], r.estimate.ego[1],
-                argmax(r.estimate.category.data(), daf::kNumCategories), argmax(r.estimate.material.data(), daf::kNumMaterials),
-                r.cost, start_cost, right ? "recovered" : "a local minimum");
+                c.category, c.material, r.estimate.ego[0], r.estimate.ego[1], cat, mat, r.cost, start_cost,
+                right ? "recovered" : "a local minimum");
     EXPECT_LT(r.cost, 0.25 * start_cost) << "the solver did not descend";
-    if (!right) EXPECT_GT(r.cost, 1e-3) << "a wrong answer that explains the sound as well as the truth";
+    if (!right) {
+      EXPECT_GT(r.cost, 1e-3) << "a wrong answer that explains the sound as well as the truth";
+    }
   }
   RecordProperty("recovered", recovered);
 }
