@@ -41,11 +41,12 @@ train modular_a2 --set model.generator=false "${MIX[@]}" "${ONSET[@]}" "${CUES[@
   --ablation "modular_a2=$OUT/modular_a2"
 
 # The report: held-out test rooms of a fresh seed (docs/daf.md, Results).
-# a0's configuration is models/daf_8k's, a4's models/daf's, modular_a2's
-# models/modular_predictor's.
+# a0's configuration is models/daf_8k's; a4 and modular_a2 are the recipes
+# of models/daf and models/modular_predictor on these 8000 sounds (the
+# shipped pair until 2026-12-21, when the recorded run was made with them).
 "$DAFCTL" dataset --config config/dataset/large.yaml --split test --count 3000 --seed 1217 --out "$DATA/test_seed1217"
 mkdir -p results
-"$DAFCTL" eval-sound --model models/daf --modular models/modular_predictor --data "$DATA/test_seed1217" --split test \
+"$DAFCTL" eval-sound --model "$OUT/a4_all" --modular "$OUT/modular_a2" --data "$DATA/test_seed1217" --split test \
   --split-name test_seed1217 --inversion-count 100 --predictions results/predictions_seed1217.jsonl \
   --json docs/eval/eval_sound_test_seed1217.json \
   --ablation a0_paper=models/daf_8k --ablation modular_paper=models/modular_predictor_8k \

@@ -21,15 +21,11 @@ train() {  # NAME DATASET [--set KEY=VALUE ...]
   echo "== $name (on $data)"
   "$DAFCTL" train --config config/train/daf.yaml --data "$DATA/$data" --out "$MODELS/$name" "$@"
 }
-# The shipped pair: data/default (8000 sounds) since 2026-12-17, the belief's
-# first models; the 24000-sound set is the next retraining (docs/daf.md).
-train daf default
-train modular_predictor default --set model.generator=false --set model.target=psd
-# The same recipe on three times the sounds (docs/daf.md, "Three times the
-# sounds"): measured, to become the shipped pair once the agent is
-# measured on it.
-train daf_large large
-train modular_large large --set model.generator=false --set model.target=psd
+# The shipped pair: data/large (18000 training sounds) since 2026-12-21;
+# on data/default (8000) from 2026-12-17 (docs/daf.md, "Three times the
+# sounds").
+train daf large
+train modular_predictor large --set model.generator=false --set model.target=psd
 # The paper's variants, in the paper's configuration (no belief head, no
 # range cues), trained again on the present objects on 2026-12-21 except
 # daf_generator_512, whose file predates the object shapes of 2026-12-16.

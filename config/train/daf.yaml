@@ -1,4 +1,4 @@
-# The DAF (models/daf, on data/default): the compact encoder and the fast generator
+# The DAF (models/daf, on data/large): the compact encoder and the fast generator
 # (docs/daf.md explains each choice and its measurements). Loss weights are
 # the authors' values (from their released training code; the paper's total
 # loss names them alpha..eta without values); position_nll (the mixture head's),
