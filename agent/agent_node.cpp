@@ -17,7 +17,7 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
-                     "claim_threshold", "claim_distance", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "objects",
+                     "claim_threshold", "claim_distance", "claim_radius", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "objects",
                      "fill_factor", "detection_by_size"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
@@ -86,6 +86,8 @@ void AgentNode::configure_belief_search() {
   if (!(p.claim_distance >= p.approach && p.claim_distance <= 2.0))
     throw config::ConfigError(c.where("claim_distance") + ": must be from " + fmt::format("{:g}", p.approach) + " to 2 m, not " +
                               fmt::format("{:g}", p.claim_distance));
+  p.claim_radius = c.get_or<double>("claim_radius", p.claim_radius);
+  if (!(p.claim_radius > 0)) throw config::ConfigError(c.where("claim_radius") + ": must be > 0 m");
   p.late_claim_actions = c.get_or<int>("late_claim_actions", p.late_claim_actions);
   if (p.late_claim_actions < 0) throw config::ConfigError(c.where("late_claim_actions") + ": must be 0 (off) or more actions");
   p.go_threshold = c.get_or<double>("go_threshold", p.go_threshold);
