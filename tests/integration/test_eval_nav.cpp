@@ -68,6 +68,22 @@ TEST(EvalNav, FourEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
   fs::remove_all(dir);
 }
 
+// A mistyped agent setting: the agent refuses it at start, and eval-nav's
+// error names the key the agent refused, not only the log to read.
+TEST(EvalNav, AStackThatEndsEarlyIsReportedWithItsFirstError) {
+  (void)daf::test::isolated_options();
+  const fs::path dir = fs::temp_directory_path() / ("eval_nav_bad_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const auto r = daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "1", "--variants", "full",
+                                         "--segmentation", "oracle", "--agent-param", "claim_radiu=0.6", "--out", (dir / "out").string()},
+                                        120);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("after 0 of 1 episodes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("first error: [agent]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("claim_radiu: unknown key"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
 // A sharded evaluation (eval-nav --shard K/N, docs/slurm.md): the parts
 // merged give the unsharded run's metrics and, but for the wall times, its
 // records line for line; each episode plays the same whatever came before
@@ -114,9 +130,10 @@ TEST(EvalNav, TwoShardsMergedEqualTheUnshardedRunAndBadPartsAreRefused) {
     EXPECT_EQ(merged.at(k), whole.at(k)) << k;
   // The fusion counts are what eval-nav saw live: equal when neither run
   // missed an episode's last candidates (a loaded machine can: nav_commands.cpp).
-  if (merged.at("fusion_episodes_missed") == 0 && whole.at("fusion_episodes_missed") == 0)
+  if (merged.at("fusion_episodes_missed") == 0 && whole.at("fusion_episodes_missed") == 0) {
     for (const char* k : {"objects_seen_within_2m", "objects_with_candidate_within_2m", "objects_with_top1_within_2m"})
       EXPECT_EQ(merged.at(k), whole.at(k)) << k;
+  }
   EXPECT_EQ(records_without_timing(dir / "merged" / "val_random.jsonl"), records_without_timing(dir / "whole" / "val_random.jsonl"));
 
   auto refused = [&](const std::vector<std::string>& parts, const std::string& why) {

@@ -48,6 +48,16 @@ using config::ConfigError;
 // The Gaussian prior of the modular predictor's belief search: the 2-D
 // isotropic Gaussian whose mean error, sigma sqrt(pi / 2), is the predictor's
 // mean error on the validation rooms (its manifest's belief fit).
+// The first line a component logged at error level: what a stack that ended
+// early died of (a mistyped --agent-param, a missing model), so that the
+// message names the cause instead of only pointing at the log.
+std::string first_error(const std::string& log_path) {
+  std::ifstream in(log_path);
+  for (std::string line; std::getline(in, line);)
+    if (line.find(" error ") != std::string::npos) return line;
+  return {};
+}
+
 double modular_sigma(const std::string& model_dir) {
   std::ifstream in(model_dir + "/manifest.json");
   try {
@@ -501,9 +511,12 @@ int run_eval_nav(const NavArgs& a) {
       ::close(log);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const auto records = read_records(stem + ".jsonl");
-      if (rc != 0 || records.size() != shard.size_of(a.episodes))
+      if (rc != 0 || records.size() != shard.size_of(a.episodes)) {
+        const auto cause = first_error(stem + ".log");
         throw ConfigError(split + " / " + variant + ": the stack ended with code " + std::to_string(rc) + " after " +
-                          std::to_string(records.size()) + " of " + std::to_string(shard.size_of(a.episodes)) + " episodes (see " + stem + ".log)");
+                          std::to_string(records.size()) + " of " + std::to_string(shard.size_of(a.episodes)) + " episodes (see " + stem +
+                          ".log)" + (cause.empty() ? "" : "; first error: " + cause));
+      }
       FusionCount fusion;
       std::set<std::uint64_t> ids;
       for (const auto& r : records) {
