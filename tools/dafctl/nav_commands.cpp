@@ -45,9 +45,6 @@ namespace {
 namespace fs = std::filesystem;
 using config::ConfigError;
 
-// The Gaussian prior of the modular predictor's belief search: the 2-D
-// isotropic Gaussian whose mean error, sigma sqrt(pi / 2), is the predictor's
-// mean error on the validation rooms (its manifest's belief fit).
 // The first line a component logged at error level: what a stack that ended
 // early died of (a mistyped --agent-param, a missing model), so that the
 // message names the cause instead of only pointing at the log.
@@ -58,6 +55,9 @@ std::string first_error(const std::string& log_path) {
   return {};
 }
 
+// The Gaussian prior of the modular predictor's belief search: the 2-D
+// isotropic Gaussian whose mean error, sigma sqrt(pi / 2), is the predictor's
+// mean error on the validation rooms (its manifest's belief fit).
 double modular_sigma(const std::string& model_dir) {
   std::ifstream in(model_dir + "/manifest.json");
   try {
