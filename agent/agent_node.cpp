@@ -17,7 +17,7 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
-                     "claim_threshold", "claim_distance", "claim_radius", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "objects",
+                     "approach", "claim_threshold", "claim_distance", "claim_radius", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "failed_claim_miss", "objects",
                      "fill_factor", "detection_by_size"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
@@ -80,6 +80,9 @@ void AgentNode::configure_belief_search() {
   p.belief_search = c.get_or<bool>("belief_search", false);
   p.sound_sigma = c.get_or<double>("sound_sigma", p.sound_sigma);
   p.claim_threshold = c.get_or<double>("claim_threshold", p.claim_threshold);
+  p.approach = c.get_or<double>("approach", p.approach);
+  if (!(p.approach >= 0.3 && p.approach <= 2.0))
+    throw config::ConfigError(c.where("approach") + ": must be from 0.3 to 2 m, not " + fmt::format("{:g}", p.approach));
   p.claim_distance = c.get_or<double>("claim_distance", p.claim_distance);
   // Nearer than approach, a candidate faced from there could never be claimed;
   // beyond 2 m (the benchmark's success distance) no claim succeeds.
@@ -95,6 +98,10 @@ void AgentNode::configure_belief_search() {
   p.fill_factor = c.get_or<double>("fill_factor", p.fill_factor);
   p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
   p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);
+  p.belief.failed_claim_miss = c.get_or<double>("failed_claim_miss", p.belief.failed_claim_miss);
+  if (!(p.belief.failed_claim_miss > 0 && p.belief.failed_claim_miss <= 1))
+    throw config::ConfigError(c.where("failed_claim_miss") + ": must be in (0, 1] (1: a failed claim says nothing), not " +
+                              fmt::format("{:g}", p.belief.failed_claim_miss));
   const auto in_unit = [](double v) { return v >= 0 && v <= 1; };
   if (!(p.sound_sigma > 0) || !(p.fill_factor > 0) || !in_unit(p.claim_threshold) || !in_unit(p.go_threshold) ||
       !in_unit(p.view_claim_threshold) || !in_unit(p.belief.view_independence) || !(p.belief.floor_mass > 0 && p.belief.floor_mass <= 1))

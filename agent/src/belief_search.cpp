@@ -1,7 +1,8 @@
 // Belief search (docs/agent.md): the agent keeps the object belief of
 // object_belief.hpp and, each step,
 //   1. claims `found` when a candidate in reach is the target with
-//      probability at least claim_threshold;
+//      probability at least claim_threshold, or, with none, when the
+//      belief's mass in reach in front is at least view_claim_threshold;
 //   2. else walks to the candidate whose probability per action is highest,
 //      among those at least go_threshold likely;
 //   3. else looks from where the expected find per action is highest: the
@@ -172,6 +173,18 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   return std::nullopt;
 }
 
+// A claim with no candidate: when the belief holds at least
+// view_claim_threshold of its mass in the claim's reach in front.
+std::optional<Decision> SearchPolicy::claim_by_view(const AgentState& a) {
+  if (claims_left_ <= 0 || config_.view_claim_threshold >= 1) return std::nullopt;
+  const double in_front = belief_->mass_within(a.position(), config_.claim_distance, [&](const Eigen::Vector2d& p) {
+    return (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= config_.found_angle && !blocked(p);
+  });
+  if (!(in_front >= claim_scale() * config_.view_claim_threshold && in_front > 0)) return std::nullopt;
+  --claims_left_;
+  return Decision{Move::Found, "found: the belief holds the object in front", std::nullopt, a.position()};
+}
+
 // 1 until the last late_claim_actions actions, then down to 0 at the episode's last.
 double SearchPolicy::claim_scale() const {
   if (config_.late_claim_actions <= 0 || max_steps_ <= 0) return 1.0;
@@ -185,6 +198,7 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   std::vector<Eigen::Vector2d> seen;
   for (const auto& c : candidates) seen.push_back(c.position);
   belief_->observe(a, occupancy, seen);
+  if (last_move_ == Move::Found) belief_->observe_failed_claim(a, occupancy);  // still running: the claim failed
   belief_->update_posterior(occupancy, a.position());
   CostGrid grid(occupancy, config_.cost);
   for (const auto& bump : bumps_) grid.add_obstacle(bump, 0.12);
@@ -208,15 +222,7 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   // ...or, with no such candidate, the place in front when the belief holds
   // the object there: small objects are often missed by the segmenter
   // (docs/vision.md), and the sound and the views around may still say where it is.
-  if (claims_left_ > 0 && config_.view_claim_threshold < 1) {
-    const double in_front = belief_->mass_within(a.position(), config_.claim_distance, [&](const Eigen::Vector2d& p) {
-      return (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= config_.found_angle && !blocked(p);
-    });
-    if (in_front >= scale * config_.view_claim_threshold && in_front > 0) {
-      --claims_left_;
-      return {Move::Found, "found: the belief holds the object in front", std::nullopt, a.position()};
-    }
-  }
+  if (auto d = claim_by_view(a)) return *d;
   // 2. The candidate with the highest probability per action.
   std::vector<std::pair<double, const CandidateObs*>> ranked;
   for (const auto& c : candidates) {

@@ -88,25 +88,38 @@ bool ObjectBelief::line_of_sight(const Grid& map, const Eigen::Vector2d& from, c
   return true;
 }
 
-void ObjectBelief::observe(const AgentState& camera, const Grid& map, const std::vector<Eigen::Vector2d>& candidates) {
-  if (!ready()) return;
-  ++views_;
+void ObjectBelief::for_seen_cells(const AgentState& camera, const Grid& map, double range_limit,
+                                  const std::function<void(std::size_t, const Eigen::Vector2d&, double)>& f) const {
   const Eigen::Vector2d eye = camera.position();
-  const int reach = static_cast<int>(std::ceil(options_.max_range / resolution_));
+  const int reach = static_cast<int>(std::ceil(range_limit / resolution_));
   const auto at = cell_of(eye);
   const int c0 = at.x(), r0 = at.y();
   for (int r = std::max(0, r0 - reach); r <= std::min(height_ - 1, r0 + reach); ++r)
     for (int c = std::max(0, c0 - reach); c <= std::min(width_ - 1, c0 + reach); ++c) {
       const Eigen::Vector2d p = centre(c, r);
       const double range = (p - eye).norm();
-      if (range > options_.max_range || std::abs(bearing_to(camera, p)) > 0.5 * options_.fov) continue;
+      if (range > range_limit || std::abs(bearing_to(camera, p)) > 0.5 * options_.fov) continue;
       const auto cell = map.cell_of(p);
       if (!cell || map.cells[map.index(cell->x(), cell->y())] != kFree) continue;  // floor not seen
-      if (std::any_of(candidates.begin(), candidates.end(), [&](const Eigen::Vector2d& q) { return (q - p).norm() < options_.candidate_radius; }))
-        continue;
       if (!line_of_sight(map, eye, p)) continue;
-      log_evidence_[static_cast<std::size_t>(r * width_ + c)] += std::log1p(-options_.view_independence * p_detect(range));
+      f(static_cast<std::size_t>(r * width_ + c), p, range);
     }
+}
+
+void ObjectBelief::observe(const AgentState& camera, const Grid& map, const std::vector<Eigen::Vector2d>& candidates) {
+  if (!ready()) return;
+  ++views_;
+  for_seen_cells(camera, map, options_.max_range, [&](std::size_t i, const Eigen::Vector2d& p, double range) {
+    if (std::any_of(candidates.begin(), candidates.end(), [&](const Eigen::Vector2d& q) { return (q - p).norm() < options_.candidate_radius; }))
+      return;
+    log_evidence_[i] += std::log1p(-options_.view_independence * p_detect(range));
+  });
+}
+
+void ObjectBelief::observe_failed_claim(const AgentState& camera, const Grid& map) {
+  if (!ready() || options_.failed_claim_miss >= 1) return;
+  const double factor = std::log(options_.failed_claim_miss);
+  for_seen_cells(camera, map, options_.claim_reach, [&](std::size_t i, const Eigen::Vector2d&, double) { log_evidence_[i] += factor; });
 }
 
 // Occupancy cells reachable from the agent through cells that are not

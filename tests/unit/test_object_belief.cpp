@@ -101,6 +101,26 @@ TEST(ObjectBelief, NothingBehindAWallUnknownFloorOrACandidateIsLowered) {
   EXPECT_NEAR(density_ratio(b, {5.9, 4.9}, behind_us), 0.7, 1e-9);   // open floor in view
 }
 
+// A claim that did not end the episode: by the benchmark's rule the target
+// was not within 2 m with a pixel in view, so that view's floor within 2 m
+// keeps failed_claim_miss (0.1) of its probability, candidates' places too,
+// and nothing beyond 2 m or outside the view is touched.
+TEST(ObjectBelief, AFailedClaimRemovesTheFloorItsViewSawWithinReach) {
+  auto o = options();
+  o.failed_claim_miss = 0.1;
+  ObjectBelief b(o, constant(0.6));
+  const auto g = free_grid();
+  b.reset(g, [](const Eigen::Vector2d&) { return 0.0; });
+  b.observe_failed_claim({5, 5, 0}, g);
+  b.update_posterior(g, {5, 5});
+  const Eigen::Vector2d behind_us(3.1, 5.1);
+  EXPECT_NEAR(density_ratio(b, {6.5, 5.1}, behind_us), 0.1, 1e-9);  // 1.5 m ahead
+  EXPECT_NEAR(density_ratio(b, {6.1, 5.9}, behind_us), 0.1, 1e-9);  // 39 degrees off the heading, 1.4 m
+  EXPECT_NEAR(density_ratio(b, {7.3, 5.1}, behind_us), 1.0, 1e-9);  // 2.3 m ahead: beyond the reach
+  EXPECT_NEAR(density_ratio(b, {5.5, 6.5}, behind_us), 1.0, 1e-9);  // 72 degrees: outside the view
+  EXPECT_EQ(b.views(), 0u);  // not a view: the frame after the claim is observed as one
+}
+
 TEST(ObjectBelief, TheRoomRemovesFurnitureAndWhatLiesBeyondItsWalls) {
   BeliefOptions o = options();
   o.occupied_weight = 0.05;
@@ -264,6 +284,26 @@ TEST(BeliefSearch, LateInTheEpisodeAClaimLeftIsSpentOnTheBestBet) {
   EXPECT_GT(late, 80);
   EXPECT_LE(late, 100);
   EXPECT_EQ(first_claim(0), 0);
+}
+
+// In the search: the step after a `found` claim that failed, the floor it
+// faced holds a tenth of what it held; with failed_claim_miss 1, as much.
+TEST(BeliefSearch, AFailedClaimMovesTheBeliefAway) {
+  const auto ratio_after_claim = [](double miss) {
+    BeliefScript s;
+    s.config.belief.failed_claim_miss = miss;
+    s.config.view_claim_threshold = 0.05;
+    s.sound.position = Eigen::Vector2d(3.2, 5.0);
+    SearchPolicy p(s.config);
+    p.reset(2);
+    const AgentState a{2, 5, 0};
+    EXPECT_EQ(p.decide(a, s.grid, {}, s.sound, nullptr).move, Move::Found);
+    const double before = p.belief()->mass_within({3.1, 5.1}, 0.05) / p.belief()->mass_within({0.9, 5.1}, 0.05);
+    p.decide(a, s.grid, {}, s.sound, nullptr);
+    return p.belief()->mass_within({3.1, 5.1}, 0.05) / p.belief()->mass_within({0.9, 5.1}, 0.05) / before;
+  };
+  EXPECT_NEAR(ratio_after_claim(0.1), 0.1 * 0.7, 1e-9);  // the claim's factor and the next view's (1 - 0.5 * 0.6)
+  EXPECT_NEAR(ratio_after_claim(1.0), 0.7, 1e-9);
 }
 
 TEST(BeliefSearch, TheDafsBeliefIsThePriorWhenTheLossMapCarriesIt) {

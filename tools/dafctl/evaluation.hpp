@@ -15,6 +15,10 @@
 
 namespace daf::dafctl {
 
+// An object is seen close when it had at least this many pixels in one view
+// taken within the record's close_view_range (2 m: the claim's reach).
+constexpr std::size_t kSeenClosePixels = 50;
+
 // Objects seen close in an episode's views and what the candidates made of
 // them (docs/vision.md); sums over episodes, so parts add up. `missed`:
 // episodes left out because eval-nav did not get their last candidates.
@@ -22,7 +26,10 @@ struct FusionCount {
   std::size_t seen = 0, found = 0, right = 0, missed = 0;
 };
 
-// The figures of one variant: SR, SPL, SNA, timeouts, claims, timings, fusion.
+// The figures of one variant: SR, SPL, SNA, timeouts, claims, timings,
+// fusion, and the failures broken down: how many ended by spending every
+// claim, and how many never saw their target close (the records list the
+// target first among the trial's objects).
 nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
                                  const std::string& records_file);
 

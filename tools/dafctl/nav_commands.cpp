@@ -248,11 +248,9 @@ struct Watcher {
 };
 
 // Fusion over views, measured on episodes (docs/vision.md): of the objects
-// seen close (at least kSeenPixels in one view within the record's
-// close_view_range), those with a candidate within kMatchRadius on the
+// seen close (evaluation.hpp), those with a candidate within kMatchRadius on the
 // episode's last candidates, and those whose candidate's likeliest category
 // is theirs.
-constexpr std::size_t kSeenPixels = 50;
 constexpr double kMatchRadius = 0.3;  // m
 
 // An episode counts only when the watcher holds the candidates of its last
@@ -268,7 +266,7 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
     return;
   }
   for (const auto& o : rec.value("objects", nlohmann::json::array())) {
-    if (o["close_view_pixels"].get<std::size_t>() < kSeenPixels) continue;
+    if (o["close_view_pixels"].get<std::size_t>() < kSeenClosePixels) continue;
     ++n.seen;
     const Eigen::Vector2d at(o["position"][0].get<double>(), o["position"][1].get<double>());
     const daf_msgs::ObjectCandidate* nearest = nullptr;

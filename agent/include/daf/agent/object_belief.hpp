@@ -19,7 +19,11 @@
 //   place are not independent (the same object at the same distance is missed
 //   the same way), hence rho = `view_independence` < 1. Cells near an object
 //   candidate are not lowered: something was seen there, and whether it is
-//   the target is the claim's question, not the belief's.
+//   the target is the claim's question, not the belief's;
+// - a failed claim: the benchmark's rule says the target was not within
+//   `claim_reach` of the agent with a pixel in view (success_rule.hpp), so
+//   every cell that view saw within that reach may keep `failed_claim_miss`
+//   of its probability (not 0: the map or the object's height may hide it).
 #include <Eigen/Core>
 
 #include <functional>
@@ -54,6 +58,10 @@ struct BeliefOptions {
   double fov = M_PI / 2;            // the camera's horizontal field of view
   double max_range = 5.0;           // m, farthest cell a view lowers
   double candidate_radius = 0.4;    // m around a candidate left as it is
+  double claim_reach = 2.0;         // m: a claim succeeds with the target this near and in view
+  // 1 (as shipped): a failed claim says nothing. 0.3, 0.1 and 0.02 were
+  // no better on validation rooms (docs/agent.md).
+  double failed_claim_miss = 1.0;
 };
 
 class ObjectBelief {
@@ -70,6 +78,8 @@ class ObjectBelief {
   // One view from `camera` on the current map; `candidates` are the
   // positions of the objects the map holds.
   void observe(const AgentState& camera, const Grid& map, const std::vector<Eigen::Vector2d>& candidates);
+  // A `found` claim from `camera` that did not end the episode.
+  void observe_failed_claim(const AgentState& camera, const Grid& map);
   // The posterior on the current map (room applied), normalised.
   void update_posterior(const Grid& map, const Eigen::Vector2d& agent);
 
@@ -89,6 +99,9 @@ class ObjectBelief {
 
  private:
   bool line_of_sight(const Grid& map, const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+  // Calls f(cell index, centre, range) for every cell the view from `camera` saw within `range`.
+  void for_seen_cells(const AgentState& camera, const Grid& map, double range,
+                      const std::function<void(std::size_t, const Eigen::Vector2d&, double)>& f) const;
   std::vector<std::uint8_t> reachable(const Grid& map, const Eigen::Vector2d& agent) const;
 
   BeliefOptions options_;

@@ -164,6 +164,7 @@ class SearchPolicy {
                          const SoundBelief& sound, const LossField* loss);
   void start_belief(const Grid& occupancy, const SoundBelief& sound, const LossField* loss);
   std::optional<Decision> look_from_viewpoint(const CostGrid& grid, const AgentState& agent);
+  std::optional<Decision> claim_by_view(const AgentState& agent);
   std::vector<int> targets(const SoundBelief& sound) const;
   std::optional<Decision> go_to(const CostGrid& grid, const AgentState& agent, const Eigen::Vector2d& goal, double tolerance,
                                 const std::string& why);
