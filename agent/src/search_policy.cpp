@@ -30,6 +30,29 @@ double LossField::density_at(const Eigen::Vector2d& p) const {
 
 bool LossField::contains(const Eigen::Vector2d& p) const { return cell_at(p).has_value(); }
 
+double LossField::mass_within(const Eigen::Vector2d& p, double radius) const {
+  if (probability.size() != values.size()) return 0;
+  const Eigen::Vector2d l = world_to_ego(p, origin, yaw);  // in the grid's frame distances are the world's
+  double m = 0;
+  const int c0 = std::max(0, static_cast<int>(std::floor((l.x() - radius) / resolution)));
+  const int c1 = std::min(width - 1, static_cast<int>(std::floor((l.x() + radius) / resolution)));
+  const int r0 = std::max(0, static_cast<int>(std::floor((l.y() - radius) / resolution)));
+  const int r1 = std::min(height - 1, static_cast<int>(std::floor((l.y() + radius) / resolution)));
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c)
+      if ((Eigen::Vector2d((c + 0.5) * resolution, (r + 0.5) * resolution) - l).norm() <= radius)
+        m += probability[static_cast<std::size_t>(r * width + c)];
+  return m;
+}
+
+double LossField::mass_below(const Eigen::Vector2d& p) const {
+  const auto i = cell_at(p);
+  if (!i || probability.size() != values.size()) return 0;
+  double m = 0;
+  for (const float q : probability) m += q < probability[*i] ? q : 0.0f;
+  return m;
+}
+
 void LossField::prepare() {
   sorted_ = values;
   std::sort(sorted_.begin(), sorted_.end());

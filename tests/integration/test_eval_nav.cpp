@@ -40,7 +40,7 @@ TEST(EvalNav, FourEpisodesOfTheFullAgentAndTheOracleEndToEnd) {
     EXPECT_LE(full.at(k).get<double>(), 1.0);
   }
   EXPECT_LE(full.at("spl").get<double>(), full.at("sr").get<double>());  // SPL <= SR by definition
-  for (const char* k : {"timeouts", "wrong_claims", "seconds_per_full_episode", "failures", "failures_target_never_seen_close"})
+  for (const char* k : {"timeouts", "wrong_claims", "seconds_per_full_episode", "failures", "failures_claim_was_possible"})
     EXPECT_TRUE(full.contains(k)) << k;
   // The floor: both found 3 of these 4 objects when this test was written
   // (2026-12-17; the same actions in two runs); at least 2 must be found.
@@ -128,7 +128,7 @@ TEST(EvalNav, TwoShardsMergedEqualTheUnshardedRunAndBadPartsAreRefused) {
   const auto whole = nlohmann::json::parse(whole_in).at("splits").at("val").at("random");
   const auto merged = nlohmann::json::parse(merged_in).at("splits").at("val").at("random");
   for (const char* k : {"sr", "spl", "sna", "spl_toolkit", "sna_toolkit", "episodes", "timeouts", "wrong_claims", "episodes_without_claim",
-                        "failures", "failures_claims_exhausted", "failures_target_never_seen_close"})
+                        "failures", "failures_claims_exhausted", "failures_claim_was_possible"})
     EXPECT_EQ(merged.at(k), whole.at(k)) << k;
   // The fusion counts are what eval-nav saw live: equal when neither run
   // missed an episode's last candidates (a loaded machine can: nav_commands.cpp).

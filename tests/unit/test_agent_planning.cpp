@@ -242,6 +242,29 @@ TEST(SearchPolicy, RanksCandidatesByTheLossMap) {
   EXPECT_NEAR(e.goal->y(), 0.5, 1e-9) << e.reason;
 }
 
+// A belief on a grid turned by 90 degrees (origin (10, 0), so cell (c, r)
+// has its centre at (10 - 0.5 (r + 0.5), 0.5 (c + 0.5))): a tenth in each of
+// four cells, 0.6 in one. Masses counted by hand.
+TEST(LossField, MassWithinADiscAndBelowACellOnATurnedGrid) {
+  LossField f;
+  f.width = f.height = 8;
+  f.resolution = 0.5;
+  f.yaw = M_PI / 2;
+  f.origin = {10, 0};
+  f.values.assign(64, 0.0f);
+  f.probability.assign(64, 0.0f);
+  const auto at = [&](int c, int r) -> float& { return f.probability[static_cast<std::size_t>(r * 8 + c)]; };
+  at(2, 2) = 0.6f;                                          // centre (8.75, 1.25)
+  at(3, 2) = at(2, 3) = at(1, 2) = at(2, 1) = 0.1f;          // its four neighbours, 0.5 m away
+  EXPECT_NEAR(f.mass_within({8.75, 1.25}, 0.1), 0.6, 1e-6);  // its own cell only
+  EXPECT_NEAR(f.mass_within({8.75, 1.25}, 0.55), 1.0, 1e-6);  // and the four at 0.5 m
+  EXPECT_NEAR(f.mass_within({8.75, 1.75}, 0.1), 0.1, 1e-6);   // cell (3, 2)
+  EXPECT_NEAR(f.mass_below({8.75, 1.25}), 0.4, 1e-6);         // the peak: all the rest is below it
+  EXPECT_NEAR(f.mass_below({8.25, 1.25}), 0.0, 1e-6);         // cell (2, 3), 0.1: only empty cells below
+  EXPECT_NEAR(f.mass_below({7.0, 1.25}), 0.0, 1e-6);          // an empty cell, (2, 6)
+  EXPECT_EQ(f.mass_below({20.0, 1.25}), 0.0);                 // off the grid
+}
+
 TEST(SearchPolicy, ExploresTheFrontierWithNothingToGoOn) {
   Scripted s;
   for (int r = 0; r < s.grid.height; ++r)

@@ -1,6 +1,6 @@
 // An evaluation's figures from hand-written episode records, counted by
-// hand: the failure breakdown (timeouts, claims spent, a target never seen
-// close) and the claims.
+// hand: the failure breakdown (timeouts, claims spent, a step where a claim
+// would have succeeded) and the claims.
 #include <gtest/gtest.h>
 
 #include "evaluation.hpp"
@@ -24,16 +24,16 @@ nlohmann::json record(bool success, const std::string& reason, std::vector<bool>
 TEST(Evaluation, FailuresAreBrokenDownByHowTheyEndedAndWhetherTheTargetWasSeenClose) {
   const std::vector<nlohmann::json> records{
       record(true, "found", {false, true}, 300, 0),            // found at the second claim
-      record(false, "claims_exhausted", {false, false}, 60, 0),  // both claims wrong, the target seen close
-      record(false, "claims_exhausted", {false, false}, 49, 0),  // both wrong, the target never close (49 < 50 pixels)
-      record(false, "max_steps", {}, 0, 400),                   // a timeout: another object seen close, never the target
+      record(false, "claims_exhausted", {false, false}, 60, 0),  // both claims wrong, the target once in reach and in view
+      record(false, "claims_exhausted", {false, false}, 1, 0),   // the same with a single pixel: a claim there would have won
+      record(false, "max_steps", {}, 0, 400),                   // a timeout: another object in view close, never the target
   };
   const auto f = summarise_variant(records, {}, 8.0, "r.jsonl");
   EXPECT_DOUBLE_EQ(f.at("sr").get<double>(), 0.25);
   EXPECT_EQ(f.at("failures"), 3);
   EXPECT_EQ(f.at("failures_claims_exhausted"), 2);
   EXPECT_EQ(f.at("timeouts"), 1);
-  EXPECT_EQ(f.at("failures_target_never_seen_close"), 2);
+  EXPECT_EQ(f.at("failures_claim_was_possible"), 2);
   EXPECT_EQ(f.at("wrong_claims"), 5);
   EXPECT_EQ(f.at("episodes_without_claim"), 1);
   EXPECT_DOUBLE_EQ(f.at("seconds_per_full_episode").get<double>(), 2.0);

@@ -27,14 +27,15 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
   std::vector<sim::EpisodeScore> scores;
   double wall = 0, wall_full = 0;
   std::size_t full = 0;  // episodes that used every action (200)
-  std::size_t wrong_claims = 0, never_claimed = 0, failures = 0, claims_exhausted = 0, never_seen = 0;
+  std::size_t wrong_claims = 0, never_claimed = 0, failures = 0, claims_exhausted = 0, possible = 0;
   for (const auto& r : records) {
     const auto& o = r["outcome"];
     if (!o["success"].get<bool>()) {
       ++failures;
       claims_exhausted += o["reason"].get<std::string>() == "claims_exhausted";
+      // The benchmark's rule (success_rule.hpp): within 2 m, a pixel in view.
       const auto& objects = r.value("objects", nlohmann::json::array());
-      never_seen += objects.empty() || objects[0]["close_view_pixels"].get<std::size_t>() < kSeenClosePixels;
+      possible += !objects.empty() && objects[0]["close_view_pixels"].get<std::size_t>() >= 1;
     }
     wall += r.value("wall_seconds", 0.0);
     if (o["reason"].get<std::string>() == "max_steps") {
@@ -57,7 +58,7 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
           {"episodes", records.size()}, {"seconds", seconds}, {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
           {"full_length_episode_seconds_mean", full_mean}, {"timeouts", full}, {"wrong_claims", wrong_claims},
           {"episodes_without_claim", never_claimed}, {"failures", failures}, {"failures_claims_exhausted", claims_exhausted},
-          {"failures_target_never_seen_close", never_seen}, {"seconds_per_full_episode", full_mean}, {"records", records_file},
+          {"failures_claim_was_possible", possible}, {"seconds_per_full_episode", full_mean}, {"records", records_file},
           {"objects_seen_within_2m", fusion.seen}, {"objects_with_candidate_within_2m", fusion.found},
           {"objects_with_top1_within_2m", fusion.right}, {"fusion_episodes_missed", fusion.missed}, {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
           {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};
@@ -85,15 +86,15 @@ void print_tables(const nlohmann::json& result) {
     std::printf("\n%s (%zu episodes per variant, seed %llu, %s segmentation, %s)\n", split.c_str(), result["episodes"].get<std::size_t>(),
                 result["seed"].get<unsigned long long>(), result["segmentation"].get<std::string>().c_str(),
                 result["planner"].get<std::string>().c_str());
-    std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s %14s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
-                "wrong claims", "failed unseen");
+    std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s %19s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
+                "wrong claims", "failed, could claim");
     for (const auto& v : result["variants"]) {
       const auto name = v.get<std::string>();
       if (!table.contains(name)) continue;
       const auto& t = table[name];
-      std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu %14zu\n", name.c_str(), t["sr"].get<double>(), t["spl"].get<double>(),
+      std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu %19zu\n", name.c_str(), t["sr"].get<double>(), t["spl"].get<double>(),
                   t["sna"].get<double>(), t["spl_toolkit"].get<double>(), t["sna_toolkit"].get<double>(), t["timeouts"].get<std::size_t>(),
-                  t["wrong_claims"].get<std::size_t>(), t.value("failures_target_never_seen_close", std::size_t{0}));
+                  t["wrong_claims"].get<std::size_t>(), t.value("failures_claim_was_possible", std::size_t{0}));
     }
   }
 }

@@ -15,10 +15,6 @@
 
 namespace daf::dafctl {
 
-// An object is seen close when it had at least this many pixels in one view
-// taken within the record's close_view_range (2 m: the claim's reach).
-constexpr std::size_t kSeenClosePixels = 50;
-
 // Objects seen close in an episode's views and what the candidates made of
 // them (docs/vision.md); sums over episodes, so parts add up. `missed`:
 // episodes left out because eval-nav did not get their last candidates.
@@ -28,8 +24,10 @@ struct FusionCount {
 
 // The figures of one variant: SR, SPL, SNA, timeouts, claims, timings,
 // fusion, and the failures broken down: how many ended by spending every
-// claim, and how many never saw their target close (the records list the
-// target first among the trial's objects).
+// claim, and how many had a step where a claim would have succeeded (the
+// target within 2 m with a pixel in view; the records list the target
+// first among the trial's objects, with the most pixels it had in one view
+// from within 2 m).
 nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
                                  const std::string& records_file);
 

@@ -248,9 +248,11 @@ struct Watcher {
 };
 
 // Fusion over views, measured on episodes (docs/vision.md): of the objects
-// seen close (evaluation.hpp), those with a candidate within kMatchRadius on the
+// seen close (at least kSeenPixels in one view within the record's
+// close_view_range), those with a candidate within kMatchRadius on the
 // episode's last candidates, and those whose candidate's likeliest category
 // is theirs.
+constexpr std::size_t kSeenPixels = 50;
 constexpr double kMatchRadius = 0.3;  // m
 
 // An episode counts only when the watcher holds the candidates of its last
@@ -266,7 +268,7 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
     return;
   }
   for (const auto& o : rec.value("objects", nlohmann::json::array())) {
-    if (o["close_view_pixels"].get<std::size_t>() < kSeenClosePixels) continue;
+    if (o["close_view_pixels"].get<std::size_t>() < kSeenPixels) continue;
     ++n.seen;
     const Eigen::Vector2d at(o["position"][0].get<double>(), o["position"][1].get<double>());
     const daf_msgs::ObjectCandidate* nearest = nullptr;
@@ -279,6 +281,40 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
     ++n.found;
     n.right += nearest->category() == o["category"].get<int>();
   }
+}
+
+// Where the information is lost (docs/agent.md): the agent's first belief
+// (belief search) against the truth. Per episode, its mass within 1 m of
+// the target and its mass in cells less probable than the target's (1: the
+// target at the peak); medians over the found and the failed episodes, and
+// the failures whose target held under 0.05 within 1 m (the sound's miss,
+// not the search's). Live, like the step's clock: merge does not remake it.
+nlohmann::json start_belief_summary(const std::vector<nlohmann::json>& records, Watcher& w) {
+  constexpr double kRadius = 1.0, kLow = 0.05;
+  std::vector<double> found_mass, failed_mass, found_rank, failed_rank;
+  std::size_t failed_low = 0;
+  std::lock_guard<std::mutex> lock(w.mutex);
+  for (const auto& r : records) {
+    const auto it = w.belief_first.find(r["episode_id"].get<std::uint64_t>());
+    if (it == w.belief_first.end() || !r.contains("target")) continue;
+    const auto f = agent::loss_field_of(it->second);
+    if (f.probability.empty() || f.probability.size() != f.values.size()) continue;
+    const Eigen::Vector2d t(r["target"]["position"][0].get<double>(), r["target"]["position"][1].get<double>());
+    const double mass = f.mass_within(t, kRadius), rank = f.mass_below(t);
+    const bool found = r["outcome"]["success"].get<bool>();
+    (found ? found_mass : failed_mass).push_back(mass);
+    (found ? found_rank : failed_rank).push_back(rank);
+    failed_low += !found && mass < kLow;
+  }
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  return {{"episodes", found_mass.size() + failed_mass.size()}, {"found", found_mass.size()}, {"failed", failed_mass.size()},
+          {"mass_within_1m_median_found", median(found_mass)}, {"mass_within_1m_median_failed", median(failed_mass)},
+          {"mass_below_target_median_found", median(found_rank)}, {"mass_below_target_median_failed", median(failed_rank)},
+          {"failed_with_under_0.05_within_1m", failed_low}};
 }
 
 // OpenCV's jet colour map as a 1 x 256 lookup row (0 blue, 255 red).
@@ -525,6 +561,13 @@ int run_eval_nav(const NavArgs& a) {
       {
         std::lock_guard<std::mutex> lock(watcher->mutex);
         figures["step_clock"] = watcher->step_clock.summary(ids);
+      }
+      if (const auto b = start_belief_summary(records, *watcher); b["episodes"].get<std::size_t>() > 0) {
+        figures["start_belief"] = b;
+        std::fprintf(stderr, "eval-nav: %s / %s: the first belief's mass within 1 m of the target, median %.3f found, %.3f failed; "
+                     "%zu of %zu failures under 0.05\n", split.c_str(), variant.c_str(), b["mass_within_1m_median_found"].get<double>(),
+                     b["mass_within_1m_median_failed"].get<double>(), b["failed_with_under_0.05_within_1m"].get<std::size_t>(),
+                     b["failed"].get<std::size_t>());
       }
       const auto& sc = figures["step_clock"];
       std::fprintf(stderr, "eval-nav: %s / %s: a step %.1f ms (median of %zu): frame to maps %.1f, maps to action %.1f, action to next frame %.1f\n",

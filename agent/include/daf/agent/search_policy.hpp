@@ -54,6 +54,10 @@ struct LossField {
   bool contains(const Eigen::Vector2d& p) const;
   // The cell holding `p`, row-major, if inside.
   std::optional<std::size_t> cell_at(const Eigen::Vector2d& p) const;
+  // The belief's mass in the cells whose centres lie within `radius` of p
+  // (0 without a belief), and in the cells less probable than p's (0 outside).
+  double mass_within(const Eigen::Vector2d& p, double radius) const;
+  double mass_below(const Eigen::Vector2d& p) const;
   void prepare();  // sorts a copy of the values for percentile_at
 
  private:
