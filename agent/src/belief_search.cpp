@@ -81,7 +81,10 @@ std::vector<double> box_mass(const ObjectBelief& belief, int k) {
 
 void SearchPolicy::start_belief(const Grid& occupancy, const SoundBelief& sound, const LossField* loss) {
   belief_.emplace(config_.belief, config_.detection);
-  const bool has_belief = loss && !loss->probability.empty() && loss->probability.size() == loss->values.size();
+  // The loss map is on the bus whichever variant runs: only one that uses it
+  // may start from it (modular_belief starting from the DAF's belief whenever
+  // the map came in time was the ablation mixed with `full`, by chance).
+  const bool has_belief = config_.use_loss_map && loss && !loss->probability.empty() && loss->probability.size() == loss->values.size();
   const double sigma = config_.sound_sigma;
   belief_->reset(occupancy, [&](const Eigen::Vector2d& p) {
     if (has_belief) return loss->density_at(p);

@@ -322,6 +322,14 @@ TEST(BeliefSearch, TheDafsBeliefIsThePriorWhenTheLossMapCarriesIt) {
   const auto d = p.decide({2, 5, 0}, s.grid, {}, s.sound, &loss);
   ASSERT_TRUE(d.goal) << d.reason;
   EXPECT_LT((*d.goal - Eigen::Vector2d(8.1, 2.1)).norm(), 0.8);
+  // A variant that does not use the loss map (modular_belief) starts from
+  // the Gaussian around the point, though the map is there.
+  s.config.use_loss_map = false;
+  SearchPolicy q(s.config);
+  q.reset(2);
+  const auto e = q.decide({2, 5, 0}, s.grid, {}, s.sound, &loss);
+  ASSERT_TRUE(e.goal) << e.reason;
+  EXPECT_LT((*e.goal - Eigen::Vector2d(8.0, 8.0)).norm(), 0.8);
 }
 
 }  // namespace
