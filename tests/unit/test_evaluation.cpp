@@ -21,7 +21,7 @@ nlohmann::json record(bool success, const std::string& reason, std::vector<bool>
           {"wall_seconds", 2.0}};
 }
 
-TEST(Evaluation, FailuresAreBrokenDownByHowTheyEndedAndWhetherTheTargetWasSeenClose) {
+TEST(Evaluation, FailuresAreBrokenDownByHowTheyEndedAndWhetherAClaimCouldHaveWon) {
   const std::vector<nlohmann::json> records{
       record(true, "found", {false, true}, 300, 0),            // found at the second claim
       record(false, "claims_exhausted", {false, false}, 60, 0),  // both claims wrong, the target once in reach and in view

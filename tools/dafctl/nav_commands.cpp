@@ -153,6 +153,13 @@ void set(launch::ComponentSpec& c, const std::string& key, const std::string& va
   c.params.emplace_back(key, value);
 }
 
+// The upper median (0 of none).
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 // Where a step's time goes, from the stamps of its messages: the pose of
 // step k to the maps of step k (the RGB-D frame's hop, segmentation and
 // mapping), the maps to the action (the maps' hop and the decision), the
@@ -175,11 +182,6 @@ struct StepClock {
       sim.push_back(1e-6 * static_cast<double>(next->second - a->second));
       whole.push_back(1e-6 * static_cast<double>(next->second - t_pose));
     }
-    auto median = [](std::vector<double> v) {
-      if (v.empty()) return 0.0;
-      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-      return v[v.size() / 2];
-    };
     return {{"steps", whole.size()}, {"step_ms", median(whole)}, {"frame_to_maps_ms", median(mapper)},
             {"maps_to_action_ms", median(agent)}, {"action_to_next_frame_ms", median(sim)}};
   }
@@ -285,8 +287,8 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
 
 // Where the information is lost (docs/agent.md): the agent's first belief
 // (belief search) against the truth. Per episode, its mass within 1 m of
-// the target and its mass in cells less probable than the target's (1: the
-// target at the peak); medians over the found and the failed episodes, and
+// the target and its mass in cells less probable than the target's (0 at
+// the least likely cells, all but the peak's own mass at the peak); medians over the found and the failed episodes, and
 // the failures whose target held under 0.05 within 1 m (the sound's miss,
 // not the search's). Live, like the step's clock: merge does not remake it.
 nlohmann::json start_belief_summary(const std::vector<nlohmann::json>& records, Watcher& w) {
@@ -306,11 +308,6 @@ nlohmann::json start_belief_summary(const std::vector<nlohmann::json>& records, 
     (found ? found_rank : failed_rank).push_back(rank);
     failed_low += !found && mass < kLow;
   }
-  const auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
   return {{"episodes", found_mass.size() + failed_mass.size()}, {"found", found_mass.size()}, {"failed", failed_mass.size()},
           {"mass_within_1m_median_found", median(found_mass)}, {"mass_within_1m_median_failed", median(failed_mass)},
           {"mass_below_target_median_found", median(found_rank)}, {"mass_below_target_median_failed", median(failed_rank)},
