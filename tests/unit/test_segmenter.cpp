@@ -69,6 +69,40 @@ TEST_F(Fixture, ProbabilitiesAreDistributionsAndLabelsTheirArgmax) {
   }
 }
 
+// segment() reads the split heads' logits plane by plane; the reference is
+// the network's own probabilities() (LibTorch's softmax over the channels,
+// P(object) times P(category | object) per label), summed and divided here.
+TEST_F(Fixture, PlaneByPlaneAnswerEqualsTheNetworksProbabilities) {
+  ASSERT_TRUE(seg.net->split_heads);
+  seg.use_classifier = false;
+  for (int scale : {1, 2}) {
+    const auto s = seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, scale);
+    torch::NoGradGuard no_grad;
+    const auto p = seg.net->probabilities(seg.net->forward(seg_input(img.rgb.data(), img.depth.data(), 1, img.height, img.width, seg.config),
+                                                           scale == 1))[0].contiguous();
+    const std::size_t px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
+    ASSERT_EQ(static_cast<std::size_t>(p.numel()), px * kSegClasses);
+    const float* q = p.data_ptr<float>();
+    std::size_t near_ties = 0;
+    for (std::size_t i = 0; i < px; ++i) {
+      float object = 0, top = q[i];
+      int label = 0;
+      for (int k = 1; k < kSegClasses; ++k)
+        if (q[k * px + i] > top) top = q[k * px + i], label = k;
+      for (int k = kLabelFirstCategory; k < kSegClasses; ++k) object += q[k * px + i];
+      ASSERT_NEAR(s.object_prob[i], object, 1e-5) << "pixel " << i;
+      for (int c = 0; c < kNumCategories && object > 1e-30f; ++c)  // below, the reference's products underflow
+        ASSERT_NEAR(s.category_prob[c * px + i], q[(kLabelFirstCategory + c) * px + i] / std::max(object, 1e-12f), 2e-4) << "pixel " << i;
+      ASSERT_NEAR(s.confidence[i], top, 1e-5) << "pixel " << i;
+      if (s.labels[i] != label) {
+        ++near_ties;
+        EXPECT_NEAR(q[s.labels[i] * px + i], top, 1e-5) << "pixel " << i << ": label " << int(s.labels[i]) << " against " << label;
+      }
+    }
+    EXPECT_LE(near_ties, px / 10000) << "scale " << scale;
+  }
+}
+
 TEST_F(Fixture, HalfResolutionAgreesWithFullResolution) {
   const auto full = seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, 1);
   const auto half = seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, 2);

@@ -133,28 +133,88 @@ namespace {
 
 constexpr std::int64_t kRegionBatch = 8;
 
-// Sets pixel i to a region's answer: P(object) = (1 - P(no object)) * m,
-// its categories the region's scaled by m (m: the mask's probability that
-// the pixel is the region's object, 1 without a mask), the rest split
-// between background and furniture as the pixel network split them.
-void set_pixel(std::vector<float>& probs, std::size_t px, std::size_t i, const float* region, float m) {
-  const float none = 1 - m * (1 - region[kNoObject]);
-  const float bg = probs[i], furniture = probs[px + i], rest = bg + furniture;
-  probs[i] = rest > 0 ? none * bg / rest : none;
-  probs[px + i] = rest > 0 ? none * furniture / rest : 0;
-  for (int k = 0; k < kNumCategories; ++k) probs[static_cast<std::size_t>(kLabelFirstCategory + k) * px + i] = m * region[k];
+// The answer being built, pixel by pixel: P(background) and P(furniture)
+// here, P(object) and P(category | object) in the Segmentation. Kept
+// apart rather than as 32 label planes, so that the network's two heads
+// fill them directly and the labels are read off once, at the end.
+struct StuffPlanes {
+  std::vector<float> background, furniture;
+};
+
+// The split heads' answer from their logits (classes x h x w planes): the
+// stuff head's softmax gives the first three, the category head's softmax
+// P(category | object). The exponentials by LibTorch (vectorised), the
+// sums and divisions plane by plane here: LibTorch's softmax over the
+// channels of planes strides across them (0.45 ms against 0.2 ms here),
+// and on channels-last logits over a slice of the channels (0.65 ms).
+StuffPlanes from_split_logits(const torch::Tensor& logits, Segmentation& s) {
+  const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
+  const auto stuff = torch::softmax(logits.narrow(0, 0, kStuffClasses), 0).contiguous();
+  const float* st = stuff.data_ptr<float>();
+  StuffPlanes planes{{st, st + px}, {st + px, st + 2 * px}};
+  s.object_prob.assign(st + 2 * px, st + 3 * px);
+  const auto category_logits = logits.narrow(0, kStuffClasses, kNumCategories);
+  const auto e = (category_logits - category_logits.amax(0, true)).exp_().contiguous();
+  const float* ep = e.data_ptr<float>();
+  std::vector<float> sum(ep, ep + px);
+  for (int k = 1; k < kNumCategories; ++k) {
+    const float* v = ep + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) sum[p] += v[p];
+  }
+  s.category_prob.resize(px * kNumCategories);
+  for (int k = 0; k < kNumCategories; ++k) {
+    const float* v = ep + static_cast<std::size_t>(k) * px;
+    float* out = s.category_prob.data() + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) out[p] = v[p] / sum[p];  // sum >= 1: the largest term is exp(0)
+  }
+  return planes;
+}
+
+// The joint head's answer from its probabilities over the 32 labels.
+StuffPlanes from_label_probabilities(const torch::Tensor& probs, Segmentation& s) {
+  const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
+  const auto t = probs.contiguous();
+  const float* q = t.data_ptr<float>();
+  StuffPlanes planes{{q, q + px}, {q + px, q + 2 * px}};
+  s.object_prob.assign(px, 0.0f);
+  for (int k = 0; k < kNumCategories; ++k) {
+    const float* v = q + static_cast<std::size_t>(kLabelFirstCategory + k) * px;
+    for (std::size_t p = 0; p < px; ++p) s.object_prob[p] += v[p];
+  }
+  s.category_prob.resize(px * kNumCategories);
+  for (int k = 0; k < kNumCategories; ++k) {
+    const float* v = q + static_cast<std::size_t>(kLabelFirstCategory + k) * px;
+    float* out = s.category_prob.data() + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) out[p] = v[p] / std::max(s.object_prob[p], 1e-12f);
+  }
+  return planes;
+}
+
+// Sets pixel i to a region's answer: P(object) = m * P(object | region),
+// P(category | object) the region's, the rest split between background and
+// furniture as the pixel network split them (m: the mask's probability
+// that the pixel is the region's object, 1 without a mask).
+void set_pixel(StuffPlanes& planes, Segmentation& s, std::size_t px, std::size_t i, const float* region, float m) {
+  float object = 0;
+  for (int k = 0; k < kNumCategories; ++k) object += region[k];
+  const float none = 1 - m * object;
+  const float bg = planes.background[i], furniture = planes.furniture[i], rest = bg + furniture;
+  planes.background[i] = rest > 0 ? none * bg / rest : none;
+  planes.furniture[i] = rest > 0 ? none * furniture / rest : 0;
+  s.object_prob[i] = m * object;
+  for (int k = 0; k < kNumCategories; ++k)
+    s.category_prob[static_cast<std::size_t>(k) * px + i] = object > 0 ? region[k] / object : 1.0f / kNumCategories;
 }
 
 // Replaces the pixel network's answer on each object region by the object
 // classifier's. With a mask head, every pixel of the window of a region
 // called an object takes the answer of the window whose object it most
 // probably is; the other regions' own pixels take their answer.
-void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const FrameView& f, int w, int h, int scale, bool use_mask,
-                      std::vector<float>& probs) {
+void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const FrameView& f, int scale, bool use_mask, StuffPlanes& planes,
+                      Segmentation& s) {
+  const int w = s.width, h = s.height;
   const auto px = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  std::vector<float> object(px);
-  for (std::size_t p = 0; p < px; ++p) object[p] = 1 - probs[p] - probs[px + p];
-  const auto regions = object_regions(object, w, h, scale, f.depth, f.width);
+  const auto regions = object_regions(s.object_prob, w, h, scale, f.depth, f.width);
   if (regions.empty()) return;
   std::vector<int> id(px, -1);
   for (std::size_t r = 0; r < regions.size(); ++r)
@@ -173,6 +233,7 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
     region_input(f, regions[r], windows.back(), static_cast<int>(r), id, w, scale, crops[static_cast<std::int64_t>(r)].data_ptr<float>(),
                  scalars[static_cast<std::int64_t>(r)].data_ptr<float>());
   }
+  crops = crops.contiguous(torch::MemoryFormat::ChannelsLast);  // as the pixel network's input (segment)
   const bool masked = use_mask && net->has_mask();
   // answers: each region's class probabilities; masks: crop x crop probabilities, of the regions masked.
   std::vector<torch::Tensor> answers, masks(regions.size());
@@ -221,35 +282,37 @@ void classify_regions(ObjectClassifier& net, const ClassifierConfig& c, const Fr
   for (std::size_t r = 0; r < regions.size(); ++r)
     if (!masks[r].defined())
       for (auto i : regions[r].pixels)
-        if (owner[i] < 0) set_pixel(probs, px, i, q + r * kRegionClasses, 1.0f);
+        if (owner[i] < 0) set_pixel(planes, s, px, i, q + r * kRegionClasses, 1.0f);
   for (std::size_t i = 0; i < px; ++i)
-    if (owner[i] >= 0) set_pixel(probs, px, i, q + static_cast<std::size_t>(owner[i]) * kRegionClasses, best_mask[i]);
+    if (owner[i] >= 0) set_pixel(planes, s, px, i, q + static_cast<std::size_t>(owner[i]) * kRegionClasses, best_mask[i]);
 }
 
-// Labels, confidences, P(object) and P(category | object) from the class
-// planes. Plane by plane, so that the loops run over contiguous pixels and
-// vectorise (pixel by pixel, each compare waited on the load of the best
-// class so far, a plane away: a quarter of a segmentation's time). The
-// same order of operations as pixel by pixel: the same bits.
-void summarise(const std::vector<float>& probs, Segmentation& s) {
+// Each pixel's most probable label of the 32 and its probability:
+// background, furniture, or the likeliest category at P(object) times its
+// P(category | object); on a tie the earlier label, as before. Plane by
+// plane, so that the loops run over contiguous pixels and vectorise.
+void label_pixels(const StuffPlanes& planes, Segmentation& s) {
   const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
-  s.labels.assign(px, 0);
-  s.confidence.assign(probs.begin(), probs.begin() + static_cast<std::ptrdiff_t>(px));
-  s.object_prob.assign(px, 0.0f);
-  s.category_prob.resize(px * kNumCategories);
-  for (int k = 1; k < kSegClasses; ++k) {
-    const float* v = probs.data() + static_cast<std::size_t>(k) * px;
-    for (std::size_t p = 0; p < px; ++p)
-      if (v[p] > s.confidence[p]) s.confidence[p] = v[p], s.labels[p] = static_cast<std::uint8_t>(k);
+  std::vector<float> best(s.category_prob.begin(), s.category_prob.begin() + static_cast<std::ptrdiff_t>(px));
+  std::vector<std::int32_t> which(px, 0);
+  for (std::int32_t k = 1; k < kNumCategories; ++k) {
+    const float* v = s.category_prob.data() + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) {
+      const bool more = v[p] > best[p];
+      best[p] = more ? v[p] : best[p];
+      which[p] = more ? k : which[p];
+    }
   }
-  for (int k = kLabelFirstCategory; k < kSegClasses; ++k) {
-    const float* v = probs.data() + static_cast<std::size_t>(k) * px;
-    for (std::size_t p = 0; p < px; ++p) s.object_prob[p] += v[p];
-  }
-  for (int k = 0; k < kNumCategories; ++k) {
-    const float* v = probs.data() + static_cast<std::size_t>(kLabelFirstCategory + k) * px;
-    float* out = s.category_prob.data() + static_cast<std::size_t>(k) * px;
-    for (std::size_t p = 0; p < px; ++p) out[p] = v[p] / std::max(s.object_prob[p], 1e-12f);
+  s.labels.resize(px);
+  s.confidence.resize(px);
+  for (std::size_t p = 0; p < px; ++p) {
+    const float bg = planes.background[p], furniture = planes.furniture[p], object = s.object_prob[p] * best[p];
+    float top = bg;
+    std::uint8_t label = kLabelBackground;
+    if (furniture > top) top = furniture, label = kLabelFurniture;
+    if (object > top) top = object, label = static_cast<std::uint8_t>(kLabelFirstCategory + which[p]);
+    s.labels[p] = label;
+    s.confidence[p] = top;
   }
 }
 
@@ -259,18 +322,22 @@ Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int
   if (scale != 1 && scale != 2) throw std::invalid_argument("segment: scale must be 1 or 2, not " + std::to_string(scale));
   torch::NoGradGuard no_grad;
   net->eval();
-  const auto t = net->probabilities(net->forward(seg_input(rgb, depth, 1, height, width, config), scale == 1))[0].contiguous();
+  // Channels-last input: oneDNN's convolutions take 0.6 of the time they
+  // take on planes (2.0 against 3.5 ms, docs/performance.md). The logits
+  // come out channels-last too, and are made planes again (0.2 ms).
+  const auto input = seg_input(rgb, depth, 1, height, width, config).contiguous(torch::MemoryFormat::ChannelsLast);
+  const auto logits = net->forward(input, scale == 1)[0].contiguous();  // classes x h x w
   Segmentation s;
-  s.width = static_cast<int>(t.size(2));
-  s.height = static_cast<int>(t.size(1));
+  s.width = static_cast<int>(logits.size(2));
+  s.height = static_cast<int>(logits.size(1));
   s.scale = scale;
-  std::vector<float> probs(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());  // classes x h x w
+  auto planes = net->split_heads ? from_split_logits(logits, s) : from_label_probabilities(net->probabilities(logits.unsqueeze(0))[0], s);
   if (has_classifier() && use_classifier) {
     classifier->eval();
     const FrameView f{rgb, depth, width, height, fx > 0 ? fx : 0.5f * static_cast<float>(width)};
-    classify_regions(classifier, classifier_config, f, s.width, s.height, scale, use_mask, probs);
+    classify_regions(classifier, classifier_config, f, scale, use_mask, planes, s);
   }
-  summarise(probs, s);
+  label_pixels(planes, s);
   return s;
 }
 
