@@ -14,7 +14,7 @@ classifier:                  # the second stage: each object region classified a
   hidden: 64
   margin: 0.5                # the window: the region's box grown by half its side each side
   mask_channels: 16          # a mask head (Mask R-CNN's): which pixels of the window are the object; 0: none
-  epochs: 10
+  epochs: 20
   batch_size: 128
   learning_rate: 0.002
   copies: 2                  # each training region as found and once moved and resized at random
