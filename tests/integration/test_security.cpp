@@ -44,6 +44,11 @@ std::string stack(const fs::path& records) {
   daf::test::StackYaml s;
   s.seed = 5;
   s.max_steps = 40;
+  // The observer is passive: nothing in the stack waits for it, and under
+  // load its handshakes with the simulator once ended after the episode
+  // (the observer saw no pose). Like the recorder's (test_record_replay),
+  // it gets time to authenticate before the first episode.
+  s.sim_params = ", start_delay: 3";
   s.records = records.string();
   return stack_yaml(s);
 }
