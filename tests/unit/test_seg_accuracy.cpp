@@ -3,9 +3,9 @@
 // figures the maps use stay within a margin of those its evaluation on the
 // whole split reached (docs/eval/eval_seg_test.json, which names the very
 // weights it measured). The margin covers the difference between 150 frames
-// and 600: when the model was shipped (2026-12-21, with its mask head), the
-// 150 frames were 0.008 below the whole split in objectness IoU, 0.011 in
-// top-1 and 0.003 in top-3.
+// and 600: for the model shipped on 2026-12-24 (E), the 150 frames are
+// 0.022 below the whole split in objectness IoU, 0.021 in top-1, and 0.007
+// above in top-3 (for D, on 2026-12-21: 0.008, 0.011 and 0.003 below).
 #include <gtest/gtest.h>
 
 #include <filesystem>

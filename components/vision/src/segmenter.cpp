@@ -145,8 +145,8 @@ struct StuffPlanes {
 // stuff head's softmax gives the first three, the category head's softmax
 // P(category | object). The exponentials by LibTorch (vectorised), the
 // sums and divisions plane by plane here: LibTorch's softmax over the
-// channels of planes strides across them (0.45 ms against 0.2 ms here),
-// and on channels-last logits over a slice of the channels (0.65 ms).
+// channels of planes strides across them (0.45 ms; the exponentials alone
+// 0.18 ms), and on channels-last logits over a slice of the channels 0.65 ms.
 StuffPlanes from_split_logits(const torch::Tensor& logits, Segmentation& s) {
   const auto px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
   const auto stuff = torch::softmax(logits.narrow(0, 0, kStuffClasses), 0).contiguous();
