@@ -141,6 +141,23 @@ struct StuffPlanes {
   std::vector<float> background, furniture;
 };
 
+// The kNumCategories planes of px pixels at v, each pixel divided by the
+// planes' sum there, into `out`; the sums into `sum` (P(object), when the
+// planes are the labels' probabilities).
+void divide_by_their_sum(const float* v, std::size_t px, std::vector<float>& sum, std::vector<float>& out) {
+  sum.assign(v, v + px);
+  for (int k = 1; k < kNumCategories; ++k) {
+    const float* plane = v + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) sum[p] += plane[p];
+  }
+  out.resize(px * kNumCategories);
+  for (int k = 0; k < kNumCategories; ++k) {
+    const float* plane = v + static_cast<std::size_t>(k) * px;
+    float* o = out.data() + static_cast<std::size_t>(k) * px;
+    for (std::size_t p = 0; p < px; ++p) o[p] = plane[p] / std::max(sum[p], 1e-12f);
+  }
+}
+
 // The split heads' answer from their logits (classes x h x w planes): the
 // stuff head's softmax gives the first three, the category head's softmax
 // P(category | object). The exponentials by LibTorch (vectorised), the
@@ -155,18 +172,8 @@ StuffPlanes from_split_logits(const torch::Tensor& logits, Segmentation& s) {
   s.object_prob.assign(st + 2 * px, st + 3 * px);
   const auto category_logits = logits.narrow(0, kStuffClasses, kNumCategories);
   const auto e = (category_logits - category_logits.amax(0, true)).exp_().contiguous();
-  const float* ep = e.data_ptr<float>();
-  std::vector<float> sum(ep, ep + px);
-  for (int k = 1; k < kNumCategories; ++k) {
-    const float* v = ep + static_cast<std::size_t>(k) * px;
-    for (std::size_t p = 0; p < px; ++p) sum[p] += v[p];
-  }
-  s.category_prob.resize(px * kNumCategories);
-  for (int k = 0; k < kNumCategories; ++k) {
-    const float* v = ep + static_cast<std::size_t>(k) * px;
-    float* out = s.category_prob.data() + static_cast<std::size_t>(k) * px;
-    for (std::size_t p = 0; p < px; ++p) out[p] = v[p] / sum[p];  // sum >= 1: the largest term is exp(0)
-  }
+  std::vector<float> sum;
+  divide_by_their_sum(e.data_ptr<float>(), px, sum, s.category_prob);  // sum >= 1: the largest term is exp(0)
   return planes;
 }
 
@@ -176,17 +183,7 @@ StuffPlanes from_label_probabilities(const torch::Tensor& probs, Segmentation& s
   const auto t = probs.contiguous();
   const float* q = t.data_ptr<float>();
   StuffPlanes planes{{q, q + px}, {q + px, q + 2 * px}};
-  s.object_prob.assign(px, 0.0f);
-  for (int k = 0; k < kNumCategories; ++k) {
-    const float* v = q + static_cast<std::size_t>(kLabelFirstCategory + k) * px;
-    for (std::size_t p = 0; p < px; ++p) s.object_prob[p] += v[p];
-  }
-  s.category_prob.resize(px * kNumCategories);
-  for (int k = 0; k < kNumCategories; ++k) {
-    const float* v = q + static_cast<std::size_t>(kLabelFirstCategory + k) * px;
-    float* out = s.category_prob.data() + static_cast<std::size_t>(k) * px;
-    for (std::size_t p = 0; p < px; ++p) out[p] = v[p] / std::max(s.object_prob[p], 1e-12f);
-  }
+  divide_by_their_sum(q + static_cast<std::size_t>(kLabelFirstCategory) * px, px, s.object_prob, s.category_prob);
   return planes;
 }
 
