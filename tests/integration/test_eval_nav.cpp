@@ -101,9 +101,9 @@ std::vector<nlohmann::json> records_without_timing(const fs::path& file) {
   return out;
 }
 
-daf::test::ProcessResult eval_nav(const fs::path& out, const std::string& shard) {
+daf::test::ProcessResult eval_nav(const fs::path& out, const std::string& shard, const std::string& jobs = "1") {
   return daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "3", "--seed", "5", "--split", "val",
-                                 "--variants", "random", "--segmentation", "oracle", "--out", out.string(), "--shard", shard},
+                                 "--variants", "random", "--segmentation", "oracle", "--out", out.string(), "--shard", shard, "--jobs", jobs},
                                 300);
 }
 
@@ -117,12 +117,30 @@ TEST(EvalNav, TwoShardsMergedEqualTheUnshardedRunAndBadPartsAreRefused) {
     EXPECT_NE(r.output.find(std::string("--shard ") + spec), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "bad")) << spec;
   }
+  for (const char* jobs : {"0", "65"}) {
+    const auto r = eval_nav(dir / "bad", "0/1", jobs);
+    EXPECT_EQ(r.exit_code, 2) << jobs;
+    EXPECT_NE(r.output.find(std::string("--jobs ") + jobs), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad")) << jobs;
+  }
   for (const auto& [out, shard] : {std::pair{"whole", "0/1"}, {"part0", "0/2"}, {"part1", "1/2"}}) {
     const auto r = eval_nav(dir / out, shard);
     ASSERT_EQ(r.exit_code, 0) << shard << "\n" << r.output;
   }
+  // Part 1 of 2 again, as two stacks side by side (--jobs 2: parts 1/4 and
+  // 3/4, merged): the same records as the one stack's part. Each stack
+  // leases a domain of its own (leases keep tests apart too), so the test's
+  // one domain is not named; named, it is refused.
+  const auto one_domain = eval_nav(dir / "bad", "1/2", "2");
+  EXPECT_EQ(one_domain.exit_code, 2);
+  EXPECT_NE(one_domain.output.find("every stack needs a DDS domain of its own"), std::string::npos) << one_domain.output;
+  unsetenv("DAF_DOMAIN_ID");
+  const auto side_by_side = eval_nav(dir / "part1_jobs", "1/2", "2");
+  ASSERT_EQ(side_by_side.exit_code, 0) << side_by_side.output;
+  EXPECT_EQ(records_without_timing(dir / "part1_jobs" / "val_random.jsonl"), records_without_timing(dir / "part1" / "val_random.jsonl"));
   const std::string dafctl = std::string(DAF_BIN_DIR) + "/dafctl";
-  const auto m = daf::test::run_process({dafctl, "merge", "--out", (dir / "merged").string(), (dir / "part1").string(), (dir / "part0").string()}, 60);
+  // Merged with part 0: a part made side by side is a part like any other.
+  const auto m = daf::test::run_process({dafctl, "merge", "--out", (dir / "merged").string(), (dir / "part1_jobs").string(), (dir / "part0").string()}, 60);
   ASSERT_EQ(m.exit_code, 0) << m.output;
   std::ifstream whole_in(dir / "whole" / "evaluation.json"), merged_in(dir / "merged" / "evaluation.json");
   const auto whole = nlohmann::json::parse(whole_in).at("splits").at("val").at("random");

@@ -43,8 +43,9 @@ target_include_directories(daf_vision_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(daf_vision_commands PUBLIC CLI11::CLI11 PRIVATE daf_command_family daf_vision daf_sim daf_io daf_runtime daf_warnings)
 target_compile_definitions(daf_vision_commands PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
-# An evaluation's figures, table and the merge of its shards (no DDS).
-add_library(daf_evaluation evaluation.cpp)
+# An evaluation's figures, table, the merge of its shards and its parts side
+# by side (no DDS).
+add_library(daf_evaluation evaluation.cpp eval_jobs.cpp)
 target_include_directories(daf_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(daf_evaluation PUBLIC nlohmann_json::nlohmann_json PRIVATE daf_sim daf_episode_metrics daf_config daf_io daf_warnings)
 

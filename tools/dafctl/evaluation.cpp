@@ -112,9 +112,10 @@ nlohmann::json read_evaluation(const std::string& part) {
   }
 }
 
-// What every part must share: everything but the shard and the figures.
+// What every part must share: everything but the shard, the figures and
+// how the part was itself made (merged from parts side by side: --jobs).
 nlohmann::json settings_of(nlohmann::json e) {
-  e.erase("shard");
+  for (const char* how : {"shard", "jobs", "merged_from"}) e.erase(how);
   for (auto& [split, table] : e["splits"].items())
     for (auto& [variant, figures] : table.items()) figures = nullptr;
   return e;
@@ -139,9 +140,22 @@ std::vector<nlohmann::json> part_records(const std::string& part, const nlohmann
   return records;
 }
 
+// The parts' shards as parts of `whole`: part K + M j of M J is part j of
+// J of part K of M; config::ConfigError naming a part that is not in it.
+std::vector<sim::Shard> within(const std::vector<std::string>& parts, const std::vector<sim::Shard>& shards, const sim::Shard& whole) {
+  std::vector<sim::Shard> out;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const auto& s = shards[p];
+    if (s.count % whole.count != 0 || s.index % whole.count != whole.index)
+      throw ConfigError(parts[p] + ": shard " + s.str() + " is not a part of shard " + whole.str());
+    out.push_back({s.index / whole.count, s.count / whole.count});
+  }
+  return out;
+}
+
 }  // namespace
 
-nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir) {
+nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir, const sim::Shard& whole) {
   if (parts.empty()) throw ConfigError("merge: no parts given");
   std::vector<nlohmann::json> evals;
   std::vector<sim::Shard> shards;
@@ -152,10 +166,11 @@ nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const st
     if (settings_of(evals.back()) != settings_of(evals[0]))
       throw ConfigError(p + " was evaluated with other settings than " + parts[0] + " (seed, episodes, variants, splits or agent)");
   }
-  sim::check_every_shard_once(parts, shards);
+  sim::check_every_shard_once(parts, within(parts, shards, whole));
   if (fs::exists(out_dir + "/evaluation.json")) throw ConfigError(out_dir + ": holds an evaluation already; merge into a new directory");
   auto result = evals[0];
   result.erase("shard");
+  if (!whole.whole()) result["shard"] = whole.str();
   const auto episodes = result.at("episodes").get<std::size_t>();
   const auto seed = result.at("seed").get<std::uint64_t>();
   std::map<std::string, std::vector<nlohmann::json>> merged;  // file name -> records in episode order

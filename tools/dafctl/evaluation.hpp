@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daf/sim/shard.hpp"
+
 namespace daf::dafctl {
 
 // Objects seen close in an episode's views and what the candidates made of
@@ -41,9 +43,11 @@ void print_tables(const nlohmann::json& result);
 // Joins the parts (eval-nav --out directories, each made with --shard K/N,
 // every K of one N once, the same settings) into out_dir: evaluation.json and
 // the records, whose metrics are those of the unsharded run. Returns the
-// result. config::ConfigError naming what is wrong (a part of other
+// result. With `whole` a shard K/M, the parts are those of that shard
+// (K + M j of M J for every j of J once: eval-nav --jobs) and the result is
+// that shard. config::ConfigError naming what is wrong (a part of other
 // settings, a missing or doubled shard, a part short of episodes), with
 // nothing written.
-nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir);
+nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir, const sim::Shard& whole = {});
 
 }  // namespace daf::dafctl

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <optional>
 #include <filesystem>
@@ -34,6 +35,7 @@
 #include "daf/runtime/node.hpp"
 #include "daf/runtime/subscriber.hpp"
 #include "dds_flags.hpp"
+#include "eval_jobs.hpp"
 #include "evaluation.hpp"
 #include "launch_file.hpp"
 #include "supervisor.hpp"
@@ -139,6 +141,7 @@ struct NavArgs {
   std::string split = "test", variants = "full", json, figures, out = "results/eval_nav", shard = "0/1";
   std::string launch = DAF_SOURCE_DIR "/config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
   std::size_t figure_episodes = 3;
+  std::size_t jobs = 1;  // stacks side by side (eval_jobs.hpp)
   std::vector<std::string> agent_params;  // KEY=VALUE, over the variant's
   std::string variants_file = DAF_SOURCE_DIR "/config/eval/variants.yaml";
   std::string splits_file = DAF_SOURCE_DIR "/config/eval/splits.yaml";
@@ -459,6 +462,26 @@ bool draw_figure(const nlohmann::json& rec, Watcher& w, const std::string& file)
   return true;
 }
 
+// --jobs J: the same evaluation as J eval-nav parts side by side, merged.
+int run_side_by_side(const NavArgs& a, const sim::Shard& shard) {
+  const auto part_command = [&a](const sim::Shard& part, const std::string& out) {
+    std::vector<std::string> argv{launch::executable_dir() + "/dafctl", "eval-nav", "--episodes", std::to_string(a.episodes), "--seed",
+                                  std::to_string(a.seed), "--split", a.split, "--variants", a.variants, "--variants-file", a.variants_file,
+                                  "--splits-file", a.splits_file, "--launch", a.launch, "--segmentation", a.segmentation, "--planner",
+                                  a.planner, "--shard", part.str(), "--out", out};
+    for (const auto& kv : a.agent_params) argv.insert(argv.end(), {"--agent-param", kv});
+    return argv;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto result = run_eval_jobs(a.jobs, shard, a.out, part_command);
+  std::fprintf(stderr, "eval-nav: %zu parts side by side in %.1f s\n", a.jobs,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  print_tables(result);
+  if (!a.json.empty()) io::write_file_atomically(a.json, result.dump(2) + "\n");
+  std::printf("per-episode records in %s/, the parts' logs in %s/jobs/\n", a.out.c_str(), a.out.c_str());
+  return 0;
+}
+
 int run_eval_nav(const NavArgs& a) {
   // The supervisor waits for its children's signals: no thread of ours (the
   // figure watcher's DDS threads) may take them first, so block them here,
@@ -474,7 +497,15 @@ int run_eval_nav(const NavArgs& a) {
   for (const auto& v : variants) tables.check_variant(v);
   for (const auto& sp : splits) (void)tables.split(sp);
   const auto shard = sim::Shard::parse(a.shard);  // before anything is written
+  if (a.jobs == 0 || a.jobs > 64) throw ConfigError("--jobs " + std::to_string(a.jobs) + ": expected 1 to 64 stacks side by side");
+  if (a.jobs > 1 && !a.figures.empty()) throw ConfigError("--figures needs --jobs 1: a figure is drawn from the live topics of one stack");
+  // Stacks side by side in one domain: when one ends, Fast DDS 2.9 can leave
+  // a shared-memory listener of another spinning (docs/reliability.md).
+  if (a.jobs > 1 && std::getenv("DAF_DOMAIN_ID"))
+    throw ConfigError("--jobs " + std::to_string(a.jobs) + ": every stack needs a DDS domain of its own, and DAF_DOMAIN_ID (or --domain) "
+                      "names one for all; unset it, and each part leases a free domain");
   fs::create_directories(a.out);
+  if (a.jobs > 1) return run_side_by_side(a, shard);
   if (!a.figures.empty()) fs::create_directories(a.figures);
   nlohmann::json table_order = nlohmann::json::array(), variant_settings = nlohmann::json::object();
   for (const auto& v : tables.variants)
@@ -621,6 +652,10 @@ struct NavCommands final : CommandFamily {
     ev->add_option("--figure-episodes", a.figure_episodes, "pictures of the first N episodes of each variant whose maps were seen")->capture_default_str();
     ev->add_option("--out", a.out, "per-episode records (JSON lines), evaluation.json and the stack's logs")->capture_default_str();
     ev->add_option("--shard", a.shard, "play only part K of N (K in 0..N-1): the episodes k with k mod N == K; dafctl merge joins the parts")
+        ->capture_default_str();
+    ev->add_option("--jobs", a.jobs,
+                   "stacks side by side on this machine, each playing a part of the episodes, merged as dafctl merge does (same "
+                   "records and metrics; a lockstep stack leaves cores idle)")
         ->capture_default_str();
     ev->add_option("--launch", a.launch, "the stack's launch file")->capture_default_str();
     ev->add_option("--segmentation", a.segmentation, "model | oracle")->capture_default_str();
