@@ -58,7 +58,7 @@ set(DAF_TEST_LIBS daf_agent_lib)
 daf_unit_test(test_agent_planning unit/test_agent_planning.cpp)
 daf_unit_test(test_object_belief unit/test_object_belief.cpp)
 
-set(DAF_TEST_LIBS daf_evaluation)
+set(DAF_TEST_LIBS daf_evaluation daf_sim)
 daf_unit_test(test_evaluation unit/test_evaluation.cpp)
 
 set(DAF_TEST_LIBS daf_bag sqlite3)  # and MCAP

@@ -155,6 +155,13 @@ TEST(EvalNav, TwoShardsMergedEqualTheUnshardedRunAndBadPartsAreRefused) {
       EXPECT_EQ(merged.at(k), whole.at(k)) << k;
   }
   EXPECT_EQ(records_without_timing(dir / "merged" / "val_random.jsonl"), records_without_timing(dir / "whole" / "val_random.jsonl"));
+  // The step's clock is remade from the parts' samples (SPLIT_VARIANT.live.json): every step of both.
+  auto steps_of = [](const fs::path& part) {
+    std::ifstream in(part / "evaluation.json");
+    return nlohmann::json::parse(in).at("splits").at("val").at("random").at("step_clock").at("steps").get<std::size_t>();
+  };
+  EXPECT_EQ(merged.at("step_clock").at("steps").get<std::size_t>(), steps_of(dir / "part0") + steps_of(dir / "part1_jobs"));
+  EXPECT_GT(steps_of(dir / "part1_jobs"), 0u);
 
   auto refused = [&](const std::vector<std::string>& parts, const std::string& why) {
     std::vector<std::string> argv{dafctl, "merge", "--out", (dir / "refused").string()};

@@ -1,8 +1,14 @@
 // An evaluation's figures from hand-written episode records, counted by
 // hand: the failure breakdown (timeouts, claims spent, a step where a claim
-// would have succeeded) and the claims.
+// would have succeeded) and the claims; the live figures (the step's clock,
+// the first belief) from hand-written samples, and remade by a merge.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+
+#include "daf/sim/episode.hpp"
 #include "evaluation.hpp"
 
 namespace daf::dafctl {
@@ -37,6 +43,75 @@ TEST(Evaluation, FailuresAreBrokenDownByHowTheyEndedAndWhetherAClaimCouldHaveWon
   EXPECT_EQ(f.at("wrong_claims"), 5);
   EXPECT_EQ(f.at("episodes_without_claim"), 1);
   EXPECT_DOUBLE_EQ(f.at("seconds_per_full_episode").get<double>(), 2.0);
+}
+
+// A part's samples: steps of 10 and 30 ms and two first beliefs; the other
+// part's: a step of 20 ms and one. Upper medians by hand: the step 20 ms;
+// mass within 1 m of the found episodes (0.4, 0.6) 0.6, of the failed one
+// 0.01, which is also a failure under 0.05.
+nlohmann::json live(std::vector<double> steps, nlohmann::json beliefs) {
+  return {{"steps", {{"step_ms", steps}, {"frame_to_maps_ms", steps}, {"maps_to_action_ms", steps}, {"action_to_next_frame_ms", steps}}},
+          {"start_belief", beliefs}};
+}
+
+nlohmann::json belief(std::uint64_t id, bool found, double mass) {
+  return {{"episode_id", id}, {"found", found}, {"mass_within_1m", mass}, {"mass_below_target", mass / 2}};
+}
+
+TEST(Evaluation, LiveFiguresAreTheSamplesMediansAndAMergeRemakesThemFromTheParts) {
+  namespace fs = std::filesystem;
+  const std::uint64_t seed = 5;
+  const auto id = [&](std::size_t k) { return sim::episode_id_of(seed, k); };
+  const auto a = live({10, 30}, {belief(id(0), true, 0.6), belief(id(2), false, 0.01)});
+  const auto b = live({20}, {belief(id(1), true, 0.4)});
+  const fs::path dir = fs::temp_directory_path() / ("live_figures_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  std::vector<std::string> parts;
+  for (const auto& [name, shard, samples, episodes] : {std::tuple{"p0", "0/2", a, std::vector<std::size_t>{0, 2}},
+                                                       std::tuple{"p1", "1/2", b, std::vector<std::size_t>{1}}}) {
+    const auto part = dir / name;
+    fs::create_directories(part);
+    std::vector<nlohmann::json> records;
+    std::ofstream out(part / "val_full.jsonl");
+    for (const auto k : episodes) {
+      records.push_back(record(k != 2, k != 2 ? "found" : "max_steps", {}, 0, 0));
+      records.back()["episode_id"] = id(k);
+      out << records.back().dump() << "\n";
+    }
+    auto figures = summarise_variant(records, {}, 1.0, "val_full.jsonl");
+    add_live_figures(figures, samples);
+    std::ofstream(part / "val_full.live.json") << samples.dump();
+    std::ofstream(part / "evaluation.json") << nlohmann::json{{"splits", {{"val", {{"full", figures}}}}}, {"episodes", 3}, {"seed", seed},
+                                                              {"shard", shard}}.dump();
+    parts.push_back(part.string());
+  }
+  const auto merged = merge_evaluations(parts, (dir / "merged").string()).at("splits").at("val").at("full");
+  const auto& clock = merged.at("step_clock");
+  EXPECT_EQ(clock.at("steps"), 3);
+  EXPECT_DOUBLE_EQ(clock.at("step_ms").get<double>(), 20);
+  EXPECT_DOUBLE_EQ(clock.at("action_to_next_frame_ms").get<double>(), 20);
+  const auto& start = merged.at("start_belief");
+  EXPECT_EQ(start.at("found"), 2);
+  EXPECT_EQ(start.at("failed"), 1);
+  EXPECT_DOUBLE_EQ(start.at("mass_within_1m_median_found").get<double>(), 0.6);
+  EXPECT_DOUBLE_EQ(start.at("mass_within_1m_median_failed").get<double>(), 0.01);
+  EXPECT_DOUBLE_EQ(start.at("mass_below_target_median_found").get<double>(), 0.3);
+  EXPECT_EQ(start.at("failed_with_under_0.05_within_1m"), 1);
+  // The joined samples are written beside the merged records, beliefs in episode order.
+  std::ifstream joined_in(dir / "merged" / "val_full.live.json");
+  const auto joined = nlohmann::json::parse(joined_in);
+  EXPECT_EQ(joined.at("start_belief").size(), 3u);
+  EXPECT_EQ(joined.at("start_belief")[0].at("episode_id"), id(0));
+  EXPECT_EQ(joined.at("start_belief")[1].at("episode_id"), id(1));
+  // A part's own figures: its medians alone.
+  nlohmann::json one;
+  add_live_figures(one, a);
+  EXPECT_DOUBLE_EQ(one.at("step_clock").at("step_ms").get<double>(), 30);  // the upper median of 10 and 30
+  nlohmann::json none;
+  add_live_figures(none, live({}, nlohmann::json::array()));
+  EXPECT_FALSE(none.contains("start_belief"));  // no belief search, no figure
+  EXPECT_EQ(none.at("step_clock").at("steps"), 0);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -128,8 +128,6 @@ nlohmann::json run_eval_jobs(std::size_t jobs, const sim::Shard& shard, const st
         const auto& f = e["splits"][split][variant];
         if (&part == &parts.front()) figures["seconds"] = 0.0;
         figures["seconds"] = std::max(figures["seconds"].get<double>(), f.at("seconds").get<double>());
-        for (const char* live : {"step_clock", "start_belief"})
-          if (f.contains(live)) figures[std::string(live) + "_parts"].push_back(f[live]);
       }
   }
   io::write_file_atomically(out + "/evaluation.json", result.dump(2) + "\n");

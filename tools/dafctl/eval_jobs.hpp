@@ -23,9 +23,8 @@ using PartCommand = std::function<std::vector<std::string>(const sim::Shard& par
 // Runs the parts in out/jobs/J (their logs in out/jobs/J/eval-nav.log), waits
 // for all (SIGINT or SIGTERM to this process stops them), merges them into
 // out and returns the result, each variant's "seconds" the longest part's
-// (they ran side by side) and its step clock and first-belief figures
-// those of each part ("step_clock_parts", "start_belief_parts": medians do
-// not merge). config::ConfigError naming the part that failed and its log.
+// (they ran side by side). config::ConfigError naming the part that failed
+// and its log.
 nlohmann::json run_eval_jobs(std::size_t jobs, const sim::Shard& shard, const std::string& out, const PartCommand& command);
 
 }  // namespace daf::dafctl

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "daf/config/config.hpp"
@@ -20,7 +21,35 @@ using config::ConfigError;
 
 namespace {
 double ratio(std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
+
+// The upper median (0 of none).
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
 }  // namespace
+
+void add_live_figures(nlohmann::json& figures, const nlohmann::json& live) {
+  const auto& steps = live.at("steps");
+  auto of = [&](const char* part) { return median(steps.at(part).get<std::vector<double>>()); };
+  figures["step_clock"] = {{"steps", steps.at("step_ms").size()}, {"step_ms", of("step_ms")}, {"frame_to_maps_ms", of("frame_to_maps_ms")},
+                           {"maps_to_action_ms", of("maps_to_action_ms")}, {"action_to_next_frame_ms", of("action_to_next_frame_ms")}};
+  std::vector<double> found_mass, failed_mass, found_rank, failed_rank;
+  std::size_t failed_low = 0;
+  for (const auto& e : live.at("start_belief")) {
+    const bool found = e.at("found").get<bool>();
+    const double mass = e.at("mass_within_1m").get<double>();
+    (found ? found_mass : failed_mass).push_back(mass);
+    (found ? found_rank : failed_rank).push_back(e.at("mass_below_target").get<double>());
+    failed_low += !found && mass < 0.05;
+  }
+  if (found_mass.empty() && failed_mass.empty()) return;
+  figures["start_belief"] = {{"episodes", found_mass.size() + failed_mass.size()}, {"found", found_mass.size()}, {"failed", failed_mass.size()},
+                             {"mass_within_1m_median_found", median(found_mass)}, {"mass_within_1m_median_failed", median(failed_mass)},
+                             {"mass_below_target_median_found", median(found_rank)},
+                             {"mass_below_target_median_failed", median(failed_rank)}, {"failed_with_under_0.05_within_1m", failed_low}};
+}
 
 nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
                                  const std::string& records_file) {
@@ -140,6 +169,26 @@ std::vector<nlohmann::json> part_records(const std::string& part, const nlohmann
   return records;
 }
 
+// The parts' live samples of one variant (add_live_figures) joined, the
+// first beliefs in episode order; none when a part has none (made by an
+// older dafctl, or a file that does not parse: the figures are then left out).
+std::optional<nlohmann::json> joined_live(const std::vector<std::string>& parts, const std::string& name) {
+  nlohmann::json steps = nlohmann::json::object(), beliefs = nlohmann::json::array();
+  for (const auto& p : parts) {
+    std::ifstream in(p + "/" + name);
+    if (!in) return std::nullopt;
+    const auto live = nlohmann::json::parse(in, nullptr, false);
+    if (live.is_discarded() || !live.contains("steps") || !live.contains("start_belief")) return std::nullopt;
+    for (const auto& [part, values] : live["steps"].items())
+      for (const auto& v : values) steps[part].push_back(v);
+    for (const auto& b : live["start_belief"]) beliefs.push_back(b);
+  }
+  for (const char* part : {"step_ms", "frame_to_maps_ms", "maps_to_action_ms", "action_to_next_frame_ms"})
+    if (!steps.contains(part)) steps[part] = nlohmann::json::array();
+  std::sort(beliefs.begin(), beliefs.end(), [](const auto& a, const auto& b) { return a["episode_id"] < b["episode_id"]; });
+  return nlohmann::json{{"steps", steps}, {"start_belief", beliefs}};
+}
+
 // The parts' shards as parts of `whole`: part K + M j of M J is part j of
 // J of part K of M; config::ConfigError naming a part that is not in it.
 std::vector<sim::Shard> within(const std::vector<std::string>& parts, const std::vector<sim::Shard>& shards, const sim::Shard& whole) {
@@ -174,6 +223,7 @@ nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const st
   const auto episodes = result.at("episodes").get<std::size_t>();
   const auto seed = result.at("seed").get<std::uint64_t>();
   std::map<std::string, std::vector<nlohmann::json>> merged;  // file name -> records in episode order
+  std::map<std::string, nlohmann::json> merged_live;           // file name -> the parts' live samples
   for (auto& [split, table] : result["splits"].items())
     for (auto& [variant, figures] : table.items()) {
       std::vector<nlohmann::json> records;
@@ -192,6 +242,10 @@ nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const st
       std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a["episode_id"] < b["episode_id"]; });
       const auto name = split + "_" + variant + ".jsonl";
       figures = summarise_variant(records, fusion, seconds, out_dir + "/" + name);
+      if (auto live = joined_live(parts, split + "_" + variant + ".live.json")) {
+        add_live_figures(figures, *live);
+        merged_live[split + "_" + variant + ".live.json"] = std::move(*live);
+      }
       merged[name] = std::move(records);
     }
   result["merged_from"] = parts;
@@ -201,6 +255,7 @@ nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const st
     for (const auto& r : records) text += r.dump() + "\n";
     io::write_file_atomically(out_dir + "/" + name, text);
   }
+  for (const auto& [name, live] : merged_live) io::write_file_atomically(out_dir + "/" + name, live.dump() + "\n");
   io::write_file_atomically(out_dir + "/evaluation.json", result.dump(2) + "\n");
   return result;
 }

@@ -33,6 +33,17 @@ struct FusionCount {
 nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
                                  const std::string& records_file);
 
+// What eval-nav measures live rather than reads off the records, kept per
+// step and per episode in SPLIT_VARIANT.live.json beside them, so that a
+// merge remakes the figures: {"steps": {"step_ms", "frame_to_maps_ms",
+// "maps_to_action_ms", "action_to_next_frame_ms": a value per step},
+// "start_belief": [{"episode_id", "found", "mass_within_1m",
+// "mass_below_target"}]}. Adds "step_clock" (the medians) and, with any
+// episode's first belief, "start_belief" (medians over the found and the
+// failed episodes, and the failures whose target held under 0.05 within
+// 1 m: the sound's miss, not the search's) to `figures`.
+void add_live_figures(nlohmann::json& figures, const nlohmann::json& live);
+
 // One line per record of a JSON-lines file; config::ConfigError naming the
 // file and line when one is not JSON.
 std::vector<nlohmann::json> read_records(const std::string& file);

@@ -156,25 +156,18 @@ void set(launch::ComponentSpec& c, const std::string& key, const std::string& va
   c.params.emplace_back(key, value);
 }
 
-// The upper median (0 of none).
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 // Where a step's time goes, from the stamps of its messages: the pose of
 // step k to the maps of step k (the RGB-D frame's hop, segmentation and
 // mapping), the maps to the action (the maps' hop and the decision), the
 // action to the pose of step k + 1 (the action's hop, physics and render).
 // The first step of an episode (it waits for the sound's inference) is left
-// out. Medians in ms.
+// out. Each step's parts in ms (step_clock_summary: their medians).
 struct StepClock {
   using Key = std::pair<std::uint64_t, std::uint32_t>;  // episode id, step
   std::map<Key, std::int64_t> pose, maps, action;
   static void note(std::map<Key, std::int64_t>& m, std::uint64_t episode, std::uint32_t step, std::int64_t ns) { m.emplace(Key{episode, step}, ns); }
 
-  nlohmann::json summary(const std::set<std::uint64_t>& episodes) const {
+  nlohmann::json samples(const std::set<std::uint64_t>& episodes) const {
     std::vector<double> mapper, agent, sim, whole;
     for (const auto& [key, t_pose] : pose) {
       if (key.second == 0 || !episodes.count(key.first)) continue;
@@ -185,8 +178,7 @@ struct StepClock {
       sim.push_back(1e-6 * static_cast<double>(next->second - a->second));
       whole.push_back(1e-6 * static_cast<double>(next->second - t_pose));
     }
-    return {{"steps", whole.size()}, {"step_ms", median(whole)}, {"frame_to_maps_ms", median(mapper)},
-            {"maps_to_action_ms", median(agent)}, {"action_to_next_frame_ms", median(sim)}};
+    return {{"step_ms", whole}, {"frame_to_maps_ms", mapper}, {"maps_to_action_ms", agent}, {"action_to_next_frame_ms", sim}};
   }
 };
 
@@ -289,15 +281,12 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
 }
 
 // Where the information is lost (docs/agent.md): the agent's first belief
-// (belief search) against the truth. Per episode, its mass within 1 m of
-// the target and its mass in cells less probable than the target's (0 at
-// the least likely cells, all but the peak's own mass at the peak); medians over the found and the failed episodes, and
-// the failures whose target held under 0.05 within 1 m (the sound's miss,
-// not the search's). Live, like the step's clock: merge does not remake it.
-nlohmann::json start_belief_summary(const std::vector<nlohmann::json>& records, Watcher& w) {
-  constexpr double kRadius = 1.0, kLow = 0.05;
-  std::vector<double> found_mass, failed_mass, found_rank, failed_rank;
-  std::size_t failed_low = 0;
+// (belief search) against the truth, per episode (start_belief_summary):
+// its mass within 1 m of the target and its mass in cells less probable
+// than the target's (0 at the least likely cells, all but the peak's own
+// mass at the peak).
+nlohmann::json start_belief_samples(const std::vector<nlohmann::json>& records, Watcher& w) {
+  nlohmann::json out = nlohmann::json::array();
   std::lock_guard<std::mutex> lock(w.mutex);
   for (const auto& r : records) {
     const auto it = w.belief_first.find(r["episode_id"].get<std::uint64_t>());
@@ -305,16 +294,10 @@ nlohmann::json start_belief_summary(const std::vector<nlohmann::json>& records, 
     const auto f = agent::loss_field_of(it->second);
     if (f.probability.empty() || f.probability.size() != f.values.size()) continue;
     const Eigen::Vector2d t(r["target"]["position"][0].get<double>(), r["target"]["position"][1].get<double>());
-    const double mass = f.mass_within(t, kRadius), rank = f.mass_below(t);
-    const bool found = r["outcome"]["success"].get<bool>();
-    (found ? found_mass : failed_mass).push_back(mass);
-    (found ? found_rank : failed_rank).push_back(rank);
-    failed_low += !found && mass < kLow;
+    out.push_back({{"episode_id", r["episode_id"]}, {"found", r["outcome"]["success"].get<bool>()},
+                   {"mass_within_1m", f.mass_within(t, 1.0)}, {"mass_below_target", f.mass_below(t)}});
   }
-  return {{"episodes", found_mass.size() + failed_mass.size()}, {"found", found_mass.size()}, {"failed", failed_mass.size()},
-          {"mass_within_1m_median_found", median(found_mass)}, {"mass_within_1m_median_failed", median(failed_mass)},
-          {"mass_below_target_median_found", median(found_rank)}, {"mass_below_target_median_failed", median(failed_rank)},
-          {"failed_with_under_0.05_within_1m", failed_low}};
+  return out;
 }
 
 // OpenCV's jet colour map as a 1 x 256 lookup row (0 blue, 255 red).
@@ -586,12 +569,15 @@ int run_eval_nav(const NavArgs& a) {
         ids.insert(r["episode_id"].get<std::uint64_t>());
       }
       auto figures = summarise_variant(records, fusion, secs, stem + ".jsonl");
+      nlohmann::json live = {{"start_belief", start_belief_samples(records, *watcher)}};
       {
         std::lock_guard<std::mutex> lock(watcher->mutex);
-        figures["step_clock"] = watcher->step_clock.summary(ids);
+        live["steps"] = watcher->step_clock.samples(ids);
       }
-      if (const auto b = start_belief_summary(records, *watcher); b["episodes"].get<std::size_t>() > 0) {
-        figures["start_belief"] = b;
+      io::write_file_atomically(stem + ".live.json", live.dump() + "\n");  // for dafctl merge
+      add_live_figures(figures, live);
+      if (figures.contains("start_belief")) {
+        const auto& b = figures["start_belief"];
         std::fprintf(stderr, "eval-nav: %s / %s: the first belief's mass within 1 m of the target, median %.3f found, %.3f failed; "
                      "%zu of %zu failures under 0.05\n", split.c_str(), variant.c_str(), b["mass_within_1m_median_found"].get<double>(),
                      b["mass_within_1m_median_failed"].get<double>(), b["failed_with_under_0.05_within_1m"].get<std::size_t>(),
