@@ -16,6 +16,7 @@ target_include_directories(test_pubsub PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 daf_unit_test(test_message_validation unit/test_message_validation.cpp)
 daf_unit_test(test_episode_slot unit/test_episode_slot.cpp)
 daf_unit_test(test_step_join unit/test_step_join.cpp)
+daf_unit_test(test_free_memory unit/test_free_memory.cpp)
 
 # The processes' shared libraries, read with ldd (no library of the project).
 set(DAF_TEST_LIBS "")

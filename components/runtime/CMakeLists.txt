@@ -6,7 +6,8 @@ add_library(daf_runtime
   src/component.cpp
   src/security.cpp
   src/message_json.cpp
-  src/domain_lease.cpp)
+  src/domain_lease.cpp
+  src/free_memory.cpp)
 target_include_directories(daf_runtime PUBLIC include)
 target_link_libraries(daf_runtime
   PUBLIC daf_config daf_msgs fastrtps yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads

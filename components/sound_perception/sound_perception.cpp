@@ -8,6 +8,7 @@
 #include "daf/model/inference.hpp"
 #include "daf/model/inversion.hpp"
 #include "daf/model/sound_metrics.hpp"
+#include "daf/runtime/free_memory.hpp"
 
 namespace daf::perception {
 
@@ -85,6 +86,10 @@ std::optional<model::AgentPose> SoundPerception::pose_for_listening(runtime::Ste
 }
 
 void SoundPerception::handle(runtime::StepJoin::Step& s, const daf_msgs::BinauralAudio& msg) {
+  // Once a sound, after everything below is freed (declared first, destroyed last).
+  struct ReleaseAtEnd {
+    ~ReleaseAtEnd() { runtime::release_free_memory(); }
+  } release_at_end;
   const auto started = std::chrono::steady_clock::now();
   audio::Audio clip{static_cast<int>(msg.sample_rate()), static_cast<int>(msg.channels()), msg.samples()};
   try {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daf/io/atomic_file.hpp"
+#include "daf/runtime/free_memory.hpp"
 #include "daf/sim/episode_config.hpp"
 
 namespace daf::sim_bridge {
@@ -197,6 +198,7 @@ std::size_t SimBridge::recover_interrupted() {
 
 std::uint64_t SimBridge::play(std::size_t index) {
   const auto t0 = std::chrono::steady_clock::now();
+  runtime::release_free_memory();  // the last episode's sound and views, before this one's are made
   sim::Episode ep(*world_, episode_config_, seed_, index);
   write_note(index, ep.plan().episode_id, "playing");
   invalid_actions_ = 0;
