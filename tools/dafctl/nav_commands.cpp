@@ -161,7 +161,7 @@ void set(launch::ComponentSpec& c, const std::string& key, const std::string& va
 // mapping), the maps to the action (the maps' hop and the decision), the
 // action to the pose of step k + 1 (the action's hop, physics and render).
 // The first step of an episode (it waits for the sound's inference) is left
-// out. Each step's parts in ms (step_clock_summary: their medians).
+// out. Each step's parts in ms (add_live_figures: their medians).
 struct StepClock {
   using Key = std::pair<std::uint64_t, std::uint32_t>;  // episode id, step
   std::map<Key, std::int64_t> pose, maps, action;
@@ -281,7 +281,7 @@ void count_fusion(const nlohmann::json& rec, Watcher& w, FusionCount& n) {
 }
 
 // Where the information is lost (docs/agent.md): the agent's first belief
-// (belief search) against the truth, per episode (start_belief_summary):
+// (belief search) against the truth, per episode (add_live_figures: the medians):
 // its mass within 1 m of the target and its mass in cells less probable
 // than the target's (0 at the least likely cells, all but the peak's own
 // mass at the peak).
