@@ -103,6 +103,23 @@ TEST(Evaluation, LiveFiguresAreTheSamplesMediansAndAMergeRemakesThemFromTheParts
   EXPECT_EQ(joined.at("start_belief").size(), 3u);
   EXPECT_EQ(joined.at("start_belief")[0].at("episode_id"), id(0));
   EXPECT_EQ(joined.at("start_belief")[1].at("episode_id"), id(1));
+  // The parts' seconds (1 each): machine time summed, or side by side the longest.
+  EXPECT_DOUBLE_EQ(merged.at("seconds").get<double>(), 2.0);
+  const auto at_once = merge_evaluations(parts, (dir / "side_by_side").string(), {}, true).at("splits").at("val").at("full");
+  EXPECT_DOUBLE_EQ(at_once.at("seconds").get<double>(), 1.0);
+  // A live file that is not one is named, and nothing is written.
+  std::ofstream(dir / "p1" / "val_full.live.json") << "{\"steps\": ";
+  EXPECT_THROW(
+      {
+        try {
+          merge_evaluations(parts, (dir / "bad").string());
+        } catch (const std::exception& e) {
+          EXPECT_NE(std::string(e.what()).find("val_full.live.json"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::exception);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
   // A part's own figures: its medians alone.
   nlohmann::json one;
   add_live_figures(one, a);

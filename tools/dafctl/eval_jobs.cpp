@@ -6,13 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "daf/config/config.hpp"
 #include "daf/io/atomic_file.hpp"
@@ -92,11 +90,6 @@ std::vector<int> wait_all(const std::vector<pid_t>& pids) {
   return codes;
 }
 
-nlohmann::json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
-
 }  // namespace
 
 nlohmann::json run_eval_jobs(std::size_t jobs, const sim::Shard& shard, const std::string& out, const PartCommand& command) {
@@ -119,17 +112,8 @@ nlohmann::json run_eval_jobs(std::size_t jobs, const sim::Shard& shard, const st
       throw ConfigError("eval-nav --jobs: part " + shards[j].str() + " ended with code " + std::to_string(codes[j]) + " (see " + parts[j] +
                         "/eval-nav.log)");
   fs::remove(fs::path(out) / "evaluation.json");  // the merge replaces it, as one run would
-  auto result = merge_evaluations(parts, out, shard);
+  auto result = merge_evaluations(parts, out, shard, /*side_by_side=*/true);
   result["jobs"] = jobs;
-  for (const auto& part : parts) {
-    const auto e = read_json(fs::path(part) / "evaluation.json");
-    for (auto& [split, table] : result["splits"].items())
-      for (auto& [variant, figures] : table.items()) {
-        const auto& f = e["splits"][split][variant];
-        if (&part == &parts.front()) figures["seconds"] = 0.0;
-        figures["seconds"] = std::max(figures["seconds"].get<double>(), f.at("seconds").get<double>());
-      }
-  }
   io::write_file_atomically(out + "/evaluation.json", result.dump(2) + "\n");
   return result;
 }

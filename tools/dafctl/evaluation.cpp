@@ -171,14 +171,16 @@ std::vector<nlohmann::json> part_records(const std::string& part, const nlohmann
 
 // The parts' live samples of one variant (add_live_figures) joined, the
 // first beliefs in episode order; none when a part has none (made by an
-// older dafctl, or a file that does not parse: the figures are then left out).
+// older dafctl: the figures are then left out); config::ConfigError naming
+// a file that is not such samples.
 std::optional<nlohmann::json> joined_live(const std::vector<std::string>& parts, const std::string& name) {
   nlohmann::json steps = nlohmann::json::object(), beliefs = nlohmann::json::array();
   for (const auto& p : parts) {
     std::ifstream in(p + "/" + name);
     if (!in) return std::nullopt;
     const auto live = nlohmann::json::parse(in, nullptr, false);
-    if (live.is_discarded() || !live.contains("steps") || !live.contains("start_belief")) return std::nullopt;
+    if (live.is_discarded() || !live.contains("steps") || !live.contains("start_belief"))
+      throw ConfigError(p + "/" + name + ": not eval-nav's live samples (JSON with \"steps\" and \"start_belief\")");
     for (const auto& [part, values] : live["steps"].items())
       for (const auto& v : values) steps[part].push_back(v);
     for (const auto& b : live["start_belief"]) beliefs.push_back(b);
@@ -204,7 +206,8 @@ std::vector<sim::Shard> within(const std::vector<std::string>& parts, const std:
 
 }  // namespace
 
-nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir, const sim::Shard& whole) {
+nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir, const sim::Shard& whole,
+                                 bool side_by_side) {
   if (parts.empty()) throw ConfigError("merge: no parts given");
   std::vector<nlohmann::json> evals;
   std::vector<sim::Shard> shards;
@@ -237,7 +240,8 @@ nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const st
         fusion.found += f.at("objects_with_candidate_within_2m").get<std::size_t>();
         fusion.right += f.at("objects_with_top1_within_2m").get<std::size_t>();
         fusion.missed += f.at("fusion_episodes_missed").get<std::size_t>();
-        seconds += f.at("seconds").get<double>();  // machine time: the parts may have run side by side
+        const double t = f.at("seconds").get<double>();  // the sum: machine time; side by side, the longest: wall time
+        seconds = side_by_side ? std::max(seconds, t) : seconds + t;
       }
       std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a["episode_id"] < b["episode_id"]; });
       const auto name = split + "_" + variant + ".jsonl";

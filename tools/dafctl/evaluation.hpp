@@ -56,9 +56,12 @@ void print_tables(const nlohmann::json& result);
 // the records, whose metrics are those of the unsharded run. Returns the
 // result. With `whole` a shard K/M, the parts are those of that shard
 // (K + M j of M J for every j of J once: eval-nav --jobs) and the result is
-// that shard. config::ConfigError naming what is wrong (a part of other
-// settings, a missing or doubled shard, a part short of episodes), with
-// nothing written.
-nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir, const sim::Shard& whole = {});
+// that shard. A variant's "seconds" is the sum of the parts' (machine
+// time), or the longest part's with `side_by_side` (parts run at once).
+// config::ConfigError naming what is wrong (a part of other settings, a
+// missing or doubled shard, a part short of episodes, a live-samples file
+// that is not one), with nothing written.
+nlohmann::json merge_evaluations(const std::vector<std::string>& parts, const std::string& out_dir, const sim::Shard& whole = {},
+                                 bool side_by_side = false);
 
 }  // namespace daf::dafctl
