@@ -119,11 +119,12 @@ void VisionMapper::publish(const daf_msgs::MessageHeader& in) {
   sem.header(header);
   sem.info(info);
   sem.num_categories(daf::kNumCategories);
-  sem.category(map_->semantic_cells());
-  sem.confidence(map_->semantic_confidence());
+  auto objects = map_->object_cells();
+  sem.category(objects.category);
+  sem.confidence(objects.share);
   daf_msgs::ObjectCandidates cand;
   cand.header(header);
-  for (const auto& c : map_->candidates()) {
+  for (const auto& c : map_->candidates(objects)) {
     daf_msgs::ObjectCandidate o;
     o.x(c.position.x());
     o.y(c.position.y());

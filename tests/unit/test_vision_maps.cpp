@@ -205,5 +205,53 @@ TEST(TopDownMap, FusionIsOrderFreeAndResets) {
   for (auto c : a.occupancy_cells()) ASSERT_EQ(c, kUnknown);
 }
 
+// The occupancy confidence is read off a table of the first 128 hit counts
+// and is 1 from there on: true only if 1 - exp(-h / 5) rounds to 1 in float
+// for every count a cell can reach (two 16-bit counters).
+TEST(TopDownMap, HitConfidenceIsTheFormulaAndOneFrom128Hits) {
+  for (int h = 0; h < 128; ++h) EXPECT_NEAR(hit_confidence(static_cast<float>(h)), 1.0 - std::exp(-h / 5.0), 1e-7) << h;
+  for (int h = 128; h <= 2 * 65535; ++h) ASSERT_EQ(hit_confidence(static_cast<float>(h)), 1.0f) << h;
+  EXPECT_LT(hit_confidence(80.0f), 1.0f);  // not 1 much earlier: the table is needed
+  // A map's confidence layer takes its values from that table.
+  const auto& e = exploration();
+  TopDownMap m({}, {3, 3});
+  for (std::size_t i = 0; i < 8; ++i) e.integrate(m, i);
+  const auto cells = m.occupancy_cells();
+  const auto conf = m.occupancy_confidence();
+  std::size_t known = 0;
+  for (std::size_t i = 0; i < conf.size(); ++i) {
+    if (cells[i] == kUnknown) {
+      ASSERT_EQ(conf[i], 0.0f) << i;
+    } else {
+      ASSERT_GT(conf[i], 0.0f) << i;
+      ++known;
+    }
+  }
+  EXPECT_GT(known, 100u);
+}
+
+// The semantic layers of one pass are those the candidates are made from.
+TEST(TopDownMap, ObjectCellsAreTheSemanticLayersAndMakeTheCandidates) {
+  const auto& e = exploration();
+  TopDownMap m({}, {3, 3});
+  for (std::size_t i = 0; i < 24; ++i) e.integrate(m, i);
+  const auto objects = m.object_cells();
+  std::size_t object_cells = 0;
+  for (std::size_t i = 0; i < objects.category.size(); ++i) {
+    ASSERT_EQ(objects.category[i] == kNoCategory, objects.share[i] == 0.0f) << i;
+    object_cells += objects.category[i] != kNoCategory;
+  }
+  ASSERT_GT(object_cells, 0u);
+  const auto a = m.candidates(objects), b = m.candidates();
+  ASSERT_EQ(a.size(), b.size());
+  int cells = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].position, b[k].position);
+    EXPECT_EQ(a[k].cells, b[k].cells);
+    cells += a[k].cells;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(cells), object_cells);
+}
+
 }  // namespace
 }  // namespace daf::vision

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -17,6 +18,7 @@ void TopDownMap::reset(const Eigen::Vector2d& centre) {
   obstacle_hits_.assign(n, 0);
   floor_hits_.assign(n, 0);
   object_evidence_.assign(n * kNumCategories, 0.0f);
+  has_object_.assign(n, 0);
   other_evidence_.assign(n, 0.0f);
   views_ = 0;
 }
@@ -67,6 +69,7 @@ void TopDownMap::integrate(const DepthView& view, const Intrinsics& k, const Cam
 // `category` null: a sure label, `pixel` is then the category itself.
 void TopDownMap::add_object(std::size_t cell, float p_object, const float* category, std::size_t pixel, std::size_t plane) {
   float* e = &object_evidence_[cell * kNumCategories];
+  has_object_[cell] = 1;
   if (!category) {
     e[pixel] += p_object;
     return;
@@ -87,48 +90,53 @@ std::vector<std::uint8_t> TopDownMap::occupancy_cells() const {
   return out;
 }
 
+float hit_confidence(float hits) { return 1.0f - std::exp(-hits / 5.0f); }
+
+namespace {
+
+// hit_confidence of 0, 1, 2, ... hits, made once: the map asks it of every
+// cell at every view. From kSureHits on it is 1 in float (tested).
+constexpr int kSureHits = 128;
+const std::array<float, kSureHits> kHitConfidence = [] {
+  std::array<float, kSureHits> t{};
+  for (int h = 0; h < kSureHits; ++h) t[static_cast<std::size_t>(h)] = hit_confidence(static_cast<float>(h));
+  return t;
+}();
+
+}  // namespace
+
 std::vector<float> TopDownMap::occupancy_confidence() const {
   std::vector<float> out(obstacle_hits_.size());
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const float h = obstacle_hits_[i] >= config_.min_obstacle_hits ? obstacle_hits_[i] : floor_hits_[i] + obstacle_hits_[i];
-    out[i] = 1.0f - std::exp(-h / 5.0f);
+    const int h = obstacle_hits_[i] >= config_.min_obstacle_hits ? obstacle_hits_[i] : floor_hits_[i] + obstacle_hits_[i];
+    out[i] = h < kSureHits ? kHitConfidence[static_cast<std::size_t>(h)] : 1.0f;
   }
   return out;
 }
 
-std::optional<std::pair<int, float>> TopDownMap::best(std::size_t cell) const {
-  const float* e = &object_evidence_[cell * kNumCategories];
-  float object = 0;
-  for (int k = 0; k < kNumCategories; ++k) object += e[k];
-  if (object < config_.min_object_evidence) return std::nullopt;
-  const float share = object / (object + other_evidence_[cell]);
-  if (share < config_.min_object_share) return std::nullopt;
-  return std::make_pair(static_cast<int>(std::max_element(e, e + kNumCategories) - e), share);
-}
-
-std::vector<std::uint8_t> TopDownMap::semantic_cells() const {
-  std::vector<std::uint8_t> out(other_evidence_.size(), kNoCategory);
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (const auto b = best(i)) out[i] = static_cast<std::uint8_t>(b->first);
+TopDownMap::ObjectCells TopDownMap::object_cells() const {
+  ObjectCells out{std::vector<std::uint8_t>(other_evidence_.size(), kNoCategory), std::vector<float>(other_evidence_.size(), 0.0f)};
+  // Most cells never saw an object pixel: their evidence sums to exactly 0.
+  const bool skip_empty = config_.min_object_evidence > 0;
+  for (std::size_t i = 0; i < out.share.size(); ++i) {
+    if (skip_empty && !has_object_[i]) continue;
+    const float* e = &object_evidence_[i * kNumCategories];
+    float object = 0;
+    for (int k = 0; k < kNumCategories; ++k) object += e[k];
+    if (object < config_.min_object_evidence) continue;
+    const float share = object / (object + other_evidence_[i]);
+    if (share < config_.min_object_share) continue;
+    out.category[i] = static_cast<std::uint8_t>(std::max_element(e, e + kNumCategories) - e);
+    out.share[i] = share;
+  }
   return out;
 }
 
-std::vector<float> TopDownMap::semantic_confidence() const {
-  std::vector<float> out(other_evidence_.size(), 0.0f);
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (const auto b = best(i)) out[i] = b->second;
-  return out;
-}
-
-std::vector<Candidate> TopDownMap::candidates() const {
+std::vector<Candidate> TopDownMap::candidates(const ObjectCells& objects) const {
   const int n = config_.cells;
   cv::Mat mask(n, n, CV_8U), comp;
-  std::vector<float> share(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0f);
-  for (std::size_t i = 0; i < share.size(); ++i) {
-    const auto b = best(i);
-    share[i] = b ? b->second : 0.0f;
-    mask.data[i] = b ? 255 : 0;
-  }
+  const auto& share = objects.share;
+  for (std::size_t i = 0; i < share.size(); ++i) mask.data[i] = objects.category[i] == kNoCategory ? 0 : 255;
   const int count = cv::connectedComponents(mask, comp, 8, CV_32S);
   std::vector<Candidate> found(static_cast<std::size_t>(std::max(count, 1)));
   std::vector<Eigen::Vector2d> weighted(found.size(), Eigen::Vector2d::Zero());

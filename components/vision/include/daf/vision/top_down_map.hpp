@@ -67,6 +67,10 @@ struct Candidate {
   float evidence = 0;
 };
 
+// A cell's occupancy confidence from its hits (obstacle hits when occupied,
+// all hits otherwise): 1 - exp(-hits / 5).
+float hit_confidence(float hits);
+
 class TopDownMap {
  public:
   explicit TopDownMap(const MapConfig& config = {}, const Eigen::Vector2d& centre = {0, 0});
@@ -86,21 +90,30 @@ class TopDownMap {
   std::uint8_t occupancy(int col, int row) const;
   std::vector<std::uint8_t> occupancy_cells() const;
   std::vector<float> occupancy_confidence() const;
-  std::vector<std::uint8_t> semantic_cells() const;   // category 0..29 or kNoCategory
-  std::vector<float> semantic_confidence() const;     // the object share of object cells, else 0
-  std::vector<Candidate> candidates() const;
+  // The semantic layers, per cell: the likeliest category of an object cell
+  // (kNoCategory elsewhere) and its object share (0 elsewhere). One pass
+  // over the cells; the mapper makes them once a view and derives the
+  // candidates from them.
+  struct ObjectCells {
+    std::vector<std::uint8_t> category;
+    std::vector<float> share;
+  };
+  ObjectCells object_cells() const;
+  std::vector<std::uint8_t> semantic_cells() const { return object_cells().category; }
+  std::vector<float> semantic_confidence() const { return object_cells().share; }
+  std::vector<Candidate> candidates() const { return candidates(object_cells()); }
+  std::vector<Candidate> candidates(const ObjectCells& objects) const;  // objects: this map's, as it is now
   std::size_t views() const { return views_; }
 
  private:
   std::size_t index(int col, int row) const { return static_cast<std::size_t>(row) * static_cast<std::size_t>(config_.cells) + static_cast<std::size_t>(col); }
-  // The likeliest category of an object cell and the cell's object share, or nothing.
-  std::optional<std::pair<int, float>> best(std::size_t cell) const;
   void add_object(std::size_t cell, float p_object, const float* category, std::size_t pixel, std::size_t plane);
 
   MapConfig config_;
   Eigen::Vector2d origin_{0, 0};
   std::vector<std::uint16_t> obstacle_hits_, floor_hits_;
   std::vector<float> object_evidence_;  // cells * kNumCategories
+  std::vector<std::uint8_t> has_object_;  // per cell: any object evidence (best() skips the others)
   std::vector<float> other_evidence_;   // floor and furniture pixels per cell
   std::vector<WorldPoint> points_;      // scratch
   std::size_t views_ = 0;
