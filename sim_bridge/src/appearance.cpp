@@ -23,61 +23,7 @@ Rgb jittered(std::mt19937_64& rng, float hue, float sat, float val, float dh, fl
              std::clamp(val + uniform(rng, -dv, dv), 0.02f, 1.0f));
 }
 
-std::uint32_t mix(std::uint32_t h) {
-  h ^= h >> 16;
-  h *= 0x7feb352dU;
-  h ^= h >> 15;
-  h *= 0x846ca68bU;
-  h ^= h >> 16;
-  return h;
-}
-
 }  // namespace
-
-float hash_noise(std::uint32_t seed, int x, int y, int z) {
-  const auto h = mix(seed ^ (static_cast<std::uint32_t>(x) * 0x9E3779B1U) ^ (static_cast<std::uint32_t>(y) * 0x85EBCA77U) ^
-                     (static_cast<std::uint32_t>(z) * 0xC2B2AE3DU));
-  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
-}
-
-float value_noise(std::uint32_t seed, float x, float y) {
-  const float fx = std::floor(x), fy = std::floor(y);
-  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-  float tx = x - fx, ty = y - fy;
-  tx = tx * tx * (3 - 2 * tx);
-  ty = ty * ty * (3 - 2 * ty);
-  const float a = hash_noise(seed, ix, iy), b = hash_noise(seed, ix + 1, iy);
-  const float c = hash_noise(seed, ix, iy + 1), d = hash_noise(seed, ix + 1, iy + 1);
-  return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
-}
-
-Rgb albedo(const SurfaceLook& s, const Eigen::Vector3f& p) {
-  if (s.contrast <= 0) return s.base;
-  const float inv = 1.0f / s.scale;
-  float w = 0;  // weight of the second colour
-  switch (s.pattern) {
-    case Pattern::Plain: return s.base;
-    case Pattern::Speckle: w = value_noise(s.seed, p.x() * inv * 8, p.y() * inv * 8 + p.z() * inv * 8); break;
-    case Pattern::Planks: {  // boards along x, offset joints, grain inside
-      const float row = std::floor(p.y() * inv);
-      const float along = p.x() * inv * 0.25f + hash_noise(s.seed, 0, static_cast<int>(row));
-      const float edge = std::min(p.y() * inv - row, along - std::floor(along));
-      w = 0.6f * hash_noise(s.seed, static_cast<int>(std::floor(along)), static_cast<int>(row)) +
-          0.4f * value_noise(s.seed + 1, p.x() * inv * 0.5f, p.y() * inv * 12);
-      if (edge < 0.04f) w = 1.0f;
-      break;
-    }
-    case Pattern::Tiles: {
-      const float gx = p.x() * inv, gy = p.y() * inv;
-      const bool grout = gx - std::floor(gx) < 0.05f || gy - std::floor(gy) < 0.05f;
-      w = grout ? 1.0f : 0.3f * hash_noise(s.seed, static_cast<int>(std::floor(gx)), static_cast<int>(std::floor(gy)));
-      break;
-    }
-    case Pattern::Grain: w = value_noise(s.seed, p.x() * inv, (p.y() + p.z()) * inv * 10); break;
-    case Pattern::Stripes: w = std::fmod(std::abs(p.x() + p.z()) * inv, 1.0f) < 0.5f ? 1.0f : 0.0f; break;
-  }
-  return s.base + (s.second - s.base) * (w * s.contrast);
-}
 
 SurfaceLook object_look(const std::string& m, std::mt19937_64& rng) {
   SurfaceLook s;

@@ -34,18 +34,20 @@ struct VisibleSurface {
 };
 
 // Linear [0, 1] to 8-bit sRGB through a table of 4096 steps (a pow per
-// channel and pixel cost more than the ray tracing).
+// channel and pixel cost more than the ray tracing), made once when the
+// library loads rather than behind a guard checked at every call.
+const std::array<std::uint8_t, 4097> kSrgbTable = [] {
+  std::array<std::uint8_t, 4097> t{};
+  for (int i = 0; i <= 4096; ++i) {
+    const double c = i / 4096.0;
+    const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+    t[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(255.0 * s));
+  }
+  return t;
+}();
+
 std::uint8_t to_srgb8(float linear) {
-  static const auto table = [] {
-    std::array<std::uint8_t, 4097> t{};
-    for (int i = 0; i <= 4096; ++i) {
-      const double c = i / 4096.0;
-      const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-      t[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(255.0 * s));
-    }
-    return t;
-  }();
-  return table[static_cast<std::size_t>(std::clamp(linear, 0.0f, 1.0f) * 4096.0f + 0.5f)];
+  return kSrgbTable[static_cast<std::size_t>(std::clamp(linear, 0.0f, 1.0f) * 4096.0f + 0.5f)];
 }
 
 float pow32(float x) {
