@@ -235,7 +235,7 @@ void AgentNode::on_step(runtime::StepJoin::Step& s, const daf_msgs::Pose2D& pose
   agent::Grid grid;
   std::vector<agent::CandidateObs> cands;
   agent::SoundBelief sound;
-  std::optional<agent::LossField> loss;
+  const agent::LossField* loss = nullptr;
   s.locked([&] {
     if (const auto* map = s.of(occupancy_)) {
       grid = agent::grid_of(*map);
@@ -246,14 +246,19 @@ void AgentNode::on_step(runtime::StepJoin::Step& s, const daf_msgs::Pose2D& pose
     }
     if (const auto* seen = s.of(candidates_)) cands = agent::candidates_of(*seen);
     sound = belief(s);
-    if (const auto* field = s.of(loss_map_)) loss = agent::loss_field_of(*field);
+    if (const auto* field = s.of(loss_map_)) {
+      const auto& h = field->header();
+      const std::tuple<std::uint64_t, std::uint32_t, std::int64_t> key{h.episode_id(), h.seq(), h.stamp_ns()};
+      if (!loss_field_ || key != loss_key_) loss_field_ = agent::loss_field_of(*field), loss_key_ = key;
+      loss = &*loss_field_;
+    }
   });
   // The belief search starts from the sound's belief at its first decision: say so when there is none.
   if (policy_config_.belief_search && !policy_config_.random && !policy_->belief() && policy_config_.use_loss_map &&
       (!loss || loss->probability.empty()))
     report_error("episode " + std::to_string(id) + ": " + (loss ? "the loss map carries no belief" : "no loss map") +
                  "; the belief search starts from " + (sound.position ? "a Gaussian around the point estimate" : "a uniform belief"));
-  const auto d = policy_->decide({pose.x(), pose.y(), pose.yaw()}, grid, cands, sound, loss ? &*loss : nullptr);
+  const auto d = policy_->decide({pose.x(), pose.y(), pose.yaw()}, grid, cands, sound, loss);
   answer(id, step, d.move);
   answered_ = step;
   publish_belief(id, step);
@@ -292,6 +297,8 @@ void AgentNode::publish_belief(std::uint64_t episode, std::uint32_t step) {
   m.info().width(static_cast<std::uint32_t>(b->width()));
   m.info().height(static_cast<std::uint32_t>(b->height()));
   std::size_t top = 0;
+  m.probability().reserve(b->posterior().size());
+  m.values().reserve(b->posterior().size());
   for (std::size_t i = 0; i < b->posterior().size(); ++i) {
     const double p = b->posterior()[i];
     m.probability().push_back(static_cast<float>(p));

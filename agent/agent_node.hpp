@@ -22,6 +22,7 @@
 // reports it on its health. Inputs that fail validation are dropped.
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "daf/agent/search_policy.hpp"
 #include "daf/runtime/component.hpp"
@@ -54,6 +55,10 @@ class AgentNode : public runtime::Component {
   double map_timeout_s_ = 5, sound_timeout_s_ = 30;
   std::uint64_t episode_ = 0;   // of the last step served (the worker's own)
   std::int64_t answered_ = -1;  // its last step answered
+  // The loss map as a field, converted (and its values sorted) once per
+  // message rather than at every step; keyed by its episode, seq and stamp.
+  std::optional<agent::LossField> loss_field_;
+  std::tuple<std::uint64_t, std::uint32_t, std::int64_t> loss_key_{};
 
   std::unique_ptr<runtime::Publisher<daf_msgs::AgentAction>> action_out_;
   std::unique_ptr<runtime::Publisher<daf_msgs::LossMap>> belief_out_;
