@@ -21,6 +21,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -142,6 +143,7 @@ struct NavArgs {
   std::string launch = DAF_SOURCE_DIR "/config/launch/find_fallen.yaml", segmentation = "model", planner = "astar";
   std::size_t figure_episodes = 3;
   std::size_t jobs = 1;  // stacks side by side (eval_jobs.hpp)
+  int threads = 0;       // of the mapper's segmentation and the simulator's render; 0: stack_threads()
   std::vector<std::string> agent_params;  // KEY=VALUE, over the variant's
   std::string variants_file = DAF_SOURCE_DIR "/config/eval/variants.yaml";
   std::string splits_file = DAF_SOURCE_DIR "/config/eval/splits.yaml";
@@ -154,6 +156,17 @@ void set(launch::ComponentSpec& c, const std::string& key, const std::string& va
       return;
     }
   c.params.emplace_back(key, value);
+}
+
+// The threads each stack's segmentation and render run on: --threads, or
+// for one stack the launch file's (0: untouched), for J side by side the
+// cores shared out. The image and the maps do not depend on the count
+// (tested); on 2 cores two one-thread stacks play 1.2 to 1.3 times as many
+// episodes a second as two two-thread ones (docs/performance.md), which
+// would spend the difference waking their second threads.
+int stack_threads(const NavArgs& a) {
+  if (a.threads > 0 || a.jobs == 1) return a.threads;
+  return static_cast<int>(std::max<std::size_t>(1, std::thread::hardware_concurrency() / a.jobs));
 }
 
 // Where a step's time goes, from the stamps of its messages: the pose of
@@ -451,7 +464,7 @@ int run_side_by_side(const NavArgs& a, const sim::Shard& shard) {
     std::vector<std::string> argv{launch::executable_dir() + "/dafctl", "eval-nav", "--episodes", std::to_string(a.episodes), "--seed",
                                   std::to_string(a.seed), "--split", a.split, "--variants", a.variants, "--variants-file", a.variants_file,
                                   "--splits-file", a.splits_file, "--launch", a.launch, "--segmentation", a.segmentation, "--planner",
-                                  a.planner, "--shard", part.str(), "--out", out};
+                                  a.planner, "--shard", part.str(), "--out", out, "--threads", std::to_string(stack_threads(a))};
     for (const auto& kv : a.agent_params) argv.insert(argv.end(), {"--agent-param", kv});
     return argv;
   };
@@ -480,6 +493,7 @@ int run_eval_nav(const NavArgs& a) {
   for (const auto& v : variants) tables.check_variant(v);
   for (const auto& sp : splits) (void)tables.split(sp);
   const auto shard = sim::Shard::parse(a.shard);  // before anything is written
+  if (a.threads < 0 || a.threads > 64) throw ConfigError("--threads " + std::to_string(a.threads) + ": expected 1 to 64, or 0 for the default");
   if (a.jobs == 0 || a.jobs > 64) throw ConfigError("--jobs " + std::to_string(a.jobs) + ": expected 1 to 64 stacks side by side");
   if (a.jobs > 1 && !a.figures.empty()) throw ConfigError("--figures needs --jobs 1: a figure is drawn from the live topics of one stack");
   // Stacks side by side in one domain: when one ends, Fast DDS 2.9 can leave
@@ -527,12 +541,14 @@ int run_eval_nav(const NavArgs& a) {
           // writers before episode 0: a late match gets only the latest map,
           // of a later episode (seen: no figure of episode 0).
           set(c, "start_delay", "2");
+          if (const int t = stack_threads(a)) set(c, "render_threads", std::to_string(t));
         } else if (c.name == "sound_perception") {
           set(c, "model", setup.daf_model);
         } else if (c.name == "modular_predictor") {
           set(c, "model", setup.modular_model);
         } else if (c.name == "vision_mapper") {
           set(c, "segmentation", a.segmentation);
+          if (const int t = stack_threads(a)) set(c, "threads", std::to_string(t));
         } else if (c.name == "agent") {
           for (const auto& [k, v] : tables.agent_params(variant, setup)) set(c, k, v);
           set(c, "planner", a.planner);
@@ -642,6 +658,10 @@ struct NavCommands final : CommandFamily {
     ev->add_option("--jobs", a.jobs,
                    "stacks side by side on this machine, each playing a part of the episodes, merged as dafctl merge does (same "
                    "records and metrics; a lockstep stack leaves cores idle)")
+        ->capture_default_str();
+    ev->add_option("--threads", a.threads,
+                   "threads of each stack's segmentation and render (the results do not depend on it); 0: the launch file's for "
+                   "one stack, the cores shared out for --jobs")
         ->capture_default_str();
     ev->add_option("--launch", a.launch, "the stack's launch file")->capture_default_str();
     ev->add_option("--segmentation", a.segmentation, "model | oracle")->capture_default_str();
