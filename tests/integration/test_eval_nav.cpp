@@ -101,9 +101,11 @@ std::vector<nlohmann::json> records_without_timing(const fs::path& file) {
   return out;
 }
 
-daf::test::ProcessResult eval_nav(const fs::path& out, const std::string& shard, const std::string& jobs = "1") {
+daf::test::ProcessResult eval_nav(const fs::path& out, const std::string& shard, const std::string& jobs = "1",
+                                  const std::string& threads = "0") {
   return daf::test::run_process({std::string(DAF_BIN_DIR) + "/dafctl", "eval-nav", "--episodes", "3", "--seed", "5", "--split", "val",
-                                 "--variants", "random", "--segmentation", "oracle", "--out", out.string(), "--shard", shard, "--jobs", jobs},
+                                 "--variants", "random", "--segmentation", "oracle", "--out", out.string(), "--shard", shard, "--jobs", jobs,
+                                 "--threads", threads},
                                 300);
 }
 
@@ -123,12 +125,19 @@ TEST(EvalNav, TwoShardsMergedEqualTheUnshardedRunAndBadPartsAreRefused) {
     EXPECT_NE(r.output.find(std::string("--jobs ") + jobs), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "bad")) << jobs;
   }
+  for (const char* threads : {"-1", "65"}) {
+    const auto r = eval_nav(dir / "bad", "0/1", "1", threads);
+    EXPECT_EQ(r.exit_code, 2) << threads;
+    EXPECT_NE(r.output.find(std::string("--threads ") + threads), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad")) << threads;
+  }
   for (const auto& [out, shard] : {std::pair{"whole", "0/1"}, {"part0", "0/2"}, {"part1", "1/2"}}) {
     const auto r = eval_nav(dir / out, shard);
     ASSERT_EQ(r.exit_code, 0) << shard << "\n" << r.output;
   }
   // Part 1 of 2 again, as two stacks side by side (--jobs 2: parts 1/4 and
-  // 3/4, merged): the same records as the one stack's part. Each stack
+  // 3/4, merged, each rendering on one thread, --threads' default for two
+  // stacks on this 2-core machine): the same records as the one stack's part. Each stack
   // leases a domain of its own (leases keep tests apart too), so the test's
   // one domain is not named; named, it is refused.
   const auto one_domain = eval_nav(dir / "bad", "1/2", "2");
