@@ -30,6 +30,14 @@ components:
   - name: vision_mapper
     executable: daf_vision_mapper
     params: {segmentation: model, threads: 2}   # the step waits for it: both cores
+    # libgomp put the second thread to sleep between the segmenter's parallel
+    # regions here (about 80 sleeps and wake-ups a frame, none in
+    # bench_vision; its documented throttling when it counts more OpenMP
+    # threads than CPUs is the likely cause): a frame took 8.7 ms against 5.
+    # Waiting actively for 10 000 spins keeps it awake through a frame and
+    # lets it sleep soon after, out of the renderer's and the agent's way: a
+    # step 1.18 times faster (30 000: 1.14; docs/performance.md).
+    env: {OMP_WAIT_POLICY: active, GOMP_SPINCOUNT: "10000"}
     inputs: [episode_start, rgbd]
     outputs: [occupancy, semantic, candidates]
     restart: on-failure
