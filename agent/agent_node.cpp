@@ -17,7 +17,7 @@ AgentNode::AgentNode(int argc, char** argv) : Component("agent", argc, argv) {}
 void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
-                     "approach", "claim_threshold", "claim_distance", "claim_radius", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_independence", "floor_mass", "failed_claim_miss", "objects",
+                     "approach", "claim_threshold", "claim_distance", "claim_radius", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_claim_distance", "view_claim_angle_deg", "view_independence", "floor_mass", "failed_claim_miss", "objects",
                      "fill_factor", "detection_by_size"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
@@ -95,6 +95,15 @@ void AgentNode::configure_belief_search() {
   if (p.late_claim_actions < 0) throw config::ConfigError(c.where("late_claim_actions") + ": must be 0 (off) or more actions");
   p.go_threshold = c.get_or<double>("go_threshold", p.go_threshold);
   p.view_claim_threshold = c.get_or<double>("view_claim_threshold", p.view_claim_threshold);
+  p.view_claim_distance = c.get_or<double>("view_claim_distance", p.view_claim_distance);
+  if (!(p.view_claim_distance >= 0 && p.view_claim_distance <= 2.0))
+    throw config::ConfigError(c.where("view_claim_distance") + ": must be from 0 (the claim_distance) to 2 m, not " +
+                              fmt::format("{:g}", p.view_claim_distance));
+  const double view_angle_deg = c.get_or<double>("view_claim_angle_deg", p.view_claim_angle * 180 / M_PI);
+  if (!(view_angle_deg >= 0 && view_angle_deg <= 45))
+    throw config::ConfigError(c.where("view_claim_angle_deg") + ": must be from 0 (the found angle) to 45 degrees (the camera's half view), not " +
+                              fmt::format("{:g}", view_angle_deg));
+  p.view_claim_angle = view_angle_deg * M_PI / 180;
   p.fill_factor = c.get_or<double>("fill_factor", p.fill_factor);
   p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
   p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);

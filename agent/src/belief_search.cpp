@@ -178,10 +178,13 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
 
 // A claim with no candidate: when the belief holds at least
 // view_claim_threshold of its mass in the claim's reach in front.
-std::optional<Decision> SearchPolicy::claim_by_view(const AgentState& a) {
+std::optional<Decision> SearchPolicy::claim_by_view(const AgentState& a, const Grid& occupancy) {
   if (claims_left_ <= 0 || config_.view_claim_threshold >= 1) return std::nullopt;
-  const double in_front = belief_->mass_within(a.position(), config_.claim_distance, [&](const Eigen::Vector2d& p) {
-    return (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= config_.found_angle && !blocked(p);
+  const double reach = config_.view_claim_distance > 0 ? config_.view_claim_distance : config_.claim_distance;
+  const double angle = config_.view_claim_angle > 0 ? config_.view_claim_angle : config_.found_angle;
+  const double in_front = belief_->mass_within(a.position(), reach, [&](const Eigen::Vector2d& p) {
+    return (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= angle && !blocked(p) &&
+           belief_->line_of_sight(occupancy, a.position(), p);
   });
   if (!(in_front >= claim_scale() * config_.view_claim_threshold && in_front > 0)) return std::nullopt;
   --claims_left_;
@@ -225,7 +228,7 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   // ...or, with no such candidate, the place in front when the belief holds
   // the object there: small objects are often missed by the segmenter
   // (docs/vision.md), and the sound and the views around may still say where it is.
-  if (auto d = claim_by_view(a)) return *d;
+  if (auto d = claim_by_view(a, occupancy)) return *d;
   // 2. The candidate with the highest probability per action.
   std::vector<std::pair<double, const CandidateObs*>> ranked;
   for (const auto& c : candidates) {

@@ -306,6 +306,28 @@ TEST(BeliefSearch, AFailedClaimMovesTheBeliefAway) {
   EXPECT_NEAR(ratio_after_claim(1.0), 0.7, 1e-9);
 }
 
+// The sound puts the object 1.6 m ahead and 22 degrees to the left: out of
+// the view claim's reach as shipped (1.2 m, 20 degrees), in it at 1.8 m and
+// 40 degrees, and not through a wall between.
+TEST(BeliefSearch, AViewClaimCountsTheMassInItsReachInTheLineOfSight) {
+  const auto claims = [](double distance, double angle_deg, bool wall) {
+    BeliefScript s;
+    s.config.view_claim_threshold = 0.2;
+    s.config.view_claim_distance = distance;
+    s.config.view_claim_angle = angle_deg * M_PI / 180;
+    s.sound.position = Eigen::Vector2d(3.5, 5.6);
+    if (wall)
+      for (int r = 40; r < 80; ++r) s.grid.cells[s.grid.index(27, r)] = kOccupied;  // x 2.7 to 2.8 m, y 4 to 8 m
+    SearchPolicy p(s.config);
+    p.reset(2);
+    return p.decide({2, 5, 0}, s.grid, {}, s.sound, nullptr).move == Move::Found;
+  };
+  EXPECT_FALSE(claims(0, 0, false));
+  EXPECT_TRUE(claims(1.8, 40, false));
+  EXPECT_FALSE(claims(1.8, 40, true));
+  EXPECT_FALSE(claims(1.8, 15, false));
+}
+
 TEST(BeliefSearch, TheDafsBeliefIsThePriorWhenTheLossMapCarriesIt) {
   BeliefScript s;
   s.sound.position = Eigen::Vector2d(8.0, 8.0);  // the point says one corner...

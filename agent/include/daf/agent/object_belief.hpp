@@ -97,8 +97,10 @@ class ObjectBelief {
   const DetectionModel& detection() const { return detection_; }
   const BeliefOptions& options() const { return options_; }
 
- private:
+  // No occupied map cell on the segment between the two places.
   bool line_of_sight(const Grid& map, const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+
+ private:
   // Calls f(cell index, centre, range) for every cell the view from `camera` saw within `range`.
   void for_seen_cells(const AgentState& camera, const Grid& map, double range,
                       const std::function<void(std::size_t, const Eigen::Vector2d&, double)>& f) const;

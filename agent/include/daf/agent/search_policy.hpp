@@ -117,9 +117,15 @@ struct PolicyConfig {
   double claim_distance = 1.2;
   double claim_threshold = 0.15;  // to claim one in reach
   double go_threshold = 0.15;     // to walk to one
-  // Belief mass in the claim's reach (found_distance, found_angle) to claim
-  // with no candidate there; 1 turns it off.
+  // Belief mass in the claim's reach in front to claim with no candidate
+  // there; 1 turns it off. The reach: within view_claim_distance (0: the
+  // claim_distance) and view_claim_angle of the heading (0: found_angle),
+  // in the line of sight. 1.8 m and 40 degrees, nearly the benchmark's own
+  // (2 m, the camera's 45), tuned on validation rooms (docs/agent.md; 1.2 m
+  // and 20 degrees before).
   double view_claim_threshold = 0.35;
+  double view_claim_distance = 1.8;               // m
+  double view_claim_angle = 40.0 * M_PI / 180;    // rad
   // A claim still held when the episode ends is worth nothing: over its
   // last late_claim_actions actions both claim thresholds fall linearly to
   // 0 at the last (the episode's max_steps, given to reset). 0: off.
@@ -168,7 +174,7 @@ class SearchPolicy {
                          const SoundBelief& sound, const LossField* loss);
   void start_belief(const Grid& occupancy, const SoundBelief& sound, const LossField* loss);
   std::optional<Decision> look_from_viewpoint(const CostGrid& grid, const AgentState& agent);
-  std::optional<Decision> claim_by_view(const AgentState& agent);
+  std::optional<Decision> claim_by_view(const AgentState& agent, const Grid& occupancy);
   std::vector<int> targets(const SoundBelief& sound) const;
   std::optional<Decision> go_to(const CostGrid& grid, const AgentState& agent, const Eigen::Vector2d& goal, double tolerance,
                                 const std::string& why);
