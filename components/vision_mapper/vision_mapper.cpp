@@ -119,7 +119,7 @@ void VisionMapper::publish(const daf_msgs::MessageHeader& in) {
   sem.header(header);
   sem.info(info);
   sem.num_categories(daf::kNumCategories);
-  auto objects = map_->object_cells();
+  const auto objects = map_->object_cells();
   sem.category(objects.category);
   sem.confidence(objects.share);
   daf_msgs::ObjectCandidates cand;

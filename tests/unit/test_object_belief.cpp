@@ -307,8 +307,9 @@ TEST(BeliefSearch, AFailedClaimMovesTheBeliefAway) {
 }
 
 // The sound puts the object 1.6 m ahead and 22 degrees to the left: out of
-// the view claim's reach as shipped (1.2 m, 20 degrees), in it at 1.8 m and
-// 40 degrees, and not through a wall between.
+// the view claim's reach of before (0 and 0: the claim distance, 1.2 m, and
+// the found angle, 20 degrees), in it at 1.8 m and 40 degrees, not at 15,
+// and not through a wall between.
 TEST(BeliefSearch, AViewClaimCountsTheMassInItsReachInTheLineOfSight) {
   const auto claims = [](double distance, double angle_deg, bool wall) {
     BeliefScript s;

@@ -161,9 +161,8 @@ void set(launch::ComponentSpec& c, const std::string& key, const std::string& va
 // The threads each stack's segmentation and render run on: --threads, or
 // for one stack the launch file's (0: untouched), for J side by side the
 // cores shared out. The image and the maps do not depend on the count
-// (tested); on 2 cores two one-thread stacks play 1.2 to 1.3 times as many
-// episodes a second as two two-thread ones (docs/performance.md), which
-// would spend the difference waking their second threads.
+// (tested); on 2 cores two one-thread stacks played 100 episodes 1.12 to
+// 1.17 times faster than two two-thread ones (docs/performance.md).
 int stack_threads(const NavArgs& a) {
   if (a.threads > 0 || a.jobs == 1) return a.threads;
   return static_cast<int>(std::max<std::size_t>(1, std::thread::hardware_concurrency() / a.jobs));

@@ -31,7 +31,6 @@ struct SurfaceLook {
   std::uint32_t seed = 0;        // of the pattern's noise
 };
 
-
 SurfaceLook object_look(const std::string& audio_material, std::mt19937_64& rng);
 
 // How a part of an object is coloured, from the object's look: its body,

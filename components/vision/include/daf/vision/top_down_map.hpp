@@ -113,7 +113,7 @@ class TopDownMap {
   Eigen::Vector2d origin_{0, 0};
   std::vector<std::uint16_t> obstacle_hits_, floor_hits_;
   std::vector<float> object_evidence_;  // cells * kNumCategories
-  std::vector<std::uint8_t> has_object_;  // per cell: any object evidence (best() skips the others)
+  std::vector<std::uint8_t> has_object_;  // per cell: any object evidence (object_cells() skips the others)
   std::vector<float> other_evidence_;   // floor and furniture pixels per cell
   std::vector<WorldPoint> points_;      // scratch
   std::size_t views_ = 0;
