@@ -21,6 +21,7 @@ namespace {
 
 // Path cost (m, step costs included) from `start` to every belief cell, over
 // the cost grid's traversable places at the belief cells' centres, 8-connected.
+// Each cell's traversability and step cost are looked up once, on first use.
 std::vector<double> costs_from(const ObjectBelief& belief, const CostGrid& grid, const Eigen::Vector2d& start) {
   const int w = belief.width(), h = belief.height();
   std::vector<double> cost(static_cast<std::size_t>(w * h), INFINITY);
@@ -28,17 +29,27 @@ std::vector<double> costs_from(const ObjectBelief& belief, const CostGrid& grid,
   const int c0 = at.x(), r0 = at.y();
   if (c0 < 0 || r0 < 0 || c0 >= w || r0 >= h) return cost;
   std::vector<std::int8_t> open(cost.size(), -1);  // -1 unknown yet, 0 blocked, 1 traversable
+  std::vector<double> step(cost.size(), -1.0);      // -1 not looked up yet
   const auto traversable = [&](int c, int r) {
     auto& o = open[static_cast<std::size_t>(r * w + c)];
     if (o < 0) o = grid.traversable(belief.centre(c, r)) ? 1 : 0;
     return o == 1;
   };
   const auto step_cost = [&](int c, int r) {
-    const auto cell = grid.grid().cell_of(belief.centre(c, r));
-    return cell ? grid.step_cost(cell->x(), cell->y()) : 1.0;
+    auto& s = step[static_cast<std::size_t>(r * w + c)];
+    if (s < 0) {
+      const auto cell = grid.grid().cell_of(belief.centre(c, r));
+      s = cell ? grid.step_cost(cell->x(), cell->y()) : 1.0;
+    }
+    return s;
   };
+  double length[3][3];  // the step's length (m), by (dr, dc)
+  for (int dr = -1; dr <= 1; ++dr)
+    for (int dc = -1; dc <= 1; ++dc) length[dr + 1][dc + 1] = belief.resolution() * std::hypot(dc, dr);
   using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  std::vector<Item> heap;
+  heap.reserve(cost.size());
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue(std::greater<>{}, std::move(heap));
   cost[static_cast<std::size_t>(r0 * w + c0)] = 0;
   queue.emplace(0.0, r0 * w + c0);
   while (!queue.empty()) {
@@ -51,7 +62,7 @@ std::vector<double> costs_from(const ObjectBelief& belief, const CostGrid& grid,
         const int nc = c + dc, nr = r + dr;
         if ((dc == 0 && dr == 0) || nc < 0 || nr < 0 || nc >= w || nr >= h || !traversable(nc, nr)) continue;
         if (dc != 0 && dr != 0 && !(traversable(c + dc, r) && traversable(c, r + dr))) continue;  // no corner cutting
-        const double nd = d + belief.resolution() * std::hypot(dc, dr) * step_cost(nc, nr);
+        const double nd = d + length[dr + 1][dc + 1] * step_cost(nc, nr);
         const auto j = static_cast<std::size_t>(nr * w + nc);
         if (nd < cost[j]) {
           cost[j] = nd;

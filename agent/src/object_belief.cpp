@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <stdexcept>
 #include <string>
 
@@ -128,14 +127,18 @@ void ObjectBelief::observe_failed_claim(const AgentState& camera, const Grid& ma
 // them, and the flood would leak through to the far side (seen: most of a
 // belief outside the room), while a door is wider than twice the gap.
 std::vector<std::uint8_t> ObjectBelief::reachable(const Grid& map, const Eigen::Vector2d& agent) const {
+  const int w = map.width, h = map.height;
   std::vector<std::uint8_t> wall(map.cells.size(), 0), seen(map.cells.size(), 0);
   const int g = static_cast<int>(std::lround(options_.wall_gap / map.resolution));
-  for (int r = 0; r < map.height; ++r)
-    for (int c = 0; c < map.width; ++c) {
+  std::vector<Eigen::Vector2i> disc;  // the offsets within g cells
+  for (int dr = -g; dr <= g; ++dr)
+    for (int dc = -g; dc <= g; ++dc)
+      if (dc * dc + dr * dr <= g * g) disc.emplace_back(dc, dr);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
       if (map.cells[map.index(c, r)] != kOccupied) continue;
-      for (int dr = -g; dr <= g; ++dr)
-        for (int dc = -g; dc <= g; ++dc)
-          if (map.inside(c + dc, r + dr) && dc * dc + dr * dr <= g * g) wall[map.index(c + dc, r + dr)] = 1;
+      for (const auto& d : disc)
+        if (map.inside(c + d.x(), r + d.y())) wall[map.index(c + d.x(), r + d.y())] = 1;
     }
   auto start = map.cell_of(agent);
   if (!start) return seen;
@@ -151,29 +154,32 @@ std::vector<std::uint8_t> ObjectBelief::reachable(const Grid& map, const Eigen::
           }
     if (!found) return seen;
   }
-  std::deque<Eigen::Vector2i> queue{*start};
-  seen[map.index(start->x(), start->y())] = 1;
-  while (!queue.empty()) {
-    const auto q = queue.front();
-    queue.pop_front();
-    for (int k = 0; k < 4; ++k) {
-      const int c = q.x() + (k == 0) - (k == 1), r = q.y() + (k == 2) - (k == 3);
-      if (!map.inside(c, r)) continue;
-      const auto i = map.index(c, r);
-      if (seen[i] || wall[i]) continue;
-      seen[i] = 1;
-      queue.emplace_back(c, r);
-    }
+  // Breadth first over flat indices; the queue is the visit order itself.
+  std::vector<std::size_t> queue{map.index(start->x(), start->y())};
+  queue.reserve(map.cells.size());
+  seen[queue.front()] = 1;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto i = queue[head];
+    const int c = static_cast<int>(i % static_cast<std::size_t>(w)), r = static_cast<int>(i / static_cast<std::size_t>(w));
+    const auto visit = [&](bool inside, std::size_t j) {
+      if (!inside || seen[j] || wall[j]) return;
+      seen[j] = 1;
+      queue.push_back(j);
+    };
+    visit(c + 1 < w, i + 1);
+    visit(c > 0, i - 1);
+    visit(r + 1 < h, i + static_cast<std::size_t>(w));
+    visit(r > 0, i - static_cast<std::size_t>(w));
   }
   // The thickened wall's own cells next to the room are in it: an object may lie against a wall.
   std::vector<std::uint8_t> room = seen;
-  for (int r = 0; r < map.height; ++r)
-    for (int c = 0; c < map.width; ++c) {
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
       const auto i = map.index(c, r);
       if (!wall[i] || map.cells[i] == kOccupied) continue;
-      for (int dr = -g; dr <= g && !room[i]; ++dr)
-        for (int dc = -g; dc <= g && !room[i]; ++dc)
-          if (map.inside(c + dc, r + dr) && seen[map.index(c + dc, r + dr)]) room[i] = 1;
+      for (int rr = std::max(0, r - g); rr <= std::min(h - 1, r + g) && !room[i]; ++rr)
+        for (int cc = std::max(0, c - g); cc <= std::min(w - 1, c + g) && !room[i]; ++cc)
+          if (seen[map.index(cc, rr)]) room[i] = 1;
     }
   return room;
 }
@@ -184,22 +190,34 @@ void ObjectBelief::update_posterior(const Grid& map, const Eigen::Vector2d& agen
   const double log_occupied = std::log(options_.occupied_weight), log_outside = std::log(options_.outside_weight);
   const int k = options_.coarsen;
   const double fine = resolution_ / k;
+  // The map's column of each fine column of the belief and its row of each
+  // fine row (-1: off the map), as Grid::cell_of computes them: looked up by
+  // place, so the map's geometry may differ from the belief's.
+  const auto cells_along = [&](int n, double origin, double map_origin, int map_n) {
+    std::vector<int> index(static_cast<std::size_t>(n));
+    for (int x = 0; x < n; ++x) {
+      const double v = std::floor(((origin + fine * (x + 0.5)) - map_origin) / map.resolution);
+      index[static_cast<std::size_t>(x)] = v >= 0 && v < map_n ? static_cast<int>(v) : -1;
+    }
+    return index;
+  };
+  const auto column = cells_along(width_ * k, origin_.x(), map.origin.x(), map.width);
+  const auto row = cells_along(height_ * k, origin_.y(), map.origin.y(), map.height);
   double top = -INFINITY;
   std::vector<double> logp(log_evidence_.size());
   for (int r = 0; r < height_; ++r)
     for (int c = 0; c < width_; ++c) {
       // A belief cell is floor when any of its map cells is not occupied, in
       // the room when any is reachable; cells off the map count as both.
-      // Looked up by place, so the map's geometry may differ from the belief's.
       int occupied = 0, in_room = 0;
       for (int dr = 0; dr < k; ++dr)
         for (int dc = 0; dc < k; ++dc) {
-          const auto cell = map.cell_of(origin_ + fine * Eigen::Vector2d(c * k + dc + 0.5, r * k + dr + 0.5));
-          if (!cell) {
+          const int mc = column[static_cast<std::size_t>(c * k + dc)], mr = row[static_cast<std::size_t>(r * k + dr)];
+          if (mc < 0 || mr < 0) {
             ++in_room;
             continue;
           }
-          const auto i = map.index(cell->x(), cell->y());
+          const auto i = map.index(mc, mr);
           occupied += map.cells[i] == kOccupied;
           in_room += open[i];
         }
