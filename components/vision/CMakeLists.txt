@@ -6,6 +6,7 @@ target_include_directories(daf_vision_maps PUBLIC include)
 target_link_libraries(daf_vision_maps PUBLIC Eigen3::Eigen daf_taxonomy PRIVATE opencv_core opencv_imgproc daf_warnings)
 set_source_files_properties(src/back_projection.cpp src/top_down_map.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 
+set_source_files_properties(src/segmenter.cpp src/object_classifier.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 add_library(daf_vision src/segmenter.cpp src/object_classifier.cpp src/frame_set.cpp src/seg_training.cpp src/classifier_training.cpp)
 target_include_directories(daf_vision PUBLIC include)
 target_include_directories(daf_vision SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
