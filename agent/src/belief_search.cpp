@@ -151,17 +151,27 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   };
   // The peaks: reachable cells whose box mass is the largest within goal_spacing, not yet looked at;
   // each scored by its mass over the actions to reach within `approach` of it and face it.
+  // The cells within goal_spacing of a peak or of a place looked at, marked as each is known.
+  std::vector<std::uint8_t> near(order.size(), 0);
+  const int spread = static_cast<int>(std::ceil(config_.goal_spacing / b.resolution())) + 1;
+  const auto mark_near = [&](const Eigen::Vector2d& q) {
+    const auto at = b.cell_of(q);
+    for (int r = std::max(0, at.y() - spread); r <= std::min(h - 1, at.y() + spread); ++r)
+      for (int c = std::max(0, at.x() - spread); c <= std::min(w - 1, at.x() + spread); ++c)
+        if ((q - b.centre(c, r)).norm() < config_.goal_spacing) near[static_cast<std::size_t>(r * w + c)] = 1;
+  };
+  for (const auto& q : looked_) mark_near(q);
   std::optional<Eigen::Vector2d> best;
   double best_score = 0, current_score = 0;
-  std::vector<Eigen::Vector2d> peaks;
-  for (std::size_t k = 0; k < n_top && static_cast<int>(peaks.size()) < config_.goals; ++k) {
+  int peaks = 0;
+  for (std::size_t k = 0; k < n_top && peaks < config_.goals; ++k) {
     const auto i = static_cast<std::size_t>(order[k]);
     const auto p = b.centre(order[k] % w, order[k] / w);
-    const auto near = [&](const Eigen::Vector2d& q) { return (q - p).norm() < config_.goal_spacing; };
-    if (std::any_of(peaks.begin(), peaks.end(), near) || std::any_of(looked_.begin(), looked_.end(), near)) continue;
+    if (near[i]) continue;
     const double metres = metres_to(p);
     if (!std::isfinite(metres)) continue;
-    peaks.push_back(p);
+    ++peaks;
+    mark_near(p);
     const double actions = metres / config_.step_length + std::abs(bearing_to(a, p)) / config_.turn_angle;
     const double score = mass[i] / (actions + 1.0);
     if (view_goal_ && (*view_goal_ - p).norm() < 0.5 * config_.goal_spacing) current_score = score;
