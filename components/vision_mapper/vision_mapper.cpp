@@ -134,7 +134,8 @@ void VisionMapper::publish(const daf_msgs::MessageHeader& in) {
     o.cells(static_cast<std::uint32_t>(c.cells));
     cand.candidates().push_back(o);
   }
-  if (!occupancy_out_->publish(occ) || !semantic_out_->publish(sem) || !candidates_out_->publish(cand))
+  // What the agent waits for first; the semantic map is for watchers.
+  if (!occupancy_out_->publish(occ) || !candidates_out_->publish(cand) || !semantic_out_->publish(sem))
     report_error("could not publish the maps of frame " + std::to_string(in.seq()));
 }
 

@@ -336,7 +336,8 @@ void SimBridge::publish_step(const sim::Episode& ep) {
     f.category(v.category);
     f.instance(v.instance);
   }
-  if (!pose_out_->publish(pose) || !rgbd_out_->publish(f)) report_error("could not publish step " + std::to_string(seq));
+  // The frame first: the mapper's segmentation, the longest part of a step, starts on it.
+  if (!rgbd_out_->publish(f) || !pose_out_->publish(pose)) report_error("could not publish step " + std::to_string(seq));
 }
 
 void SimBridge::publish_status(const sim::Episode& ep) {

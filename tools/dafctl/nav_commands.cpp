@@ -210,7 +210,7 @@ struct Watcher {
   std::unique_ptr<runtime::Subscriber<daf_msgs::ObjectCandidates>> cand_in;
   // The step's clock (docs/performance.md): when the simulator sent each
   // step's pose (after its physics and render), the mapper its maps (the
-  // candidates, its last message), the agent its action; the first of each,
+  // candidates, which the agent waits for), the agent its action; the first of each,
   // as a step unanswered is sent again. Stamps are CLOCK_MONOTONIC of one
   // machine: every process of an eval-nav stack runs on it.
   StepClock step_clock;
