@@ -18,7 +18,7 @@ void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
                      "approach", "claim_threshold", "claim_distance", "claim_radius", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_claim_distance", "view_claim_angle_deg", "view_independence", "floor_mass", "failed_claim_miss", "objects",
-                     "fill_factor", "detection_by_size"});
+                     "fill_factor", "detection_by_size", "category_by_sound"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
   category_source_ = c.get_or<std::string>("category_source", category_source_);
@@ -105,6 +105,7 @@ void AgentNode::configure_belief_search() {
                               fmt::format("{:g}", view_angle_deg));
   p.view_claim_angle = view_angle_deg * M_PI / 180;
   p.fill_factor = c.get_or<double>("fill_factor", p.fill_factor);
+  p.category_by_sound = c.get_or<bool>("category_by_sound", p.category_by_sound);
   p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
   p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);
   p.belief.failed_claim_miss = c.get_or<double>("failed_claim_miss", p.belief.failed_claim_miss);

@@ -230,8 +230,16 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   CostGrid grid(occupancy, config_.cost);
   for (const auto& bump : bumps_) grid.add_obstacle(bump, 0.12);
   const auto wanted = targets(sound);
+  double sound_total = 0;
+  for (const float p : sound.category_prob) sound_total += p;
+  const auto p_category = [&](const CandidateObs& c) {
+    if (!config_.category_by_sound || !(sound_total > 0)) return c.probability_of(wanted);
+    double same = 0;
+    for (int k = 0; k < kNumCategories; ++k) same += sound.category_prob[static_cast<std::size_t>(k)] * c.probability(k);
+    return same / sound_total;
+  };
   const auto p_target = [&](const CandidateObs& c) {
-    return 1.0 - (1.0 - c.probability_of(wanted)) * (1.0 - belief_->mass_within(c.position, config_.claim_radius));
+    return 1.0 - (1.0 - p_category(c)) * (1.0 - belief_->mass_within(c.position, config_.claim_radius));
   };
   // 1. Claim the likeliest candidate in reach.
   const CandidateObs* claim = nullptr;

@@ -243,6 +243,40 @@ TEST(BeliefSearch, ClaimsByCategoryOrByWhereTheSoundPutsIt) {
   EXPECT_NE(p.decide(a, s.grid, {{{3.2, 5.1}, 20, 0.9f, 3}}, s.sound, nullptr).move, Move::Found);
 }
 
+// P(target category) weighs the view's categories by the sound's: with the
+// sound 0.6 box (4), 0.3 (9), 0.1 (1) and the object far from where it puts
+// it (the belief's mass within 1 m of the candidates about 0.002), a sure
+// category 1 is 0.1 likely, a candidate the view calls box or pen (20) half
+// and half 0.6 * 0.5 = 0.3 (hand-computed); by the top 3 alone the first
+// would be sure.
+TEST(BeliefSearch, TheSoundsCategoryProbabilitiesWeighTheViews) {
+  BeliefScript s;
+  s.config.claim_threshold = 0.25;
+  s.config.go_threshold = 0.25;
+  s.config.claim_distance = 1.5;
+  s.sound.position = Eigen::Vector2d(8.0, 8.0);
+  const AgentState a{2, 5, 0};
+  const CandidateObs third{{3.2, 5.1}, 1, 0.9f, 3};
+  CandidateObs mixed{{3.2, 5.1}, 4, 0.9f, 3};
+  mixed.category_prob[4] = 0.5f;
+  mixed.category_prob[20] = 0.5f;
+  SearchPolicy p(s.config);
+  p.reset(2);
+  EXPECT_NE(p.decide(a, s.grid, {third}, s.sound, nullptr).move, Move::Found);
+  p.reset(2);
+  EXPECT_EQ(p.decide(a, s.grid, {mixed}, s.sound, nullptr).move, Move::Found);
+  s.config.category_by_sound = false;
+  SearchPolicy top3(s.config);
+  top3.reset(2);
+  EXPECT_EQ(top3.decide(a, s.grid, {third}, s.sound, nullptr).move, Move::Found);
+  // At a threshold between the two hand-computed values, 0.31: the mixed one is not claimed.
+  s.config.category_by_sound = true;
+  s.config.claim_threshold = s.config.go_threshold = 0.31;
+  SearchPolicy strict(s.config);
+  strict.reset(2);
+  EXPECT_NE(strict.decide(a, s.grid, {mixed}, s.sound, nullptr).move, Move::Found);
+}
+
 // claim_distance is the claim's reach: a box 1.3 m ahead is claimed with
 // the reach at 1.5 m; at 1.2 m the agent walks on towards it instead.
 TEST(BeliefSearch, ClaimsOnlyWithinTheClaimDistance) {

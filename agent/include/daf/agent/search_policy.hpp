@@ -110,13 +110,19 @@ struct PolicyConfig {
   // P(a candidate is the target) = 1 - (1 - P(target category)) (1 - belief
   // mass within claim_radius of it).
   double claim_radius = 1.0;     // m
+  // P(target category): that the sound and the view name the same category,
+  // sum over c of P_sound(c) P_view(c) / sum of P_sound (true; tuned on
+  // validation rooms, docs/agent.md), or the segmenter's probability that the
+  // candidate is one of the sound's top_k categories (false, before).
+  bool category_by_sound = true;
   // The belief search's reach for a claim (m; the paper's rules use
   // found_distance): at least approach, where it faces a candidate.
   // claim_distance and claim_threshold tuned on validation rooms for the
-  // segmenter with the mask head (docs/agent.md; 1.5 m and 0.25 before).
+  // segmenter with the mask head (docs/agent.md; 1.5 m and 0.25 before);
+  // both thresholds 0.10 with category_by_sound (0.15 before it).
   double claim_distance = 1.2;
-  double claim_threshold = 0.15;  // to claim one in reach
-  double go_threshold = 0.15;     // to walk to one
+  double claim_threshold = 0.10;  // to claim one in reach
+  double go_threshold = 0.10;     // to walk to one
   // Belief mass in the claim's reach in front to claim with no candidate
   // there; 1 turns it off. The reach: within view_claim_distance (0: the
   // claim_distance) and view_claim_angle of the heading (0: found_angle),
