@@ -186,8 +186,9 @@ TEST(BeliefSearch, ASmallTargetsPlaceIsLoweredLessByAView) {
     return density_ratio(*p.belief(), {7.1, 5.1}, {2.9, 4.9});  // 2.1 m in front against 2.1 m behind
   };
   // 0.3 * (0.03 * 128 / 2.15)^2 = 1 pixel: 0.1; 0.3 * (0.3 * 128 / 2.15)^2 = 96 pixels: 0.8.
-  EXPECT_NEAR(lowered(20), 1 - 0.5 * 0.1, 1e-9);
-  EXPECT_NEAR(lowered(4), 1 - 0.5 * 0.8, 1e-9);
+  const double rho = BeliefOptions{}.view_independence;
+  EXPECT_NEAR(lowered(20), 1 - rho * 0.1, 1e-9);
+  EXPECT_NEAR(lowered(4), 1 - rho * 0.8, 1e-9);
 }
 
 struct BeliefScript {
@@ -336,8 +337,9 @@ TEST(BeliefSearch, AFailedClaimMovesTheBeliefAway) {
     p.decide(a, s.grid, {}, s.sound, nullptr);
     return p.belief()->mass_within({3.1, 5.1}, 0.05) / p.belief()->mass_within({0.9, 5.1}, 0.05) / before;
   };
-  EXPECT_NEAR(ratio_after_claim(0.1), 0.1 * 0.7, 1e-9);  // the claim's factor and the next view's (1 - 0.5 * 0.6)
-  EXPECT_NEAR(ratio_after_claim(1.0), 0.7, 1e-9);
+  const double view = 1 - BeliefOptions{}.view_independence * 0.6;  // the next view's factor (detection 0.6)
+  EXPECT_NEAR(ratio_after_claim(0.1), 0.1 * view, 1e-9);             // and the claim's
+  EXPECT_NEAR(ratio_after_claim(1.0), view, 1e-9);
 }
 
 // The sound puts the object 1.6 m ahead and 22 degrees to the left: out of

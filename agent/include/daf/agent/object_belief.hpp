@@ -54,7 +54,7 @@ struct BeliefOptions {
   double occupied_weight = 0.05;
   double outside_weight = 1e-3;
   double wall_gap = 0.2;            // m: gaps in a wall up to twice this are closed for the room's flood fill
-  double view_independence = 0.5;   // rho
+  double view_independence = 0.2;   // rho, tuned on validation rooms (docs/agent.md; 0.5 before)
   double fov = M_PI / 2;            // the camera's horizontal field of view
   double max_range = 5.0;           // m, farthest cell a view lowers
   double candidate_radius = 0.4;    // m around a candidate left as it is
