@@ -129,7 +129,7 @@ struct PolicyConfig {
   // in the line of sight. 1.8 m and 40 degrees, nearly the benchmark's own
   // (2 m, the camera's 45), tuned on validation rooms (docs/agent.md; 1.2 m
   // and 20 degrees before).
-  double view_claim_threshold = 0.35;
+  double view_claim_threshold = 0.25;  // 0.35 before view_independence 0.2 (docs/agent.md)
   double view_claim_distance = 1.8;               // m
   double view_claim_angle = 40.0 * M_PI / 180;    // rad
   // A claim still held when the episode ends is worth nothing: over its
