@@ -29,6 +29,9 @@ add_dependencies(test_link_graph daf_agent daf_vision_mapper daf_sound_perceptio
 set(DAF_TEST_LIBS daf_audio)
 daf_unit_test(test_wav unit/test_wav.cpp)
 daf_unit_test(test_npy unit/test_npy.cpp)
+daf_unit_test(test_lane_fft unit/test_lane_fft.cpp)
+target_include_directories(test_lane_fft PRIVATE ${DAF_SOURCE_DIR}/components/audio/src)
+target_compile_options(test_lane_fft PRIVATE -ffp-contract=off -Wno-psabi)
 
 set(DAF_TEST_LIBS daf_sim)
 daf_unit_test(test_room_acoustics unit/test_room_acoustics.cpp)

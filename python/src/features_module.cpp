@@ -4,7 +4,6 @@
 #include <pybind11/pybind11.h>
 
 #include "arrays.hpp"
-#include "fftw_safety.hpp"
 #include "daf/audio/features.hpp"
 #include "daf/audio/spectral.hpp"
 
@@ -79,21 +78,24 @@ PYBIND11_MODULE(_features, m) {
   using namespace daf::python;
   m.doc() = "The DAF's sound features, equal to scipy's (docs/python.md).";
   errors_as_value_error<>();
-  make_fftw_planner_thread_safe();
   m.def("stft", &stft, py::arg("x"),
         "|scipy.signal.stft(x, 44100, nperseg=512, noverlap=384)|: float32, 1-D (samples) or 2-D "
         "(channels x samples) -> (..., 257, frames) float32.");
   m.def("welch", &welch, py::arg("x"), py::arg("fs") = 44100.0,
         "scipy.signal.welch(x, fs) (Hann 256, overlap 128, density): float32 1-D or 2-D -> (..., 129) float32.");
   m.def("simd_path", [] { return std::string(daf::audio::simd_path_in_use()); },
-        "Which compiled loops compute the features: 'avx2' (the CPU has it) or 'portable'.");
+        "Which compiled loops compute the features: 'avx512' or 'avx2' (the CPU has it) or 'portable'.");
   m.def(
       "use_simd_path",
       [](const std::string& path) {
-        if (path != "best" && path != "portable") throw py::value_error("use_simd_path: expected 'best' or 'portable', got '" + path + "'");
-        daf::audio::use_simd_path(path == "best" ? daf::audio::SimdPath::best : daf::audio::SimdPath::portable);
+        using daf::audio::SimdPath;
+        if (path != "best" && path != "avx2" && path != "portable")
+          throw py::value_error("use_simd_path: expected 'best', 'avx2' or 'portable', got '" + path + "'");
+        daf::audio::use_simd_path(path == "best" ? SimdPath::best : path == "avx2" ? SimdPath::avx2 : SimdPath::portable);
       },
-      py::arg("path"), "'best' (the default: AVX2 where the CPU has it) or 'portable'; the results are the same bits.");
+      py::arg("path"),
+      "'best' (the default: AVX-512 or AVX2 where the CPU has it), 'avx2' (if the CPU has it; else the portable ones) or "
+      "'portable'; the results are the same bits.");
   m.def("clip_features", &clip_features, py::arg("clip"), py::arg("sample_rate") = 44100,
         "A binaural clip (frames x 2, float32) -> {'stft': 2 x 257 x frames, 'psd': 2 x 129}, as `dafctl features` writes them.");
 }

@@ -10,7 +10,6 @@
 #include <thread>
 
 #include "arrays.hpp"
-#include "fftw_safety.hpp"
 #include "daf/config/config_error.hpp"
 #include "daf/frames.hpp"
 #include "daf/io/io_error.hpp"
@@ -171,7 +170,6 @@ PYBIND11_MODULE(_model, m) {
   using namespace daf::python;
   m.doc() = "A trained DAF or modular predictor: inference, loss map and belief (docs/python.md).";
   errors_as_value_error<daf::config::ConfigError, daf::model::ModelError, daf::model::ClipError, daf::io::IoError>();
-  make_fftw_planner_thread_safe();
   m.attr("CATEGORY_NAMES") = std::vector<std::string>(daf::kCategoryNames.begin(), daf::kCategoryNames.end());
   m.attr("MATERIAL_NAMES") = std::vector<std::string>(daf::kMaterialNames.begin(), daf::kMaterialNames.end());
   py::class_<Model>(m, "Model", "A model directory (models/daf: the DAF; models/modular_predictor).")

@@ -77,20 +77,24 @@ def test_the_portable_and_the_vector_loops_give_the_same_bits_and_scipy(scale):
     try:
         best = features.simd_path()
         fast = (features.stft(x), features.welch(x))
+        features.use_simd_path("avx2")  # where the CPU has no AVX2, the portable loops again
+        assert features.simd_path() in ("avx2", "portable")
+        avx2 = (features.stft(x), features.welch(x))
         features.use_simd_path("portable")
         assert features.simd_path() == "portable"
         portable = (features.stft(x), features.welch(x))
     finally:
         features.use_simd_path("best")
     assert features.simd_path() == best
-    for ours in (fast, portable):
+    for ours in (fast, avx2, portable):
         assert_close(ours[0], np.abs(z))
         if p.max() > 1e-30:  # at 1e-27 the PSD (about 1e-58) is below what a float holds: zeros, as before
             assert_close(ours[1], p)
-    np.testing.assert_array_equal(fast[0], portable[0])
-    np.testing.assert_array_equal(fast[1], portable[1])
+    for other in (avx2, portable):
+        np.testing.assert_array_equal(fast[0], other[0])
+        np.testing.assert_array_equal(fast[1], other[1])
 
 
 def test_an_unknown_loop_path_is_named():
-    with pytest.raises(ValueError, match="expected 'best' or 'portable', got 'sse9'"):
+    with pytest.raises(ValueError, match="expected 'best', 'avx2' or 'portable', got 'sse9'"):
         features.use_simd_path("sse9")

@@ -5,11 +5,12 @@
 #include <algorithm>
 #include <cstring>
 
-#include "daf/audio/spectral.hpp"
-
 namespace daf::sim {
 
-std::mutex& fftw_planner_mutex() { return audio::fftw_planner_mutex(); }
+std::mutex& fftw_planner_mutex() {
+  static std::mutex m;
+  return m;
+}
 
 std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
                                                    const std::vector<const std::vector<double>*>& responses) {

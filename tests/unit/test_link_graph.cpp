@@ -48,7 +48,8 @@ TEST(LinkGraph, EveryProcessLoadsOnlyTheLibrariesOfItsConcern) {
   const std::vector<Expectation> processes = {
       {"daf_agent", {"libfastrtps", "libompl"}, {"libtorch_cpu", "libc10", "libembree3", "libmysofa", "libfftw3"}},
       {"daf_vision_mapper", {"libfastrtps", "libtorch_cpu"}, {"libembree3", "libmysofa", "libfftw3", "libompl"}},
-      {"daf_sound_perception", {"libfastrtps", "libtorch_cpu", "libfftw3"}, {"libembree3", "libmysofa", "libompl"}},
+      // The features need no FFTW since their own lane transform (components/audio/src/lane_fft.hpp).
+      {"daf_sound_perception", {"libfastrtps", "libtorch_cpu"}, {"libembree3", "libmysofa", "libompl", "libfftw3"}},
       {"daf_inversion", {"libfastrtps", "libtorch_cpu"}, {"libembree3", "libmysofa", "libompl"}},
       {"daf_sim_bridge", {"libfastrtps", "libembree3", "libmysofa"}, {"libtorch_cpu", "libc10", "libompl"}},
       {"daf_probe_sink", {"libfastrtps"}, {"libtorch_cpu", "libembree3", "libmysofa", "libompl", "libopencv_core"}},
@@ -67,7 +68,7 @@ TEST(LinkGraph, EveryPythonModuleLoadsOnlyTheLibrariesOfItsConcern) {
     return never;
   };
   check("", {
-      {DAF_PY_FEATURES, {"libfftw3"}, but({})},
+      {DAF_PY_FEATURES, {}, [&] { auto never = but({}); never.push_back("libfftw3"); return never; }()},
       {DAF_PY_SIM, {"libembree3", "libmysofa"}, but({"libembree3", "libmysofa"})},
       {DAF_PY_MODEL, {"libtorch_cpu"}, but({"libtorch_cpu", "libc10"})},
       {DAF_PY_DDS, {"libfastrtps"}, but({"libfastrtps"})},

@@ -5,7 +5,7 @@
 
 namespace daf::sim {
 
-// The process's one FFTW planner lock (daf::audio::fftw_planner_mutex):
+// The process's one FFTW planner lock (FFTW's planner is not thread-safe):
 // plan creation and destruction hold it, execution does not need it.
 std::mutex& fftw_planner_mutex();
 

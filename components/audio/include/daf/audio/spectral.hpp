@@ -6,23 +6,20 @@
 //   welch_psd: scipy.signal.welch(x, fs) defaults: periodic Hann 256, overlap
 //     128, constant detrend per segment, density scaling |X|^2 / (fs sum w^2),
 //     every bin but DC and Nyquist doubled, mean over segments; 129 bins.
-// One channel at a time; FFTW double precision with plans made once, kBatch
-// frames per transform call; the loops around it on AVX2 where the CPU has
-// it, with a portable path that gives the same bits.
-#include <mutex>
+// One channel at a time, in double precision, eight frames at a time with
+// one frame in each SIMD lane (lane_fft.hpp): compiled for AVX-512, AVX2 and
+// any CPU, the best the CPU has chosen at run time, all giving the same bits.
+#include <cstddef>
 #include <vector>
 
 namespace daf::audio {
 
-// FFTW's planner is not thread-safe: every plan creation and destruction in
-// the process (features, simulator, DAF) holds this one lock.
-std::mutex& fftw_planner_mutex();
-
-// Which compiled loops run: the best the CPU has (the default) or the
-// portable ones (for tests and benchmarks of that path); process-wide.
-enum class SimdPath { best, portable };
+// Which compiled loops run: the best the CPU has (the default), AVX2 (where
+// the CPU has it) or the portable ones (for tests and benchmarks of those
+// paths); process-wide.
+enum class SimdPath { best, avx2, portable };
 void use_simd_path(SimdPath path);
-const char* simd_path_in_use();  // "avx2" or "portable"
+const char* simd_path_in_use();  // "avx512", "avx2" or "portable"
 
 // Both write into caller-owned memory and read every `stride`-th sample (an
 // interleaved channel), so repeated calls allocate nothing.

@@ -1,0 +1,166 @@
+#pragma once
+// Real FFTs of kLanes signals at once, one signal in each SIMD lane: every
+// butterfly does the same arithmetic in every lane, so there is no shuffle
+// anywhere, and how many lanes one instruction holds (8 with AVX-512, 4 with
+// AVX2, 2 with SSE2) changes the speed, never the bits. GCC's vector
+// extensions lower the same source to each; the file that includes this
+// must not contract a * b + c into an FMA (-ffp-contract=off), which one
+// target has and another not.
+//
+// The algorithm (Oppenheim & Schafer, Discrete-Time Signal Processing, 3rd
+// ed., 9.3 and problem 9.52 / Press et al., Numerical Recipes, 12.3): the n
+// real samples packed as n/2 complex ones z[k] = x[2k] + i x[2k+1], an
+// in-place radix-2 decimation-in-time transform of z read in bit-reversed
+// order, then the split X[k] = E[k] + exp(-2 pi i k / n) O[k] with
+// E = (Z[k] + conj Z[m-k]) / 2 and O = (Z[k] - conj Z[m-k]) / 2i.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace daf::audio::lanes {
+
+constexpr std::size_t kLanes = 8;
+// Aligned to their size explicitly: compiled for a CPU without 64-byte
+// registers, GCC would give a 64-byte vector 16-byte alignment, and the
+// AVX-512 path's aligned loads would fault on it.
+typedef double Vec __attribute__((vector_size(kLanes * sizeof(double)), aligned(kLanes * sizeof(double))));
+typedef float VecF __attribute__((vector_size(kLanes * sizeof(float)), aligned(kLanes * sizeof(float))));
+
+// Vecs on their own alignment (std::vector drops a vector type's alignment
+// with its attribute, and an aligned load of unaligned memory faults).
+class VecArray {
+ public:
+  explicit VecArray(std::size_t count = 0) { resize(count); }
+  ~VecArray() { std::free(data_); }
+  VecArray(const VecArray&) = delete;
+  VecArray& operator=(const VecArray&) = delete;
+  void resize(std::size_t count) {
+    if (count <= size_) return;
+    std::free(data_);
+    data_ = static_cast<Vec*>(std::aligned_alloc(alignof(Vec), count * sizeof(Vec)));
+    if (!data_) throw std::bad_alloc();
+    size_ = count;
+  }
+  Vec* data() { return data_; }
+  Vec& operator[](std::size_t i) { return data_[i]; }
+
+ private:
+  Vec* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// The constants of a real transform of n = 2m points (n a power of two, at
+// least 8), made once per size.
+struct RealFftPlan {
+  std::size_t n, m;
+  std::vector<std::uint32_t> bit_reversed;     // m entries
+  std::vector<double> twiddle_re, twiddle_im;  // exp(-2 pi i k / m), k < m / 2
+  std::vector<double> split_re, split_im;      // exp(-2 pi i k / n), k <= m
+
+  explicit RealFftPlan(std::size_t size) : n(size), m(size / 2) {
+    if (n < 8 || (n & (n - 1)) != 0) throw std::invalid_argument("lane FFT: size " + std::to_string(n) + " is not a power of two >= 8");
+    unsigned bits = 0;
+    while ((std::size_t{1} << bits) < m) ++bits;
+    bit_reversed.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      std::uint32_t r = 0;
+      for (unsigned b = 0; b < bits; ++b) r |= static_cast<std::uint32_t>((k >> b) & 1) << (bits - 1 - b);
+      bit_reversed[k] = r;
+    }
+    unit_circle(m, m / 2, twiddle_re, twiddle_im);
+    unit_circle(n, m + 1, split_re, split_im);
+  }
+
+ private:
+  // exp(-2 pi i k / period) for k < count, exact at the quarter turns
+  // (cos(pi / 2) in double is 6e-17, not 0).
+  static void unit_circle(std::size_t period, std::size_t count, std::vector<double>& re, std::vector<double>& im) {
+    re.resize(count);
+    im.resize(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t quarter = period / 4;
+      if (k % quarter == 0) {
+        static constexpr double kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
+        re[k] = kCos[k / quarter % 4];
+        im[k] = -kSin[k / quarter % 4];
+        continue;
+      }
+      const double angle = 2 * M_PI * static_cast<double>(k) / static_cast<double>(period);
+      re[k] = std::cos(angle);
+      im[k] = -std::sin(angle);
+    }
+  }
+};
+
+// u, b <- u + w b, u - w b: one radix-2 butterfly.
+[[gnu::always_inline]] inline void butterfly(Vec& ur, Vec& ui, Vec& br, Vec& bi, double wr, double wi) {
+  const Vec tr = br * wr - bi * wi, ti = br * wi + bi * wr;
+  br = ur - tr, bi = ui - ti;
+  ur = ur + tr, ui = ui + ti;
+}
+
+// Transforms the kLanes signals whose sample s is sample(s) (a Vec, one
+// signal a lane) and hands each bin k = 0 .. n/2 to emit(k, re, im), in
+// order. re and im are scratch of plan.m Vecs each.
+template <class Sample, class Emit>
+[[gnu::always_inline]] inline void real_fft(const RealFftPlan& plan, Vec* re, Vec* im, Sample&& sample, Emit&& emit) {
+  const std::size_t m = plan.m;
+  // Bit-reversed load with the first two stages (twiddles 1 and -i) fused.
+  for (std::size_t k = 0; k < m; k += 4) {
+    Vec ar[4], ai[4];
+    for (std::size_t j = 0; j < 4; ++j) {
+      const std::size_t at = 2 * std::size_t{plan.bit_reversed[k + j]};
+      ar[j] = sample(at);
+      ai[j] = sample(at + 1);
+    }
+    const Vec r0 = ar[0] + ar[1], i0 = ai[0] + ai[1], r1 = ar[0] - ar[1], i1 = ai[0] - ai[1];
+    const Vec r2 = ar[2] + ar[3], i2 = ai[2] + ai[3], r3 = ar[2] - ar[3], i3 = ai[2] - ai[3];
+    re[k] = r0 + r2, im[k] = i0 + i2;
+    re[k + 2] = r0 - r2, im[k + 2] = i0 - i2;
+    re[k + 1] = r1 + i3, im[k + 1] = i1 - r3;  // (r3 + i i3) times -i is i3 - i r3
+    re[k + 3] = r1 - i3, im[k + 3] = i1 + r3;
+  }
+  // The remaining stages two at a time where they pair up (the same
+  // operations in the same order as one at a time, half the loads and
+  // stores), the last one alone when their number is odd.
+  std::size_t len = 8;
+  for (; 2 * len <= m; len *= 4) {
+    const std::size_t h = len / 2, a_step = m / len, b_step = m / (2 * len);
+    for (std::size_t j = 0; j < h; ++j) {
+      const double ar = plan.twiddle_re[j * a_step], ai = plan.twiddle_im[j * a_step];
+      const double b0r = plan.twiddle_re[j * b_step], b0i = plan.twiddle_im[j * b_step];
+      const double b1r = plan.twiddle_re[(j + h) * b_step], b1i = plan.twiddle_im[(j + h) * b_step];
+      for (std::size_t s = j; s < m; s += 2 * len) {
+        Vec xr[4], xi[4];
+        for (std::size_t q = 0; q < 4; ++q) xr[q] = re[s + q * h], xi[q] = im[s + q * h];
+        butterfly(xr[0], xi[0], xr[1], xi[1], ar, ai);
+        butterfly(xr[2], xi[2], xr[3], xi[3], ar, ai);
+        butterfly(xr[0], xi[0], xr[2], xi[2], b0r, b0i);
+        butterfly(xr[1], xi[1], xr[3], xi[3], b1r, b1i);
+        for (std::size_t q = 0; q < 4; ++q) re[s + q * h] = xr[q], im[s + q * h] = xi[q];
+      }
+    }
+  }
+  if (len <= m) {
+    const std::size_t half = len / 2, step = m / len;
+    for (std::size_t j = 0; j < half; ++j) {
+      const double wr = plan.twiddle_re[j * step], wi = plan.twiddle_im[j * step];
+      for (std::size_t s = j; s < m; s += len) butterfly(re[s], im[s], re[s + half], im[s + half], wr, wi);
+    }
+  }
+  for (std::size_t k = 0; k <= m; ++k) {
+    const std::size_t a = k == m ? 0 : k, b = k == 0 ? 0 : m - k;
+    const Vec zr = re[a], zi = im[a], cr = re[b], ci = im[b];
+    const Vec er = (zr + cr) * 0.5, ei = (zi - ci) * 0.5;
+    const Vec odd_r = (zi + ci) * 0.5, odd_i = (cr - zr) * 0.5;
+    const double wr = plan.split_re[k], wi = plan.split_im[k];
+    emit(k, er + (odd_r * wr - odd_i * wi), ei + (odd_r * wi + odd_i * wr));
+  }
+}
+
+}  // namespace daf::audio::lanes
