@@ -14,7 +14,7 @@ before the interpreter starts: the script restarts itself with them), for
 otherwise every call's large arrays come back from the kernel page by page
 and scipy runs 5 to 10 times slower.
 
-    PYTHONPATH=build/release/python tools/bench_features.py [--rounds 9] [--calls 40] [--json OUT]
+    PYTHONPATH=build/release/python tools/bench_features.py [--rounds 9] [--calls 40] [--path best|avx2|portable] [--json OUT]
 """
 import argparse
 import json
@@ -42,7 +42,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=9)
     ap.add_argument("--calls", type=int, default=40)
     ap.add_argument("--core", type=int, default=0, help="the one core both run on")
-    ap.add_argument("--portable", action="store_true", help="time the portable loops rather than the best the CPU has")
+    ap.add_argument("--path", choices=["best", "avx2", "portable"], default="best",
+                    help="which compiled loops to time: the best the CPU has (the default), AVX2 or the portable ones")
     ap.add_argument("--json", help="write the figures here")
     a = ap.parse_args()
     if any(os.environ.get(k) != v for k, v in KEEP_MEMORY.items()):
@@ -55,8 +56,7 @@ def main():
 
     import daf.features
 
-    if a.portable:
-        daf.features.use_simd_path("portable")
+    daf.features.use_simd_path(a.path)
     x = (np.random.default_rng(1).standard_normal((2, 88200)) * 0.3).astype(np.float32)
     theirs = lambda: (np.abs(sg.stft(x, 44100, nperseg=512, noverlap=384)[2]), sg.welch(x, 44100)[1])
     ours = lambda: (daf.features.stft(x), daf.features.welch(x, 44100.0))

@@ -12,10 +12,12 @@
 
 namespace {
 
-using daf::audio::lanes::kLanes;
+// Four lanes: this file is compiled for any x86-64 (whose registers hold
+// two), so GCC splits each vector in two; the arithmetic is the same.
+constexpr std::size_t kLanes = 4;
+using Vec = daf::audio::lanes::Lanes<kLanes>::Vec;
 using daf::audio::lanes::RealFftPlan;
-using daf::audio::lanes::Vec;
-using daf::audio::lanes::VecArray;
+using VecArray = daf::audio::lanes::VecArray<kLanes>;
 
 // signal[l][s]: lane l's samples; returns spectrum[l][k], k = 0 .. n/2.
 std::vector<std::vector<std::complex<double>>> lane_spectra(const RealFftPlan& plan, const std::vector<std::vector<double>>& signal) {

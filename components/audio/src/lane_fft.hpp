@@ -1,8 +1,8 @@
 #pragma once
-// Real FFTs of kLanes signals at once, one signal in each SIMD lane: every
+// Real FFTs of several signals at once, one signal in each SIMD lane: every
 // butterfly does the same arithmetic in every lane, so there is no shuffle
-// anywhere, and how many lanes one instruction holds (8 with AVX-512, 4 with
-// AVX2, 2 with SSE2) changes the speed, never the bits. GCC's vector
+// anywhere, and how many lanes a vector holds (8 with AVX-512, 4 with AVX2,
+// 2 with SSE2 or NEON) changes the speed, never a lane's bits. GCC's vector
 // extensions lower the same source to each; the file that includes this
 // must not contract a * b + c into an FMA (-ffp-contract=off), which one
 // target has and another not.
@@ -24,17 +24,35 @@
 
 namespace daf::audio::lanes {
 
-constexpr std::size_t kLanes = 8;
-// Aligned to their size explicitly: compiled for a CPU without 64-byte
-// registers, GCC would give a 64-byte vector 16-byte alignment, and the
-// AVX-512 path's aligned loads would fault on it.
-typedef double Vec __attribute__((vector_size(kLanes * sizeof(double)), aligned(kLanes * sizeof(double))));
-typedef float VecF __attribute__((vector_size(kLanes * sizeof(float)), aligned(kLanes * sizeof(float))));
-
-// Vecs on their own alignment (std::vector drops a vector type's alignment
-// with its attribute, and an aligned load of unaligned memory faults).
+// W doubles, and W floats, as one vector each; aligned to their size
+// explicitly (GCC gives a vector wider than the target's registers 16-byte
+// alignment, on which a wider target's aligned loads fault). Each width
+// should be used only where the CPU has registers that wide: GCC lowers a
+// wider one piece by piece through the stack, ten times slower.
+template <std::size_t W>
+struct Lanes;
+template <>
+struct Lanes<8> {
+  typedef double Vec __attribute__((vector_size(64), aligned(64)));
+  typedef float VecF __attribute__((vector_size(32), aligned(32)));
+};
+template <>
+struct Lanes<4> {
+  typedef double Vec __attribute__((vector_size(32), aligned(32)));
+  typedef float VecF __attribute__((vector_size(16), aligned(16)));
+};
+template <>
+struct Lanes<2> {
+  typedef double Vec __attribute__((vector_size(16), aligned(16)));
+  typedef float VecF __attribute__((vector_size(8), aligned(8)));
+};
+// Vectors of W lanes on 64-byte alignment (std::vector, or any template
+// given the vector type, drops the type's alignment with its attribute, and
+// an aligned load of unaligned memory faults).
+template <std::size_t W>
 class VecArray {
  public:
+  using Vec = typename Lanes<W>::Vec;
   explicit VecArray(std::size_t count = 0) { resize(count); }
   ~VecArray() { std::free(data_); }
   VecArray(const VecArray&) = delete;
@@ -42,7 +60,8 @@ class VecArray {
   void resize(std::size_t count) {
     if (count <= size_) return;
     std::free(data_);
-    data_ = static_cast<Vec*>(std::aligned_alloc(alignof(Vec), count * sizeof(Vec)));
+    const std::size_t bytes = (count * sizeof(Vec) + 63) / 64 * 64;
+    data_ = static_cast<Vec*>(std::aligned_alloc(64, bytes));
     if (!data_) throw std::bad_alloc();
     size_ = count;
   }
@@ -98,16 +117,17 @@ struct RealFftPlan {
 };
 
 // u, b <- u + w b, u - w b: one radix-2 butterfly.
+template <class Vec>
 [[gnu::always_inline]] inline void butterfly(Vec& ur, Vec& ui, Vec& br, Vec& bi, double wr, double wi) {
   const Vec tr = br * wr - bi * wi, ti = br * wi + bi * wr;
   br = ur - tr, bi = ui - ti;
   ur = ur + tr, ui = ui + ti;
 }
 
-// Transforms the kLanes signals whose sample s is sample(s) (a Vec, one
-// signal a lane) and hands each bin k = 0 .. n/2 to emit(k, re, im), in
-// order. re and im are scratch of plan.m Vecs each.
-template <class Sample, class Emit>
+// Transforms the signals whose sample s is sample(s) (a Vec, one signal a
+// lane) and hands each bin k = 0 .. n/2 to emit(k, re, im), in order. re
+// and im are scratch of plan.m Vecs each.
+template <class Vec, class Sample, class Emit>
 [[gnu::always_inline]] inline void real_fft(const RealFftPlan& plan, Vec* re, Vec* im, Sample&& sample, Emit&& emit) {
   const std::size_t m = plan.m;
   // Bit-reversed load with the first two stages (twiddles 1 and -i) fused.

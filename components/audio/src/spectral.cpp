@@ -12,9 +12,10 @@ namespace daf::audio {
 
 namespace {
 
-using lanes::kLanes;
-using lanes::Vec;
-using lanes::VecF;
+// Frames are taken kBlock at a time whatever the vector width, so that the
+// Welch sums group their segments the same way on every path (the STFT's
+// frames do not depend on each other at all).
+constexpr std::size_t kBlock = 8;
 
 // Periodic Hann (scipy's get_window('hann', n), sym=False).
 std::vector<double> hann(std::size_t n) {
@@ -23,13 +24,12 @@ std::vector<double> hann(std::size_t n) {
   return w;
 }
 
-// What one size needs, made once per thread: the transform's constants, the
-// window, and the scratch of one transform of kLanes frames.
+// What one size needs, made once per thread: the transform's constants and
+// the window.
 struct SizeState {
   lanes::RealFftPlan plan;
   std::vector<double> window;
-  lanes::VecArray re, im;
-  explicit SizeState(std::size_t n) : plan(n), window(hann(n)), re(n / 2), im(n / 2) {}
+  explicit SizeState(std::size_t n) : plan(n), window(hann(n)) {}
 };
 
 SizeState& state_for(std::size_t n) {
@@ -41,17 +41,17 @@ SizeState& state_for(std::size_t n) {
 }
 
 // The channel as rows of `hop` samples, stored column by column:
-// rows[c * row_count + r] is sample r * hop + c - offset of the channel
-// (zero outside it). Sample s of the frames f0 .. f0 + kLanes - 1, each
-// starting a hop after the last, is then kLanes floats side by side at
-// column s % hop, row f0 + s / hop: one load a sample for all lanes.
+// data[c * row_count + r] is sample r * hop + c - offset of the channel
+// (zero outside it). Sample s of the frames f0, f0 + 1, ..., each starting
+// a hop after the last, is then a run of floats at column s % hop, row
+// f0 + s / hop: one load a sample for all lanes.
 struct Rows {
   std::vector<float> data;
   std::vector<std::uint32_t> at;  // s -> (s % hop) * row_count + s / hop, for s < frame length
   std::size_t row_count = 0;
 
   void fill(const float* x, std::size_t n, std::size_t stride, std::size_t frames, std::size_t length, std::size_t hop, long offset) {
-    row_count = (frames + kLanes - 1) / kLanes * kLanes + (length - 1) / hop + 1;
+    row_count = (frames + kBlock - 1) / kBlock * kBlock + (length - 1) / hop + 1;
     data.resize(row_count * hop);
     for (std::size_t r = 0; r < row_count; ++r) {
       const long first = static_cast<long>(r * hop) - offset;
@@ -68,10 +68,11 @@ struct Rows {
     at.resize(length);
     for (std::size_t s = 0; s < length; ++s) at[s] = static_cast<std::uint32_t>((s % hop) * row_count + s / hop);
   }
-  [[gnu::always_inline]] Vec lanes_at(std::size_t first_frame, std::size_t s) const {
-    VecF v;
+  template <std::size_t W>
+  [[gnu::always_inline]] typename lanes::Lanes<W>::Vec lanes_at(std::size_t first_frame, std::size_t s) const {
+    typename lanes::Lanes<W>::VecF v;
     std::memcpy(&v, data.data() + at[s] + first_frame, sizeof v);
-    return __builtin_convertvector(v, Vec);
+    return __builtin_convertvector(v, typename lanes::Lanes<W>::Vec);
   }
 };
 
@@ -92,91 +93,97 @@ constexpr double kFloatLow = 0x1p-126, kFloatHigh = 0x1p126;
 
 // Every lane's magnitude() at once, for lanes in range (v zero or a normal
 // float in every lane, which the caller has checked).
-[[gnu::always_inline]] inline void float_roots(const Vec& power, double scale2, float* out) {
-  const VecF v = __builtin_convertvector(power * scale2 * kUp, VecF);
-  VecF root;
-  for (std::size_t l = 0; l < kLanes; ++l) root[l] = __builtin_sqrtf(v[l]);
+template <std::size_t W>
+[[gnu::always_inline]] inline void float_roots(const typename lanes::Lanes<W>::Vec& power, double scale2, float* out) {
+  const auto v = __builtin_convertvector(power * scale2 * kUp, typename lanes::Lanes<W>::VecF);
+  typename lanes::Lanes<W>::VecF root;
+  for (std::size_t l = 0; l < W; ++l) root[l] = __builtin_sqrtf(v[l]);
   root *= kDown;
   std::memcpy(out, &root, sizeof root);
 }
 
-// The two features' bodies, compiled once per instruction set below.
+// The two features' bodies, for vectors of W lanes, compiled once per
+// instruction set below.
+template <std::size_t W>
 [[gnu::always_inline]] inline void stft_body(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg,
                                              std::size_t hop) {
-  SizeState& st = state_for(nperseg);
-  const std::size_t frames = stft_frames(n, nperseg, hop);
+  using Vec = typename lanes::Lanes<W>::Vec;
+  const SizeState& st = state_for(nperseg);
+  const std::size_t frames = stft_frames(n, nperseg, hop), bins = nperseg / 2 + 1;
   double wsum = 0;
   for (const double v : st.window) wsum += v;
   const double scale = 1.0 / wsum, scale2 = scale * scale;
   static thread_local Rows rows;
   rows.fill(x, n, stride, frames, nperseg, hop, static_cast<long>(nperseg / 2));
+  static thread_local lanes::VecArray<W> re, im, power;  // scratch; power: a block's |z|^2, bin by bin
+  re.resize(nperseg / 2), im.resize(nperseg / 2), power.resize(bins);
+  static thread_local std::vector<float> block;  // the last frames' magnitudes, bin by bin
+  block.resize(bins * W);
   const double* w = st.window.data();
-  const std::size_t bins = nperseg / 2 + 1;
-  static thread_local lanes::VecArray power;  // a block's |z|^2, bin by bin
-  power.resize(bins);
-  static thread_local std::vector<float> block;  // its magnitudes, bin by bin
-  block.resize(bins * kLanes);
-  for (std::size_t f0 = 0; f0 < frames; f0 += kLanes) {
-    Vec smallest = Vec{} + kFloatHigh, largest = Vec{};  // over the nonzero v of the block
+  for (std::size_t f0 = 0; f0 < frames; f0 += W) {
+    Vec smallest = Vec{} + kFloatHigh, largest = Vec{};  // over the nonzero v of the frames
     lanes::real_fft(
-        st.plan, st.re.data(), st.im.data(), [&](std::size_t s) { return rows.lanes_at(f0, s) * w[s]; },
-        [&](std::size_t k, Vec re, Vec im) {
-          power[k] = re * re + im * im;
+        st.plan, re.data(), im.data(), [&](std::size_t s) { return rows.lanes_at<W>(f0, s) * w[s]; },
+        [&](std::size_t k, Vec r, Vec i) {
+          power[k] = r * r + i * i;
           const Vec v = power[k] * scale2 * kUp;
           const Vec nonzero = v == 0 ? Vec{} + kFloatHigh : v;
           smallest = nonzero < smallest ? nonzero : smallest;
           largest = v > largest ? v : largest;
         });
     bool in_range = true;
-    for (std::size_t l = 0; l < kLanes; ++l) in_range &= smallest[l] >= kFloatLow && largest[l] <= kFloatHigh;
-    const bool whole = frames - f0 >= kLanes;
+    for (std::size_t l = 0; l < W; ++l) in_range &= smallest[l] >= kFloatLow && largest[l] <= kFloatHigh;
+    const bool whole = frames - f0 >= W;
     for (std::size_t k = 0; k < bins; ++k) {
-      float* to = whole ? out + k * frames + f0 : block.data() + k * kLanes;
+      float* to = whole ? out + k * frames + f0 : block.data() + k * W;
       if (in_range) {
-        float_roots(power[k], scale2, to);
+        float_roots<W>(power[k], scale2, to);
         continue;
       }
-      for (std::size_t l = 0; l < kLanes; ++l) to[l] = magnitude(power[k][l], scale, scale2);
+      for (std::size_t l = 0; l < W; ++l) to[l] = magnitude(power[k][l], scale, scale2);
     }
     if (!whole)  // the last frames: only those there are
       for (std::size_t k = 0; k < bins; ++k)
-        for (std::size_t l = 0; f0 + l < frames; ++l) out[k * frames + f0 + l] = block[k * kLanes + l];
+        for (std::size_t l = 0; f0 + l < frames; ++l) out[k * frames + f0 + l] = block[k * W + l];
   }
 }
 
 // scipy's constant detrend (each segment less its mean, summed in four
 // interleaved partial sums, as numpy's pairwise sum is not sequential
-// either), the window, and the segments' powers summed lane by lane.
+// either), the window, and the segments' powers summed by segment number
+// modulo kBlock, the kBlock sums added in that order at the end.
+template <std::size_t W>
 [[gnu::always_inline]] inline void welch_body(const float* x, std::size_t n, std::size_t stride, double fs, float* out,
                                               std::size_t nperseg, std::size_t hop) {
-  SizeState& st = state_for(nperseg);
+  using Vec = typename lanes::Lanes<W>::Vec;
+  constexpr std::size_t kGroups = kBlock / W;  // vectors of sums a bin
+  const SizeState& st = state_for(nperseg);
   const std::size_t bins = nperseg / 2 + 1, segments = (n - nperseg) / hop + 1;
   double w2 = 0;
   for (const double v : st.window) w2 += v * v;
   static thread_local Rows rows;
   rows.fill(x, n, stride, segments, nperseg, hop, 0);
-  static thread_local lanes::VecArray acc;
-  acc.resize(bins);
-  for (std::size_t b = 0; b < bins; ++b) acc[b] = Vec{};
+  static thread_local lanes::VecArray<W> re, im, acc;
+  re.resize(nperseg / 2), im.resize(nperseg / 2), acc.resize(bins * kGroups);
+  for (std::size_t b = 0; b < bins * kGroups; ++b) acc[b] = Vec{};
   const double* w = st.window.data();
-  for (std::size_t s0 = 0; s0 < segments; s0 += kLanes) {
+  for (std::size_t s0 = 0; s0 < segments; s0 += W) {
     Vec part[4] = {};
-    std::size_t i = 0;
-    for (; i + 4 <= nperseg; i += 4)
-      for (std::size_t k = 0; k < 4; ++k) part[k] += rows.lanes_at(s0, i + k);
-    Vec sum = (part[0] + part[1]) + (part[2] + part[3]);
-    for (; i < nperseg; ++i) sum += rows.lanes_at(s0, i);
-    const Vec mean = sum / static_cast<double>(nperseg);
+    for (std::size_t i = 0; i < nperseg; i += 4)  // nperseg is a power of two >= 8
+      for (std::size_t k = 0; k < 4; ++k) part[k] += rows.lanes_at<W>(s0, i + k);
+    const Vec mean = ((part[0] + part[1]) + (part[2] + part[3])) / static_cast<double>(nperseg);
     Vec keep;  // 1 for the segments, 0 for the lanes past the last one
-    for (std::size_t l = 0; l < kLanes; ++l) keep[l] = s0 + l < segments ? 1.0 : 0.0;
+    for (std::size_t l = 0; l < W; ++l) keep[l] = s0 + l < segments ? 1.0 : 0.0;
+    Vec* sums = acc.data() + s0 / W % kGroups;
     lanes::real_fft(
-        st.plan, st.re.data(), st.im.data(), [&](std::size_t s) { return (rows.lanes_at(s0, s) - mean) * w[s]; },
-        [&](std::size_t k, Vec re, Vec im) { acc[k] += (re * re + im * im) * keep; });
+        st.plan, re.data(), im.data(), [&](std::size_t s) { return (rows.lanes_at<W>(s0, s) - mean) * w[s]; },
+        [&](std::size_t k, Vec r, Vec i) { sums[k * kGroups] += (r * r + i * i) * keep; });
   }
   const double scale = 1.0 / (fs * w2 * static_cast<double>(segments));
   for (std::size_t b = 0; b < bins; ++b) {
     double total = 0;
-    for (std::size_t l = 0; l < kLanes; ++l) total += acc[b][l];
+    for (std::size_t g = 0; g < kGroups; ++g)
+      for (std::size_t l = 0; l < W; ++l) total += acc[b * kGroups + g][l];
     const bool doubled = b != 0 && !(nperseg % 2 == 0 && b == bins - 1);
     out[b] = static_cast<float>(total * scale * (doubled ? 2.0 : 1.0));
   }
@@ -188,11 +195,12 @@ struct Kernels {
   void (*welch)(const float*, std::size_t, std::size_t, double, float*, std::size_t, std::size_t);
 };
 
+// Two lanes: SSE2, which every x86-64 CPU has, or NEON.
 void stft_portable(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg, std::size_t hop) {
-  stft_body(x, n, stride, out, nperseg, hop);
+  stft_body<2>(x, n, stride, out, nperseg, hop);
 }
 void welch_portable(const float* x, std::size_t n, std::size_t stride, double fs, float* out, std::size_t nperseg, std::size_t hop) {
-  welch_body(x, n, stride, fs, out, nperseg, hop);
+  welch_body<2>(x, n, stride, fs, out, nperseg, hop);
 }
 constexpr Kernels kPortable{"portable", stft_portable, welch_portable};
 
@@ -200,19 +208,19 @@ constexpr Kernels kPortable{"portable", stft_portable, welch_portable};
 #define DAF_HAVE_X86_PATHS 1
 __attribute__((target("avx2"))) void stft_avx2(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg,
                                                std::size_t hop) {
-  stft_body(x, n, stride, out, nperseg, hop);
+  stft_body<4>(x, n, stride, out, nperseg, hop);
 }
 __attribute__((target("avx2"))) void welch_avx2(const float* x, std::size_t n, std::size_t stride, double fs, float* out,
                                                 std::size_t nperseg, std::size_t hop) {
-  welch_body(x, n, stride, fs, out, nperseg, hop);
+  welch_body<4>(x, n, stride, fs, out, nperseg, hop);
 }
 __attribute__((target("avx512f"))) void stft_avx512(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg,
                                                     std::size_t hop) {
-  stft_body(x, n, stride, out, nperseg, hop);
+  stft_body<8>(x, n, stride, out, nperseg, hop);
 }
 __attribute__((target("avx512f"))) void welch_avx512(const float* x, std::size_t n, std::size_t stride, double fs, float* out,
                                                      std::size_t nperseg, std::size_t hop) {
-  welch_body(x, n, stride, fs, out, nperseg, hop);
+  welch_body<8>(x, n, stride, fs, out, nperseg, hop);
 }
 constexpr Kernels kAvx2{"avx2", stft_avx2, welch_avx2};
 constexpr Kernels kAvx512{"avx512", stft_avx512, welch_avx512};
