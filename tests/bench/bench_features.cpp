@@ -1,6 +1,6 @@
 // The DAF's features of a 2-channel 2 s clip: |STFT| and Welch PSD of both
-// channels per call, on one thread and on two (./daf bench compares with
-// scipy timed on the same clip).
+// channels per call, on one thread and on two, and on each compiled path
+// (./daf bench compares with scipy timed on the same clip).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -29,6 +29,22 @@ void BM_Features(benchmark::State& state) {
   }
 }
 
+// One thread on each compiled path: 0 the best the CPU has, 1 AVX2, 2 the
+// portable loops (the same bits).
+void BM_FeaturesPath(benchmark::State& state) {
+  using daf::audio::SimdPath;
+  const SimdPath paths[] = {SimdPath::best, SimdPath::avx2, SimdPath::portable};
+  daf::audio::use_simd_path(paths[state.range(0)]);
+  state.SetLabel(daf::audio::simd_path_in_use());
+  const auto a = clip();
+  daf::audio::Features f;
+  for (auto _ : state) {
+    daf::audio::compute_features(a, f, 1);
+    benchmark::DoNotOptimize(f.psd.data.data());
+  }
+  daf::audio::use_simd_path(SimdPath::best);
+}
+
 // Each half alone, one channel: where the time goes.
 void BM_Stft(benchmark::State& state) {
   const auto a = clip();
@@ -53,4 +69,5 @@ void BM_Welch(benchmark::State& state) {
 BENCHMARK(BM_Stft)->Name("features/stft_1ch_2s")->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Welch)->Name("features/welch_1ch_2s")->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Features)->Name("features/stft_and_welch_2ch_2s/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FeaturesPath)->Name("features/stft_and_welch_2ch_2s/path")->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

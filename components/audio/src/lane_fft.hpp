@@ -10,8 +10,8 @@
 // The algorithm (Oppenheim & Schafer, Discrete-Time Signal Processing, 3rd
 // ed., 9.3 and problem 9.52 / Press et al., Numerical Recipes, 12.3): the n
 // real samples packed as n/2 complex ones z[k] = x[2k] + i x[2k+1], an
-// in-place radix-2 decimation-in-time transform of z read in bit-reversed
-// order, then the split X[k] = E[k] + exp(-2 pi i k / n) O[k] with
+// in-place decimation-in-time transform of z read in bit-reversed order
+// (radix 4, and one radix-2 stage when log2(n/2) is odd), then the split X[k] = E[k] + exp(-2 pi i k / n) O[k] with
 // E = (Z[k] + conj Z[m-k]) / 2 and O = (Z[k] - conj Z[m-k]) / 2i.
 #include <cmath>
 #include <cstddef>
@@ -78,7 +78,7 @@ class VecArray {
 struct RealFftPlan {
   std::size_t n, m;
   std::vector<std::uint32_t> bit_reversed;     // m entries
-  std::vector<double> twiddle_re, twiddle_im;  // exp(-2 pi i k / m), k < m / 2
+  std::vector<double> twiddle_re, twiddle_im;  // exp(-2 pi i k / m), k < m
   std::vector<double> split_re, split_im;      // exp(-2 pi i k / n), k <= m
 
   explicit RealFftPlan(std::size_t size) : n(size), m(size / 2) {
@@ -91,7 +91,7 @@ struct RealFftPlan {
       for (unsigned b = 0; b < bits; ++b) r |= static_cast<std::uint32_t>((k >> b) & 1) << (bits - 1 - b);
       bit_reversed[k] = r;
     }
-    unit_circle(m, m / 2, twiddle_re, twiddle_im);
+    unit_circle(m, m, twiddle_re, twiddle_im);
     unit_circle(n, m + 1, split_re, split_im);
   }
 
@@ -145,24 +145,30 @@ template <class Vec, class Sample, class Emit>
     re[k + 1] = r1 + i3, im[k + 1] = i1 - r3;  // (r3 + i i3) times -i is i3 - i r3
     re[k + 3] = r1 - i3, im[k + 3] = i1 + r3;
   }
-  // The remaining stages two at a time where they pair up (the same
-  // operations in the same order as one at a time, half the loads and
-  // stores), the last one alone when their number is odd.
+  // The remaining stages two at a time where they pair up, as one radix-4
+  // stage (Oppenheim & Schafer 9.5): with w = exp(-2 pi i j / 2len) the
+  // pair's four outputs take three products, w^2 a1, w a2 and w^3 a3, where
+  // two radix-2 stages take four; the last stage alone when their number is
+  // odd.
   std::size_t len = 8;
   for (; 2 * len <= m; len *= 4) {
-    const std::size_t h = len / 2, a_step = m / len, b_step = m / (2 * len);
+    const std::size_t h = len / 2, step = m / (2 * len);
     for (std::size_t j = 0; j < h; ++j) {
-      const double ar = plan.twiddle_re[j * a_step], ai = plan.twiddle_im[j * a_step];
-      const double b0r = plan.twiddle_re[j * b_step], b0i = plan.twiddle_im[j * b_step];
-      const double b1r = plan.twiddle_re[(j + h) * b_step], b1i = plan.twiddle_im[(j + h) * b_step];
+      const double w1r = plan.twiddle_re[j * step], w1i = plan.twiddle_im[j * step];
+      const double w2r = plan.twiddle_re[2 * j * step], w2i = plan.twiddle_im[2 * j * step];
+      const double w3r = plan.twiddle_re[3 * j * step], w3i = plan.twiddle_im[3 * j * step];
       for (std::size_t s = j; s < m; s += 2 * len) {
-        Vec xr[4], xi[4];
-        for (std::size_t q = 0; q < 4; ++q) xr[q] = re[s + q * h], xi[q] = im[s + q * h];
-        butterfly(xr[0], xi[0], xr[1], xi[1], ar, ai);
-        butterfly(xr[2], xi[2], xr[3], xi[3], ar, ai);
-        butterfly(xr[0], xi[0], xr[2], xi[2], b0r, b0i);
-        butterfly(xr[1], xi[1], xr[3], xi[3], b1r, b1i);
-        for (std::size_t q = 0; q < 4; ++q) re[s + q * h] = xr[q], im[s + q * h] = xi[q];
+        const Vec a0r = re[s], a0i = im[s], a1r = re[s + h], a1i = im[s + h];
+        const Vec a2r = re[s + 2 * h], a2i = im[s + 2 * h], a3r = re[s + 3 * h], a3i = im[s + 3 * h];
+        const Vec tr = a1r * w2r - a1i * w2i, ti = a1r * w2i + a1i * w2r;
+        const Vec pr = a2r * w1r - a2i * w1i, pi = a2r * w1i + a2i * w1r;
+        const Vec qr = a3r * w3r - a3i * w3i, qi = a3r * w3i + a3i * w3r;
+        const Vec t0r = a0r + tr, t0i = a0i + ti, t1r = a0r - tr, t1i = a0i - ti;
+        const Vec u0r = pr + qr, u0i = pi + qi, u1r = pr - qr, u1i = pi - qi;
+        re[s] = t0r + u0r, im[s] = t0i + u0i;
+        re[s + 2 * h] = t0r - u0r, im[s + 2 * h] = t0i - u0i;
+        re[s + h] = t1r + u1i, im[s + h] = t1i - u1r;  // t1 - i u1
+        re[s + 3 * h] = t1r - u1i, im[s + 3 * h] = t1i + u1r;  // t1 + i u1
       }
     }
   }
