@@ -6,9 +6,10 @@
 //   welch_psd: scipy.signal.welch(x, fs) defaults: periodic Hann 256, overlap
 //     128, constant detrend per segment, density scaling |X|^2 / (fs sum w^2),
 //     every bin but DC and Nyquist doubled, mean over segments; 129 bins.
-// One channel at a time, in double precision, eight frames at a time with
-// one frame in each SIMD lane (lane_fft.hpp): compiled for AVX-512, AVX2 and
-// any CPU, the best the CPU has chosen at run time, all giving the same bits.
+// One channel at a time, in double precision, several frames at a time with
+// one frame in each SIMD lane (src/lane_fft.hpp): compiled for AVX-512, AVX2
+// and any CPU, the best the CPU has chosen at run time, all giving the same
+// bits.
 #include <cstddef>
 #include <vector>
 
