@@ -128,15 +128,22 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   const auto mass = box_mass(b, half);
   const auto cost = costs_from(b, grid, a.position());
   const int w = b.width(), h = b.height();
-  std::vector<int> order(static_cast<std::size_t>(w * h));
-  for (int i = 0; i < w * h; ++i) order[static_cast<std::size_t>(i)] = i;
-  const auto n_top = std::min<std::size_t>(order.size(), 2000);
-  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_top), order.end(),
-                    [&](int x, int y) {
+  // The cells with their keys beside them, so that the heap's comparisons
+  // read no other array (the same comparisons in the same order as on the
+  // indices alone, hence the same order).
+  struct Ranked {
+    double mass, own;
+    int cell;
+  };
+  std::vector<Ranked> ranked(static_cast<std::size_t>(w * h));
+  for (int i = 0; i < w * h; ++i)
+    ranked[static_cast<std::size_t>(i)] = {mass[static_cast<std::size_t>(i)], b.posterior()[static_cast<std::size_t>(i)], i};
+  const auto n_top = std::min<std::size_t>(ranked.size(), 2000);
+  std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(n_top), ranked.end(),
+                    [](const Ranked& x, const Ranked& y) {
                       // Boxes of equal mass (one sharp cell inside several): the one whose own cell holds more.
-                      const double mx = mass[static_cast<std::size_t>(x)], my = mass[static_cast<std::size_t>(y)];
-                      if (std::abs(mx - my) > 1e-9 * std::max(mx, my)) return mx > my;
-                      return b.posterior()[static_cast<std::size_t>(x)] > b.posterior()[static_cast<std::size_t>(y)];
+                      if (std::abs(x.mass - y.mass) > 1e-9 * std::max(x.mass, y.mass)) return x.mass > y.mass;
+                      return x.own > y.own;
                     });
   // Path cost (m) to stand within `approach` of p; infinite when no such place is reachable.
   const int reach = static_cast<int>(std::ceil(config_.approach / b.resolution()));
@@ -152,7 +159,7 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   // The peaks: reachable cells whose box mass is the largest within goal_spacing, not yet looked at;
   // each scored by its mass over the actions to reach within `approach` of it and face it.
   // The cells within goal_spacing of a peak or of a place looked at, marked as each is known.
-  std::vector<std::uint8_t> near(order.size(), 0);
+  std::vector<std::uint8_t> near(ranked.size(), 0);
   const int spread = static_cast<int>(std::ceil(config_.goal_spacing / b.resolution())) + 1;
   const auto mark_near = [&](const Eigen::Vector2d& q) {
     const auto at = b.cell_of(q);
@@ -165,8 +172,9 @@ std::optional<Decision> SearchPolicy::look_from_viewpoint(const CostGrid& grid, 
   double best_score = 0, current_score = 0;
   int peaks = 0;
   for (std::size_t k = 0; k < n_top && peaks < config_.goals; ++k) {
-    const auto i = static_cast<std::size_t>(order[k]);
-    const auto p = b.centre(order[k] % w, order[k] / w);
+    const int cell = ranked[k].cell;
+    const auto i = static_cast<std::size_t>(cell);
+    const auto p = b.centre(cell % w, cell / w);
     if (near[i]) continue;
     const double metres = metres_to(p);
     if (!std::isfinite(metres)) continue;
