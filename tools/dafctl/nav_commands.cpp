@@ -195,7 +195,9 @@ struct StepClock {
 };
 
 // What the figures and the fusion count need, kept from the live topics:
-// each episode's last semantic and occupancy maps, loss map and candidates.
+// each episode's last semantic and occupancy maps (only for --figures: two
+// 0.2 MB maps a step taken, copied and kept for nothing otherwise), loss map
+// and candidates.
 struct Watcher {
   std::mutex mutex;
   std::map<std::uint64_t, daf_msgs::SemanticGrid> semantic;
@@ -218,16 +220,18 @@ struct Watcher {
   std::unique_ptr<runtime::Subscriber<daf_msgs::AgentAction>> action_in;
   // Reliable and latched: best effort lost every map of a short first
   // episode on a loaded machine, and a late match still gets the latest.
-  Watcher(int domain, const std::string& prefix) {
+  Watcher(int domain, const std::string& prefix, bool maps) {
     runtime::NodeOptions o;
     o.name = "eval_nav";
     o.domain_id = domain;
     o.topic_prefix = prefix;
     node = std::make_unique<runtime::Node>(o);
-    sem_in = node->make_subscriber<daf_msgs::SemanticGrid>("semantic", "latched");
-    sem_in->on_message([this](const daf_msgs::SemanticGrid& m) { std::lock_guard<std::mutex> l(mutex); semantic[m.header().episode_id()] = m; });
-    occ_in = node->make_subscriber<daf_msgs::OccupancyGrid>("occupancy", "latched");
-    occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
+    if (maps) {
+      sem_in = node->make_subscriber<daf_msgs::SemanticGrid>("semantic", "latched");
+      sem_in->on_message([this](const daf_msgs::SemanticGrid& m) { std::lock_guard<std::mutex> l(mutex); semantic[m.header().episode_id()] = m; });
+      occ_in = node->make_subscriber<daf_msgs::OccupancyGrid>("occupancy", "latched");
+      occ_in->on_message([this](const daf_msgs::OccupancyGrid& m) { std::lock_guard<std::mutex> l(mutex); occupancy[m.header().episode_id()] = m; });
+    }
     loss_in = node->make_subscriber<daf_msgs::LossMap>("loss_map", "latched");
     loss_in->on_message([this](const daf_msgs::LossMap& m) { std::lock_guard<std::mutex> l(mutex); loss[m.header().episode_id()] = m; });
     belief_in = node->make_subscriber<daf_msgs::LossMap>("belief", "latched");
@@ -559,7 +563,7 @@ int run_eval_nav(const NavArgs& a) {
           }
         }
       }
-      auto watcher = std::make_unique<Watcher>(spec.domain_id, spec.topic_prefix);
+      auto watcher = std::make_unique<Watcher>(spec.domain_id, spec.topic_prefix, !a.figures.empty());
       const int log = ::open((stem + ".log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (log < 0) throw ConfigError(stem + ".log: cannot write");
       launch::SupervisorOptions opts;
