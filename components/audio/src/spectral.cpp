@@ -195,35 +195,23 @@ struct Kernels {
   void (*welch)(const float*, std::size_t, std::size_t, double, float*, std::size_t, std::size_t);
 };
 
-// Two lanes: SSE2, which every x86-64 CPU has, or NEON.
-void stft_portable(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg, std::size_t hop) {
-  stft_body<2>(x, n, stride, out, nperseg, hop);
-}
-void welch_portable(const float* x, std::size_t n, std::size_t stride, double fs, float* out, std::size_t nperseg, std::size_t hop) {
-  welch_body<2>(x, n, stride, fs, out, nperseg, hop);
-}
-constexpr Kernels kPortable{"portable", stft_portable, welch_portable};
+// One path's two entry points: the bodies for W lanes compiled with the
+// path's instructions (TARGET: a target attribute, or none).
+#define DAF_FEATURE_PATH(NAME, W, TARGET)                                                                                   \
+  TARGET void stft_##NAME(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg, std::size_t hop) { \
+    stft_body<W>(x, n, stride, out, nperseg, hop);                                                                        \
+  }                                                                                                                       \
+  TARGET void welch_##NAME(const float* x, std::size_t n, std::size_t stride, double fs, float* out, std::size_t nperseg,     \
+                           std::size_t hop) {                                                                             \
+    welch_body<W>(x, n, stride, fs, out, nperseg, hop);                                                                   \
+  }                                                                                                                       \
+  constexpr Kernels k_##NAME{#NAME, stft_##NAME, welch_##NAME};
 
+DAF_FEATURE_PATH(portable, 2, )  // SSE2, which every x86-64 CPU has, or NEON
 #if defined(__x86_64__) && defined(__GNUC__)
 #define DAF_HAVE_X86_PATHS 1
-__attribute__((target("avx2"))) void stft_avx2(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg,
-                                               std::size_t hop) {
-  stft_body<4>(x, n, stride, out, nperseg, hop);
-}
-__attribute__((target("avx2"))) void welch_avx2(const float* x, std::size_t n, std::size_t stride, double fs, float* out,
-                                                std::size_t nperseg, std::size_t hop) {
-  welch_body<4>(x, n, stride, fs, out, nperseg, hop);
-}
-__attribute__((target("avx512f"))) void stft_avx512(const float* x, std::size_t n, std::size_t stride, float* out, std::size_t nperseg,
-                                                    std::size_t hop) {
-  stft_body<8>(x, n, stride, out, nperseg, hop);
-}
-__attribute__((target("avx512f"))) void welch_avx512(const float* x, std::size_t n, std::size_t stride, double fs, float* out,
-                                                     std::size_t nperseg, std::size_t hop) {
-  welch_body<8>(x, n, stride, fs, out, nperseg, hop);
-}
-constexpr Kernels kAvx2{"avx2", stft_avx2, welch_avx2};
-constexpr Kernels kAvx512{"avx512", stft_avx512, welch_avx512};
+DAF_FEATURE_PATH(avx2, 4, __attribute__((target("avx2"))))
+DAF_FEATURE_PATH(avx512, 8, __attribute__((target("avx512f"))))
 #endif
 
 std::atomic<SimdPath> g_path{SimdPath::best};
@@ -232,10 +220,10 @@ const Kernels& kernels() {
 #ifdef DAF_HAVE_X86_PATHS
   const SimdPath path = g_path.load(std::memory_order_relaxed);
   static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
-  if (path == SimdPath::best && avx512) return kAvx512;
-  if ((path == SimdPath::best || path == SimdPath::avx2) && avx2) return kAvx2;
+  if (path == SimdPath::best && avx512) return k_avx512;
+  if ((path == SimdPath::best || path == SimdPath::avx2) && avx2) return k_avx2;
 #endif
-  return kPortable;
+  return k_portable;
 }
 
 }  // namespace
