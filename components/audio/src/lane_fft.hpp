@@ -11,8 +11,9 @@
 // ed., 9.3 and problem 9.52 / Press et al., Numerical Recipes, 12.3): the n
 // real samples packed as n/2 complex ones z[k] = x[2k] + i x[2k+1], an
 // in-place decimation-in-time transform of z read in bit-reversed order
-// (radix 4, and one radix-2 stage when log2(n/2) is odd), then the split X[k] = E[k] + exp(-2 pi i k / n) O[k] with
-// E = (Z[k] + conj Z[m-k]) / 2 and O = (Z[k] - conj Z[m-k]) / 2i.
+// (radix 4, and one radix-2 stage when log2(n/2) is odd), then the split
+// X[k] = E[k] + exp(-2 pi i k / n) O[k] with E = (Z[k] + conj Z[m-k]) / 2
+// and O = (Z[k] - conj Z[m-k]) / 2i.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -24,12 +24,15 @@ std::vector<double> hann(std::size_t n) {
   return w;
 }
 
-// What one size needs, made once per thread: the transform's constants and
-// the window.
+// What one size needs, made once per thread: the transform's constants, the
+// window, and its sum and sum of squares (the STFT's and the PSD's scales).
 struct SizeState {
   lanes::RealFftPlan plan;
   std::vector<double> window;
-  explicit SizeState(std::size_t n) : plan(n), window(hann(n)) {}
+  double window_sum = 0, window_power = 0;
+  explicit SizeState(std::size_t n) : plan(n), window(hann(n)) {
+    for (const double v : window) window_sum += v, window_power += v * v;
+  }
 };
 
 SizeState& state_for(std::size_t n) {
@@ -110,9 +113,7 @@ template <std::size_t W>
   using Vec = typename lanes::Lanes<W>::Vec;
   const SizeState& st = state_for(nperseg);
   const std::size_t frames = stft_frames(n, nperseg, hop), bins = nperseg / 2 + 1;
-  double wsum = 0;
-  for (const double v : st.window) wsum += v;
-  const double scale = 1.0 / wsum, scale2 = scale * scale;
+  const double scale = 1.0 / st.window_sum, scale2 = scale * scale;
   static thread_local Rows rows;
   rows.fill(x, n, stride, frames, nperseg, hop, static_cast<long>(nperseg / 2));
   static thread_local lanes::VecArray<W> re, im, power;  // scratch; power: a block's |z|^2, bin by bin
@@ -159,8 +160,6 @@ template <std::size_t W>
   constexpr std::size_t kGroups = kBlock / W;  // vectors of sums a bin
   const SizeState& st = state_for(nperseg);
   const std::size_t bins = nperseg / 2 + 1, segments = (n - nperseg) / hop + 1;
-  double w2 = 0;
-  for (const double v : st.window) w2 += v * v;
   static thread_local Rows rows;
   rows.fill(x, n, stride, segments, nperseg, hop, 0);
   static thread_local lanes::VecArray<W> re, im, acc;
@@ -179,7 +178,7 @@ template <std::size_t W>
         st.plan, re.data(), im.data(), [&](std::size_t s) { return (rows.lanes_at<W>(s0, s) - mean) * w[s]; },
         [&](std::size_t k, Vec r, Vec i) { sums[k * kGroups] += (r * r + i * i) * keep; });
   }
-  const double scale = 1.0 / (fs * w2 * static_cast<double>(segments));
+  const double scale = 1.0 / (fs * st.window_power * static_cast<double>(segments));
   for (std::size_t b = 0; b < bins; ++b) {
     double total = 0;
     for (std::size_t g = 0; g < kGroups; ++g)

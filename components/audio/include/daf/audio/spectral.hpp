@@ -23,7 +23,8 @@ void use_simd_path(SimdPath path);
 const char* simd_path_in_use();  // "avx512", "avx2" or "portable"
 
 // Both write into caller-owned memory and read every `stride`-th sample (an
-// interleaved channel), so repeated calls allocate nothing.
+// interleaved channel), so repeated calls allocate nothing. nperseg must be
+// a power of two, at least 8 (std::invalid_argument naming it otherwise).
 std::size_t stft_frames(std::size_t n, std::size_t nperseg = 512, std::size_t hop = 128);
 void stft_magnitude_into(const float* x, std::size_t n, std::size_t stride, float* out /* bins x frames */,
                          std::size_t nperseg = 512, std::size_t hop = 128);
