@@ -44,7 +44,7 @@ void VisionMapper::on_start() {
   occupancy_out_ = output<daf_msgs::OccupancyGrid>("occupancy", "latched");
   semantic_out_ = output<daf_msgs::SemanticGrid>("semantic", "latched");
   candidates_out_ = output<daf_msgs::ObjectCandidates>("candidates", "latched");
-  rgbd_in_ = input<daf_msgs::RgbdFrame>("rgbd", "latched");
+  rgbd_in_ = input<daf_msgs::RgbdFrame>("rgbd", "frames");
   rgbd_in_->on_message(join_.feeder(frames_));
   start_in_ = input<daf_msgs::EpisodeStart>("episode_start", "latched");
   start_in_->on_message([this](const daf_msgs::EpisodeStart& s) { join_.start(s); });

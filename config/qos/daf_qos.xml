@@ -19,6 +19,9 @@
     command  commands and events (actions, episode status): reliable,
              volatile, KEEP_ALL
     sensor   best effort, last sample only, for lossy live views
+    frames   (in code, endpoint.cpp) latched with Fast DDS data-sharing, for
+             RGB-D frames between processes whose NodeOptions::frame_bytes
+             bounds them; every other profile has data-sharing off
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

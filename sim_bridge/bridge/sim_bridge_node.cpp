@@ -46,7 +46,8 @@ void SimBridge::on_start() {
   start_out_ = output<daf_msgs::EpisodeStart>("episode_start", "latched");
   pose_out_ = output<daf_msgs::Pose2D>("pose", "latched");
   audio_out_ = output<daf_msgs::BinauralAudio>("audio", "latched");
-  rgbd_out_ = output<daf_msgs::RgbdFrame>("rgbd", "latched");
+  rgbd_out_ = output<daf_msgs::RgbdFrame>("rgbd", "frames");
+  check_frame_bound();
   status_out_ = output<daf_msgs::EpisodeStatus>("episode_status", "command");
   // The role is always there (a launch file's declared graph holds whatever the
   // params); the truth is published only when asked for (the oracle bound).
@@ -302,6 +303,29 @@ std::optional<sim::Action> SimBridge::wait_for_action(sim::Episode& ep, double t
     else report_error(what);
   }
   return std::nullopt;
+}
+
+// A frame larger than the node's data-sharing bound could never be sent:
+// refuse the camera now, naming both sizes, not at the first step.
+void SimBridge::check_frame_bound() {
+  const auto bound = node().options().frame_bytes;
+  if (bound == 0) return;
+  const auto& cam = episode_config_.camera;
+  const auto pixels = static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height);
+  daf_msgs::RgbdFrame f;
+  f.header().frame_id("head_camera");
+  f.rgb().resize(3 * pixels);
+  f.depth().resize(pixels);
+  if (publish_labels_) {
+    f.category().resize(pixels);
+    f.instance().resize(pixels);
+  }
+  const auto bytes = runtime::serialized_bytes(f);
+  if (bytes > bound)
+    throw config::ConfigError("camera " + std::to_string(cam.width) + " x " + std::to_string(cam.height) +
+                              (publish_labels_ ? " with labels" : "") + " makes frames of " + std::to_string(bytes) +
+                              " bytes, more than frame_bytes " + std::to_string(bound) +
+                              " (DAF_FRAME_BYTES, the launch file's frame_bytes): raise it or use 0");
 }
 
 void SimBridge::publish_step(const sim::Episode& ep) {

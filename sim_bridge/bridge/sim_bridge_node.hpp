@@ -57,6 +57,7 @@ class SimBridge : public runtime::Component {
   bool wait_until(const std::function<bool(std::chrono::milliseconds)>& ready, double timeout_s) const;
   // Plays and records episode `index`; returns its episode id.
   std::uint64_t play(std::size_t index);
+  void check_frame_bound();
   void publish_step(const sim::Episode& ep);
   void publish_status(const sim::Episode& ep);
   // The action answering the current step, or nothing on timeout.

@@ -86,8 +86,45 @@ void wait_term(const sigset_t& set) {
   sigwait(&set, &sig);
 }
 
+// The stack's frame hop: an RGB-D frame of about 1 MB published on the
+// "frames" profile by a node whose frame_bytes bounds it (Fast DDS
+// data-sharing), or on "latched" by a node without (the transport, as before
+// data-sharing); the echo replies from its callback, as the vision mapper
+// starts work on a frame.
+constexpr int kFrameSide = 387;  // 387 x 387 RGB8 + float depth: 1 048 383 bytes of image
+constexpr std::uint32_t kFrameBound = 1100000;
+NodeOptions frame_options(const NodeOptions& o) {
+  NodeOptions f = o;
+  f.frame_bytes = kFrameBound;
+  return f;
+}
+
+struct FrameEcho {
+  Node shared_node, plain_node;
+  std::unique_ptr<Publisher<daf_msgs::Blob>> pong;
+  std::unique_ptr<Subscriber<daf_msgs::RgbdFrame>> shared, plain;
+  explicit FrameEcho(const NodeOptions& o) : shared_node(frame_options(o)), plain_node(o) {
+    pong = plain_node.make_publisher<daf_msgs::Blob>("pong_frame", "stream");
+    shared = shared_node.make_subscriber<daf_msgs::RgbdFrame>("ping_frame_shared", "frames");
+    plain = plain_node.make_subscriber<daf_msgs::RgbdFrame>("ping_frame_plain", "latched");
+    auto reply = [this](const daf_msgs::RgbdFrame& m) {
+      daf_msgs::Blob r;
+      r.header().seq(m.header().seq());
+      r.header().stamp_ns(monotonic_ns() - m.header().stamp_ns());
+      (void)pong->publish(r);
+    };
+    shared->on_message(reply);
+    plain->on_message(reply);
+  }
+  ~FrameEcho() {
+    shared->on_message({});
+    plain->on_message({});
+  }
+};
+
 int echo_layer(const NodeOptions& o) {
   const auto term = block_term();
+  FrameEcho frames(o);
   Node node(o);
   auto pong = node.make_publisher<daf_msgs::Blob>("pong_layer", "stream");
   auto ping = node.make_subscriber<daf_msgs::Blob>("ping_layer", "stream");
@@ -347,6 +384,89 @@ void BM_LatencyPlainDataSharing(benchmark::State& state) {
   stats.report(state);
 }
 
+struct FrameSide {
+  Node shared_node{frame_options(g_options)}, plain_node{g_options};
+  std::unique_ptr<Publisher<daf_msgs::RgbdFrame>> shared = shared_node.make_publisher<daf_msgs::RgbdFrame>("ping_frame_shared", "frames");
+  std::unique_ptr<Publisher<daf_msgs::RgbdFrame>> plain = plain_node.make_publisher<daf_msgs::RgbdFrame>("ping_frame_plain", "latched");
+  std::unique_ptr<Subscriber<daf_msgs::Blob>> pong = plain_node.make_subscriber<daf_msgs::Blob>("pong_frame", "stream");
+  daf_msgs::RgbdFrame frame;
+  std::uint32_t seq = 1u << 20;
+  FrameSide() {
+    frame.header().frame_id("head_camera");
+    frame.width(kFrameSide);
+    frame.height(kFrameSide);
+    frame.intrinsics().fx(kFrameSide / 2.0);
+    frame.intrinsics().fy(kFrameSide / 2.0);
+    frame.intrinsics().cx(kFrameSide / 2.0);
+    frame.intrinsics().cy(kFrameSide / 2.0);
+    frame.camera_pose().qw(1.0);
+    frame.rgb().resize(3 * kFrameSide * kFrameSide);
+    frame.depth().resize(kFrameSide * kFrameSide);
+    for (std::size_t i = 0; i < frame.rgb().size(); ++i) frame.rgb()[i] = static_cast<std::uint8_t>(i * 13);
+    for (std::size_t i = 0; i < frame.depth().size(); ++i) frame.depth()[i] = 0.5f + 1e-5f * static_cast<float>(i % 100000);
+  }
+  // One-way ns of a frame through `out`, or -1 when no reply came. The first
+  // frames after matching may go unanswered (the reader may not have matched
+  // the writer yet), so this retries up to `tries` times.
+  std::int64_t hop(Publisher<daf_msgs::RgbdFrame>& out, int tries = 1) {
+    for (int t = 0; t < tries; ++t) {
+      frame.header().seq(++seq);
+      frame.header().stamp_ns(monotonic_ns());
+      if (!out.publish(frame)) return -1;
+      const auto deadline = std::chrono::steady_clock::now() + (tries > 1 ? 1s : 5s);
+      while (std::chrono::steady_clock::now() < deadline) {
+        auto r = pong->take(100ms);
+        if (r && r->header().seq() == seq) return r->header().stamp_ns();
+      }
+    }
+    return -1;
+  }
+  bool ready() {
+    return shared->wait_for_subscribers(1, 20s) && plain->wait_for_subscribers(1, 20s) && pong->wait_for_publishers(1, 20s) &&
+           hop(*shared, 10) >= 0 && hop(*plain, 10) >= 0;
+  }
+};
+std::unique_ptr<FrameSide> g_frames;
+
+// The frame hop by data-sharing and through the transport, alternating, so
+// both see the same machine: the figure of record for issue 22's 250 us.
+void BM_FramePaired(benchmark::State& state) {
+  if (!g_frames) {
+    g_frames = std::make_unique<FrameSide>();
+    if (!g_frames->ready()) std::abort();
+  }
+  auto& f = *g_frames;
+  Stats shared, plain;
+  bool shared_first = true;
+  for (auto _ : state) {
+    std::int64_t a = 0, b = 0;
+    if (shared_first) {
+      a = f.hop(*f.shared);
+      b = f.hop(*f.plain);
+    } else {
+      b = f.hop(*f.plain);
+      a = f.hop(*f.shared);
+    }
+    shared_first = !shared_first;
+    if (a < 0 || b < 0) {
+      state.SkipWithError("no reply");
+      break;
+    }
+    shared.add(a);
+    plain.add(b);
+    state.SetIterationTime((a + b) * 1e-9);
+  }
+  std::sort(shared.one_way_us.begin(), shared.one_way_us.end());
+  std::sort(plain.one_way_us.begin(), plain.one_way_us.end());
+  if (shared.one_way_us.empty()) return;
+  const double sm = shared.one_way_us[shared.one_way_us.size() / 2], pm = plain.one_way_us[plain.one_way_us.size() / 2];
+  state.counters["datasharing_median_us"] = sm;
+  state.counters["datasharing_p90_us"] = shared.one_way_us[shared.one_way_us.size() * 9 / 10];
+  state.counters["transport_median_us"] = pm;
+  state.counters["transport_over_datasharing"] = pm / sm;
+  state.counters["frame_bytes"] = static_cast<double>(serialized_bytes(f.frame));
+}
+
 pid_t spawn_echo(const char* self, const char* mode) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -362,6 +482,7 @@ BENCHMARK_TEMPLATE(BM_Latency, LayerSide)->Name("latency/layer")->Arg(kSizes[0])
 BENCHMARK_TEMPLATE(BM_Latency, RawSide)->Name("latency/raw_fastdds")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->UseManualTime()->Iterations(2000)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_LatencyPaired)->Name("latency/paired")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->UseManualTime()->Iterations(3000)->Repetitions(3)->ReportAggregatesOnly(true);
 BENCHMARK(BM_LatencyPlainDataSharing)->Name("latency/layer_plain_datasharing/1048576")->UseManualTime()->Iterations(1000)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_FramePaired)->Name("latency/frame_paired/1048576")->UseManualTime()->Iterations(1000)->Repetitions(3)->ReportAggregatesOnly(true);
 BENCHMARK_TEMPLATE(BM_Throughput, LayerSide)->Name("throughput/layer")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK_TEMPLATE(BM_Throughput, RawSide)->Name("throughput/raw_fastdds")->Arg(kSizes[0])->Arg(kSizes[1])->Arg(kSizes[2])->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 
@@ -379,6 +500,7 @@ int main(int argc, char** argv) {
   g_layer.reset();
   g_raw.reset();
   g_plain.reset();
+  g_frames.reset();
   for (const pid_t p : {a, b}) {
     kill(p, SIGTERM);
     waitpid(p, nullptr, 0);

@@ -193,6 +193,22 @@ std::string read_text(const fs::path& file) {
 
 }  // namespace
 
+// A 256 x 256 view with its labels is 655 500 bytes serialized: a 600 000
+// byte frame bound refuses it at start, naming both, with the config exit code.
+TEST(SimBridge, ACameraWhoseFramesExceedFrameBytesIsRefusedAtStart) {
+  (void)daf::test::isolated_options();
+  const auto dir = fs::temp_directory_path() / ("sim_frame_bytes_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto log = (dir / "log").string();
+  const pid_t sim = daf::test::spawn_process(
+      "/bin/sh", {"-c", "DAF_FRAME_BYTES=600000 exec " + std::string(DAF_BIN_DIR) + "/daf_sim_bridge --config " + DAF_SOURCE_DIR +
+                            "/config/sim/serve.yaml --set labels=true >" + log + " 2>&1"});
+  EXPECT_EQ(wait_exit(sim, 60s), 2) << read_text(log);
+  EXPECT_NE(read_text(log).find("camera 256 x 256 with labels makes frames of 655"), std::string::npos) << read_text(log);
+  EXPECT_NE(read_text(log).find("more than frame_bytes 600000"), std::string::npos) << read_text(log);
+  fs::remove_all(dir);
+}
+
 TEST(SimBridgeStop, SigtermEndsTheWaitForAnAgentWithinOneSecond) {
   (void)daf::test::isolated_options();
   const auto dir = fs::temp_directory_path() / ("sim_stop_wait_" + std::to_string(getpid()));

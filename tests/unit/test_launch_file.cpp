@@ -106,6 +106,7 @@ domain_id: 17
 topic_prefix: "demo/"
 transport: lan
 stop_timeout: 2.5
+frame_bytes: 1048576
 components:
   - name: source
     executable: bin/tool.sh
@@ -133,6 +134,7 @@ TEST_F(LaunchFileTest, ParsesFullFile) {
   EXPECT_EQ(spec.topic_prefix, "demo/");
   EXPECT_EQ(spec.transport, "lan");
   EXPECT_DOUBLE_EQ(spec.stop_timeout_s, 2.5);
+  EXPECT_EQ(spec.frame_bytes, 1048576u);
   ASSERT_EQ(spec.components.size(), 3u);
 
   const ComponentSpec& s = spec.components[0];
@@ -182,6 +184,7 @@ TEST_F(LaunchFileTest, MinimalFileDefaults) {
   EXPECT_EQ(spec.topic_prefix, "");
   EXPECT_EQ(spec.transport, "loopback");
   EXPECT_DOUBLE_EQ(spec.stop_timeout_s, 5.0);
+  EXPECT_EQ(spec.frame_bytes, 0u);
 }
 
 TEST_F(LaunchFileTest, DomainIdFromEnvironment) {
@@ -282,6 +285,10 @@ TEST_F(LaunchFileTest, OtherBadValues) {
               HasSubstr(f() + ": components[0].backoff: expected a non-negative number"));
   EXPECT_THAT(error("stop_timeout: -2\ncomponents: [{name: a, executable: sh}]"),
               HasSubstr(f() + ": stop_timeout: expected a non-negative number"));
+  EXPECT_THAT(error("frame_bytes: 1000\ncomponents: [{name: a, executable: sh}]"),
+              HasSubstr(f() + ": frame_bytes: 1000 is neither 0 (no data-sharing) nor in 4096..67108864 bytes"));
+  EXPECT_THAT(error("frame_bytes: lots\ncomponents: [{name: a, executable: sh}]"),
+              HasSubstr(f() + ": frame_bytes: expected an integer, got 'lots'"));
   EXPECT_THAT(error("components: [{name: a, executable: sh, params: [1, 2]}]"),
               HasSubstr(f() + ": components[0].params: expected a map"));
   EXPECT_THAT(error("components: [{name: a, executable: sh, remap: {frames: {x: 1}}}]"),

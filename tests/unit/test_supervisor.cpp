@@ -141,11 +141,12 @@ TEST_F(SupervisorTest, PrefixesEveryLineAndSetsEnvironment) {
   spec_.domain_id = 17;
   spec_.topic_prefix = "demo/";
   spec_.transport = "lan";
+  spec_.frame_bytes = 65536;
   ComponentSpec& c = add("talker",
                          "echo hello\n"
                          "echo oops >&2\n"
                          "printf 'par'; sleep 0.05; printf 'tial\\n'\n"
-                         "echo \"env $DAF_DOMAIN_ID $DAF_TOPIC_PREFIX $DAF_TRANSPORT $DAF_COMPONENT_NAME $FOO\"\n"
+                         "echo \"env $DAF_DOMAIN_ID $DAF_TOPIC_PREFIX $DAF_TRANSPORT $DAF_COMPONENT_NAME $DAF_FRAME_BYTES $FOO\"\n"
                          "echo \"args $*\"\n"
                          "printf 'no newline'");
   c.env = {{"FOO", "bar"}};
@@ -156,7 +157,7 @@ TEST_F(SupervisorTest, PrefixesEveryLineAndSetsEnvironment) {
   EXPECT_THAT(out_, HasSubstr("[talker] hello\n"));
   EXPECT_THAT(out_, HasSubstr("[talker] oops\n"));
   EXPECT_THAT(out_, HasSubstr("[talker] partial\n"));
-  EXPECT_THAT(out_, HasSubstr("[talker] env 17 demo/ lan talker bar\n"));
+  EXPECT_THAT(out_, HasSubstr("[talker] env 17 demo/ lan talker 65536 bar\n"));
   EXPECT_THAT(out_, HasSubstr("[talker] args --name talker --set a=1 --remap frames=/cam -v\n"));
   EXPECT_THAT(out_, HasSubstr("[talker] no newline\n[launch] talker exited with code 0\n"));
   // Every line carries a prefix.

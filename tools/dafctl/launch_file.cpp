@@ -241,7 +241,8 @@ LaunchSpec load_launch_file(const std::string& file, const std::vector<std::stri
 }
 
 LaunchSpec parse_launch(const Config& root, const std::string& file, const std::vector<std::string>& search_dirs) {
-  root.require_only({"domain_id", "topic_prefix", "transport", "security", "discovery_server", "stop_timeout", "components"});
+  root.require_only({"domain_id", "topic_prefix", "transport", "security", "discovery_server", "stop_timeout", "frame_bytes",
+                     "components"});
   LaunchSpec spec;
   spec.file = file;
   spec.domain_id = parse_domain_id(root);
@@ -264,6 +265,9 @@ LaunchSpec parse_launch(const Config& root, const std::string& file, const std::
   if (!spec.security_dir.empty() && !fs::is_directory(spec.security_dir, ec))
     root.fail("security", "'" + spec.security_dir + "' is not a directory (create it with dafctl security init DIR)");
   spec.stop_timeout_s = non_negative(root, "stop_timeout", spec.stop_timeout_s);
+  const auto frame_bytes = root.get_or<long long>("frame_bytes", 0);
+  if (const auto why = runtime::frame_bytes_problem(frame_bytes); !why.empty()) root.fail("frame_bytes", why);
+  spec.frame_bytes = static_cast<std::uint32_t>(frame_bytes);
 
   const Config list = root.child("components");
   if (!list.is_sequence()) root.fail("components", "expected a list of components");

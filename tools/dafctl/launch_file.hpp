@@ -43,6 +43,7 @@ struct LaunchSpec {
   std::string discovery_server;        // "IP:PORT" of a fastdds discovery server; empty: multicast discovery
   std::string security_dir;            // DDS-Security files (dafctl security init); empty: off
   double stop_timeout_s = 5.0;
+  std::uint32_t frame_bytes = 0;       // DAF_FRAME_BYTES of every component (runtime::NodeOptions::frame_bytes)
   std::vector<ComponentSpec> components;
 };
 

@@ -230,6 +230,7 @@ std::vector<std::string> Supervisor::child_env(const ComponentSpec& s) const {
   set("DAF_TOPIC_PREFIX", spec_.topic_prefix);
   set("DAF_TRANSPORT", spec_.transport);
   set("DAF_COMPONENT_NAME", s.name);
+  set("DAF_FRAME_BYTES", std::to_string(spec_.frame_bytes));
   if (!spec_.discovery_server.empty()) set("ROS_DISCOVERY_SERVER", spec_.discovery_server);  // Fast DDS reads it
   if (!spec_.security_dir.empty()) {
     set("DAF_SECURITY_DIR", spec_.security_dir);

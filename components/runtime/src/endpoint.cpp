@@ -17,11 +17,36 @@ Endpoint::Endpoint(Node& node, const std::string& topic, eprosima::fastdds::dds:
 
 Endpoint::~Endpoint() { node_.release_topic(topic_); }
 
+std::uint32_t node_frame_bytes(const Node& node) { return node.options().frame_bytes; }
+
+namespace {
+
+// "frames" is the latched profile (a step's frame is state a late joiner
+// needs) with data-sharing: Fast DDS uses it between a writer and a reader
+// of one host when both have it and the type is bounded (a node with
+// frame_bytes), and the transport for any other reader. Every other profile
+// stays off data-sharing: a volatile data-sharing reader misses what was
+// written between the writer's match and its own (measured: 6 of 15 first
+// samples lost), which the transport's reliable repair does not.
+std::string qos_profile_of(const std::string& profile) { return profile == "frames" ? "latched" : profile; }
+
+eprosima::fastdds::dds::DataSharingQosPolicy data_sharing(const Node& node, const std::string& profile) {
+  eprosima::fastdds::dds::DataSharingQosPolicy policy;
+  if (profile == "frames" && node.options().frame_bytes > 0 && has_shared_memory(node.options().transport))
+    policy.automatic();
+  else
+    policy.off();
+  return policy;
+}
+
+}  // namespace
+
 eprosima::fastdds::dds::DataWriter* create_writer(Node& node, eprosima::fastdds::dds::Topic* topic,
                                                   const std::string& profile) {
   eprosima::fastdds::dds::DataWriterQos qos;
-  if (node.dds_publisher().get_datawriter_qos_from_profile(profile + "_writer", qos) != ReturnCode_t::RETCODE_OK)
-    throw ConfigError("QoS file has no writer profile '" + profile + "' (expected " + profile + "_writer)");
+  if (node.dds_publisher().get_datawriter_qos_from_profile(qos_profile_of(profile) + "_writer", qos) != ReturnCode_t::RETCODE_OK)
+    throw ConfigError("QoS file has no writer profile '" + profile + "' (expected " + qos_profile_of(profile) + "_writer)");
+  qos.data_sharing() = data_sharing(node, profile);
   auto* writer = node.dds_publisher().create_datawriter(topic, qos);
   if (!writer) throw DdsError("cannot create a writer on '" + topic->get_name() + "' with profile " + profile);
   return writer;
@@ -42,8 +67,9 @@ int flow_control_window(const eprosima::fastdds::dds::DataWriter& writer) {
 eprosima::fastdds::dds::DataReader* create_reader(Node& node, eprosima::fastdds::dds::Topic* topic,
                                                   const std::string& profile) {
   eprosima::fastdds::dds::DataReaderQos qos;
-  if (node.dds_subscriber().get_datareader_qos_from_profile(profile + "_reader", qos) != ReturnCode_t::RETCODE_OK)
-    throw ConfigError("QoS file has no reader profile '" + profile + "' (expected " + profile + "_reader)");
+  if (node.dds_subscriber().get_datareader_qos_from_profile(qos_profile_of(profile) + "_reader", qos) != ReturnCode_t::RETCODE_OK)
+    throw ConfigError("QoS file has no reader profile '" + profile + "' (expected " + qos_profile_of(profile) + "_reader)");
+  qos.data_sharing() = data_sharing(node, profile);
   auto* reader = node.dds_subscriber().create_datareader(topic, qos);
   if (!reader) throw DdsError("cannot create a reader on '" + topic->get_name() + "' with profile " + profile);
   return reader;
@@ -51,6 +77,12 @@ eprosima::fastdds::dds::DataReader* create_reader(Node& node, eprosima::fastdds:
 
 void delete_reader(Node& node, eprosima::fastdds::dds::DataReader* reader) {
   node.dds_subscriber().delete_datareader(reader);
+}
+
+void log_oversized(const std::string& topic, std::size_t bytes, std::uint32_t bound) {
+  spdlog::error("not sent on '{}': a frame of {} bytes serialized is larger than this node's frame_bytes ({}, "
+                "DAF_FRAME_BYTES or the launch file's frame_bytes)",
+                topic, bytes, bound);
 }
 
 void log_invalid_message(const std::string& topic, const std::string& reason) {

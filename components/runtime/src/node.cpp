@@ -53,6 +53,19 @@ int parse_domain(const std::string& text, const std::string& where) {
   return value;
 }
 
+std::uint32_t parse_frame_bytes(const std::string& text, const std::string& where) {
+  std::size_t used = 0;
+  long long value = -1;
+  try {
+    value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size()) throw ConfigError(where + ": '" + text + "' is not an integer number of bytes");
+  if (const auto why = frame_bytes_problem(value); !why.empty()) throw ConfigError(where + ": " + why);
+  return static_cast<std::uint32_t>(value);
+}
+
 // Participant ids held by this process's Nodes: Fast DDS refuses a second
 // participant of one process on an id it holds, whatever the domain.
 std::mutex ids_mutex;
@@ -104,6 +117,7 @@ NodeOptions NodeOptions::from_environment(const std::string& name) {
   if (const char* q = env("DAF_QOS_FILE")) o.qos_file = q;
   if (const char* d = env("DAF_SECURITY_DIR")) o.security_dir = d;
   if (const char* i = env("DAF_SECURITY_IDENTITY")) o.security_identity = i;
+  if (const char* f = env("DAF_FRAME_BYTES")) o.frame_bytes = parse_frame_bytes(f, "DAF_FRAME_BYTES");
   o.validate();
   return o;
 }
@@ -113,6 +127,7 @@ void NodeOptions::validate() const {
     throw ConfigError("domain id " + std::to_string(domain_id) + " is out of range 0.." +
                       std::to_string(kMaxDomainId));
   if (!is_transport(transport)) throw ConfigError("transport '" + transport + "' is not one of " + kTransports);
+  if (const auto why = frame_bytes_problem(frame_bytes); !why.empty()) throw ConfigError("frame_bytes: " + why);
   if (const char c = bad_prefix_char(topic_prefix))
     throw ConfigError("topic prefix '" + topic_prefix + "' holds '" + std::string(1, c) +
                       "': DDS topic names take only letters, digits, '_' and '/'");

@@ -14,6 +14,20 @@ inline bool is_transport(const std::string& name) {
   return name == "loopback" || name == "udp" || name == "lan" || name == "lan_udp";
 }
 
+// Whether `transport` carries shared memory (data-sharing is off where it does not).
+inline bool has_shared_memory(const std::string& transport) { return transport == "loopback" || transport == "lan"; }
+
+// NodeOptions::frame_bytes: 0 (no data-sharing) or a bound a writer's 17
+// shared slots can afford (64 MiB: a 2048 x 2048 frame with its labels).
+inline constexpr long long kMinFrameBytes = 4096;
+inline constexpr long long kMaxFrameBytes = 64ll << 20;
+// Empty if `bytes` is a valid frame_bytes, else why not.
+inline std::string frame_bytes_problem(long long bytes) {
+  if (bytes == 0 || (bytes >= kMinFrameBytes && bytes <= kMaxFrameBytes)) return "";
+  return std::to_string(bytes) + " is neither 0 (no data-sharing) nor in " + std::to_string(kMinFrameBytes) + ".." +
+         std::to_string(kMaxFrameBytes) + " bytes";
+}
+
 // Topic prefixes hold what every DDS vendor accepts in a topic name (Cyclone
 // is the strictest): letters, digits, '_' and '/'. Returns the first
 // character that is not one of those, or '\0' when the prefix is good.

@@ -4,11 +4,15 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 
 namespace daf::runtime {
 
 class Node;
+
+// The node's NodeOptions::frame_bytes (its frames' bound, 0 = unbounded).
+std::uint32_t node_frame_bytes(const Node& node);
 
 class Endpoint {
  public:

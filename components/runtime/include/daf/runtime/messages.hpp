@@ -13,9 +13,11 @@
 #include <daf_msgs/SoundInferencePubSubTypes.h>
 
 #include <fastcdr/exceptions/Exception.h>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <cstdint>
 #include <new>
+#include <type_traits>
 
 namespace daf::runtime {
 
@@ -50,6 +52,18 @@ class SafeTypeSupport : public Generated {
   }
 };
 
+// A type support that declares its type bounded by `max_bytes` serialized
+// (encapsulation included): what Fast DDS needs to deliver it by
+// data-sharing, where the writer serialises into shared memory and a reader
+// on the same host deserialises from there (two copies of a frame instead of
+// four: docs/performance.md). A larger sample cannot be written.
+template <class Generated>
+class BoundedTypeSupport : public SafeTypeSupport<Generated> {
+ public:
+  explicit BoundedTypeSupport(std::uint32_t max_bytes) { this->m_typeSize = max_bytes; }
+  bool is_bounded() const override { return true; }
+};
+
 template <class T> struct MessageTraits;  // specialised below for every message type
 
 #define DAF_REGISTER_MESSAGE(T)                                   \
@@ -74,5 +88,25 @@ DAF_REGISTER_MESSAGE(Blob);
 DAF_REGISTER_MESSAGE(PlainBlob);
 
 #undef DAF_REGISTER_MESSAGE
+
+// The one type that may go by data-sharing: the RGB-D frame, the stack's
+// largest message (NodeOptions::frame_bytes).
+template <class T>
+constexpr bool kShareableFrame = std::is_same_v<T, daf_msgs::RgbdFrame>;
+
+// Serialized size of a message, encapsulation included.
+template <class T>
+std::size_t serialized_bytes(const T& message) {
+  return T::getCdrSerializedSize(message) + 4;
+}
+
+// The type support of T for a node whose frames are bounded by `frame_bytes`
+// (0: unbounded, every message through the transport).
+template <class T>
+eprosima::fastdds::dds::TypeSupport make_type_support(std::uint32_t frame_bytes) {
+  if constexpr (kShareableFrame<T>)
+    if (frame_bytes > 0) return eprosima::fastdds::dds::TypeSupport(new BoundedTypeSupport<daf_msgs::RgbdFramePubSubType>(frame_bytes));
+  return eprosima::fastdds::dds::TypeSupport(new typename MessageTraits<T>::TypeSupport());
+}
 
 }  // namespace daf::runtime

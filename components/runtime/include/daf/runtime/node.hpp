@@ -29,10 +29,16 @@ struct NodeOptions {
   std::string qos_file;            // empty: default_qos_file()
   std::string security_dir;        // DDS-Security files (security.hpp); empty: none
   std::string security_identity;   // whose identity in security_dir; empty: name
+  // The largest RGB-D frame, serialized, this node writes or reads by Fast
+  // DDS data-sharing (the "frames" profile, same host, loopback and lan
+  // transports): a writer keeps 17 slots of this size in /dev/shm. 0: frames
+  // go through the transport like every other message. Writer and reader
+  // must agree (dafctl launch gives every component the file's frame_bytes).
+  std::uint32_t frame_bytes = 0;
 
   // Defaults overridden by DAF_DOMAIN_ID, DAF_TOPIC_PREFIX, DAF_TRANSPORT,
-  // DAF_QOS_FILE, DAF_SECURITY_DIR and DAF_SECURITY_IDENTITY; a bad value is
-  // a ConfigError naming the variable.
+  // DAF_QOS_FILE, DAF_SECURITY_DIR, DAF_SECURITY_IDENTITY and
+  // DAF_FRAME_BYTES; a bad value is a ConfigError naming the variable.
   static NodeOptions from_environment(const std::string& name);
   void validate() const;
 };
@@ -51,7 +57,8 @@ class Node {
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
-  // profile: stream | latched | command | sensor (config/qos/daf_qos.xml).
+  // profile: stream | latched | command | sensor (config/qos/daf_qos.xml), or
+  // frames: latched by data-sharing where frame_bytes allows (endpoint.cpp).
   template <class T>
   std::unique_ptr<Publisher<T>> make_publisher(const std::string& topic, const std::string& profile);
   template <class T>

@@ -15,6 +15,8 @@ class Node;
 eprosima::fastdds::dds::DataWriter* create_writer(Node& node, eprosima::fastdds::dds::Topic* topic,
                                                   const std::string& profile);
 void delete_writer(Node& node, eprosima::fastdds::dds::DataWriter* writer);
+// Logs a frame refused for its size (larger than the node's frame_bytes).
+void log_oversized(const std::string& topic, std::size_t bytes, std::uint32_t bound);
 // A volatile KEEP_ALL writer in Fast DDS 2.9 drops its oldest unacknowledged
 // sample when its history is full instead of blocking. To stay lossless, the
 // Publisher waits for acknowledgments before it would overflow: the window is
@@ -25,14 +27,21 @@ template <class T>
 class Publisher : public Endpoint {
  public:
   Publisher(Node& node, const std::string& topic, const std::string& profile)
-      : Endpoint(node, topic, eprosima::fastdds::dds::TypeSupport(new typename MessageTraits<T>::TypeSupport())),
+      : Endpoint(node, topic, make_type_support<T>(node_frame_bytes(node))),
         writer_(create_writer(node, topic_, profile)),
-        window_(flow_control_window(*writer_)) {}
+        window_(flow_control_window(*writer_)),
+        bound_(kShareableFrame<T> ? node_frame_bytes(node) : 0) {}
   ~Publisher() { delete_writer(node_, writer_); }
 
   // False when the sample could not be queued (history full past the
-  // profile's max_blocking_time).
+  // profile's max_blocking_time) or is a frame larger than the node's bound.
   [[nodiscard]] bool publish(const T& message) {
+    if (bound_ > 0) {
+      if (const auto bytes = serialized_bytes(message); bytes > bound_) {
+        log_oversized(topic_name_, bytes, bound_);
+        return false;
+      }
+    }
     if (window_ > 0 && in_flight_ >= window_) {
       if (!wait_for_acknowledgments(block_timeout_)) return false;
       in_flight_ = 0;
@@ -64,6 +73,7 @@ class Publisher : public Endpoint {
  private:
   eprosima::fastdds::dds::DataWriter* writer_;
   int window_;      // unacknowledged samples allowed in flight, 0 = no limit
+  std::uint32_t bound_;  // serialized bytes a sample may have, 0 = any
   int in_flight_ = 0;
   std::chrono::milliseconds block_timeout_{10000};
 };

@@ -36,7 +36,7 @@ class Subscriber : public Endpoint {
   using InvalidHandler = std::function<void(const std::string& reason)>;
 
   Subscriber(Node& node, const std::string& topic, const std::string& profile)
-      : Endpoint(node, topic, eprosima::fastdds::dds::TypeSupport(new typename MessageTraits<T>::TypeSupport())),
+      : Endpoint(node, topic, make_type_support<T>(node_frame_bytes(node))),
         reader_(create_reader(node, topic_, profile)),
         sample_(std::make_unique<T>()) {
     invalid_ = [name = topic_name_](const std::string& why) { log_invalid_message(name, why); };
