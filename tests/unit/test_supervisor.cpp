@@ -3,6 +3,7 @@
 // signal it through $PPID, so no test depends on sleeps racing each other.
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -357,5 +358,33 @@ TEST(ShmCleanup, RemovesOnlyUnusedPortsOfTheDomain) {
   for (const char* f : {"fastrtps_port8162", "fastrtps_port8162_el", "fastrtps_port7410", "fastrtps_port8400", "fastrtps_0123456789abcdef"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   ::close(held);
+  fs::remove_all(dir);
+}
+
+// Data-sharing files of killed endpoints: removed when old and unmapped; a
+// mapped one (a live endpoint's) and a fresh one (being created) stay.
+TEST(ShmCleanup, RemovesOnlyOldUnmappedDataSharingFiles) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("shm_sharing_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto touch = [&](const std::string& f, bool old) {
+    std::ofstream(dir / f) << std::string(4096, 'x');
+    if (old) fs::last_write_time(dir / f, fs::file_time_type::clock::now() - std::chrono::minutes(5));
+  };
+  touch("fast_datasharing_01.0f.aa_0.0.1.3", true);   // orphaned
+  touch("fast_datasharing_01.0f.bb_0.0.1.3", true);   // mapped below
+  touch("fast_datasharing_01.0f.cc_0.0.1.3", false);  // fresh
+  touch("fastrtps_port7410", true);                   // not data-sharing's
+  const int fd = ::open((dir / "fast_datasharing_01.0f.bb_0.0.1.3").c_str(), O_RDONLY);
+  ASSERT_GE(fd, 0);
+  void* map = ::mmap(nullptr, 4096, PROT_READ, MAP_SHARED, fd, 0);
+  ASSERT_NE(map, MAP_FAILED);
+  const auto removed = daf::launch::remove_unused_datasharing_files(dir.string(), 10.0);
+  EXPECT_EQ(removed, std::vector<std::string>{"fast_datasharing_01.0f.aa_0.0.1.3"});
+  for (const char* f : {"fast_datasharing_01.0f.bb_0.0.1.3", "fast_datasharing_01.0f.cc_0.0.1.3", "fastrtps_port7410"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  ::munmap(map, 4096);
+  ::close(fd);
   fs::remove_all(dir);
 }

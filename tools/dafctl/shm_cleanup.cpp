@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <chrono>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -64,6 +65,25 @@ std::vector<std::string> remove_unused_domain_ports(int domain_id, const std::st
     for (const auto& f : {base, base + "_el", "sem." + base + "_mutex"})
       if (fs::remove(fs::path(shm_dir) / f, ec)) removed.push_back(f);
   }
+  return removed;
+}
+
+std::vector<std::string> remove_unused_datasharing_files(const std::string& shm_dir, double min_age_s) {
+  std::vector<std::string> candidates;
+  std::error_code ec;
+  const auto now = fs::file_time_type::clock::now();
+  for (const auto& e : fs::directory_iterator(shm_dir, ec)) {
+    const auto name = e.path().filename().string();
+    if (name.rfind("fast_datasharing_", 0) != 0) continue;
+    const auto written = fs::last_write_time(e.path(), ec);
+    if (ec || std::chrono::duration<double>(now - written).count() < min_age_s) continue;
+    candidates.push_back(name);
+  }
+  std::vector<std::string> removed;
+  if (candidates.empty()) return removed;
+  const auto mapped = mapped_files(shm_dir);
+  for (const auto& name : candidates)
+    if (!mapped.count(name) && fs::remove(fs::path(shm_dir) / name, ec)) removed.push_back(name);
   return removed;
 }
 

@@ -15,4 +15,11 @@ namespace daf::launch {
 // (if any) nobody holds. Returns the files removed.
 std::vector<std::string> remove_unused_domain_ports(int domain_id, const std::string& shm_dir = "/dev/shm");
 
+// Fast DDS data-sharing files (fast_datasharing_<guid>: a writer's pool of
+// frames, a reader's notifications) are removed by their endpoint when it is
+// deleted, and left behind when its process is killed. They carry no domain,
+// so this removes those that no live process maps and that are older than
+// `min_age_s` (a writer maps its file as it creates it). Returns the files removed.
+std::vector<std::string> remove_unused_datasharing_files(const std::string& shm_dir = "/dev/shm", double min_age_s = 10.0);
+
 }  // namespace daf::launch

@@ -455,6 +455,8 @@ void Supervisor::clean_domain_ports() const noexcept {
     const auto removed = remove_unused_domain_ports(spec_.domain_id);
     if (!removed.empty())
       log("removed " + std::to_string(removed.size()) + " unused shared-memory port files of domain " + std::to_string(spec_.domain_id));
+    const auto pools = remove_unused_datasharing_files();
+    if (!pools.empty()) log("removed " + std::to_string(pools.size()) + " unused data-sharing files");
   } catch (const std::exception&) {
   }
 }
