@@ -2,6 +2,7 @@
 #include "daf/taxonomy.hpp"
 
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -19,11 +20,21 @@ static_assert(extent_of<decltype(std::declval<daf_msgs::SoundInference>().catego
                   extent_of<decltype(std::declval<daf_msgs::ObjectCandidate>().category_prob())> == kNumCategories,
               "an IDL category or material array differs from daf/taxonomy.hpp");
 
+// Whether every value lies in [lo, hi] (NaN lies nowhere), tested without a
+// branch per value so that the loop vectorises (this file is built at -O3): a
+// frame's 150 000 depths took 68 us with std::isfinite and an early return.
+template <class Seq, class T>
+bool all_within(const Seq& values, T lo, T hi) {
+  const T* v = values.data();
+  unsigned ok = 1;  // a bool here is not vectorised (GCC 12)
+  for (std::size_t i = 0, n = values.size(); i < n; ++i) ok &= (v[i] >= lo) & (v[i] <= hi);
+  return ok != 0;
+}
+
 template <class Seq>
 bool all_finite(const Seq& values) {
-  for (const auto v : values)
-    if (!std::isfinite(v)) return false;
-  return true;
+  using T = typename Seq::value_type;
+  return all_within(values, std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max());
 }
 
 std::string sized(const char* field, std::size_t actual, std::size_t expected) {
@@ -99,8 +110,7 @@ std::string validate_message(const daf_msgs::RgbdFrame& m) {
   if (m.depth().size() != pixels) return sized("depth", m.depth().size(), pixels);
   if (!m.category().empty() && m.category().size() != pixels) return sized("category", m.category().size(), pixels);
   if (!m.instance().empty() && m.instance().size() != pixels) return sized("instance", m.instance().size(), pixels);
-  for (const float d : m.depth())
-    if (!std::isfinite(d) || d < 0) return "depth contains NaN, infinite or negative values";
+  if (!all_within(m.depth(), 0.0f, std::numeric_limits<float>::max())) return "depth contains NaN, infinite or negative values";
   const auto& k = m.intrinsics();
   if (!(k.fx() > 0) || !(k.fy() > 0) || !std::isfinite(k.fx()) || !std::isfinite(k.fy()) ||
       !std::isfinite(k.cx()) || !std::isfinite(k.cy()))
