@@ -26,8 +26,8 @@ namespace {
 // of one host when both have it and the type is bounded (a node with
 // frame_bytes), and the transport for any other reader. Every other profile
 // stays off data-sharing: a volatile data-sharing reader misses what was
-// written between the writer's match and its own (measured: 6 of 15 first
-// samples lost), which the transport's reliable repair does not.
+// written between the writer's match and its own (measured: 4 and 6 first
+// samples of 15 lost in two runs), which the transport's reliable repair does not.
 std::string qos_profile_of(const std::string& profile) { return profile == "frames" ? "latched" : profile; }
 
 eprosima::fastdds::dds::DataSharingQosPolicy data_sharing(const Node& node, const std::string& profile) {
