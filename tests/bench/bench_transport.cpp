@@ -180,14 +180,44 @@ NodeOptions g_options;
 struct Stats {
   std::vector<double> one_way_us;
   void add(std::int64_t ns) { one_way_us.push_back(ns * 1e-3); }
-  void report(benchmark::State& state) {
+  double quantile(double p) {
     std::sort(one_way_us.begin(), one_way_us.end());
-    auto q = [&](double p) { return one_way_us.empty() ? 0 : one_way_us[static_cast<std::size_t>(p * (one_way_us.size() - 1))]; };
-    state.counters["median_us"] = q(0.5);
-    state.counters["p90_us"] = q(0.9);
-    state.counters["p99_us"] = q(0.99);
+    return one_way_us.empty() ? 0 : one_way_us[static_cast<std::size_t>(p * (one_way_us.size() - 1))];
+  }
+  void report(benchmark::State& state) {
+    state.counters["median_us"] = quantile(0.5);
+    state.counters["p90_us"] = quantile(0.9);
+    state.counters["p99_us"] = quantile(0.99);
   }
 };
+
+// Runs `a` and `b` (one ping-pong each: its one-way ns, or -1 for no reply)
+// once an iteration, alternating which goes first, so that both see the
+// same machine state: the ratio of their medians is free of the drift
+// between separate runs. False when a reply did not come.
+template <class A, class B>
+bool alternate(benchmark::State& state, A a, B b, Stats& sa, Stats& sb) {
+  bool a_first = true;
+  for (auto _ : state) {
+    std::int64_t x = 0, y = 0;
+    if (a_first) {
+      x = a();
+      y = b();
+    } else {
+      y = b();
+      x = a();
+    }
+    a_first = !a_first;
+    if (x < 0 || y < 0) {
+      state.SkipWithError("no reply");
+      return false;
+    }
+    sa.add(x);
+    sb.add(y);
+    state.SetIterationTime((x + y) * 1e-9);
+  }
+  return true;
+}
 
 // One side of a benchmark: send a ping of `size` bytes, receive the pong.
 struct LayerSide {
@@ -275,9 +305,7 @@ void BM_Latency(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
 }
 
-// One ping-pong through the layer and one through raw Fast DDS per iteration,
-// alternating, so both see the same machine state: the ratio of their
-// medians is the layer's cost, free of the drift between separate runs.
+// One ping-pong of `msg` through a side (the layer or raw Fast DDS): its one-way ns, or -1.
 template <class Side>
 std::int64_t ping_pong(Side& s, daf_msgs::Blob& msg, std::uint32_t seq) {
   msg.header().seq(seq);
@@ -288,34 +316,15 @@ std::int64_t ping_pong(Side& s, daf_msgs::Blob& msg, std::uint32_t seq) {
   return pong ? pong->header().stamp_ns() : -1;
 }
 
+// The layer against raw Fast DDS, alternating: the ratio of their medians is the layer's cost.
 void BM_LatencyPaired(benchmark::State& state) {
   auto& layer = side<LayerSide>();
   auto& raw = side<RawSide>();
   auto msg = payload(static_cast<std::size_t>(state.range(0)));
   Stats l, r;
   static std::uint32_t seq = 1u << 30;  // apart from the other latency runs' numbers
-  bool layer_first = true;  // alternates, so neither always goes first
-  for (auto _ : state) {
-    std::int64_t a = 0, b = 0;
-    if (layer_first) {
-      a = ping_pong(layer, msg, ++seq);
-      b = ping_pong(raw, msg, ++seq);
-    } else {
-      b = ping_pong(raw, msg, ++seq);
-      a = ping_pong(layer, msg, ++seq);
-    }
-    layer_first = !layer_first;
-    if (a < 0 || b < 0) {
-      state.SkipWithError("no reply");
-      break;
-    }
-    l.add(a);
-    r.add(b);
-    state.SetIterationTime((a + b) * 1e-9);
-  }
-  std::sort(l.one_way_us.begin(), l.one_way_us.end());
-  std::sort(r.one_way_us.begin(), r.one_way_us.end());
-  const double lm = l.one_way_us[l.one_way_us.size() / 2], rm = r.one_way_us[r.one_way_us.size() / 2];
+  if (!alternate(state, [&] { return ping_pong(layer, msg, ++seq); }, [&] { return ping_pong(raw, msg, ++seq); }, l, r)) return;
+  const double lm = l.quantile(0.5), rm = r.quantile(0.5);
   state.counters["layer_median_us"] = lm;
   state.counters["raw_median_us"] = rm;
   state.counters["layer_over_raw"] = lm / rm;
@@ -428,8 +437,8 @@ struct FrameSide {
 };
 std::unique_ptr<FrameSide> g_frames;
 
-// The frame hop by data-sharing and through the transport, alternating, so
-// both see the same machine: the figure of record for issue 22's 250 us.
+// The frame hop by data-sharing and through the transport, alternating: the
+// figure of record for issue 22's 250 us.
 void BM_FramePaired(benchmark::State& state) {
   if (!g_frames) {
     g_frames = std::make_unique<FrameSide>();
@@ -437,31 +446,10 @@ void BM_FramePaired(benchmark::State& state) {
   }
   auto& f = *g_frames;
   Stats shared, plain;
-  bool shared_first = true;
-  for (auto _ : state) {
-    std::int64_t a = 0, b = 0;
-    if (shared_first) {
-      a = f.hop(*f.shared);
-      b = f.hop(*f.plain);
-    } else {
-      b = f.hop(*f.plain);
-      a = f.hop(*f.shared);
-    }
-    shared_first = !shared_first;
-    if (a < 0 || b < 0) {
-      state.SkipWithError("no reply");
-      break;
-    }
-    shared.add(a);
-    plain.add(b);
-    state.SetIterationTime((a + b) * 1e-9);
-  }
-  std::sort(shared.one_way_us.begin(), shared.one_way_us.end());
-  std::sort(plain.one_way_us.begin(), plain.one_way_us.end());
-  if (shared.one_way_us.empty()) return;
-  const double sm = shared.one_way_us[shared.one_way_us.size() / 2], pm = plain.one_way_us[plain.one_way_us.size() / 2];
+  if (!alternate(state, [&] { return f.hop(*f.shared); }, [&] { return f.hop(*f.plain); }, shared, plain)) return;
+  const double sm = shared.quantile(0.5), pm = plain.quantile(0.5);
   state.counters["datasharing_median_us"] = sm;
-  state.counters["datasharing_p90_us"] = shared.one_way_us[shared.one_way_us.size() * 9 / 10];
+  state.counters["datasharing_p90_us"] = shared.quantile(0.9);
   state.counters["transport_median_us"] = pm;
   state.counters["transport_over_datasharing"] = pm / sm;
   state.counters["frame_bytes"] = static_cast<double>(serialized_bytes(f.frame));
