@@ -17,8 +17,8 @@ inline bool is_transport(const std::string& name) {
 // Whether `transport` carries shared memory (data-sharing is off where it does not).
 inline bool has_shared_memory(const std::string& transport) { return transport == "loopback" || transport == "lan"; }
 
-// NodeOptions::frame_bytes: 0 (no data-sharing) or a bound a writer's 17
-// shared slots can afford (64 MiB: a 2048 x 2048 frame with its labels).
+// NodeOptions::frame_bytes: 0 (no data-sharing) or a bound a writer's pool
+// of shared slots can afford (64 MiB: a 2048 x 2048 frame with its labels).
 inline constexpr long long kMinFrameBytes = 4096;
 inline constexpr long long kMaxFrameBytes = 64ll << 20;
 // Empty if `bytes` is a valid frame_bytes, else why not.

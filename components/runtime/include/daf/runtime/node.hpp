@@ -31,7 +31,8 @@ struct NodeOptions {
   std::string security_identity;   // whose identity in security_dir; empty: name
   // The largest RGB-D frame, serialized, this node writes or reads by Fast
   // DDS data-sharing (the "frames" profile, same host, loopback and lan
-  // transports): a writer keeps 17 slots of this size in /dev/shm. 0: frames
+  // transports): a writer keeps a pool of such slots in /dev/shm (two for
+  // the latched frames: 2 MiB for the stack's 1 MiB). 0: frames
   // go through the transport like every other message. Writer and reader
   // must agree (dafctl launch gives every component the file's frame_bytes).
   std::uint32_t frame_bytes = 0;
