@@ -193,7 +193,7 @@ std::string read_text(const fs::path& file) {
 
 }  // namespace
 
-// A 256 x 256 view with its labels is 655 500 bytes serialized: a 600 000
+// A 256 x 256 view with its labels is 655 516 bytes serialized: a 600 000
 // byte frame bound refuses it at start, naming both, with the config exit code.
 TEST(SimBridge, ACameraWhoseFramesExceedFrameBytesIsRefusedAtStart) {
   (void)daf::test::isolated_options();
@@ -204,7 +204,7 @@ TEST(SimBridge, ACameraWhoseFramesExceedFrameBytesIsRefusedAtStart) {
       "/bin/sh", {"-c", "DAF_FRAME_BYTES=600000 exec " + std::string(DAF_BIN_DIR) + "/daf_sim_bridge --config " + DAF_SOURCE_DIR +
                             "/config/sim/serve.yaml --set labels=true >" + log + " 2>&1"});
   EXPECT_EQ(wait_exit(sim, 60s), 2) << read_text(log);
-  EXPECT_NE(read_text(log).find("camera 256 x 256 with labels makes frames of 655"), std::string::npos) << read_text(log);
+  EXPECT_NE(read_text(log).find("camera 256 x 256 with labels makes frames of 655516 "), std::string::npos) << read_text(log);
   EXPECT_NE(read_text(log).find("more than frame_bytes 600000"), std::string::npos) << read_text(log);
   fs::remove_all(dir);
 }
