@@ -37,7 +37,10 @@ add_library(daf_sim
   src/episode.cpp
   src/episode_config.cpp
   src/parallel_jobs.cpp
-  src/frame_dataset.cpp)
+  src/frame_dataset.cpp
+  src/find_fallen_reward.cpp
+  src/worker_pool.cpp
+  src/vector_env.cpp)
 target_include_directories(daf_sim PUBLIC include)
 target_link_libraries(daf_sim PUBLIC Eigen3::Eigen daf_geometry daf_taxonomy daf_episode_metrics daf_config nlohmann_json::nlohmann_json PRIVATE embree daf_audio daf_io daf_frame_files fftw3 fftw3f mysofa nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs daf_warnings)
 target_compile_definitions(daf_sim PRIVATE DAF_MODE_TABLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pyimpact_modes")

@@ -47,6 +47,8 @@ daf_unit_test(test_rgbd_renderer unit/test_rgbd_renderer.cpp)
 daf_unit_test(test_object_shape unit/test_object_shape.cpp)
 daf_unit_test(test_episode unit/test_episode.cpp)
 target_compile_definitions(test_episode PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
+daf_unit_test(test_vector_env unit/test_vector_env.cpp)
+target_compile_definitions(test_vector_env PRIVATE DAF_SIM_CONFIG_DIR="${DAF_SOURCE_DIR}/config/sim")
 
 set(DAF_TEST_LIBS daf_vision_maps daf_sim)
 daf_unit_test(test_vision_maps unit/test_vision_maps.cpp)

@@ -20,6 +20,11 @@ max_steps: 200              # actions per episode, found claims included
 max_found_claims: 2
 min_target_pixels: 1        # of the target in the view for a claim to succeed
 success_distance: 2.0       # m, agent base to target centre
+reward:                     # Find Fallen's reward (tdw_gym.py; sim_bridge/include/daf/sim/find_fallen_reward.hpp)
+  step_cost: 0.01           # paid on every action
+  success: 10               # for a found claim that succeeds
+  approach: 1               # times the sign of the distance's decrease, on an action that moved the agent
+  min_move: 0.01            # m: a move shorter than this earns no approach term
 step_timeout: 10            # s without an action for the current step: the episode fails
 start_timeout: 60           # s for the first action of an episode (components load models)
 wait_for_agent: 30          # s to wait for an agent before the first episode

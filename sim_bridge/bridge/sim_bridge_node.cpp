@@ -19,7 +19,7 @@ SimBridge::SimBridge(int argc, char** argv) : Component("sim_bridge", argc, argv
 void SimBridge::on_start() {
   allow_config_keys({"episodes", "seed", "split", "families", "camera", "body", "max_steps", "max_found_claims",
                      "min_target_pixels", "success_distance", "step_timeout", "start_timeout", "wait_for_agent", "start_delay", "repeat_period",
-                     "records", "labels", "publish_truth", "sim_config_dir", "render_threads", "shard"});
+                     "records", "labels", "publish_truth", "sim_config_dir", "render_threads", "shard", "reward"});
   const auto& c = config();
   episode_config_ = sim::episode_config_from(c);
   episodes_ = c.get_or<std::size_t>("episodes", 1);

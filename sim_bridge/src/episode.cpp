@@ -70,14 +70,21 @@ void EpisodeConfig::validate() const {
 }
 
 Episode::Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::uint64_t seed, std::size_t index)
-    : config_(config), catalog_(&world.catalog), plan_(plan_episode(config, world, seed, index)) {
+    : config_(config), world_(&world), catalog_(&world.catalog) {
   config_.validate();
-  scene_ = make_scene(world.family(plan_.family), plan_.room);
+  config_.reward.validate();
+  if (config_.render_threads > 1) render_pool_ = std::make_shared<WorkerPool>(config_.render_threads);
+  reset(seed, index);
+}
+
+void Episode::reset(std::uint64_t seed, std::size_t index) {
+  plan_ = plan_episode(config_, *world_, seed, index);
+  scene_ = make_scene(world_->family(plan_.family), plan_.room);
   const auto look = scene_look(scene_);
   // A trial whose target cannot be reached and seen within the action budget
   // is redrawn: such an episode would only measure the simulator.
   for (int attempt = 0;; ++attempt) {
-    trial_ = sample_trial(scene_, world.catalog, plan_.trial_seed + static_cast<std::uint64_t>(attempt), config_.trial);
+    trial_ = sample_trial(scene_, world_->catalog, plan_.trial_seed + static_cast<std::uint64_t>(attempt), config_.trial);
     objects_ = trial_objects(trial_);
     renderer_ = std::make_unique<RgbdRenderer>(scene_, objects_, look);
     oracle_ = std::make_unique<SuccessOracle>(*renderer_, config_.camera, objects_.front(), config_.success);
@@ -85,48 +92,61 @@ Episode::Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::ui
     if (reference_.least_actions > 0 && std::isfinite(reference_.shortest_path)) break;
     if (attempt == 19) throw AcousticsError(scene_.id + ": no solvable trial in 20 draws");
   }
-  sound_ = render_trial_sound(trial_, scene_, world.catalog, *world.hrtf, config_.trial);
+  sound_ = render_trial_sound(trial_, scene_, world_->catalog, *world_->hrtf, config_.trial);
   pose_ = trial_.agent;
-  path_.push_back(pose_);
+  result_ = EpisodeResult{};
+  walked_ = 0;
+  first_possible_step_ = -1;
+  first_possible_path_ = 0;
+  actions_.clear();
+  path_.assign(1, pose_);
+  close_view_pixels_.assign(objects_.size(), 0);
+  claims_ = nlohmann::json::array();
+  ignored_.clear();
   result_.shortest_path = reference_.shortest_path;
   result_.min_actions = reference_.least_actions;
   observe();
 }
 
 void Episode::observe() {
-  renderer_->render(config_.camera, camera(), view_, config_.render_threads);
+  renderer_->render(config_.camera, camera(), view_, render_pool_.get());
   result_.final_distance = target_distance(pose_, target());
-  close_view_pixels_.resize(objects_.size(), 0);
+  // Every object's pixels in one pass over the labels (instances 1..n).
+  pixels_.assign(objects_.size() + 1, 0);
+  for (const std::uint16_t id : view_.instance)
+    if (id - 1u < objects_.size()) ++pixels_[id];
   for (std::size_t i = 0; i < objects_.size(); ++i)
     if (target_distance(pose_, objects_[i]) <= kCloseViewRange)
-      close_view_pixels_[i] = std::max(close_view_pixels_[i], view_.count(objects_[i].instance));
-  if (first_possible_step_ < 0 && claim_succeeds(config_.success, pose_, target(), view_)) {
+      close_view_pixels_[i] = std::max(close_view_pixels_[i], pixels_[objects_[i].instance]);
+  if (first_possible_step_ < 0 && claim_possible_now()) {
     first_possible_step_ = result_.actions;
     first_possible_path_ = walked_;
   }
 }
 
+bool Episode::claim_possible_now() const {
+  return target_distance(pose_, target()) < config_.success.distance &&
+         pixels_[kInstanceTarget] >= static_cast<std::size_t>(config_.success.min_pixels);
+}
+
 Episode::StepOutcome Episode::act(Action action) {
   if (result_.done) throw std::logic_error("episode " + std::to_string(plan_.episode_id) + " is over");
   StepOutcome out;
+  const AgentPose before = pose_;
   ++result_.actions;
   actions_.push_back(action_name(action));
   if (action == Action::Found) {
     out.claim = true;
     ++result_.found_claims;
-    out.claim_succeeded = claim_succeeds(config_.success, pose_, target(), view_);
+    out.claim_succeeded = claim_possible_now();
     claims_.push_back({{"step", result_.actions - 1},
                        {"success", out.claim_succeeded},
                        {"distance", target_distance(pose_, target())},
-                       {"target_pixels", view_.count(target().instance)}});
-    if (out.claim_succeeded) {
+                       {"target_pixels", pixels_[kInstanceTarget]}});
+    if (out.claim_succeeded)
       finish(true, "found");
-      return out;
-    }
-    if (result_.found_claims >= config_.max_found_claims) {
+    else if (result_.found_claims >= config_.max_found_claims)
       finish(false, "claims_exhausted");
-      return out;
-    }
   } else {
     const auto m = apply_action(scene_, config_.body, pose_, action);
     out.collided = m.collided;
@@ -136,7 +156,12 @@ Episode::StepOutcome Episode::act(Action action) {
     path_.push_back(pose_);
     observe();
   }
-  if (result_.actions >= config_.max_steps) finish(false, "max_steps");
+  out.terminated = result_.done;
+  if (!result_.done && result_.actions >= config_.max_steps) {
+    finish(false, "max_steps");
+    out.truncated = true;
+  }
+  out.reward = find_fallen_reward(config_.reward, before, pose_, target(), out.claim_succeeded);
   return out;
 }
 

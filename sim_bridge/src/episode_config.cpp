@@ -36,8 +36,15 @@ EpisodeConfig episode_config_from(const config::Config& c) {
   e.success.min_pixels = c.get_or<int>("min_target_pixels", e.success.min_pixels);
   e.success.distance = c.get_or<double>("success_distance", e.success.distance);
   e.render_threads = c.get_or<int>("render_threads", e.render_threads);
+  const auto reward = c.child_or_empty("reward");
+  reward.require_only({"step_cost", "success", "approach", "min_move"});
+  e.reward.step_cost = reward.get_or<double>("step_cost", e.reward.step_cost);
+  e.reward.success = reward.get_or<double>("success", e.reward.success);
+  e.reward.approach = reward.get_or<double>("approach", e.reward.approach);
+  e.reward.min_move = reward.get_or<double>("min_move", e.reward.min_move);
   try {
     e.validate();
+    e.reward.validate();
   } catch (const std::invalid_argument& bad) {
     throw config::ConfigError(c.where() + ": " + bad.what());
   }

@@ -9,7 +9,6 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace daf::sim {
 namespace {
@@ -249,8 +248,14 @@ RgbdImage RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose
 }
 
 void RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out, int threads) const {
-  camera.validate();
   if (threads < 1) throw std::invalid_argument("render: threads must be at least 1, got " + std::to_string(threads));
+  if (threads == 1) return render(camera, pose, out, nullptr);
+  WorkerPool pool(threads);
+  render(camera, pose, out, &pool);
+}
+
+void RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out, WorkerPool* pool) const {
+  camera.validate();
   const int w = camera.width, h = camera.height;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   out.width = w;
@@ -261,13 +266,17 @@ void RgbdRenderer::render(const CameraModel& camera, const CameraPose& pose, Rgb
   out.instance.resize(n);
   // Pixels are independent: bands of 4-row tiles, one band a thread, give
   // the same image for any thread count.
+  const int threads = pool ? pool->threads() : 1;
   const int bands = std::min(threads, (h + 3) / 4);
   const int tiles_per_band = ((h + 3) / 4 + bands - 1) / bands;
-  std::vector<std::thread> helpers;
-  for (int b = 1; b < bands; ++b)
-    helpers.emplace_back([&, b] { impl_->render_rows(camera, pose, 4 * b * tiles_per_band, 4 * (b + 1) * tiles_per_band, out); });
-  impl_->render_rows(camera, pose, 0, 4 * tiles_per_band, out);
-  for (auto& t : helpers) t.join();
+  auto band = [&](std::size_t b) {
+    const int y0 = 4 * static_cast<int>(b) * tiles_per_band;
+    impl_->render_rows(camera, pose, y0, y0 + 4 * tiles_per_band, out);
+  };
+  if (pool)
+    pool->run(static_cast<std::size_t>(bands), band);
+  else
+    band(0);
 }
 
 int RgbdRenderer::first_hit(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {

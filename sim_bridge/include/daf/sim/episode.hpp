@@ -14,11 +14,13 @@
 #include "daf/sim/agent_body.hpp"
 #include "daf/sim/camera.hpp"
 #include "daf/sim/episode_metrics.hpp"
+#include "daf/sim/find_fallen_reward.hpp"
 #include "daf/sim/hrtf.hpp"
 #include "daf/sim/optimal_reference.hpp"
 #include "daf/sim/rgbd_renderer.hpp"
 #include "daf/sim/success_rule.hpp"
 #include "daf/sim/trial.hpp"
+#include "daf/sim/worker_pool.hpp"
 
 namespace daf::sim {
 
@@ -29,6 +31,7 @@ struct EpisodeConfig {
   BodyConfig body;
   TrialConfig trial;
   SuccessRule success;
+  RewardConfig reward;
   int max_steps = 200;         // actions, found claims included
   int max_found_claims = 2;
   int render_threads = 1;      // for each view; the image does not depend on it
@@ -74,6 +77,9 @@ class Episode {
  public:
   // Throws AcousticsError when no solvable trial is found in the room.
   Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::uint64_t seed, std::size_t index);
+  // Becomes episode `index` of `seed` as the constructor makes it, reusing
+  // the view's buffers and the render pool (no allocation per step after).
+  void reset(std::uint64_t seed, std::size_t index);
 
   const EpisodePlan& plan() const { return plan_; }
   const Scene& scene() const { return scene_; }
@@ -93,6 +99,9 @@ class Episode {
   struct StepOutcome {
     bool collided = false;
     bool claim = false, claim_succeeded = false;
+    double reward = 0;        // Find Fallen's (find_fallen_reward.hpp)
+    bool terminated = false;  // ended by a claim: found, or the last claim failed
+    bool truncated = false;   // ended by the action budget
   };
   // Applies the agent's action; throws std::logic_error when already done.
   StepOutcome act(Action action);
@@ -107,10 +116,14 @@ class Episode {
 
  private:
   void observe();
+  // The benchmark's rule (success_rule.hpp) on the current view's counts.
+  bool claim_possible_now() const;
   void finish(bool success, const std::string& reason);
 
   EpisodeConfig config_;
+  const EpisodeWorld* world_;
   const ObjectCatalog* catalog_;
+  std::shared_ptr<WorkerPool> render_pool_;  // when config_.render_threads > 1
   EpisodePlan plan_;
   Scene scene_;
   Trial trial_;
@@ -131,6 +144,7 @@ class Episode {
   // within kCloseViewRange of it (the record's "objects": what fusion over
   // views is measured on, docs/vision.md).
   std::vector<std::size_t> close_view_pixels_;
+  std::vector<std::size_t> pixels_;  // of the current view, by instance id 0..objects_.size()
   nlohmann::json claims_ = nlohmann::json::array();
   std::map<std::string, int> ignored_;
 };

@@ -22,6 +22,7 @@
 #include "daf/sim/object_catalog.hpp"
 #include "daf/sim/object_shape.hpp"
 #include "daf/sim/scene.hpp"
+#include "daf/sim/worker_pool.hpp"
 
 namespace daf::sim {
 
@@ -79,6 +80,8 @@ class RgbdRenderer {
   // threads (the caller's and threads - 1 more); the image does not depend
   // on the count. Throws std::invalid_argument for threads < 1.
   void render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out, int threads = 1) const;
+  // The same on a persistent pool's threads (null: the caller's alone).
+  void render(const CameraModel& camera, const CameraPose& pose, RgbdImage& out, WorkerPool* pool) const;
 
   // Instance id of the first surface on the segment from `from` to `to`
   // (0 < t < 1), or -1 when the segment is clear.
