@@ -57,7 +57,7 @@ if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
   set(sanitizer_env "LD_PRELOAD=${asan_lib}:${ubsan_lib};ASAN_OPTIONS=detect_leaks=0")
 endif()
 file(MAKE_DIRECTORY ${DAF_PYTHON_DIR}/pytest)  # pytest makes --basetemp, not its parent
-foreach(t features sim env model dds examples)
+foreach(t features sim env vector_env model dds examples)
   add_test(NAME python.${t}
     # A temporary folder of its own: pytest's shared /tmp/pytest-of-USER would be
     # pruned by one test while another runs beside it.

@@ -11,12 +11,19 @@ only, the binaural sound ("audio": frames x 2 float32 at 44.1 kHz, heard at
 the start pose). Ground-truth labels ("category", "instance") only with
 labels=True: an agent being evaluated must not read them.
 
-Reward (documented, not the benchmark's score): success_reward when a FOUND
-claim succeeds, minus step_cost for every action. `terminated` when the
-episode ends by a claim (found or claims exhausted), `truncated` when it
-runs out of actions. info carries success, the path length, the SPL/SNA
-terms and their references (shortest path, least actions): the benchmark's
-metrics come from info, not from the reward.
+Reward: Find Fallen's, computed in C++ (sim_bridge/include/daf/sim/
+find_fallen_reward.hpp; the config's `reward:` terms): -0.01 every action,
++10 for a FOUND claim that succeeds, and on an action that moved the agent at
+least 1 cm, +1 or -1 by the sign of the change in its distance to the object.
+`terminated` when the episode ends by a claim (found, or the last claim
+failed), `truncated` when it runs out of actions; both from the C++ step.
+info carries success, the path length, the SPL/SNA terms and their
+references (shortest path, least actions): the benchmark's metrics come from
+info, not from the reward.
+
+VectorEnv(n, ...) steps n such episodes together on a C++ thread pool, with
+the Gymnasium vector API's shape and batched numpy arrays that are views of
+the C++ buffers (see its documentation).
 
 The episodes are the simulator's own (daf.sim.Episode): the same seed and
 index give the same room, fall, sound and views as `dafctl sim view` and
@@ -63,22 +70,41 @@ class Box:
         return f"Box({self.low}, {self.high}, {self.shape}, {self.dtype})"
 
 
+def _episode_settings(config, split, reward, sim_config_dir):
+    """The episode config (a YAML file or the built-in one, split and reward terms over it) and its world."""
+    cfg = _sim.EpisodeConfig.load(config) if config else _sim.default_episode_config()
+    if split is not None:
+        cfg.split = split
+    if reward:
+        terms = cfg.reward
+        unknown = set(reward) - {"step_cost", "success", "approach", "min_move"}
+        if unknown:
+            raise ValueError(f"unknown reward terms {sorted(unknown)}: step_cost, success, approach, min_move")
+        for key, value in reward.items():
+            setattr(terms, key, float(value))
+        terms.validate()
+        cfg.reward = terms
+    directory = sim_config_dir or _sim.CONFIG_DIR
+    world = _sim.EpisodeWorld.load(directory, cfg.families)
+    for family in cfg.families:  # an unknown split fails here, not at reset
+        _sim.family(family, directory).split_instances(cfg.split)
+    return cfg, world
+
+
 class FindFallenEnv:
     """Find-Fallen episodes; see the module's documentation."""
 
     metadata = {"render_modes": ["rgb_array"]}
 
-    def __init__(self, config=None, split=None, seed=0, labels=False, step_cost=0.01, success_reward=1.0,
-                 sim_config_dir=None):
+    def __init__(self, config=None, split=None, seed=0, labels=False, reward=None, sim_config_dir=None, resolution=None):
         """config: an episode YAML (config/sim/serve.yaml's keys) or None for the built-in settings;
-        split: train | val | test rooms (overrides the config's); seed: the run's seed, reset(seed=) changes it."""
-        self.config = _sim.EpisodeConfig.load(config) if config else _sim.default_episode_config()
-        if split is not None:
-            self.config.split = split
-        self.world = _sim.EpisodeWorld.load(sim_config_dir or _sim.CONFIG_DIR, self.config.families)
-        for family in self.config.families:  # an unknown split fails here, not at reset
-            _sim.family(family, sim_config_dir or _sim.CONFIG_DIR).split_instances(self.config.split)
-        self.labels, self.step_cost, self.success_reward = labels, float(step_cost), float(success_reward)
+        split: train | val | test rooms (overrides the config's); seed: the run's seed, reset(seed=) changes it;
+        reward: a dict of reward terms (step_cost, success, approach, min_move) over the config's;
+        resolution: a square camera of that many pixels a side (the config's when None)."""
+        self.config, self.world = _episode_settings(config, split, reward, sim_config_dir)
+        if resolution is not None:
+            self.config.set_resolution(int(resolution))
+        self.labels = labels
         self.seed, self.index, self.episode = int(seed), -1, None
         cam = self.config.camera
         h, w = cam["height"], cam["width"]
@@ -120,10 +146,7 @@ class FindFallenEnv:
         if isinstance(action, np.integer):
             action = int(action)
         outcome = self.episode.act(action)
-        reward = (self.success_reward if outcome["claim_succeeded"] else 0.0) - self.step_cost
-        result = self.episode.result
-        terminated = result["done"] and result["reason"] in ("found", "claims_exhausted")
-        truncated = result["done"] and not terminated
+        reward, terminated, truncated = outcome.pop("reward"), outcome.pop("terminated"), outcome.pop("truncated")
         return self._observe(), reward, terminated, truncated, self._info(**outcome)
 
     def render(self):
@@ -148,3 +171,112 @@ class FindFallenEnv:
                 "shortest_path": r["shortest_path"], "min_actions": r["min_actions"], "spl": r["spl"],
                 "sna": r["sna"], "spl_toolkit": r["spl_toolkit"], "sna_toolkit": r["sna_toolkit"],
                 "collisions": r["collisions"], "found_claims": r["found_claims"], **outcome}
+
+
+class VectorEnv:
+    """n Find-Fallen episodes stepped together in C++ (sim_bridge/include/daf/sim/vector_env.hpp),
+    with the shape of Gymnasium's vector API:
+
+        envs = daf.env.VectorEnv(8, split="train", resolution=128)
+        obs, info = envs.reset(seed=1)
+        obs, reward, terminated, truncated, info = envs.step(actions)   # actions: int array (8,)
+
+    Environment k plays episodes 0, 1, 2, ... of the seed daf.sim.vector_env_seed(seed, k) = seed * 1024 + k,
+    exactly as FindFallenEnv(seed=that).reset() would, whatever n and threads.
+
+    Observations are numpy views of the C++ buffers (read-only, rewritten in place by every step: copy
+    what you keep): "rgb" n x H x W x 3 uint8, "depth" n x H x W float32 (m, 0 = no return), "pose"
+    n x 3 float64 (x, y, yaw), "camera_height" n float32 (m), "audio" n x max_audio_frames x 2 float32
+    (the episode's sound at the start pose, 44.1 kHz, zero-padded; written at each reset) with its length
+    in "audio_frames" n int32, "episode_step" n int32 (actions so far in the episode); with labels=True
+    also "category" and "instance" (ground truth: not for an agent under evaluation).
+
+    Autoreset, same step (Gymnasium 0.29's vector envs, Gymnasium 1.x's AutoresetMode.SAME_STEP): when
+    an action ends environment k's episode, reward[k], terminated[k], truncated[k] are that action's, the
+    next episode starts at once and obs holds its first observation. info["_final_observation"][k] is
+    then True, info["final_observation"][k] the old episode's last observation and info["final_info"][k]
+    its metrics (success, spl, sna, ..., as FindFallenEnv's info). The step's rewards, flags and the
+    per-environment info arrays are numpy arrays of length n.
+
+    Bad input is refused before anything steps: n outside 1..MAX_ENVS, a resolution other than 64,
+    128, 256 or 300 (ValueError); actions that are not an integer numpy array (TypeError), of another
+    length, or out of 0..3 (ValueError). step() releases the GIL while the pool steps.
+    """
+
+    MAX_ENVS = _sim.MAX_VECTOR_ENVS
+    RESOLUTIONS = tuple(_sim.VECTOR_ENV_RESOLUTIONS)
+
+    def __init__(self, num_envs, config=None, split=None, seed=0, resolution=128, threads=2, labels=False,
+                 reward=None, sim_config_dir=None, max_audio_frames=None):
+        if not isinstance(num_envs, (int, np.integer)) or isinstance(num_envs, bool) or not 1 <= num_envs <= self.MAX_ENVS:
+            raise ValueError(f"num_envs must be an integer in 1..{self.MAX_ENVS}, got {num_envs!r}")
+        if resolution not in self.RESOLUTIONS:
+            raise ValueError(f"resolution {resolution!r} not supported: one of {', '.join(map(str, self.RESOLUTIONS))}")
+        if not isinstance(threads, (int, np.integer)) or threads < 1:
+            raise ValueError(f"threads must be a positive integer, got {threads!r}")
+        self.config, self.world = _episode_settings(config, split, reward, sim_config_dir)
+        self.config.set_resolution(int(resolution))
+        extra = {} if max_audio_frames is None else {"max_audio_frames": int(max_audio_frames)}
+        self._env = _sim.VectorEnv(self.world, self.config, int(num_envs), threads=int(threads), labels=labels, **extra)
+        self.num_envs, self.labels, self.seed = int(num_envs), labels, int(seed)
+        self._buffers = self._env.buffers()
+        for array in self._buffers.values():
+            array.flags.writeable = False
+        h = w = int(resolution)
+        self.single_action_space = Discrete(4, ACTION_NAMES)
+        self.single_observation_space = {
+            "rgb": Box(0, 255, (h, w, 3), np.uint8),
+            "depth": Box(0.0, np.inf, (h, w), np.float32),
+            "pose": Box(-np.inf, np.inf, (3,), np.float64),
+            "camera_height": Box(0.0, np.inf, (), np.float32),
+            "audio": Box(-np.inf, np.inf, (self._env.max_audio_frames, 2), np.float32),
+            "audio_frames": Box(0, self._env.max_audio_frames, (), np.int32),
+            "episode_step": Box(0, self.config.max_steps, (), np.int32),
+        }
+        if labels:
+            self.single_observation_space["category"] = Box(0, 255, (h, w), np.uint8)
+            self.single_observation_space["instance"] = Box(0, 65535, (h, w), np.uint16)
+        self._obs = {key: self._buffers[key] for key in self.single_observation_space}
+        self._started = False
+
+    def reset(self, seed=None, options=None):
+        """Every environment to episode 0 of its seed (seed given here, or the constructor's)."""
+        if options:
+            raise ValueError(f"unknown reset options {sorted(options)}: VectorEnv.reset takes none")
+        if seed is not None:
+            if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+                raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+            self.seed = int(seed)
+        self._env.reset(self.seed)
+        self._started = True
+        return self._obs, self._info(final=False)
+
+    def step(self, actions):
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        self._env.step(np.asarray(actions))
+        b = self._buffers
+        return (self._obs, b["reward"].copy(), b["terminated"].astype(bool), b["truncated"].astype(bool),
+                self._info(final=True))
+
+    def episode(self, k):
+        """Environment k's current daf.sim.Episode (its record, scene, trial)."""
+        return self._env.episode(int(k))
+
+    def close(self):
+        self._started = False
+
+    def _info(self, final):
+        b = self._buffers
+        info = {key: b[key].copy() for key in ("episode_id", "episode_index", "collided", "claim", "claim_succeeded")}
+        info["reset"] = b["reset_mask"].astype(bool)
+        if final:
+            ended = info["reset"]
+            info["_final_observation"] = info["_final_info"] = ended
+            info["final_observation"] = np.full(self.num_envs, None, dtype=object)
+            info["final_info"] = np.full(self.num_envs, None, dtype=object)
+            for k in np.flatnonzero(ended):
+                f = self._env.final(int(k))
+                info["final_observation"][k] = {key: f.pop(key) for key in ("rgb", "depth", "pose", "camera_height")}
+                info["final_info"][k] = f
+        return info

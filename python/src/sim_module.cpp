@@ -20,6 +20,7 @@
 #include "daf/sim/scene.hpp"
 #include "daf/sim/success_rule.hpp"
 #include "daf/sim/trial.hpp"
+#include "daf/sim/vector_env.hpp"
 
 namespace daf::python {
 namespace {
@@ -91,6 +92,25 @@ py::dict pose_dict(const AgentPose& p) {
   d["x"] = p.x;
   d["y"] = p.y;
   d["yaw"] = p.yaw;
+  return d;
+}
+
+py::dict result_dict(const EpisodeResult& r) {
+  py::dict d;
+  d["done"] = r.done;
+  d["success"] = r.success;
+  d["reason"] = r.reason;
+  d["spl"] = r.score.spl;
+  d["sna"] = r.score.sna;
+  d["spl_toolkit"] = r.score.spl_toolkit;
+  d["sna_toolkit"] = r.score.sna_toolkit;
+  d["path_length"] = r.path_length;
+  d["shortest_path"] = r.shortest_path;
+  d["final_distance"] = r.final_distance;
+  d["actions"] = r.actions;
+  d["min_actions"] = r.min_actions;
+  d["collisions"] = r.collisions;
+  d["found_claims"] = r.found_claims;
   return d;
 }
 
@@ -282,6 +302,14 @@ void bind_episodes(py::module_& m) {
       .value("FOUND", Action::Found);
   m.def("action", &action_from, py::arg("action"), "An Action from itself, its name (move_forward, ...) or number 0..3.");
 
+  py::class_<RewardConfig>(m, "RewardConfig", "Find Fallen's reward terms (sim_bridge/include/daf/sim/find_fallen_reward.hpp).")
+      .def(py::init<>())
+      .def_readwrite("step_cost", &RewardConfig::step_cost)
+      .def_readwrite("success", &RewardConfig::success)
+      .def_readwrite("approach", &RewardConfig::approach)
+      .def_readwrite("min_move", &RewardConfig::min_move)
+      .def("validate", &RewardConfig::validate);
+
   py::class_<EpisodeConfig>(m, "EpisodeConfig", "Episode settings (config/sim/serve.yaml documents every key).")
       .def_static("load",
                   [](const std::string& yaml) { return episode_config_from(config::Config::load_file(yaml)); },
@@ -291,6 +319,9 @@ void bind_episodes(py::module_& m) {
       .def_readwrite("max_steps", &EpisodeConfig::max_steps)
       .def_readwrite("max_found_claims", &EpisodeConfig::max_found_claims)
       .def_readwrite("render_threads", &EpisodeConfig::render_threads)
+      .def_readwrite("reward", &EpisodeConfig::reward)
+      .def("set_resolution", [](EpisodeConfig& c, int side) { c.camera.width = c.camera.height = side; }, py::arg("side"),
+           "A square camera of SIDE pixels (the field of view unchanged).")
       .def_property_readonly("camera", [](const EpisodeConfig& c) {
         py::dict d;
         d["width"] = c.camera.width;
@@ -350,34 +381,113 @@ void bind_episodes(py::module_& m) {
              d["collided"] = o.collided;
              d["claim"] = o.claim;
              d["claim_succeeded"] = o.claim_succeeded;
+             d["reward"] = o.reward;
+             d["terminated"] = o.terminated;
+             d["truncated"] = o.truncated;
              return d;
            },
-           py::arg("action"), "Applies an action and renders the new view: {'collided', 'claim', 'claim_succeeded'}.")
-      .def_property_readonly("result", [](const Episode& e) {
-        const auto& r = e.result();
-        py::dict d;
-        d["done"] = r.done;
-        d["success"] = r.success;
-        d["reason"] = r.reason;
-        d["spl"] = r.score.spl;
-        d["sna"] = r.score.sna;
-        d["spl_toolkit"] = r.score.spl_toolkit;
-        d["sna_toolkit"] = r.score.sna_toolkit;
-        d["path_length"] = r.path_length;
-        d["shortest_path"] = r.shortest_path;
-        d["final_distance"] = r.final_distance;
-        d["actions"] = r.actions;
-        d["min_actions"] = r.min_actions;
-        d["collisions"] = r.collisions;
-        d["found_claims"] = r.found_claims;
-        return d;
-      })
+           py::arg("action"),
+           "Applies an action and renders the new view: {'collided', 'claim', 'claim_succeeded', 'reward', 'terminated', 'truncated'}.")
+      .def_property_readonly("result", [](const Episode& e) { return result_dict(e.result()); })
       .def("abort", &Episode::abort, py::arg("reason"), "Ends the episode as a failure (the agent went silent, say).")
       .def("count_ignored", &Episode::count_ignored, py::arg("kind"),
            "Counts an action the simulator ignored (duplicate, stale_step, future_step, stale_episode, invalid) in the record.")
       .def("record", [](const Episode& e) { return to_python(e.record()); },
            "The per-episode record the simulator writes (plan, target, start, actions, path, claims, outcome).")
       .def("record_json", [](const Episode& e) { return e.record().dump(2); });
+}
+
+// The actions of a vector step: a 1-D numpy array of integers, one per
+// environment (any integer dtype; floats and booleans are refused).
+std::vector<std::int64_t> vector_actions(const py::object& obj, std::size_t n) {
+  if (!py::isinstance<py::array>(obj))
+    throw py::type_error("actions must be a numpy array of integers, got " + py::str(py::type::of(obj)).cast<std::string>());
+  const auto a = obj.cast<py::array>();
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw py::type_error("actions must be integers (0..3), got dtype " + py::str(a.dtype()).cast<std::string>());
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n)
+    throw py::value_error("actions must have shape (" + std::to_string(n) + ",), one per environment, got " +
+                          py::str(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim())))).cast<std::string>());
+  const auto as64 = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  return {as64.data(), as64.data() + n};
+}
+
+void bind_vector_env(py::module_& m) {
+  m.def("vector_env_seed", &vector_env_seed, py::arg("seed"), py::arg("k"),
+        "The seed environment K of a vector environment seeded SEED plays (seed * 1024 + k).");
+  m.attr("MAX_VECTOR_ENVS") = kMaxVectorEnvs;
+  m.attr("VECTOR_ENV_RESOLUTIONS") = std::vector<int>(std::begin(kVectorEnvResolutions), std::end(kVectorEnvResolutions));
+  py::class_<VectorEnv>(m, "VectorEnv", "N episodes stepped together on a thread pool (sim_bridge/include/daf/sim/vector_env.hpp).")
+      .def(py::init([](const EpisodeWorld& w, const EpisodeConfig& c, std::size_t envs, int threads, bool labels, std::size_t max_audio_frames) {
+             VectorEnvConfig vc;
+             vc.episode = c;
+             vc.envs = envs;
+             vc.threads = threads;
+             vc.labels = labels;
+             vc.max_audio_frames = max_audio_frames;
+             py::gil_scoped_release unlocked;
+             return std::make_unique<VectorEnv>(w, vc);
+           }),
+           py::arg("world"), py::arg("config"), py::arg("envs"), py::arg("threads") = 2, py::arg("labels") = false,
+           py::arg("max_audio_frames") = VectorEnvConfig{}.max_audio_frames, py::keep_alive<1, 2>())
+      .def("reset", &VectorEnv::reset, py::arg("seed"), py::call_guard<py::gil_scoped_release>())
+      .def("step",
+           [](VectorEnv& e, const py::object& actions) {
+             const auto a = vector_actions(actions, e.size());
+             py::gil_scoped_release unlocked;
+             e.step(a.data(), a.size());
+           },
+           py::arg("actions"))
+      .def_property_readonly("size", &VectorEnv::size)
+      .def_property_readonly("width", &VectorEnv::width)
+      .def_property_readonly("height", &VectorEnv::height)
+      .def_property_readonly("threads", [](const VectorEnv& e) { return e.config().threads; })
+      .def_property_readonly("max_audio_frames", [](const VectorEnv& e) { return e.config().max_audio_frames; })
+      .def("buffers",
+           [](py::object self) {
+             auto& e = self.cast<VectorEnv&>();
+             auto& b = const_cast<VectorEnv::Buffers&>(e.buffers());
+             const py::ssize_t n = static_cast<py::ssize_t>(e.size()), h = e.height(), w = e.width();
+             py::dict d;
+             d["rgb"] = view_array(b.rgb.data(), {n, h, w, 3}, self);
+             d["depth"] = view_array(b.depth.data(), {n, h, w}, self);
+             if (e.config().labels) {
+               d["category"] = view_array(b.category.data(), {n, h, w}, self);
+               d["instance"] = view_array(b.instance.data(), {n, h, w}, self);
+             }
+             d["pose"] = view_array(b.pose.data(), {n, 3}, self);
+             d["camera_height"] = view_array(b.camera_height.data(), {n}, self);
+             d["audio"] = view_array(b.audio.data(), {n, static_cast<py::ssize_t>(e.config().max_audio_frames), 2}, self);
+             d["audio_frames"] = view_array(b.audio_frames.data(), {n}, self);
+             d["reward"] = view_array(b.reward.data(), {n}, self);
+             d["terminated"] = view_array(b.terminated.data(), {n}, self);
+             d["truncated"] = view_array(b.truncated.data(), {n}, self);
+             d["reset_mask"] = view_array(b.reset_mask.data(), {n}, self);
+             d["episode_step"] = view_array(b.episode_step.data(), {n}, self);
+             d["episode_index"] = view_array(b.index.data(), {n}, self);
+             d["episode_id"] = view_array(b.episode_id.data(), {n}, self);
+             d["collided"] = view_array(b.collided.data(), {n}, self);
+             d["claim"] = view_array(b.claim.data(), {n}, self);
+             d["claim_succeeded"] = view_array(b.claim_succeeded.data(), {n}, self);
+             return d;
+           },
+           "numpy views of the C++ buffers (no copies): every step rewrites them in place.")
+      .def("final",
+           [](const VectorEnv& e, std::size_t k) {
+             const auto& f = e.final_of(k);
+             py::dict d = result_dict(f.result);
+             d["episode_id"] = f.episode_id;
+             const py::ssize_t h = e.height(), w = e.width();
+             d["rgb"] = py::array_t<std::uint8_t>({h, w, py::ssize_t{3}}, f.rgb.data());
+             d["depth"] = py::array_t<float>({h, w}, f.depth.data());
+             d["pose"] = py::array_t<double>({py::ssize_t{3}}, f.pose);
+             d["camera_height"] = f.camera_height;
+             return d;
+           },
+           py::arg("k"), "Environment K's last ended episode: its result and last observation (copies).")
+      .def("episode", &VectorEnv::episode, py::arg("k"), py::return_value_policy::reference_internal,
+           "Environment K's current Episode (its record, scene, trial).");
 }
 
 }  // namespace
@@ -394,4 +504,5 @@ PYBIND11_MODULE(_sim, m) {
   bind_trials(m);
   bind_rirs(m);
   bind_episodes(m);
+  bind_vector_env(m);
 }

@@ -42,7 +42,7 @@ def test_reset_and_step_have_the_gymnasium_shapes(env):
         assert env.observation_space[key].contains(obs[key]), key
     assert info["step"] == 0 and info["shortest_path"] > 0 and not info["success"]
     obs, reward, terminated, truncated, info = env.step(daf.env.TURN_LEFT)
-    assert "audio" not in obs and reward == pytest.approx(-env.step_cost)
+    assert "audio" not in obs and reward == pytest.approx(-0.01)  # a turn: Find Fallen's step cost alone
     assert not terminated and not truncated and info["step"] == 1
     first = info["episode_id"]
     env.reset()  # the next episode of the run
@@ -56,7 +56,7 @@ def test_claims_terminate_and_the_step_limit_truncates(env):
         _, r, terminated, truncated, info = env.step(daf.env.FOUND)
         rewards.append(r)
     assert terminated and not truncated and info["reason"] == "claims_exhausted" and not info["success"]
-    assert rewards == [-env.step_cost] * 2
+    assert rewards == [pytest.approx(-0.01)] * 2  # failed claims earn the step cost alone
     short = daf.env.FindFallenEnv(config=SERVE)
     short.config.max_steps = 5
     short.reset(seed=4)

@@ -1,0 +1,103 @@
+"""daf.env.VectorEnv: environment k plays the episodes of the single
+FindFallenEnv seeded daf.sim.vector_env_seed(seed, k), action for action
+(views, poses, Find Fallen's reward by the C++ step, same-step autoreset);
+the bytes do not depend on the number of environments or threads; the
+observations are read-only views of the C++ buffers; bad input is named
+and steps nothing."""
+import numpy as np
+import pytest
+
+import daf.env
+import daf.sim
+
+
+def actions_at(t, n):
+    """A fixed pseudo-random action per environment and step."""
+    return np.array([(7 * t + 3 * k + (t * k) % 5) % 4 for k in range(n)], dtype=np.int64)
+
+
+def test_environment_k_is_the_single_env_of_its_seed():
+    n, seed = 3, 4
+    envs = daf.env.VectorEnv(n, split="train", seed=seed, resolution=64, threads=2)
+    singles = [daf.env.FindFallenEnv(split="train", seed=daf.sim.vector_env_seed(seed, k), resolution=64) for k in range(n)]
+    obs, info = envs.reset()
+    firsts = [s.reset()[0] for s in singles]
+    for k in range(n):
+        np.testing.assert_array_equal(obs["rgb"][k], firsts[k]["rgb"])
+        frames = obs["audio_frames"][k]
+        np.testing.assert_array_equal(obs["audio"][k, :frames], firsts[k]["audio"])
+        assert not obs["audio"][k, frames:].any()
+    ended = 0
+    for t in range(30):
+        a = actions_at(t, n)
+        obs, reward, terminated, truncated, info = envs.step(a)
+        for k, single in enumerate(singles):
+            o, r, te, tr, i = single.step(int(a[k]))
+            assert reward[k] == pytest.approx(r, abs=1e-6) and terminated[k] == te and truncated[k] == tr
+            if te or tr:
+                ended += 1
+                assert info["_final_observation"][k]
+                np.testing.assert_array_equal(info["final_observation"][k]["rgb"], o["rgb"])
+                assert info["final_info"][k]["success"] == i["success"]
+                assert info["final_info"][k]["episode_id"] == i["episode_id"]
+                o, _ = single.reset()
+            else:
+                assert info["final_info"][k] is None
+            np.testing.assert_array_equal(obs["rgb"][k], o["rgb"])
+            np.testing.assert_array_equal(obs["depth"][k], o["depth"])
+            np.testing.assert_array_equal(obs["pose"][k], o["pose"])
+            assert info["episode_id"][k] == single.episode.episode_id
+    assert ended >= 3
+
+
+def test_the_bytes_do_not_depend_on_the_number_of_envs_or_threads():
+    runs = []
+    for n, threads in ((1, 1), (3, 2), (4, 1)):
+        envs = daf.env.VectorEnv(n, split="val", seed=9, resolution=64, threads=threads)
+        envs.reset()
+        rgb, rewards = [], []
+        for t in range(20):
+            obs, reward, *_ = envs.step(actions_at(t, n))
+            rgb.append(obs["rgb"][0].copy())
+            rewards.append(reward[0])
+        runs.append((np.stack(rgb), np.array(rewards)))
+    for rgb, rewards in runs[1:]:
+        np.testing.assert_array_equal(rgb, runs[0][0])
+        np.testing.assert_array_equal(rewards, runs[0][1])
+
+
+def test_observations_are_read_only_views_rewritten_in_place():
+    envs = daf.env.VectorEnv(2, resolution=64)
+    obs, _ = envs.reset(seed=1)
+    before = obs["rgb"]
+    assert envs.single_observation_space["rgb"].contains(obs["rgb"][0])
+    after, *_ = envs.step(np.array([1, 1]))
+    assert after["rgb"] is before  # the same buffer, no copy
+    with pytest.raises(ValueError, match="read-only"):
+        obs["rgb"][0, 0, 0, 0] = 1
+    assert obs["camera_height"][0] == pytest.approx(envs.config.camera["mount_height"])
+
+
+def test_bad_input_is_named_and_steps_nothing():
+    with pytest.raises(ValueError, match="num_envs"):
+        daf.env.VectorEnv(0)
+    with pytest.raises(ValueError, match="num_envs"):
+        daf.env.VectorEnv(daf.env.VectorEnv.MAX_ENVS + 1)
+    with pytest.raises(ValueError, match="resolution 100"):
+        daf.env.VectorEnv(2, resolution=100)
+    envs = daf.env.VectorEnv(2, resolution=64)
+    with pytest.raises(RuntimeError, match="reset"):
+        envs.step(np.array([0, 0]))
+    obs, _ = envs.reset(seed=2)
+    steps = obs["episode_step"].copy()
+    with pytest.raises(TypeError, match="integers"):
+        envs.step(np.array([0.0, 1.0]))
+    with pytest.raises(TypeError, match="integers"):
+        envs.step([True, False])
+    with pytest.raises(ValueError, match=r"shape \(2,\)"):
+        envs.step(np.array([0, 1, 2]))
+    with pytest.raises(ValueError, match="action 4 of environment 1"):
+        envs.step(np.array([0, 4]))
+    with pytest.raises(ValueError, match="reward terms"):
+        daf.env.VectorEnv(2, reward={"bonus": 1})
+    np.testing.assert_array_equal(obs["episode_step"], steps)
