@@ -40,7 +40,13 @@ BinauralRir binaural_room_impulse_response(const ShoeboxRoom& room, const Eigen:
                                            const RirOptions& options) {
   const auto early = early_paths(room, source, listener, options);
   const std::size_t n = rir_length(room, options) + static_cast<std::size_t>(hrtf.length());
-  std::vector<std::vector<double>> left(kNumBands, std::vector<double>(n, 0.0)), right = left;
+  // This thread's band buffers, reused from call to call: zeroing them costs
+  // less than the page faults of fresh ones (12 MB for a 3 s response).
+  thread_local std::vector<std::vector<double>> left(kNumBands), right(kNumBands);
+  for (int b = 0; b < kNumBands; ++b) {
+    left[b].assign(n, 0.0);
+    right[b].assign(n, 0.0);
+  }
   for (std::size_t p = 0; p < early.paths.size(); ++p) {
     const auto& path = early.paths[p];
     const Hrir h = hrtf.at(world_to_head(early.arrival_directions[p], listener_yaw));

@@ -1,5 +1,10 @@
 #include "daf/sim/octave_bands.hpp"
 
+#include <map>
+#include <memory>
+#include <mutex>
+#include <tuple>
+
 #include <cmath>
 
 namespace daf::sim {
@@ -31,6 +36,22 @@ std::vector<double> band_weights(int band, std::size_t n, double fs) {
     w[i] = lower - upper;
   }
   return w;
+}
+
+const BandWeights& cached_band_weights(int band, std::size_t n, double fs) {
+  static std::mutex mutex;
+  static std::map<std::tuple<int, std::size_t, double>, std::unique_ptr<BandWeights>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[{band, n, fs}];
+  if (!slot) {
+    slot = std::make_unique<BandWeights>();
+    const auto w = band_weights(band, n, fs);
+    slot->w.assign(w.begin(), w.end());
+    while (slot->first < w.size() && w[slot->first] == 0.0) ++slot->first;
+    slot->last = w.size();
+    while (slot->last > slot->first && w[slot->last - 1] == 0.0) --slot->last;
+  }
+  return *slot;
 }
 
 }  // namespace daf::sim

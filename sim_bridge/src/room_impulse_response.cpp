@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <random>
 
 namespace daf::sim {
@@ -90,39 +93,62 @@ void add_late_tail(std::vector<std::vector<double>>& bands, const ShoeboxRoom& r
   }
 }
 
+namespace {
+
+// One thread's transforms of one length, planned once and kept: the plans
+// are bound to these arrays, which the thread reuses for every response of
+// that length (no allocation, no page faults, no planning per call).
+struct BandTransforms {
+  std::size_t nfft = 0;
+  std::vector<float> time;
+  std::vector<fftwf_complex> spectrum, sum;
+  fftwf_plan forward = nullptr, inverse = nullptr;
+
+  explicit BandTransforms(std::size_t n) : nfft(n), time(n), spectrum(n / 2 + 1), sum(n / 2 + 1) {
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    forward = fftwf_plan_dft_r2c_1d(static_cast<int>(nfft), time.data(), spectrum.data(), FFTW_ESTIMATE);
+    inverse = fftwf_plan_dft_c2r_1d(static_cast<int>(nfft), sum.data(), time.data(), FFTW_ESTIMATE);
+  }
+  ~BandTransforms() {
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    fftwf_destroy_plan(forward);
+    fftwf_destroy_plan(inverse);
+  }
+  BandTransforms(const BandTransforms&) = delete;
+  BandTransforms& operator=(const BandTransforms&) = delete;
+};
+
+BandTransforms& band_transforms(std::size_t nfft) {
+  thread_local std::map<std::size_t, std::unique_ptr<BandTransforms>> by_length;
+  auto& t = by_length[nfft];
+  if (!t) t = std::make_unique<BandTransforms>(nfft);
+  return *t;
+}
+
+}  // namespace
+
 std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate) {
   const std::size_t n = bands.front().size();
   // The band weights are zero-phase: the margin keeps their ringing from
   // wrapping around the end onto the start. Single precision: the decays of
   // interest end 60 dB down, far above float's rounding.
   const std::size_t nfft = next_pow2(n + 2 * kSincHalfWidth + 1024);
-  std::vector<float> time(nfft, 0.0f);
-  std::vector<fftwf_complex> spectrum(nfft / 2 + 1), sum(nfft / 2 + 1);
-  for (auto& s : sum) s[0] = s[1] = 0;
-  fftwf_plan forward, inverse;
-  {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    forward = fftwf_plan_dft_r2c_1d(static_cast<int>(nfft), time.data(), spectrum.data(), FFTW_ESTIMATE);
-    inverse = fftwf_plan_dft_c2r_1d(static_cast<int>(nfft), sum.data(), time.data(), FFTW_ESTIMATE);
-  }
+  BandTransforms& t = band_transforms(nfft);
+  for (auto& s : t.sum) s[0] = s[1] = 0;
   for (int b = 0; b < kNumBands; ++b) {
-    std::fill(time.begin(), time.end(), 0.0f);
-    std::copy(bands[b].begin(), bands[b].end(), time.begin());
-    fftwf_execute(forward);
-    const auto w = band_weights(b, nfft, sample_rate);
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      sum[i][0] += static_cast<float>(w[i]) * spectrum[i][0];
-      sum[i][1] += static_cast<float>(w[i]) * spectrum[i][1];
+    std::copy(bands[b].begin(), bands[b].end(), t.time.begin());
+    std::fill(t.time.begin() + static_cast<long>(n), t.time.end(), 0.0f);
+    fftwf_execute(t.forward);
+    // Bins where a band weighs nothing add nothing: only its own range.
+    const auto& w = cached_band_weights(b, nfft, sample_rate);
+    for (std::size_t i = w.first; i < w.last; ++i) {
+      t.sum[i][0] += w.w[i] * t.spectrum[i][0];
+      t.sum[i][1] += w.w[i] * t.spectrum[i][1];
     }
   }
-  fftwf_execute(inverse);  // c2r overwrites its input: done with `sum`
-  {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftwf_destroy_plan(forward);
-    fftwf_destroy_plan(inverse);
-  }
+  fftwf_execute(t.inverse);  // c2r overwrites its input: `sum` is cleared at the next call
   std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(time[i]) / static_cast<double>(nfft);
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(t.time[i]) / static_cast<double>(nfft);
   return out;
 }
 

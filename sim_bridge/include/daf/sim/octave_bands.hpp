@@ -23,4 +23,13 @@ int band_index(double centre_hz);
 // signal into bands and summing them gives it back.
 std::vector<double> band_weights(int band, std::size_t n, double fs);
 
+// band_weights as float, with the range [first, last) of bins where the
+// weight is not zero: made once per (band, n, fs) and kept for the process
+// (every room impulse response of a length uses the same ones).
+struct BandWeights {
+  std::vector<float> w;
+  std::size_t first = 0, last = 0;
+};
+const BandWeights& cached_band_weights(int band, std::size_t n, double fs);
+
 }  // namespace daf::sim
