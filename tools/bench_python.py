@@ -1,8 +1,12 @@
 #!/usr/bin/python3
 """The Python binding's cost against the C++ it wraps, measured in one run:
 daf.env's step against the C++ episode step (bench_sim sim/episode_step, the
-same episodes and actions), and daf.model's clip-to-loss-map against the same
-path in C++ (bench_daf daf/sound_to_loss_map, one thread). Rounds alternate
+same episodes and actions), daf.env.VectorEnv's step against the C++ vector
+step (bench_sim sim/vector_step_envs_side_claims/8/128/0: 8 environments at
+128 px on 2 threads, the same actions), and daf.model's clip-to-loss-map
+against the same path in C++ (bench_daf daf/sound_to_loss_map, one thread).
+It also reports the vector environment's memory per environment (resident
+set growth of 16 environments at 128 px, divided by 16). Rounds alternate
 C++ and Python so that a noisy machine's drift hits both; the figure is the
 median of the per-round ratios.
 
@@ -45,6 +49,43 @@ def python_step_ms(env, steps):
     return 1e3 * statistics.mean(times)
 
 
+VECTOR = "sim/vector_step_envs_side_claims/8/128/0/real_time"
+
+
+def python_vector_step_ms(steps):
+    """STEPS vector steps as BM_VectorStep takes them: 8 train environments of seed 1 at 128 px on 2 threads,
+    environment k's action at step t (7 t + 3 k + (t k) mod 5) mod 3."""
+    import daf.env
+    envs = daf.env.VectorEnv(8, split="train", resolution=128, threads=2)
+    envs.reset(seed=1)
+    k = np.arange(8)
+    t0 = time.perf_counter()
+    for t in range(steps):
+        envs.step((7 * t + 3 * k + (t * k) % 5) % 3)
+    return 1e3 * (time.perf_counter() - t0) / steps
+
+
+def resident_mb():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def vector_memory_mb_per_env(n=16):
+    import daf.env
+    before = resident_mb()
+    envs = daf.env.VectorEnv(n, split="train", resolution=128, threads=2)
+    envs.reset(seed=2)
+    k = np.arange(n)
+    for t in range(300):  # through resets and long episodes: the buffers at their working size
+        envs.step((7 * t + 3 * k + (t * k) % 5) % 4)
+    grown = resident_mb() - before
+    del envs
+    return grown / n
+
+
 def python_loss_map_ms(model, clip, calls):
     for _ in range(5):  # warm
         model.loss_map(clip)
@@ -71,17 +112,21 @@ def main():
     decay = np.exp(-np.arange(66150) / 8000.0)[:, None]
     clip = (0.3 * rng.standard_normal((66150, 2)) * decay).astype(np.float32)  # as BM_SoundToLossMap's
 
-    rows = {"step": [], "loss_map": []}
+    rows = {"step": [], "vector_step": [], "loss_map": []}
     bench_sim, bench_daf = os.path.join(a.build, "bin", "bench_sim"), os.path.join(a.build, "bin", "bench_daf")
     for r in range(a.rounds):
         c_step, steps = cpp_ms(bench_sim, "sim/episode_step")
         p_step = python_step_ms(env, steps)
+        c_vec, vec_steps = cpp_ms(bench_sim, VECTOR)
+        p_vec = python_vector_step_ms(vec_steps)
+        rows["vector_step"].append((c_vec, p_vec))
         c_map, calls = cpp_ms(bench_daf, "daf/sound_to_loss_map/threads/1/real_time")
         p_map = python_loss_map_ms(model, clip, calls)
         rows["step"].append((c_step, p_step))
-        rows.setdefault("iterations", []).append((steps, calls))
+        rows.setdefault("iterations", []).append((steps, vec_steps, calls))
         rows["loss_map"].append((c_map, p_map))
         print(f"round {r + 1}: step C++ {c_step:.3f} ms, daf.env {p_step:.3f} ms ({p_step / c_step:.3f});"
+              f" vector step C++ {c_vec:.3f} ms, VectorEnv {p_vec:.3f} ms ({p_vec / c_vec:.3f});"
               f" loss map C++ {c_map:.2f} ms, daf.model {p_map:.2f} ms ({p_map / c_map:.3f})", flush=True)
     summary = {}
     iterations = rows.pop("iterations")
@@ -90,6 +135,9 @@ def main():
         summary[key] = {"cpp_ms": [c for c, _ in pairs], "python_ms": [p for _, p in pairs], "median_ratio": ratio}
         print(f"{key}: Python / C++ median ratio {ratio:.3f} over {a.rounds} rounds (target <= 1.10)")
     summary["iterations_per_round"] = iterations
+    memory = vector_memory_mb_per_env()
+    summary["vector_env_mb_per_env_128px"] = memory
+    print(f"VectorEnv memory: {memory:.1f} MB per environment at 128 px (target <= 64)")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(summary, f, indent=2)

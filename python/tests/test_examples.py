@@ -34,6 +34,12 @@ def test_random_agent_plays():
     assert "episode 0" in printed and "SR " in printed
 
 
+def test_vector_random_steps_eight_environments():
+    printed = run("vector_random.py", "--envs", "8", "--resolution", "64", "--steps", "40")
+    assert "8 environments at 64 px on 2 threads" in printed and "steps a second" in printed
+    assert "episodes ended" in printed
+
+
 def test_dds_agent_plays_against_the_simulator(domain):
     sim = subprocess.Popen([SIM_BRIDGE, "--config", os.path.join(SOURCE, "config", "sim", "serve.yaml"), "--set",
                             "episodes=1", "--set", "max_steps=30", "--set", "seed=3", "--set", "step_timeout=60",

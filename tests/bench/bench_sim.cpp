@@ -10,6 +10,7 @@
 #include "daf/sim/impact_synthesis.hpp"
 #include "daf/sim/episode.hpp"
 #include "daf/sim/trial.hpp"
+#include "daf/sim/vector_env.hpp"
 
 namespace {
 
@@ -93,11 +94,65 @@ void BM_EpisodeSetup(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(Episode(world(), EpisodeConfig{}, 2, i++).reference());
 }
 
+// The actions of environment k at vector step t, over the first `m` actions
+// (3: moves and turns, 4: with found): a fixed formula that
+// tools/bench_python.py repeats, so both take the same actions.
+std::vector<std::int64_t> bench_actions(std::size_t n, std::int64_t t, std::int64_t m) {
+  std::vector<std::int64_t> a(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::int64_t>(k);
+    a[k] = (7 * t + 3 * kk + (t * kk) % 5) % m;
+  }
+  return a;
+}
+
+// Steps a second of N environments at a resolution on both cores (2
+// threads), resets included: args (N, side, claims). With claims, a found is
+// one action in four, so two claims end an episode in about 8 actions and
+// resets weigh heavily; without, the agent only moves and turns and episodes
+// run their 200 actions (the step's own cost).
+void BM_VectorStep(benchmark::State& state) {
+  VectorEnvConfig c;
+  c.envs = static_cast<std::size_t>(state.range(0));
+  c.episode.camera.width = c.episode.camera.height = static_cast<int>(state.range(1));
+  c.episode.split = "train";
+  c.threads = 2;
+  VectorEnv env(world(), c);
+  env.reset(1);
+  const bool claims = state.range(2) != 0;
+  std::int64_t resets = 0, t = 0;
+  for (auto _ : state) {
+    const auto a = bench_actions(c.envs, t++, claims ? 4 : 3);
+    env.step(a.data(), a.size());
+    for (const auto m : env.buffers().reset_mask) resets += m;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
+  state.counters["resets_per_step"] = benchmark::Counter(static_cast<double>(resets) / static_cast<double>(state.iterations() * state.range(0)));
+  state.SetLabel(claims ? "random over 4 actions" : "moves and turns only");
+}
+
+// One environment's reset (Episode::reset: the trial, its references, its
+// sound and first view), on one thread, over consecutive episodes.
+void BM_EpisodeReset(benchmark::State& state) {
+  EpisodeConfig c;
+  c.split = "train";
+  c.camera.width = c.camera.height = static_cast<int>(state.range(0));
+  Episode ep(world(), c, 3, 0);
+  std::size_t i = 1;
+  for (auto _ : state) {
+    ep.reset(3, i++);
+    benchmark::DoNotOptimize(ep.view().rgb.data());
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_RenderView)->Name("sim/render_rgbd_size_threads")->Args({256, 1})->Args({256, 2})->Args({300, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EpisodeStep)->Name("sim/episode_step")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EpisodeSetup)->Name("sim/episode_setup")->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK(BM_EpisodeReset)->Name("sim/episode_reset")->Arg(128)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(100);
+BENCHMARK(BM_VectorStep)->Name("sim/vector_step_envs_side_claims")
+    ->ArgsProduct({{1, 2, 4, 8, 16}, {64, 128, 300}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_BinauralRir)->Name("sim/binaural_rir_order3")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImpactSynthesis)->Name("sim/impact_synthesis")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrialSound)->Name("sim/trial_sound_at_agent")->Unit(benchmark::kMillisecond)->Iterations(64);
