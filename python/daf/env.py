@@ -201,13 +201,22 @@ class VectorEnv:
     Bad input is refused before anything steps: n outside 1..MAX_ENVS, a resolution other than 64,
     128, 256 or 300 (ValueError); actions that are not an integer numpy array (TypeError), of another
     length, or out of 0..3 (ValueError). step() releases the GIL while the pool steps.
+
+    model= (a daf.model.Model, or a model directory such as "models/daf"): the DAF's inference and belief
+    of each episode's sound, computed once per episode at its reset (Model.analyse at the start pose, as
+    sound perception publishes them), join the observation: "sound_category_prob" n x 30 and
+    "sound_material_prob" n x 10 float32, "sound_position" n x 2 float64 (the point estimate, world
+    frame), "sound_latent" n x Z float32 (the latent's mean), "belief" n x C x C float32 (the belief's
+    probability over the loss-map grid, in the start pose's egocentric frame) and "belief_point" n x 2
+    float64 (its point, world frame). They are computed in the calling thread after the step, one clip
+    at a time, on the Model's LibTorch threads.
     """
 
     MAX_ENVS = _sim.MAX_VECTOR_ENVS
     RESOLUTIONS = tuple(_sim.VECTOR_ENV_RESOLUTIONS)
 
     def __init__(self, num_envs, config=None, split=None, seed=0, resolution=128, threads=2, labels=False,
-                 reward=None, sim_config_dir=None, max_audio_frames=None):
+                 reward=None, sim_config_dir=None, max_audio_frames=None, model=None):
         if not isinstance(num_envs, (int, np.integer)) or isinstance(num_envs, bool) or not 1 <= num_envs <= self.MAX_ENVS:
             raise ValueError(f"num_envs must be an integer in 1..{self.MAX_ENVS}, got {num_envs!r}")
         if resolution not in self.RESOLUTIONS:
@@ -237,6 +246,12 @@ class VectorEnv:
             self.single_observation_space["category"] = Box(0, 255, (h, w), np.uint8)
             self.single_observation_space["instance"] = Box(0, 65535, (h, w), np.uint16)
         self._obs = {key: self._buffers[key] for key in self.single_observation_space}
+        self._model = None
+        if model is not None:
+            import daf.model  # LibTorch loads only when the sound's inference is asked for
+            self._model = daf.model.Model(model) if isinstance(model, str) else model
+            if not self._model.has_belief:
+                raise ValueError(f"{self._model.dir}: the model has no belief calibration (dafctl calibrate adds one)")
         self._started = False
 
     def reset(self, seed=None, options=None):
@@ -249,6 +264,7 @@ class VectorEnv:
             self.seed = int(seed)
         self._env.reset(self.seed)
         self._started = True
+        self._hear(range(self.num_envs))
         return self._obs, self._info(final=False)
 
     def step(self, actions):
@@ -256,8 +272,33 @@ class VectorEnv:
             raise RuntimeError("call reset() before step()")
         self._env.step(np.asarray(actions))
         b = self._buffers
+        if self._model is not None:
+            self._hear(np.flatnonzero(b["reset_mask"]))
         return (self._obs, b["reward"].copy(), b["terminated"].astype(bool), b["truncated"].astype(bool),
                 self._info(final=True))
+
+    def _hear(self, envs):
+        """The DAF's inference and belief of environments ENVS's new episodes, into the observation."""
+        if self._model is None:
+            return
+        b = self._buffers
+        for k in envs:
+            clip = np.ascontiguousarray(b["audio"][k, :b["audio_frames"][k]])
+            a = self._model.analyse(clip, 44100, [float(v) for v in b["pose"][k]])
+            inf, belief = a["inference"], a["belief"]
+            if "belief" not in self._obs:
+                n, z, cells = self.num_envs, len(inf["latent_mean"]), belief["probability"].shape[0]
+                for key, shape, dtype in (("sound_category_prob", (n, len(inf["category_prob"])), np.float32),
+                                          ("sound_material_prob", (n, len(inf["material_prob"])), np.float32),
+                                          ("sound_position", (n, 2), np.float64), ("sound_latent", (n, z), np.float32),
+                                          ("belief", (n, cells, cells), np.float32), ("belief_point", (n, 2), np.float64)):
+                    self._obs[key] = np.zeros(shape, dtype)
+            self._obs["sound_category_prob"][k] = inf["category_prob"]
+            self._obs["sound_material_prob"][k] = inf["material_prob"]
+            self._obs["sound_position"][k] = inf["world"]
+            self._obs["sound_latent"][k] = inf["latent_mean"]
+            self._obs["belief"][k] = belief["probability"]
+            self._obs["belief_point"][k] = belief["point_world"]
 
     def episode(self, k):
         """Environment k's current daf.sim.Episode (its record, scene, trial)."""

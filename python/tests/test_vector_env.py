@@ -4,6 +4,8 @@ FindFallenEnv seeded daf.sim.vector_env_seed(seed, k), action for action
 the bytes do not depend on the number of environments or threads; the
 observations are read-only views of the C++ buffers; bad input is named
 and steps nothing."""
+import os
+
 import numpy as np
 import pytest
 
@@ -101,3 +103,24 @@ def test_bad_input_is_named_and_steps_nothing():
     with pytest.raises(ValueError, match="reward terms"):
         daf.env.VectorEnv(2, reward={"bonus": 1})
     np.testing.assert_array_equal(obs["episode_step"], steps)
+
+
+def test_the_sound_inference_is_the_models_on_each_new_episode():
+    import daf
+    import daf.model
+    model = daf.model.Model(os.path.join(daf.SOURCE_DIR, "models", "daf"), threads=1)
+    envs = daf.env.VectorEnv(2, split="val", seed=3, resolution=64, model=model)
+    obs, _ = envs.reset()
+    for t in range(40):
+        obs, _, terminated, truncated, info = envs.step(actions_at(t, 2))
+        if info["reset"].any():
+            break
+    assert info["reset"].any()
+    for k in range(2):
+        single = daf.env.FindFallenEnv(split="val", seed=daf.sim.vector_env_seed(3, k), resolution=64)
+        for _ in range(envs.episode(k).episode_id - single.seed * 100000):  # to the episode environment k is on
+            o, _ = single.reset()
+        a = model.analyse(o["audio"], 44100, list(o["pose"]))
+        np.testing.assert_array_equal(obs["sound_category_prob"][k], a["inference"]["category_prob"])
+        np.testing.assert_array_equal(obs["sound_position"][k], a["inference"]["world"])
+        np.testing.assert_array_equal(obs["belief"][k], a["belief"]["probability"])

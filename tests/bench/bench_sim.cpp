@@ -152,7 +152,7 @@ BENCHMARK(BM_EpisodeStep)->Name("sim/episode_step")->Unit(benchmark::kMillisecon
 BENCHMARK(BM_EpisodeSetup)->Name("sim/episode_setup")->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_EpisodeReset)->Name("sim/episode_reset")->Arg(128)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(100);
 BENCHMARK(BM_VectorStep)->Name("sim/vector_step_envs_side_claims")
-    ->ArgsProduct({{1, 2, 4, 8, 16}, {64, 128, 300}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    ->ArgsProduct({{1, 2, 4, 8, 16}, {64, 128, 300}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BinauralRir)->Name("sim/binaural_rir_order3")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImpactSynthesis)->Name("sim/impact_synthesis")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrialSound)->Name("sim/trial_sound_at_agent")->Unit(benchmark::kMillisecond)->Iterations(64);
