@@ -2,7 +2,7 @@
 """The Python binding's cost against the C++ it wraps, measured in one run:
 daf.env's step against the C++ episode step (bench_sim sim/episode_step, the
 same episodes and actions), daf.env.VectorEnv's step against the C++ vector
-step (bench_sim sim/vector_step_envs_side_claims/8/128/0: 8 environments at
+step (bench_sim sim/vector_step_envs_side_claims_flat/8/128/0/0: 8 environments at
 128 px on 2 threads, the same actions), and daf.model's clip-to-loss-map
 against the same path in C++ (bench_daf daf/sound_to_loss_map, one thread).
 It also reports the vector environment's memory per environment (resident
@@ -49,7 +49,7 @@ def python_step_ms(env, steps):
     return 1e3 * statistics.mean(times)
 
 
-VECTOR = "sim/vector_step_envs_side_claims/8/128/0/real_time"
+VECTOR = "sim/vector_step_envs_side_claims_flat/8/128/0/0/real_time"
 
 
 def python_vector_step_ms(steps):

@@ -11,6 +11,7 @@ camera:                     # the agent's head camera (pinhole, square pixels)
   fov_deg: 90               # horizontal
   mount_height: 1.2         # m above the floor
   tilt_deg: 30              # below the horizon, so the floor near the agent is in view
+  shading: textured         # or flat: each surface in its base colour, cheaper for training learning agents
 render_threads: 2           # per view; the agent waits for it, so both cores render (same image for any count)
 body:
   radius: 0.2               # m, for collisions

@@ -202,6 +202,10 @@ class VectorEnv:
     128, 256 or 300 (ValueError); actions that are not an integer numpy array (TypeError), of another
     length, or out of 0..3 (ValueError). step() releases the GIL while the pool steps.
 
+    shading="flat" draws each surface in its base colour (no procedural patterns; depth and labels
+    unchanged): about a third less work per pixel, for training; the default "textured" (or the config's
+    camera.shading) is the benchmark's look, the one the stack's simulator shows a policy at play.
+
     model= (a daf.model.Model, or a model directory such as "models/daf"): the DAF's inference and belief
     of each episode's sound, computed once per episode at its reset (Model.analyse at the start pose, as
     sound perception publishes them), join the observation: "sound_category_prob" n x 30 and
@@ -216,7 +220,7 @@ class VectorEnv:
     RESOLUTIONS = tuple(_sim.VECTOR_ENV_RESOLUTIONS)
 
     def __init__(self, num_envs, config=None, split=None, seed=0, resolution=128, threads=2, labels=False,
-                 reward=None, sim_config_dir=None, max_audio_frames=None, model=None):
+                 reward=None, sim_config_dir=None, max_audio_frames=None, model=None, shading=None):
         if not isinstance(num_envs, (int, np.integer)) or isinstance(num_envs, bool) or not 1 <= num_envs <= self.MAX_ENVS:
             raise ValueError(f"num_envs must be an integer in 1..{self.MAX_ENVS}, got {num_envs!r}")
         if resolution not in self.RESOLUTIONS:
@@ -225,6 +229,8 @@ class VectorEnv:
             raise ValueError(f"threads must be a positive integer, got {threads!r}")
         self.config, self.world = _episode_settings(config, split, reward, sim_config_dir)
         self.config.set_resolution(int(resolution))
+        if shading is not None:
+            self.config.set_shading(shading)
         extra = {} if max_audio_frames is None else {"max_audio_frames": int(max_audio_frames)}
         self._env = _sim.VectorEnv(self.world, self.config, int(num_envs), threads=int(threads), labels=labels, **extra)
         self.num_envs, self.labels, self.seed = int(num_envs), labels, int(seed)

@@ -322,6 +322,13 @@ void bind_episodes(py::module_& m) {
       .def_readwrite("reward", &EpisodeConfig::reward)
       .def("set_resolution", [](EpisodeConfig& c, int side) { c.camera.width = c.camera.height = side; }, py::arg("side"),
            "A square camera of SIDE pixels (the field of view unchanged).")
+      .def("set_shading",
+           [](EpisodeConfig& c, const std::string& shading) {
+             if (shading != "textured" && shading != "flat")
+               throw py::value_error("shading must be 'textured' or 'flat', got '" + shading + "'");
+             c.camera.textured = shading == "textured";
+           },
+           py::arg("shading"), "textured (the benchmark's look) or flat (base colours: cheaper, for training).")
       .def_property_readonly("camera", [](const EpisodeConfig& c) {
         py::dict d;
         d["width"] = c.camera.width;
@@ -329,6 +336,7 @@ void bind_episodes(py::module_& m) {
         d["fov_deg"] = c.camera.horizontal_fov * 180 / M_PI;
         d["mount_height"] = c.camera.mount_height;
         d["tilt_deg"] = c.camera.tilt * 180 / M_PI;
+        d["shading"] = c.camera.textured ? "textured" : "flat";
         d["fx"] = c.camera.fx();
         d["cx"] = c.camera.cx();
         d["cy"] = c.camera.cy();

@@ -7,12 +7,15 @@ namespace daf::sim {
 
 CameraModel camera_from(const config::Config& cam) {
   CameraModel m;
-  cam.require_only({"width", "height", "fov_deg", "mount_height", "tilt_deg"});
+  cam.require_only({"width", "height", "fov_deg", "mount_height", "tilt_deg", "shading"});
   m.width = cam.get_or<int>("width", m.width);
   m.height = cam.get_or<int>("height", m.height);
   m.horizontal_fov = cam.get_or<double>("fov_deg", 90.0) * M_PI / 180;
   m.mount_height = cam.get_or<double>("mount_height", m.mount_height);
   m.tilt = cam.get_or<double>("tilt_deg", 30.0) * M_PI / 180;
+  const auto shading = cam.get_or<std::string>("shading", "textured");
+  if (shading != "textured" && shading != "flat") cam.fail("shading", "must be textured or flat, got '" + shading + "'");
+  m.textured = shading == "textured";
   try {
     m.validate();
   } catch (const std::invalid_argument& err) {

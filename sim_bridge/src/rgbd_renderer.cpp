@@ -45,8 +45,11 @@ const std::array<std::uint8_t, 4097> kSrgbTable = [] {
   return t;
 }();
 
+// Branch-free: min/max rather than clamp's comparisons, and the index
+// through int (float to size_t costs a branch for values past 2^63).
 std::uint8_t to_srgb8(float linear) {
-  return kSrgbTable[static_cast<std::size_t>(std::clamp(linear, 0.0f, 1.0f) * 4096.0f + 0.5f)];
+  const float x = std::min(std::max(linear, 0.0f), 1.0f);
+  return kSrgbTable[static_cast<unsigned>(static_cast<int>(x * 4096.0f + 0.5f))];
 }
 
 float pow32(float x) {
@@ -110,6 +113,15 @@ struct RgbdRenderer::Impl {
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
+    // Raw pointers and a copy of the lighting, held in locals: stores through
+    // uint8_t may alias anything, so members read in the loop would be
+    // reloaded after every byte written (a third of the frame's time).
+    std::uint8_t* const rgb = out.rgb.data();
+    std::uint8_t* const category = out.category.data();
+    std::uint16_t* const instance = out.instance.data();
+    float* const depth = out.depth.data();
+    const VisibleSurface* const surface = surfaces.data();
+    const Lighting light = lighting;
     for (int ty = y0; ty < y1; ty += 4)
       for (int tx = 0; tx < w; tx += 4) {
         for (int k = 0; k < 16; ++k) {
@@ -138,28 +150,32 @@ struct RgbdRenderer::Impl {
           const auto i = static_cast<std::size_t>(ty + (k >> 2)) * static_cast<std::size_t>(w) + static_cast<std::size_t>(tx + (k & 3));
           const unsigned g = rh.hit.geomID[k];
           if (g == RTC_INVALID_GEOMETRY_ID) {
-            out.depth[i] = 0;
-            out.category[i] = kLabelBackground;
-            out.instance[i] = kInstanceRoom;
-            out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0;
+            depth[i] = 0;
+            category[i] = kLabelBackground;
+            instance[i] = kInstanceRoom;
+            rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 0;
             continue;
           }
           const float t = rh.ray.tfar[k];
-          const VisibleSurface& s = surfaces[g];
+          const VisibleSurface& s = surface[g];
           const Eigen::Vector3f dir(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          const Eigen::Vector3f c = shade(s, org + t * dir, {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, dir);
-          out.depth[i] = t;  // the body direction's forward component is 1
-          out.category[i] = s.label;
-          out.instance[i] = s.instance;
-          for (int ch = 0; ch < 3; ++ch) out.rgb[3 * i + static_cast<std::size_t>(ch)] = to_srgb8(c[ch]);
+          const Eigen::Vector3f c = shade(light, s, org + t * dir, {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, dir, camera.textured);
+          depth[i] = t;  // the body direction's forward component is 1
+          category[i] = s.label;
+          instance[i] = s.instance;
+          const std::uint8_t r8 = to_srgb8(c[0]), g8 = to_srgb8(c[1]), b8 = to_srgb8(c[2]);
+          rgb[3 * i] = r8;
+          rgb[3 * i + 1] = g8;
+          rgb[3 * i + 2] = b8;
         }
       }
   }
 
-  Eigen::Vector3f shade(const VisibleSurface& s, const Eigen::Vector3f& p, Eigen::Vector3f n, const Eigen::Vector3f& dir) const {
+  static Eigen::Vector3f shade(const Lighting& lighting, const VisibleSurface& s, const Eigen::Vector3f& p, Eigen::Vector3f n,
+                               const Eigen::Vector3f& dir, bool textured) {
     n.normalize();
     if (n.dot(dir) > 0) n = -n;
-    const Rgb a = albedo(s.look, s.to_local * (p - s.origin));
+    const Rgb a = textured ? albedo(s.look, s.to_local * (p - s.origin)) : s.look.base;
     Eigen::Vector3f to_light = lighting.light - p;
     const float d2 = std::max(to_light.squaredNorm(), 0.05f);
     to_light /= std::sqrt(d2);

@@ -107,7 +107,7 @@ std::vector<std::int64_t> bench_actions(std::size_t n, std::int64_t t, std::int6
 }
 
 // Steps a second of N environments at a resolution on both cores (2
-// threads), resets included: args (N, side, claims). With claims, a found is
+// threads), resets included: args (N, side, claims, flat shading). With claims, a found is
 // one action in four, so two claims end an episode in about 8 actions and
 // resets weigh heavily; without, the agent only moves and turns and episodes
 // run their 200 actions (the step's own cost).
@@ -116,6 +116,7 @@ void BM_VectorStep(benchmark::State& state) {
   c.envs = static_cast<std::size_t>(state.range(0));
   c.episode.camera.width = c.episode.camera.height = static_cast<int>(state.range(1));
   c.episode.split = "train";
+  c.episode.camera.textured = state.range(3) == 0;
   c.threads = 2;
   VectorEnv env(world(), c);
   env.reset(1);
@@ -128,7 +129,7 @@ void BM_VectorStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
   state.counters["resets_per_step"] = benchmark::Counter(static_cast<double>(resets) / static_cast<double>(state.iterations() * state.range(0)));
-  state.SetLabel(claims ? "random over 4 actions" : "moves and turns only");
+  state.SetLabel(std::string(claims ? "random over 4 actions" : "moves and turns only") + (c.episode.camera.textured ? "" : ", flat"));
 }
 
 // One environment's reset (Episode::reset: the trial, its references, its
@@ -151,8 +152,9 @@ BENCHMARK(BM_RenderView)->Name("sim/render_rgbd_size_threads")->Args({256, 1})->
 BENCHMARK(BM_EpisodeStep)->Name("sim/episode_step")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EpisodeSetup)->Name("sim/episode_setup")->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_EpisodeReset)->Name("sim/episode_reset")->Arg(128)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(100);
-BENCHMARK(BM_VectorStep)->Name("sim/vector_step_envs_side_claims")
-    ->ArgsProduct({{1, 2, 4, 8, 16}, {64, 128, 300}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_VectorStep)->Name("sim/vector_step_envs_side_claims_flat")
+    ->ArgsProduct({{1, 2, 4, 8, 16}, {64, 128, 300}, {0, 1}, {0}})->ArgsProduct({{2, 8, 16}, {128, 300}, {0}, {1}})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BinauralRir)->Name("sim/binaural_rir_order3")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImpactSynthesis)->Name("sim/impact_synthesis")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrialSound)->Name("sim/trial_sound_at_agent")->Unit(benchmark::kMillisecond)->Iterations(64);

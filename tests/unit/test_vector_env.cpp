@@ -8,6 +8,8 @@
 #include <cmath>
 #include <random>
 
+#include "daf/config/config.hpp"
+#include "daf/sim/episode_config.hpp"
 #include "daf/sim/find_fallen_reward.hpp"
 #include "daf/sim/vector_env.hpp"
 #include "daf/sim/worker_pool.hpp"
@@ -141,6 +143,20 @@ TEST_F(VectorEnvs, GiveTheSameBytesWhateverTheirNumberAndThreads) {
     EXPECT_EQ(rgb_of_env0[i], rgb_of_env0[0]) << "run " << i;
     EXPECT_EQ(rewards_of_env0[i], rewards_of_env0[0]) << "run " << i;
   }
+}
+
+// The flat path changes the colours alone: the same depth, labels and sound.
+TEST_F(VectorEnvs, FlatShadingKeepsDepthAndLabels) {
+  EpisodeConfig textured, flat;
+  flat.camera.textured = false;
+  const Episode a(*world_, textured, 4, 1), b(*world_, flat, 4, 1);
+  EXPECT_EQ(a.view().depth, b.view().depth);
+  EXPECT_EQ(a.view().category, b.view().category);
+  EXPECT_EQ(a.view().instance, b.view().instance);
+  EXPECT_NE(a.view().rgb, b.view().rgb);
+  EXPECT_EQ(a.sound().interleaved, b.sound().interleaved);
+  const auto config = config::Config::parse("camera: {shading: glossy}", "test.yaml");
+  EXPECT_THROW(episode_config_from(config), config::ConfigError);
 }
 
 TEST_F(VectorEnvs, RefuseBadInputBeforeSteppingAnything) {

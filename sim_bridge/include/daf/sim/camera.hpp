@@ -19,6 +19,11 @@ struct CameraModel {
   double horizontal_fov = 90.0 * M_PI / 180.0;  // rad
   double mount_height = 1.2;                    // m above the floor
   double tilt = 30.0 * M_PI / 180.0;            // rad below the horizon
+  // Surfaces' procedural patterns (rgbd_renderer.hpp) drawn, or each surface
+  // in its base colour alone: a cheaper view for training learning agents
+  // (about a third less work per pixel), not the benchmark's look. Depth and
+  // labels are the same either way.
+  bool textured = true;
 
   double fx() const;
   double fy() const { return fx(); }  // square pixels
