@@ -1,7 +1,5 @@
 #include "daf/sim/convolution.hpp"
 
-#include <fftw3.h>
-
 #include <algorithm>
 #include <cstring>
 #include <map>
@@ -14,36 +12,25 @@ std::mutex& fftw_planner_mutex() {
   return m;
 }
 
-namespace {
-
-// One thread's transforms of one length, planned once on arrays it keeps.
-struct ConvolutionTransforms {
-  std::vector<float> x;
-  std::vector<fftwf_complex> fs, fr;
-  fftwf_plan forward = nullptr, inverse = nullptr;
-
-  explicit ConvolutionTransforms(std::size_t nfft) : x(nfft), fs(nfft / 2 + 1), fr(nfft / 2 + 1) {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    forward = fftwf_plan_dft_r2c_1d(static_cast<int>(nfft), x.data(), fr.data(), FFTW_ESTIMATE);
-    inverse = fftwf_plan_dft_c2r_1d(static_cast<int>(nfft), fr.data(), x.data(), FFTW_ESTIMATE);
-  }
-  ~ConvolutionTransforms() {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftwf_destroy_plan(forward);
-    fftwf_destroy_plan(inverse);
-  }
-  ConvolutionTransforms(const ConvolutionTransforms&) = delete;
-  ConvolutionTransforms& operator=(const ConvolutionTransforms&) = delete;
-};
-
-ConvolutionTransforms& convolution_transforms(std::size_t nfft) {
-  thread_local std::map<std::size_t, std::unique_ptr<ConvolutionTransforms>> by_length;
-  auto& t = by_length[nfft];
-  if (!t) t = std::make_unique<ConvolutionTransforms>(nfft);
-  return *t;
+RealFftWorkspace::RealFftWorkspace(std::size_t nfft)
+    : time(nfft), spectrum(nfft / 2 + 1), accumulator(nfft / 2 + 1), kept(nfft / 2 + 1) {
+  std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+  forward = fftwf_plan_dft_r2c_1d(static_cast<int>(nfft), time.data(), spectrum.data(), FFTW_ESTIMATE);
+  inverse = fftwf_plan_dft_c2r_1d(static_cast<int>(nfft), accumulator.data(), time.data(), FFTW_ESTIMATE);
 }
 
-}  // namespace
+RealFftWorkspace::~RealFftWorkspace() {
+  std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+  fftwf_destroy_plan(forward);
+  fftwf_destroy_plan(inverse);
+}
+
+RealFftWorkspace& fft_workspace(std::size_t nfft) {
+  thread_local std::map<std::size_t, std::unique_ptr<RealFftWorkspace>> by_length;
+  auto& w = by_length[nfft];
+  if (!w) w = std::make_unique<RealFftWorkspace>(nfft);
+  return *w;
+}
 
 std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
                                                    const std::vector<const std::vector<double>*>& responses) {
@@ -55,21 +42,23 @@ std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& so
   while (nfft < source.size() + longest - 1) nfft <<= 1;
   // Single precision: the sound is written as float32 anyway, and the
   // transforms take half the time of double ones.
-  ConvolutionTransforms& t = convolution_transforms(nfft);
-  std::fill(std::copy(source.begin(), source.end(), t.x.begin()), t.x.end(), 0.0f);
+  RealFftWorkspace& t = fft_workspace(nfft);
+  std::fill(std::copy(source.begin(), source.end(), t.time.begin()), t.time.end(), 0.0f);
   fftwf_execute(t.forward);
-  std::memcpy(t.fs.data(), t.fr.data(), t.fr.size() * sizeof(fftwf_complex));
+  std::memcpy(t.kept.data(), t.spectrum.data(), t.spectrum.size() * sizeof(fftwf_complex));
+  const auto& fs = t.kept;
   const float scale = 1.0f / static_cast<float>(nfft);
   for (const auto* r : responses) {
-    std::fill(std::copy(r->begin(), r->end(), t.x.begin()), t.x.end(), 0.0f);
+    std::fill(std::copy(r->begin(), r->end(), t.time.begin()), t.time.end(), 0.0f);
     fftwf_execute(t.forward);
-    for (std::size_t i = 0; i < t.fr.size(); ++i) {
-      const float re = t.fs[i][0] * t.fr[i][0] - t.fs[i][1] * t.fr[i][1], im = t.fs[i][0] * t.fr[i][1] + t.fs[i][1] * t.fr[i][0];
-      t.fr[i][0] = re * scale;
-      t.fr[i][1] = im * scale;
+    const auto& fr = t.spectrum;
+    for (std::size_t i = 0; i < fr.size(); ++i) {
+      const float re = fs[i][0] * fr[i][0] - fs[i][1] * fr[i][1], im = fs[i][0] * fr[i][1] + fs[i][1] * fr[i][0];
+      t.accumulator[i][0] = re * scale;
+      t.accumulator[i][1] = im * scale;
     }
     fftwf_execute(t.inverse);
-    out.emplace_back(t.x.begin(), t.x.begin() + static_cast<long>(source.size() + r->size() - 1));
+    out.emplace_back(t.time.begin(), t.time.begin() + static_cast<long>(source.size() + r->size() - 1));
   }
   return out;
 }

@@ -93,48 +93,15 @@ void add_late_tail(std::vector<std::vector<double>>& bands, const ShoeboxRoom& r
   }
 }
 
-namespace {
-
-// One thread's transforms of one length, planned once and kept: the plans
-// are bound to these arrays, which the thread reuses for every response of
-// that length (no allocation, no page faults, no planning per call).
-struct BandTransforms {
-  std::size_t nfft = 0;
-  std::vector<float> time;
-  std::vector<fftwf_complex> spectrum, sum;
-  fftwf_plan forward = nullptr, inverse = nullptr;
-
-  explicit BandTransforms(std::size_t n) : nfft(n), time(n), spectrum(n / 2 + 1), sum(n / 2 + 1) {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    forward = fftwf_plan_dft_r2c_1d(static_cast<int>(nfft), time.data(), spectrum.data(), FFTW_ESTIMATE);
-    inverse = fftwf_plan_dft_c2r_1d(static_cast<int>(nfft), sum.data(), time.data(), FFTW_ESTIMATE);
-  }
-  ~BandTransforms() {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftwf_destroy_plan(forward);
-    fftwf_destroy_plan(inverse);
-  }
-  BandTransforms(const BandTransforms&) = delete;
-  BandTransforms& operator=(const BandTransforms&) = delete;
-};
-
-BandTransforms& band_transforms(std::size_t nfft) {
-  thread_local std::map<std::size_t, std::unique_ptr<BandTransforms>> by_length;
-  auto& t = by_length[nfft];
-  if (!t) t = std::make_unique<BandTransforms>(nfft);
-  return *t;
-}
-
-}  // namespace
-
 std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate) {
   const std::size_t n = bands.front().size();
   // The band weights are zero-phase: the margin keeps their ringing from
   // wrapping around the end onto the start. Single precision: the decays of
   // interest end 60 dB down, far above float's rounding.
   const std::size_t nfft = next_pow2(n + 2 * kSincHalfWidth + 1024);
-  BandTransforms& t = band_transforms(nfft);
-  for (auto& s : t.sum) s[0] = s[1] = 0;
+  RealFftWorkspace& t = fft_workspace(nfft);
+  auto& sum = t.accumulator;
+  for (auto& s : sum) s[0] = s[1] = 0;
   for (int b = 0; b < kNumBands; ++b) {
     std::copy(bands[b].begin(), bands[b].end(), t.time.begin());
     std::fill(t.time.begin() + static_cast<long>(n), t.time.end(), 0.0f);
@@ -142,8 +109,8 @@ std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands,
     // Bins where a band weighs nothing add nothing: only its own range.
     const auto& w = cached_band_weights(b, nfft, sample_rate);
     for (std::size_t i = w.first; i < w.last; ++i) {
-      t.sum[i][0] += w.w[i] * t.spectrum[i][0];
-      t.sum[i][1] += w.w[i] * t.spectrum[i][1];
+      sum[i][0] += w.w[i] * t.spectrum[i][0];
+      sum[i][1] += w.w[i] * t.spectrum[i][1];
     }
   }
   fftwf_execute(t.inverse);  // c2r overwrites its input: `sum` is cleared at the next call

@@ -1,5 +1,9 @@
 #pragma once
-// FFT convolution (FFTW), and the one lock every FFTW planner call takes.
+// FFT convolution (FFTW), the one lock every FFTW planner call takes, and
+// each thread's kept transforms.
+#include <fftw3.h>
+
+#include <cstddef>
 #include <mutex>
 #include <vector>
 
@@ -8,6 +12,25 @@ namespace daf::sim {
 // The process's one FFTW planner lock (FFTW's planner is not thread-safe):
 // plan creation and destruction hold it, execution does not need it.
 std::mutex& fftw_planner_mutex();
+
+// One thread's real transforms of one length, planned once (FFTW_ESTIMATE)
+// on arrays it keeps: forward takes `time` to `spectrum`, inverse takes
+// `accumulator` to `time` (unscaled), `kept` holds a spectrum across calls.
+// Reused from call to call, they cost no allocation, page faults or
+// planning; the plans are those a fresh call would make, so the results
+// are the same bits.
+struct RealFftWorkspace {
+  std::vector<float> time;
+  std::vector<fftwf_complex> spectrum, accumulator, kept;
+  fftwf_plan forward = nullptr, inverse = nullptr;
+
+  explicit RealFftWorkspace(std::size_t nfft);
+  ~RealFftWorkspace();
+  RealFftWorkspace(const RealFftWorkspace&) = delete;
+  RealFftWorkspace& operator=(const RealFftWorkspace&) = delete;
+};
+// The calling thread's workspace of length nfft (made at its first use).
+RealFftWorkspace& fft_workspace(std::size_t nfft);
 
 // `source` convolved with each of `responses`, its transform computed once.
 std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
