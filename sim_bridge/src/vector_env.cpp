@@ -69,6 +69,7 @@ void VectorEnv::reset(std::uint64_t seed) {
     buf_.terminated[k] = buf_.truncated[k] = buf_.collided[k] = buf_.claim[k] = buf_.claim_succeeded[k] = 0;
     buf_.reset_mask[k] = 1;
     write_sound(k);
+    if (config_.on_episode_start) config_.on_episode_start(k, *episodes_[k]);
     write_observation(k);
   });
 }
@@ -98,6 +99,7 @@ void VectorEnv::step_one(std::size_t k, std::int64_t action) {
     keep_final(k);
     ep.reset(vector_env_seed(seed_, k), static_cast<std::size_t>(++buf_.index[k]));
     write_sound(k);
+    if (config_.on_episode_start) config_.on_episode_start(k, ep);
   }
   write_observation(k);
 }

@@ -4,7 +4,9 @@
 // hand; the worker pool's runs; bad input refused before anything steps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <cmath>
 #include <random>
 
@@ -143,6 +145,42 @@ TEST_F(VectorEnvs, GiveTheSameBytesWhateverTheirNumberAndThreads) {
     EXPECT_EQ(rgb_of_env0[i], rgb_of_env0[0]) << "run " << i;
     EXPECT_EQ(rewards_of_env0[i], rewards_of_env0[0]) << "run " << i;
   }
+}
+
+// The per-episode hook sees every episode start once, at its first step,
+// and its exception reaches the caller.
+TEST_F(VectorEnvs, CallTheEpisodeStartHookOncePerEpisode) {
+  auto c = config(3, 2);
+  std::mutex m;
+  std::vector<std::pair<std::size_t, std::uint64_t>> starts;
+  c.on_episode_start = [&](std::size_t k, const Episode& e) {
+    EXPECT_EQ(e.step(), 0);
+    std::lock_guard<std::mutex> lock(m);
+    starts.emplace_back(k, e.plan().episode_id);
+  };
+  VectorEnv env(*world_, c);
+  env.reset(2);
+  std::size_t expected = 3;
+  for (int t = 0; t < 25; ++t) {
+    std::vector<std::int64_t> a;
+    for (std::size_t k = 0; k < 3; ++k) a.push_back(action_of(k, t));
+    env.step(a.data(), a.size());
+    for (const auto r : env.buffers().reset_mask) expected += r;
+  }
+  ASSERT_EQ(starts.size(), expected);
+  std::sort(starts.begin(), starts.end());
+  EXPECT_TRUE(std::adjacent_find(starts.begin(), starts.end()) == starts.end());  // no episode twice
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto last = std::find_if(starts.rbegin(), starts.rend(), [&](const auto& s) { return s.first == k; });
+    ASSERT_NE(last, starts.rend());
+    EXPECT_EQ(last->second, env.episode(k).plan().episode_id);
+  }
+  auto failing = config(2, 2);
+  failing.on_episode_start = [](std::size_t k, const Episode&) {
+    if (k == 1) throw std::runtime_error("hook failed");
+  };
+  VectorEnv bad(*world_, failing);
+  EXPECT_THROW(bad.reset(1), std::runtime_error);
 }
 
 // The flat path changes the colours alone: the same depth, labels and sound.

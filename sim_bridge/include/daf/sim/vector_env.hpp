@@ -23,6 +23,7 @@
 // an agent under evaluation).
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -45,6 +46,12 @@ struct VectorEnvConfig {
   int threads = 2;        // of the pool, the caller's included
   bool labels = false;
   std::size_t max_audio_frames = 6 * 44100;  // a longer sound is refused, not cut
+  // Called on the pool's thread right after environment k starts an episode
+  // (at reset() and at every autoreset), before its observation is written:
+  // the seam for work done once per episode, such as the DAF's inference of
+  // its sound into the caller's own buffers. Calls for different k may run
+  // at once; an exception fails the step or reset that made the call.
+  std::function<void(std::size_t k, const Episode& episode)> on_episode_start;
   // Throws std::invalid_argument naming the first setting out of range.
   void validate() const;
 };
