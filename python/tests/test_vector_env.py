@@ -124,3 +124,39 @@ def test_the_sound_inference_is_the_models_on_each_new_episode():
         np.testing.assert_array_equal(obs["sound_category_prob"][k], a["inference"]["category_prob"])
         np.testing.assert_array_equal(obs["sound_position"][k], a["inference"]["world"])
         np.testing.assert_array_equal(obs["belief"][k], a["belief"]["probability"])
+
+
+def test_the_gil_is_released_while_the_pool_steps():
+    """A Python thread keeps counting during a vector step. With a switch interval of 0.2 s, a 30 ms call
+    that held the interpreter would let the counter run not at all (a regular expression's search, which
+    holds it, counts 0); the vector step lets it count throughout."""
+    import re
+    import sys
+    import threading
+    envs = daf.env.VectorEnv(16, resolution=300, threads=2)
+    envs.reset(seed=5)
+    count, stop = [0], threading.Event()
+
+    def counter():
+        while not stop.is_set():
+            count[0] += 1
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(0.2)
+    thread = threading.Thread(target=counter)
+    thread.start()
+    try:
+        held, stepped = [], []
+        for t in range(3):
+            before = count[0]
+            re.search(r"(x+x+)+y", "x" * 20)  # about 40 ms in C, the GIL held: the control
+            held.append(count[0] - before)
+            before = count[0]
+            envs._env.step(actions_at(t, 16) % 3)  # the C++ step alone: about 30 ms
+            stepped.append(count[0] - before)
+    finally:
+        stop.set()
+        thread.join()
+        sys.setswitchinterval(interval)
+    assert min(held) == 0, held
+    assert min(stepped) > 1000, stepped
