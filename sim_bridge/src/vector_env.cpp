@@ -82,7 +82,19 @@ void VectorEnv::step(const std::int64_t* actions, std::size_t count) {
     if (actions[k] < 0 || actions[k] > static_cast<std::int64_t>(Action::Found))
       throw std::invalid_argument("vector env: action " + std::to_string(actions[k]) + " of environment " + std::to_string(k) +
                                   " is not one of 0..3 (move_forward, turn_left, turn_right, found)");
-  pool_.run(count, [&](std::size_t k) { step_one(k, actions[k]); });
+  // The environments that may end now first: an ending one also resets (20
+  // ms against a 1 ms step), and taken last it would hold one thread while
+  // the other waits at the step's end. A claim or the last action may end
+  // an episode; the others cannot.
+  order_.clear();
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t k = 0; k < count; ++k)
+      if (may_end(k, actions[k]) == (pass == 0)) order_.push_back(k);
+  pool_.run(count, [&](std::size_t i) { step_one(order_[i], actions[order_[i]]); });
+}
+
+bool VectorEnv::may_end(std::size_t k, std::int64_t action) const {
+  return action == static_cast<std::int64_t>(Action::Found) || episodes_[k]->step() + 1 >= config_.episode.max_steps;
 }
 
 void VectorEnv::step_one(std::size_t k, std::int64_t action) {

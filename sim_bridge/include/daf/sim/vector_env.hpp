@@ -100,6 +100,7 @@ class VectorEnv {
 
  private:
   void step_one(std::size_t k, std::int64_t action);
+  bool may_end(std::size_t k, std::int64_t action) const;
   void write_observation(std::size_t k);
   void write_sound(std::size_t k);
   void keep_final(std::size_t k);
@@ -110,6 +111,7 @@ class VectorEnv {
   std::uint64_t seed_ = 0;
   std::vector<std::unique_ptr<Episode>> episodes_;
   std::vector<Final> finals_;
+  std::vector<std::size_t> order_;  // of the step's tasks
   Buffers buf_;
 };
 
