@@ -5,8 +5,9 @@ same episodes and actions), daf.env.VectorEnv's step against the C++ vector
 step (bench_sim sim/vector_step_envs_side_claims_flat/8/128/0/0: 8 environments at
 128 px on 2 threads, the same actions), and daf.model's clip-to-loss-map
 against the same path in C++ (bench_daf daf/sound_to_loss_map, one thread).
-It also reports the vector environment's memory per environment (resident
-set growth of 16 environments at 128 px, divided by 16). Rounds alternate
+It also reports the vector environment's memory per environment at 128 px:
+the resident growth of 16 environments (with their world and pool) over 16,
+and the marginal cost of one more (16 less 1, over 15). Rounds alternate
 C++ and Python so that a noisy machine's drift hits both; the figure is the
 median of the per-round ratios.
 
@@ -73,17 +74,26 @@ def resident_mb():
     return float("nan")
 
 
-def vector_memory_mb_per_env(n=16):
+def vector_growth_mb(n):
+    """Resident growth of a VectorEnv of n environments at 128 px (its world, pool and buffers) after 300
+    steps through resets and long episodes."""
     import daf.env
     before = resident_mb()
     envs = daf.env.VectorEnv(n, split="train", resolution=128, threads=2)
     envs.reset(seed=2)
     k = np.arange(n)
-    for t in range(300):  # through resets and long episodes: the buffers at their working size
+    for t in range(300):
         envs.step((7 * t + 3 * k + (t * k) % 5) % 4)
-    grown = resident_mb() - before
-    del envs
-    return grown / n
+    return resident_mb() - before, envs
+
+
+def vector_memory_mb(n=16):
+    """(the whole of a VectorEnv of n over n, the marginal cost of one more environment): the second is the
+    growth of n environments less that of one, over n - 1 (each has its own world and pool, which cancel)."""
+    one, keep_one = vector_growth_mb(1)
+    many, keep_many = vector_growth_mb(n)
+    del keep_one, keep_many
+    return many / n, (many - one) / (n - 1)
 
 
 def python_loss_map_ms(model, clip, calls):
@@ -135,9 +145,10 @@ def main():
         summary[key] = {"cpp_ms": [c for c, _ in pairs], "python_ms": [p for _, p in pairs], "median_ratio": ratio}
         print(f"{key}: Python / C++ median ratio {ratio:.3f} over {a.rounds} rounds (target <= 1.10)")
     summary["iterations_per_round"] = iterations
-    memory = vector_memory_mb_per_env()
-    summary["vector_env_mb_per_env_128px"] = memory
-    print(f"VectorEnv memory: {memory:.1f} MB per environment at 128 px (target <= 64)")
+    whole, marginal = vector_memory_mb()
+    summary["vector_env_mb_per_env_128px"] = {"whole_over_16": whole, "marginal": marginal}
+    print(f"VectorEnv memory at 128 px: {whole:.1f} MB per environment of 16 with its world and pool, "
+          f"{marginal:.1f} MB for each one more (target <= 64)")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(summary, f, indent=2)

@@ -45,7 +45,10 @@ struct VectorEnvConfig {
   std::size_t envs = 8;
   int threads = 2;        // of the pool, the caller's included
   bool labels = false;
-  std::size_t max_audio_frames = 6 * 44100;  // a longer sound is refused, not cut
+  // A sound longer than this is refused (the step throws, naming it), not
+  // cut. Bounded by its parts: a fall's impacts, each impact's 2 s at most,
+  // the 3 s room response; the longest of 2000 trial sounds was 5.08 s.
+  std::size_t max_audio_frames = 10 * 44100;
   // Called on the pool's thread right after environment k starts an episode
   // (at reset() and at every autoreset), before its observation is written:
   // the seam for work done once per episode, such as the DAF's inference of
