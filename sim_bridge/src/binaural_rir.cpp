@@ -38,6 +38,13 @@ void add_kernel(std::vector<double>& band, const EarKernel& k, double gain) {
 BinauralRir binaural_room_impulse_response(const ShoeboxRoom& room, const Eigen::Vector3d& source,
                                            const Eigen::Vector3d& listener, double listener_yaw, const Hrtf& hrtf,
                                            const RirOptions& options) {
+  BinauralRir out;
+  binaural_room_impulse_response(room, source, listener, listener_yaw, hrtf, options, out);
+  return out;
+}
+
+void binaural_room_impulse_response(const ShoeboxRoom& room, const Eigen::Vector3d& source, const Eigen::Vector3d& listener,
+                                    double listener_yaw, const Hrtf& hrtf, const RirOptions& options, BinauralRir& out) {
   const auto early = early_paths(room, source, listener, options);
   const std::size_t n = rir_length(room, options) + static_cast<std::size_t>(hrtf.length());
   // This thread's band buffers, reused from call to call: zeroing them costs
@@ -61,7 +68,8 @@ BinauralRir binaural_room_impulse_response(const ShoeboxRoom& room, const Eigen:
     add_late_tail(left, room, options, early.tail_start_s, 2 * options.seed);
     add_late_tail(right, room, options, early.tail_start_s, 2 * options.seed + 1);
   }
-  return {combine_bands(left, options.sample_rate), combine_bands(right, options.sample_rate)};
+  combine_bands(left, options.sample_rate, out.left);
+  combine_bands(right, options.sample_rate, out.right);
 }
 
 }  // namespace daf::sim

@@ -34,10 +34,20 @@ RealFftWorkspace& fft_workspace(std::size_t nfft) {
 
 std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
                                                    const std::vector<const std::vector<double>*>& responses) {
+  std::vector<std::vector<double>> out;
+  fft_convolve_many(source, responses, out);
+  return out;
+}
+
+void fft_convolve_many(const std::vector<double>& source, const std::vector<const std::vector<double>*>& responses,
+                       std::vector<std::vector<double>>& out) {
   std::size_t longest = 0;
   for (const auto* r : responses) longest = std::max(longest, r->size());
-  std::vector<std::vector<double>> out;
-  if (source.empty() || longest == 0) return std::vector<std::vector<double>>(responses.size());
+  out.resize(responses.size());
+  if (source.empty() || longest == 0) {
+    for (auto& o : out) o.clear();
+    return;
+  }
   std::size_t nfft = 1;
   while (nfft < source.size() + longest - 1) nfft <<= 1;
   // Single precision: the sound is written as float32 anyway, and the
@@ -48,7 +58,8 @@ std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& so
   std::memcpy(t.kept.data(), t.spectrum.data(), t.spectrum.size() * sizeof(fftwf_complex));
   const auto& fs = t.kept;
   const float scale = 1.0f / static_cast<float>(nfft);
-  for (const auto* r : responses) {
+  for (std::size_t k = 0; k < responses.size(); ++k) {
+    const auto* r = responses[k];
     std::fill(std::copy(r->begin(), r->end(), t.time.begin()), t.time.end(), 0.0f);
     fftwf_execute(t.forward);
     const auto& fr = t.spectrum;
@@ -58,9 +69,8 @@ std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& so
       t.accumulator[i][1] = im * scale;
     }
     fftwf_execute(t.inverse);
-    out.emplace_back(t.time.begin(), t.time.begin() + static_cast<long>(source.size() + r->size() - 1));
+    out[k].assign(t.time.begin(), t.time.begin() + static_cast<long>(source.size() + r->size() - 1));
   }
-  return out;
 }
 
 }  // namespace daf::sim

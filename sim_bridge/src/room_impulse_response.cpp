@@ -94,6 +94,12 @@ void add_late_tail(std::vector<std::vector<double>>& bands, const ShoeboxRoom& r
 }
 
 std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate) {
+  std::vector<double> out;
+  combine_bands(bands, sample_rate, out);
+  return out;
+}
+
+void combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate, std::vector<double>& out) {
   const std::size_t n = bands.front().size();
   // The band weights are zero-phase: the margin keeps their ringing from
   // wrapping around the end onto the start. Single precision: the decays of
@@ -114,9 +120,8 @@ std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands,
     }
   }
   fftwf_execute(t.inverse);  // c2r overwrites its input: `sum` is cleared at the next call
-  std::vector<double> out(n);
+  out.resize(n);
   for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(t.time[i]) / static_cast<double>(nfft);
-  return out;
 }
 
 std::vector<double> room_impulse_response(const ShoeboxRoom& room, const Eigen::Vector3d& source,

@@ -81,7 +81,13 @@ TrialSound render_trial_sound(const Trial& trial, const Scene& scene, const Obje
   // The source: each impact's modal sound at its time, its level the
   // material's amp scaled by the normal speed over the first impact's,
   // later impacts +-2 dB.
-  std::vector<double> source;
+  // This thread's buffers for the source, the room response and the ears,
+  // reused from trial to trial: fresh ones cost more in page faults than
+  // the arithmetic that fills them.
+  thread_local std::vector<double> source;
+  thread_local BinauralRir rir;
+  thread_local std::vector<std::vector<double>> ears;
+  source.clear();
   const auto& impacts = trial.fall.impacts;
   for (std::size_t i = 0; i < impacts.size(); ++i) {
     const auto sound = synthesize_impact(object_modes, floor_modes, io, rng);
@@ -98,8 +104,8 @@ TrialSound render_trial_sound(const Trial& trial, const Scene& scene, const Obje
   const Eigen::Vector3d lis(trial.agent.x, trial.agent.y, c.listener_height);
   RirOptions ro = c.rir;
   ro.seed = trial.seed;
-  const auto rir = binaural_room_impulse_response(scene.room, src, lis, trial.agent.yaw, hrtf, ro);
-  auto ears = fft_convolve_many(source, {&rir.left, &rir.right});
+  binaural_room_impulse_response(scene.room, src, lis, trial.agent.yaw, hrtf, ro, rir);
+  fft_convolve_many(source, {&rir.left, &rir.right}, ears);
   auto& left = ears[0];
   auto& right = ears[1];
   // The recording: trimmed at the start, and stopping when the sound stops.

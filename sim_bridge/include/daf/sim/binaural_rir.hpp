@@ -16,5 +16,8 @@ struct BinauralRir {
 BinauralRir binaural_room_impulse_response(const ShoeboxRoom& room, const Eigen::Vector3d& source,
                                            const Eigen::Vector3d& listener, double listener_yaw, const Hrtf& hrtf,
                                            const RirOptions& options = {});
+// The same into `out`, whose memory is reused (no page faults per call).
+void binaural_room_impulse_response(const ShoeboxRoom& room, const Eigen::Vector3d& source, const Eigen::Vector3d& listener,
+                                    double listener_yaw, const Hrtf& hrtf, const RirOptions& options, BinauralRir& out);
 
 }  // namespace daf::sim

@@ -32,8 +32,11 @@ struct RealFftWorkspace {
 // The calling thread's workspace of length nfft (made at its first use).
 RealFftWorkspace& fft_workspace(std::size_t nfft);
 
-// `source` convolved with each of `responses`, its transform computed once.
+// `source` convolved with each of `responses`, its transform computed once:
+// as new vectors, or into `out` (one a response, their memory reused).
 std::vector<std::vector<double>> fft_convolve_many(const std::vector<double>& source,
                                                    const std::vector<const std::vector<double>*>& responses);
+void fft_convolve_many(const std::vector<double>& source, const std::vector<const std::vector<double>*>& responses,
+                       std::vector<std::vector<double>>& out);
 
 }  // namespace daf::sim

@@ -53,7 +53,9 @@ void add_fractional_impulse(std::vector<double>& signal, double delay, double am
 void add_late_tail(std::vector<std::vector<double>>& bands, const ShoeboxRoom& room, const RirOptions& options,
                    double tail_start_s, std::uint64_t seed);
 
-// Sums band signals through the complementary crossovers.
+// Sums band signals through the complementary crossovers: into `out`
+// (resized; its memory reused), or as a new vector.
+void combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate, std::vector<double>& out);
 std::vector<double> combine_bands(const std::vector<std::vector<double>>& bands, double sample_rate);
 
 // Mono, omnidirectional listener. Throws AcousticsError for a bad room or a
