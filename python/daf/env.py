@@ -212,8 +212,9 @@ class VectorEnv:
     "sound_material_prob" n x 10 float32, "sound_position" n x 2 float64 (the point estimate, world
     frame), "sound_latent" n x Z float32 (the latent's mean), "belief" n x C x C float32 (the belief's
     probability over the loss-map grid, in the start pose's egocentric frame) and "belief_point" n x 2
-    float64 (its point, world frame). They are computed in the calling thread after the step, one clip
-    at a time, on the Model's LibTorch threads.
+    float64 (its point, world frame). They are computed after the step: with a directory, on `threads`
+    Model instances side by side (one LibTorch thread each; Python threads, the GIL released); with a
+    Model, on it alone.
     """
 
     MAX_ENVS = _sim.MAX_VECTOR_ENVS
@@ -252,12 +253,22 @@ class VectorEnv:
             self.single_observation_space["category"] = Box(0, 255, (h, w), np.uint8)
             self.single_observation_space["instance"] = Box(0, 65535, (h, w), np.uint16)
         self._obs = {key: self._buffers[key] for key in self.single_observation_space}
-        self._model = None
+        self._models, self._hearing = [], None
         if model is not None:
             import daf.model  # LibTorch loads only when the sound's inference is asked for
-            self._model = daf.model.Model(model) if isinstance(model, str) else model
-            if not self._model.has_belief:
-                raise ValueError(f"{self._model.dir}: the model has no belief calibration (dafctl calibrate adds one)")
+            # A directory: one instance per pool thread (each on one LibTorch thread), so that the episodes
+            # starting in one step are heard side by side; a Model given is used alone.
+            self._models = ([daf.model.Model(model, threads=1) for _ in range(int(threads))] if isinstance(model, str)
+                            else [model])
+            if not self._models[0].has_belief:
+                raise ValueError(f"{self._models[0].dir}: the model has no belief calibration (dafctl calibrate adds one)")
+            if len(self._models) > 1:
+                import concurrent.futures
+                import queue
+                self._hearing = concurrent.futures.ThreadPoolExecutor(max_workers=len(self._models))
+                self._free_models = queue.SimpleQueue()
+                for m in self._models:
+                    self._free_models.put(m)
         self._started = False
 
     def reset(self, seed=None, options=None):
@@ -278,19 +289,34 @@ class VectorEnv:
             raise RuntimeError("call reset() before step()")
         self._env.step(np.asarray(actions))
         b = self._buffers
-        if self._model is not None:
+        if self._models:
             self._hear(np.flatnonzero(b["reset_mask"]))
         return (self._obs, b["reward"].copy(), b["terminated"].astype(bool), b["truncated"].astype(bool),
                 self._info(final=True))
 
     def _hear(self, envs):
         """The DAF's inference and belief of environments ENVS's new episodes, into the observation."""
-        if self._model is None:
+        if not self._models:
             return
         b = self._buffers
-        for k in envs:
+
+        def analyse(k, model):
             clip = np.ascontiguousarray(b["audio"][k, :b["audio_frames"][k]])
-            a = self._model.analyse(clip, 44100, [float(v) for v in b["pose"][k]])
+            return model.analyse(clip, 44100, [float(v) for v in b["pose"][k]])  # releases the GIL
+
+        def analyse_free(k):
+            model = self._free_models.get()
+            try:
+                return analyse(k, model)
+            finally:
+                self._free_models.put(model)
+
+        envs = list(envs)
+        if self._hearing is not None and len(envs) > 1:
+            results = list(self._hearing.map(analyse_free, envs))
+        else:
+            results = [analyse(k, self._models[0]) for k in envs]
+        for k, a in zip(envs, results):
             inf, belief = a["inference"], a["belief"]
             if "belief" not in self._obs:
                 n, z, cells = self.num_envs, len(inf["latent_mean"]), belief["probability"].shape[0]
@@ -312,6 +338,8 @@ class VectorEnv:
 
     def close(self):
         self._started = False
+        if self._hearing is not None:
+            self._hearing.shutdown()
 
     def _info(self, final):
         b = self._buffers

@@ -105,11 +105,14 @@ def test_bad_input_is_named_and_steps_nothing():
     np.testing.assert_array_equal(obs["episode_step"], steps)
 
 
-def test_the_sound_inference_is_the_models_on_each_new_episode():
+@pytest.mark.parametrize("side_by_side", [False, True])
+def test_the_sound_inference_is_the_models_on_each_new_episode(side_by_side):
+    """The model given (heard one clip at a time) or its directory (two instances side by side)."""
     import daf
     import daf.model
-    model = daf.model.Model(os.path.join(daf.SOURCE_DIR, "models", "daf"), threads=1)
-    envs = daf.env.VectorEnv(2, split="val", seed=3, resolution=64, model=model)
+    directory = os.path.join(daf.SOURCE_DIR, "models", "daf")
+    model = daf.model.Model(directory, threads=1)
+    envs = daf.env.VectorEnv(2, split="val", seed=3, resolution=64, model=directory if side_by_side else model)
     obs, _ = envs.reset()
     for t in range(40):
         obs, _, terminated, truncated, info = envs.step(actions_at(t, 2))
