@@ -67,12 +67,12 @@ void EpisodeConfig::validate() const {
   positive("min_target_pixels", success.min_pixels);
   positive("success_distance", success.distance);
   positive("render_threads", render_threads);
+  reward.validate();
 }
 
 Episode::Episode(const EpisodeWorld& world, const EpisodeConfig& config, std::uint64_t seed, std::size_t index)
-    : config_(config), world_(&world), catalog_(&world.catalog) {
+    : config_(config), world_(&world) {
   config_.validate();
-  config_.reward.validate();
   if (config_.render_threads > 1) render_pool_ = std::make_shared<WorkerPool>(config_.render_threads);
   reset(seed, index);
 }
@@ -118,15 +118,10 @@ void Episode::observe() {
   for (std::size_t i = 0; i < objects_.size(); ++i)
     if (target_distance(pose_, objects_[i]) <= kCloseViewRange)
       close_view_pixels_[i] = std::max(close_view_pixels_[i], pixels_[objects_[i].instance]);
-  if (first_possible_step_ < 0 && claim_possible_now()) {
+  if (first_possible_step_ < 0 && claim_succeeds(config_.success, pose_, target(), pixels_[kInstanceTarget])) {
     first_possible_step_ = result_.actions;
     first_possible_path_ = walked_;
   }
-}
-
-bool Episode::claim_possible_now() const {
-  return target_distance(pose_, target()) < config_.success.distance &&
-         pixels_[kInstanceTarget] >= static_cast<std::size_t>(config_.success.min_pixels);
 }
 
 Episode::StepOutcome Episode::act(Action action) {
@@ -138,7 +133,7 @@ Episode::StepOutcome Episode::act(Action action) {
   if (action == Action::Found) {
     out.claim = true;
     ++result_.found_claims;
-    out.claim_succeeded = claim_possible_now();
+    out.claim_succeeded = claim_succeeds(config_.success, pose_, target(), pixels_[kInstanceTarget]);
     claims_.push_back({{"step", result_.actions - 1},
                        {"success", out.claim_succeeded},
                        {"distance", target_distance(pose_, target())},
@@ -200,7 +195,7 @@ nlohmann::json Episode::record() const {
           {"room", plan_.room},
           {"trial_seed", trial_.seed},
           {"target", {{"category", t.category},
-                      {"name", catalog_->categories[static_cast<std::size_t>(t.category)].name},
+                      {"name", world_->catalog.categories[static_cast<std::size_t>(t.category)].name},
                       {"material", trial_.target.material},
                       {"position", {t.position.x(), t.position.y()}}}},
           {"start", {trial_.agent.x, trial_.agent.y, trial_.agent.yaw}},

@@ -47,7 +47,6 @@ EpisodeConfig episode_config_from(const config::Config& c) {
   e.reward.min_move = reward.get_or<double>("min_move", e.reward.min_move);
   try {
     e.validate();
-    e.reward.validate();
   } catch (const std::invalid_argument& bad) {
     throw config::ConfigError(c.where() + ": " + bad.what());
   }

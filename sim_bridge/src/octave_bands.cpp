@@ -1,11 +1,10 @@
 #include "daf/sim/octave_bands.hpp"
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <tuple>
-
-#include <cmath>
 
 namespace daf::sim {
 

@@ -115,7 +115,7 @@ struct RgbdRenderer::Impl {
     alignas(64) int valid[16];
     // Raw pointers and a copy of the lighting, held in locals: stores through
     // uint8_t may alias anything, so members read in the loop would be
-    // reloaded after every byte written (a third of the frame's time).
+    // reloaded after every byte written (1 to 2 % of a frame, measured).
     std::uint8_t* const rgb = out.rgb.data();
     std::uint8_t* const category = out.category.data();
     std::uint16_t* const instance = out.instance.data();

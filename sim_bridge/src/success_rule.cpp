@@ -5,7 +5,11 @@ namespace daf::sim {
 double target_distance(const AgentPose& a, const RenderObject& t) { return (Eigen::Vector3d(a.x, a.y, 0) - t.centre()).norm(); }
 
 bool claim_succeeds(const SuccessRule& rule, const AgentPose& agent, const RenderObject& target, const RgbdImage& view) {
-  return target_distance(agent, target) < rule.distance && view.count(target.instance) >= static_cast<std::size_t>(rule.min_pixels);
+  return claim_succeeds(rule, agent, target, view.count(target.instance));
+}
+
+bool claim_succeeds(const SuccessRule& rule, const AgentPose& agent, const RenderObject& target, std::size_t target_pixels) {
+  return target_distance(agent, target) < rule.distance && target_pixels >= static_cast<std::size_t>(rule.min_pixels);
 }
 
 SuccessOracle::SuccessOracle(const RgbdRenderer& renderer, const CameraModel& camera, const RenderObject& target, SuccessRule rule)

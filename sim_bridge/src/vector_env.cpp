@@ -20,21 +20,11 @@ void VectorEnvConfig::validate() const {
                                 " not supported (square: 64, 128, 256 or 300)");
   if (max_audio_frames < 1) throw std::invalid_argument("vector env: max_audio_frames must be positive");
   episode.validate();
-  episode.reward.validate();
 }
-
-namespace {
-
-EpisodeConfig single_threaded(EpisodeConfig c) {
-  c.render_threads = 1;  // the environments share the pool, one each
-  return c;
-}
-
-}  // namespace
 
 VectorEnv::VectorEnv(const EpisodeWorld& world, const VectorEnvConfig& config)
     : world_(&world), config_(config), pool_((config.validate(), config.threads)) {
-  config_.episode = single_threaded(config_.episode);
+  config_.episode.render_threads = 1;  // the environments share the pool, one each
   const std::size_t n = config_.envs, pixels = static_cast<std::size_t>(width()) * static_cast<std::size_t>(height());
   episodes_.resize(n);
   finals_.resize(n);
@@ -68,8 +58,7 @@ void VectorEnv::reset(std::uint64_t seed) {
     buf_.reward[k] = 0;
     buf_.terminated[k] = buf_.truncated[k] = buf_.collided[k] = buf_.claim[k] = buf_.claim_succeeded[k] = 0;
     buf_.reset_mask[k] = 1;
-    write_sound(k);
-    if (config_.on_episode_start) config_.on_episode_start(k, *episodes_[k]);
+    start_episode(k);
     write_observation(k);
   });
 }
@@ -110,10 +99,14 @@ void VectorEnv::step_one(std::size_t k, std::int64_t action) {
   if (ep.done()) {
     keep_final(k);
     ep.reset(vector_env_seed(seed_, k), static_cast<std::size_t>(++buf_.index[k]));
-    write_sound(k);
-    if (config_.on_episode_start) config_.on_episode_start(k, ep);
+    start_episode(k);
   }
   write_observation(k);
+}
+
+void VectorEnv::start_episode(std::size_t k) {
+  write_sound(k);
+  if (config_.on_episode_start) config_.on_episode_start(k, *episodes_[k]);
 }
 
 void VectorEnv::keep_final(std::size_t k) {

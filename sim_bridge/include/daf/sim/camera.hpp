@@ -21,8 +21,8 @@ struct CameraModel {
   double tilt = 30.0 * M_PI / 180.0;            // rad below the horizon
   // Surfaces' procedural patterns (rgbd_renderer.hpp) drawn, or each surface
   // in its base colour alone: a cheaper view for training learning agents
-  // (about a third less work per pixel), not the benchmark's look. Depth and
-  // labels are the same either way.
+  // (a 300-pixel step 1.6 x faster, docs/performance.md), not the
+  // benchmark's look. Depth and labels are the same either way.
   bool textured = true;
 
   double fx() const;

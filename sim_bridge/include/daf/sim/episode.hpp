@@ -37,7 +37,8 @@ struct EpisodeConfig {
   int render_threads = 1;      // for each view; the image does not depend on it
 
   // Throws std::invalid_argument naming the first setting out of range
-  // (the camera's included); the Episode checks its config with it.
+  // (the camera's and the reward's included); the Episode checks its config
+  // with it.
   void validate() const;
 };
 
@@ -116,13 +117,10 @@ class Episode {
 
  private:
   void observe();
-  // The benchmark's rule (success_rule.hpp) on the current view's counts.
-  bool claim_possible_now() const;
   void finish(bool success, const std::string& reason);
 
   EpisodeConfig config_;
   const EpisodeWorld* world_;
-  const ObjectCatalog* catalog_;
   std::shared_ptr<WorkerPool> render_pool_;  // when config_.render_threads > 1
   EpisodePlan plan_;
   Scene scene_;

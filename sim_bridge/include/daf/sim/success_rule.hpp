@@ -23,6 +23,8 @@ struct SuccessRule {
 
 double target_distance(const AgentPose& agent, const RenderObject& target);
 bool claim_succeeds(const SuccessRule& rule, const AgentPose& agent, const RenderObject& target, const RgbdImage& view);
+// The same with the target's pixels in the view already counted.
+bool claim_succeeds(const SuccessRule& rule, const AgentPose& agent, const RenderObject& target, std::size_t target_pixels);
 
 class SuccessOracle {
  public:

@@ -104,6 +104,7 @@ class VectorEnv {
  private:
   void step_one(std::size_t k, std::int64_t action);
   bool may_end(std::size_t k, std::int64_t action) const;
+  void start_episode(std::size_t k);  // its sound, then the hook
   void write_observation(std::size_t k);
   void write_sound(std::size_t k);
   void keep_final(std::size_t k);
