@@ -18,7 +18,7 @@ void AgentNode::on_start() {
   allow_config_keys({"position_source", "category_source", "use_loss_map", "random", "planner", "ompl_time_limit", "top_k",
                      "min_target_match", "map_timeout", "sound_timeout", "seed", "radius", "belief_search", "detector", "sound_sigma",
                      "approach", "claim_threshold", "claim_distance", "claim_radius", "late_claim_actions", "go_threshold", "view_claim_threshold", "view_claim_distance", "view_claim_angle_deg", "view_independence", "floor_mass", "failed_claim_miss", "objects",
-                     "fill_factor", "detection_by_size", "category_by_sound"});
+                     "fill_factor", "detection_by_size", "category_by_sound", "claim_evidence", "category_chance", "claim_records"});
   const auto& c = config();
   position_source_ = c.get_or<std::string>("position_source", position_source_);
   category_source_ = c.get_or<std::string>("category_source", category_source_);
@@ -36,6 +36,10 @@ void AgentNode::on_start() {
   policy_config_.seed = c.get_or<std::uint64_t>("seed", 1);
   policy_config_.cost.radius = c.get_or<double>("radius", 0.2);
   configure_belief_search();
+  if (const auto path = c.get_or<std::string>("claim_records", ""); !path.empty()) {
+    claim_records_.open(path, std::ios::app);
+    if (!claim_records_) throw config::ConfigError(c.where("claim_records") + ": cannot write " + path);
+  }
   map_timeout_s_ = c.get_or<double>("map_timeout", map_timeout_s_);
   sound_timeout_s_ = c.get_or<double>("sound_timeout", sound_timeout_s_);
   try {
@@ -106,6 +110,13 @@ void AgentNode::configure_belief_search() {
   p.view_claim_angle = view_angle_deg * M_PI / 180;
   p.fill_factor = c.get_or<double>("fill_factor", p.fill_factor);
   p.category_by_sound = c.get_or<bool>("category_by_sound", p.category_by_sound);
+  const auto evidence = c.get_or<std::string>("claim_evidence", p.claim_by_both ? "both" : "either");
+  if (evidence != "both" && evidence != "either")
+    throw config::ConfigError(c.where("claim_evidence") + ": expected both or either, got '" + evidence + "'");
+  p.claim_by_both = evidence == "both";
+  p.category_chance = c.get_or<double>("category_chance", p.category_chance);
+  if (!(p.category_chance > 0 && p.category_chance <= 1))
+    throw config::ConfigError(c.where("category_chance") + ": must be in (0, 1], not " + fmt::format("{:g}", p.category_chance));
   p.belief.view_independence = c.get_or<double>("view_independence", p.belief.view_independence);
   p.belief.floor_mass = c.get_or<double>("floor_mass", p.belief.floor_mass);
   p.belief.failed_claim_miss = c.get_or<double>("failed_claim_miss", p.belief.failed_claim_miss);
@@ -269,10 +280,22 @@ void AgentNode::on_step(runtime::StepJoin::Step& s, const daf_msgs::Pose2D& pose
     report_error("episode " + std::to_string(id) + ": " + (loss ? "the loss map carries no belief" : "no loss map") +
                  "; the belief search starts from " + (sound.position ? "a Gaussian around the point estimate" : "a uniform belief"));
   const auto d = policy_->decide({pose.x(), pose.y(), pose.yaw()}, grid, cands, sound, loss);
+  if (d.claim) record_claim(id, step, pose, *d.claim);
   answer(id, step, d.move);
   answered_ = step;
   publish_belief(id, step);
   spdlog::debug("{}: episode {} step {}: {} ({})", name(), id, step, static_cast<int>(d.move), d.reason);
+}
+
+// One JSON line per found claim (config claim_records): what the claim rested
+// on, joined by eval-nav with the simulator's record of the same step.
+void AgentNode::record_claim(std::uint64_t episode, std::uint32_t step, const daf_msgs::Pose2D& pose, const agent::ClaimEvidence& e) {
+  if (!claim_records_.is_open()) return;
+  const nlohmann::json line = {{"episode_id", episode}, {"step", step}, {"kind", e.kind},
+                               {"position", {e.position.x(), e.position.y()}}, {"agent", {pose.x(), pose.y(), pose.yaw()}},
+                               {"probability", e.probability}, {"category_probability", e.category}, {"mass", e.mass},
+                               {"candidate_category", e.candidate_category}};
+  claim_records_ << line.dump() << "\n" << std::flush;
 }
 
 void AgentNode::answer(std::uint64_t episode, std::uint32_t step, agent::Move move) {

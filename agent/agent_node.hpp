@@ -19,7 +19,10 @@
 // the loss map is used, is the variant (config: position_source,
 // category_source, use_loss_map, random). Inputs that do not come within
 // their timeout are waited for no longer: the agent acts on what it has and
-// reports it on its health. Inputs that fail validation are dropped.
+// reports it on its health. Inputs that fail validation are dropped. With
+// claim_records set, each found claim's evidence is appended to that file
+// as a JSON line (eval-nav's per-claim records).
+#include <fstream>
 #include <map>
 #include <optional>
 #include <tuple>
@@ -47,12 +50,14 @@ class AgentNode : public runtime::Component {
   agent::SoundBelief belief(runtime::StepJoin::Step& s) const;
   bool sound_ready(runtime::StepJoin::Step& s) const;
   void answer(std::uint64_t episode, std::uint32_t step, agent::Move move);
+  void record_claim(std::uint64_t episode, std::uint32_t step, const daf_msgs::Pose2D& pose, const agent::ClaimEvidence& e);
   void publish_belief(std::uint64_t episode, std::uint32_t step);
 
   agent::PolicyConfig policy_config_;
   std::unique_ptr<agent::SearchPolicy> policy_;
   std::string position_source_ = "daf", category_source_ = "daf";
   double map_timeout_s_ = 5, sound_timeout_s_ = 30;
+  std::ofstream claim_records_;  // config claim_records: a JSON line per found claim
   std::uint64_t episode_ = 0;   // of the last step served (the worker's own)
   std::int64_t answered_ = -1;  // its last step answered
   // The loss map as a field, converted (and its values sorted) once per

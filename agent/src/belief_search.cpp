@@ -211,13 +211,23 @@ std::optional<Decision> SearchPolicy::claim_by_view(const AgentState& a, const G
   if (claims_left_ <= 0 || config_.view_claim_threshold >= 1) return std::nullopt;
   const double reach = config_.view_claim_distance > 0 ? config_.view_claim_distance : config_.claim_distance;
   const double angle = config_.view_claim_angle > 0 ? config_.view_claim_angle : config_.found_angle;
+  std::vector<Eigen::Vector2d> kept;  // the cells in reach in front, for the claim's record
   const double in_front = belief_->mass_within(a.position(), reach, [&](const Eigen::Vector2d& p) {
-    return (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= angle && !blocked(p) &&
-           belief_->line_of_sight(occupancy, a.position(), p);
+    const bool in = (p - a.position()).norm() >= 0.3 && std::abs(bearing_to(a, p)) <= angle && !blocked(p) &&
+                    belief_->line_of_sight(occupancy, a.position(), p);
+    if (in) kept.push_back(p);
+    return in;
   });
   if (!(in_front >= claim_scale() * config_.view_claim_threshold && in_front > 0)) return std::nullopt;
   --claims_left_;
-  return Decision{Move::Found, "found: the belief holds the object in front", std::nullopt, a.position()};
+  // Where the belief holds the object in front: its mean over those cells.
+  Eigen::Vector2d mean(0, 0);
+  for (const auto& q : kept) {
+    const auto c = belief_->cell_of(q);
+    mean += belief_->posterior()[static_cast<std::size_t>(c.y() * belief_->width() + c.x())] * q;
+  }
+  const ClaimEvidence e{"view", mean / in_front, in_front, 0.0, in_front, -1};
+  return Decision{Move::Found, "found: the belief holds the object in front", std::nullopt, a.position(), e};
 }
 
 // 1 until the last late_claim_actions actions, then down to 0 at the episode's last.
@@ -247,7 +257,10 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
     return same / sound_total;
   };
   const auto p_target = [&](const CandidateObs& c) {
-    return 1.0 - (1.0 - p_category(c)) * (1.0 - belief_->mass_within(c.position, config_.claim_radius));
+    const double m = belief_->mass_within(c.position, config_.claim_radius), pc = p_category(c);
+    if (!config_.claim_by_both) return 1.0 - (1.0 - pc) * (1.0 - m);
+    const double ml = m * pc / config_.category_chance;
+    return ml > 0 ? ml / (ml + 1.0 - m) : 0.0;
   };
   // 1. Claim the likeliest candidate in reach.
   const CandidateObs* claim = nullptr;
@@ -260,7 +273,9 @@ Decision SearchPolicy::decide_belief(const AgentState& a, const Grid& occupancy,
   }
   if (claim) {
     --claims_left_;
-    return {Move::Found, "found: a candidate likely the target in front", std::nullopt, claim->position};
+    const ClaimEvidence e{"candidate", claim->position, claim_p, p_category(*claim), belief_->mass_within(claim->position, config_.claim_radius),
+                          claim->category};
+    return {Move::Found, "found: a candidate likely the target in front", std::nullopt, claim->position, e};
   }
   // ...or, with no such candidate, the place in front when the belief holds
   // the object there: small objects are often missed by the segmenter

@@ -184,7 +184,8 @@ Decision SearchPolicy::decide_paper(const AgentState& a, const Grid& occupancy, 
     if ((c.position - a.position()).norm() <= config_.found_distance && std::abs(bearing_to(a, c.position)) <= config_.found_angle &&
         claims_left_ > 0) {
       --claims_left_;
-      return {Move::Found, "found: a candidate of a target category in front", std::nullopt, c.position};
+      return {Move::Found, "found: a candidate of a target category in front", std::nullopt, c.position,
+              ClaimEvidence{"rule", c.position, 0.0, c.probability_of(wanted), 0.0, c.category}};
     }
   }
   // 2. The best target-category candidate.

@@ -8,8 +8,8 @@
 topic_prefix: ff/
 # RGB-D frames go from the simulator to the vision mapper by Fast DDS
 # data-sharing (two copies of a frame, not four: docs/performance.md); a
-# frame may have up to this many bytes serialized (a 256 x 256 view with its
-# labels has 655 516). A larger camera needs more; 0 sends frames through the
+# frame may have up to this many bytes serialized (a 300 x 300 view with its
+# labels has 900 156). A larger camera needs more; 0 sends frames through the
 # transport. The simulator refuses a camera whose frames would not fit.
 frame_bytes: 1048576
 components:

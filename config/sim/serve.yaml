@@ -6,10 +6,10 @@ shard: "0/1"                # play only the episodes k with k mod N == K ("K/N";
 split: test                 # rooms of this split of each family (config/sim/<family>.yaml)
 families: [kitchen, study]  # each episode picks one at random
 camera:                     # the agent's head camera (pinhole, square pixels)
-  width: 256                # the benchmark used 300 x 300
-  height: 256
+  width: 300                # the benchmark's 300 x 300
+  height: 300
   fov_deg: 90               # horizontal
-  mount_height: 1.2         # m above the floor
+  mount_height: 1.2         # m above the floor at the start (the torso moves it)
   tilt_deg: 30              # below the horizon, so the floor near the agent is in view
   shading: textured         # or flat: each surface in its base colour, cheaper for training learning agents
 render_threads: 2           # per view; the agent waits for it, so both cores render (same image for any count)
@@ -17,6 +17,11 @@ body:
   radius: 0.2               # m, for collisions
   step: 0.25                # m per move_forward
   turn_deg: 30              # per turn_left / turn_right
+  torso:                    # the camera's height above the floor (m) as the torso slides
+    min_height: 0.6
+    max_height: 1.7
+    up: 0.5                 # per torso_up (Find Fallen's step)
+    down: 0.3               # per torso_down; a slide past an end is ignored and counted
 max_steps: 200              # actions per episode, found claims included
 max_found_claims: 2
 min_target_pixels: 1        # of the target in the view for a claim to succeed

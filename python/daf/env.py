@@ -6,7 +6,8 @@ with the Gymnasium API's shape (Gymnasium itself is not in Debian 12):
     obs, reward, terminated, truncated, info = env.step(daf.env.MOVE_FORWARD)
 
 Observations: the RGB-D view ("rgb" H x W x 3 uint8, "depth" H x W float32 m,
-0 = no return), the pose ("pose": x, y, yaw in rad, float64) and, at reset
+0 = no return), the pose ("pose": x, y, yaw in rad, float64), the camera's
+height above the floor ("camera_height", m, float32: the torso moves it) and, at reset
 only, the binaural sound ("audio": frames x 2 float32 at 44.1 kHz, heard at
 the start pose). Ground-truth labels ("category", "instance") only with
 labels=True: an agent being evaluated must not read them.
@@ -33,8 +34,11 @@ import numpy as np
 
 from daf import _sim
 
-MOVE_FORWARD, TURN_LEFT, TURN_RIGHT, FOUND = 0, 1, 2, 3
-ACTION_NAMES = ("move_forward", "turn_left", "turn_right", "found")
+# Find Fallen's six actions; the torso's two come last so that the first four
+# keep the numbers of the four-action contract (Find Fallen numbers them 3, 4
+# and found 5: docs/simulator-contract.md).
+MOVE_FORWARD, TURN_LEFT, TURN_RIGHT, FOUND, TORSO_UP, TORSO_DOWN = 0, 1, 2, 3, 4, 5
+ACTION_NAMES = ("move_forward", "turn_left", "turn_right", "found", "torso_up", "torso_down")
 
 
 class Discrete:
@@ -108,11 +112,12 @@ class FindFallenEnv:
         self.seed, self.index, self.episode = int(seed), -1, None
         cam = self.config.camera
         h, w = cam["height"], cam["width"]
-        self.action_space = Discrete(4, ACTION_NAMES)
+        self.action_space = Discrete(len(ACTION_NAMES), ACTION_NAMES)
         self.observation_space = {
             "rgb": Box(0, 255, (h, w, 3), np.uint8),
             "depth": Box(0.0, np.inf, (h, w), np.float32),
             "pose": Box(-np.inf, np.inf, (3,), np.float64),
+            "camera_height": Box(0.0, np.inf, (), np.float32),
             "audio": Box(-np.inf, np.inf, (None, 2), np.float32),
         }
         if labels:
@@ -136,13 +141,13 @@ class FindFallenEnv:
         self.episode = _sim.Episode(self.world, self.config, self.seed, self.index)
         obs = self._observe()
         obs["audio"] = self.episode.sound
-        return obs, self._info(collided=False)
+        return obs, self._info(collided=False, torso_limit=False)
 
     def step(self, action):
         if self.episode is None:
             raise RuntimeError("call reset() before step()")
         if not self.action_space.contains(action) and not isinstance(action, (str, _sim.Action)):
-            raise ValueError(f"unknown action {action!r}: expected 0..3 ({', '.join(ACTION_NAMES)})")
+            raise ValueError(f"unknown action {action!r}: expected 0..{len(ACTION_NAMES) - 1} ({', '.join(ACTION_NAMES)})")
         if isinstance(action, np.integer):
             action = int(action)
         outcome = self.episode.act(action)
@@ -159,7 +164,8 @@ class FindFallenEnv:
         view = self.episode.view
         pose = self.episode.pose
         obs = {"rgb": view["rgb"], "depth": view["depth"],
-               "pose": np.array([pose["x"], pose["y"], pose["yaw"]], dtype=np.float64)}
+               "pose": np.array([pose["x"], pose["y"], pose["yaw"]], dtype=np.float64),
+               "camera_height": np.float32(self.episode.camera_height)}
         if self.labels:
             obs["category"], obs["instance"] = view["category"], view["instance"]
         return obs
@@ -170,7 +176,8 @@ class FindFallenEnv:
                 "success": r["success"], "reason": r["reason"], "path_length": r["path_length"],
                 "shortest_path": r["shortest_path"], "min_actions": r["min_actions"], "spl": r["spl"],
                 "sna": r["sna"], "spl_toolkit": r["spl_toolkit"], "sna_toolkit": r["sna_toolkit"],
-                "collisions": r["collisions"], "found_claims": r["found_claims"], **outcome}
+                "collisions": r["collisions"], "height_adjustments": r["height_adjustments"],
+                "torso_limits": r["torso_limits"], "found_claims": r["found_claims"], **outcome}
 
 
 class VectorEnv:
@@ -239,7 +246,7 @@ class VectorEnv:
         for array in self._buffers.values():
             array.flags.writeable = False
         h = w = int(resolution)
-        self.single_action_space = Discrete(4, ACTION_NAMES)
+        self.single_action_space = Discrete(len(ACTION_NAMES), ACTION_NAMES)
         self.single_observation_space = {
             "rgb": Box(0, 255, (h, w, 3), np.uint8),
             "depth": Box(0.0, np.inf, (h, w), np.float32),
@@ -344,7 +351,8 @@ class VectorEnv:
 
     def _info(self, final):
         b = self._buffers
-        info = {key: b[key].copy() for key in ("episode_id", "episode_index", "collided", "claim", "claim_succeeded")}
+        info = {key: b[key].copy() for key in ("episode_id", "episode_index", "collided", "torso_limit", "claim",
+                                                "claim_succeeded")}
         info["reset"] = b["reset_mask"].astype(bool)
         if final:
             ended = info["reset"]

@@ -130,7 +130,9 @@ void bind_messages(py::module_& m) {
       .value("MOVE_FORWARD", MOVE_FORWARD)
       .value("TURN_LEFT", TURN_LEFT)
       .value("TURN_RIGHT", TURN_RIGHT)
-      .value("FOUND", FOUND);
+      .value("FOUND", FOUND)
+      .value("TORSO_UP", TORSO_UP)
+      .value("TORSO_DOWN", TORSO_DOWN);
   auto action = message<AgentAction>(m, "AgentAction");
   DAF_FIELD(action, AgentAction, header);
   DAF_FIELD(action, AgentAction, action);

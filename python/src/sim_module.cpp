@@ -110,6 +110,8 @@ py::dict result_dict(const EpisodeResult& r) {
   d["actions"] = r.actions;
   d["min_actions"] = r.min_actions;
   d["collisions"] = r.collisions;
+  d["height_adjustments"] = r.height_adjustments;
+  d["torso_limits"] = r.torso_limits;
   d["found_claims"] = r.found_claims;
   return d;
 }
@@ -118,16 +120,16 @@ Action action_from(const py::object& a) {
   if (py::isinstance<Action>(a)) return a.cast<Action>();
   if (py::isinstance<py::str>(a)) {
     const auto s = a.cast<std::string>();
-    for (auto k : {Action::MoveForward, Action::TurnLeft, Action::TurnRight, Action::Found})
-      if (s == action_name(k)) return k;
-    throw py::value_error("unknown action '" + s + "': expected move_forward, turn_left, turn_right or found");
+    if (const auto k = action_named(s)) return *k;
+    throw py::value_error("unknown action '" + s + "': expected move_forward, turn_left, turn_right, found, torso_up or torso_down");
   }
   if (py::isinstance<py::int_>(a)) {
     const long k = a.cast<long>();
-    if (k < 0 || k > 3) throw py::value_error("unknown action " + std::to_string(k) + ": expected 0..3 (move_forward, turn_left, turn_right, found)");
+    if (k < 0 || k >= kNumActions)
+      throw py::value_error("unknown action " + std::to_string(k) + ": expected 0..5 (move_forward, turn_left, turn_right, found, torso_up, torso_down)");
     return static_cast<Action>(k);
   }
-  throw py::type_error("an action is a daf.sim.Action, its name or its number 0..3, got " +
+  throw py::type_error("an action is a daf.sim.Action, its name or its number 0..5, got " +
                        py::str(py::type::of(a)).cast<std::string>());
 }
 
@@ -299,7 +301,9 @@ void bind_episodes(py::module_& m) {
       .value("MOVE_FORWARD", Action::MoveForward)
       .value("TURN_LEFT", Action::TurnLeft)
       .value("TURN_RIGHT", Action::TurnRight)
-      .value("FOUND", Action::Found);
+      .value("FOUND", Action::Found)
+      .value("TORSO_UP", Action::TorsoUp)
+      .value("TORSO_DOWN", Action::TorsoDown);
   m.def("action", &action_from, py::arg("action"), "An Action from itself, its name (move_forward, ...) or number 0..3.");
 
   py::class_<RewardConfig>(m, "RewardConfig", "Find Fallen's reward terms (sim_bridge/include/daf/sim/find_fallen_reward.hpp).")
@@ -337,6 +341,8 @@ void bind_episodes(py::module_& m) {
         d["mount_height"] = c.camera.mount_height;
         d["tilt_deg"] = c.camera.tilt * 180 / M_PI;
         d["shading"] = c.camera.textured ? "textured" : "flat";
+        d["torso"] = py::dict(py::arg("min_height") = c.body.torso.min_height, py::arg("max_height") = c.body.torso.max_height,
+                              py::arg("up") = c.body.torso.up, py::arg("down") = c.body.torso.down);
         d["fx"] = c.camera.fx();
         d["cx"] = c.camera.cx();
         d["cy"] = c.camera.cy();
@@ -373,6 +379,7 @@ void bind_episodes(py::module_& m) {
         const auto q = c.quaternion();
         return py::make_tuple(tuple3(c.position), py::make_tuple(q.w(), q.x(), q.y(), q.z()));
       }, "((x, y, z), (qw, qx, qy, qz)) of the camera in the world (body axes x forward, y left, z up).")
+      .def_property_readonly("camera_height", &Episode::camera_height, "The camera's height above the floor (m), as the torso set it.")
       .def_property_readonly("target_distance", [](const Episode& e) { return target_distance(e.pose(), e.target()); })
       .def_property_readonly("target_pixels", [](const Episode& e) { return e.view().count(kInstanceTarget); })
       .def_property_readonly("done", &Episode::done)
@@ -387,6 +394,7 @@ void bind_episodes(py::module_& m) {
              }
              py::dict d;
              d["collided"] = o.collided;
+             d["torso_limit"] = o.torso_limit;
              d["claim"] = o.claim;
              d["claim_succeeded"] = o.claim_succeeded;
              d["reward"] = o.reward;
@@ -395,7 +403,7 @@ void bind_episodes(py::module_& m) {
              return d;
            },
            py::arg("action"),
-           "Applies an action and renders the new view: {'collided', 'claim', 'claim_succeeded', 'reward', 'terminated', 'truncated'}.")
+           "Applies an action and renders the new view: {'collided', 'torso_limit', 'claim', 'claim_succeeded', 'reward', 'terminated', 'truncated'}.")
       .def_property_readonly("result", [](const Episode& e) { return result_dict(e.result()); })
       .def("abort", &Episode::abort, py::arg("reason"), "Ends the episode as a failure (the agent went silent, say).")
       .def("count_ignored", &Episode::count_ignored, py::arg("kind"),
@@ -476,6 +484,7 @@ void bind_vector_env(py::module_& m) {
              d["episode_index"] = view_array(b.index.data(), {n}, self);
              d["episode_id"] = view_array(b.episode_id.data(), {n}, self);
              d["collided"] = view_array(b.collided.data(), {n}, self);
+             d["torso_limit"] = view_array(b.torso_limit.data(), {n}, self);
              d["claim"] = view_array(b.claim.data(), {n}, self);
              d["claim_succeeded"] = view_array(b.claim_succeeded.data(), {n}, self);
              return d;

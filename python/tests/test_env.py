@@ -14,7 +14,8 @@ import daf.env
 from conftest import DAFCTL, SOURCE
 
 SERVE = os.path.join(SOURCE, "config", "sim", "serve.yaml")
-LETTERS = {"f": daf.env.MOVE_FORWARD, "l": daf.env.TURN_LEFT, "r": daf.env.TURN_RIGHT}
+LETTERS = {"f": daf.env.MOVE_FORWARD, "l": daf.env.TURN_LEFT, "r": daf.env.TURN_RIGHT, "u": daf.env.TORSO_UP,
+           "d": daf.env.TORSO_DOWN}
 
 
 @pytest.fixture(scope="module")
@@ -23,7 +24,7 @@ def env():
 
 
 def test_an_episode_from_python_equals_the_cpp_one(env, tmp_path):
-    actions = "ffllfrfffrlf"
+    actions = "ffllfdrfffurlfdd"  # the torso's slides among the moves
     subprocess.run([DAFCTL, "sim", "view", "--config", SERVE, "--seed", "5", "--index", "2", "--actions", actions,
                     "--out", str(tmp_path)], check=True, stdout=subprocess.DEVNULL)
     obs, info = env.reset(seed=5, options={"index": 2})
@@ -37,8 +38,8 @@ def test_an_episode_from_python_equals_the_cpp_one(env, tmp_path):
 
 def test_reset_and_step_have_the_gymnasium_shapes(env):
     obs, info = env.reset(seed=3)
-    assert set(obs) == {"rgb", "depth", "pose", "audio"}  # no labels unless asked for
-    for key in ("rgb", "depth", "pose", "audio"):
+    assert set(obs) == {"rgb", "depth", "pose", "camera_height", "audio"}  # no labels unless asked for
+    for key in ("rgb", "depth", "pose", "camera_height", "audio"):
         assert env.observation_space[key].contains(obs[key]), key
     assert info["step"] == 0 and info["shortest_path"] > 0 and not info["success"]
     obs, reward, terminated, truncated, info = env.step(daf.env.TURN_LEFT)
@@ -47,6 +48,22 @@ def test_reset_and_step_have_the_gymnasium_shapes(env):
     first = info["episode_id"]
     env.reset()  # the next episode of the run
     assert env.index == 1 and env.episode.episode_id == first + 1
+
+
+def test_the_torso_moves_the_camera_and_an_end_ignores_it(env):
+    assert env.action_space.n == 6 and env.action_space.names[4:] == ("torso_up", "torso_down")
+    obs, _ = env.reset(seed=3)
+    torso = env.config.camera["torso"]
+    assert obs["camera_height"] == pytest.approx(env.config.camera["mount_height"])
+    heights, limits = [], []
+    for a in (daf.env.TORSO_UP, daf.env.TORSO_UP, daf.env.TORSO_DOWN):
+        obs, reward, _, _, info = env.step(a)
+        heights.append(float(obs["camera_height"]))
+        limits.append(info["torso_limit"])
+        assert reward == pytest.approx(-0.01)  # the base did not move: the step cost alone
+    up = min(1.2 + torso["up"], torso["max_height"])
+    assert heights == pytest.approx([up, up, up - torso["down"]]) and limits == [False, True, False]
+    assert info["height_adjustments"] == 2 and info["torso_limits"] == 1
 
 
 def test_claims_terminate_and_the_step_limit_truncates(env):
@@ -83,9 +100,9 @@ def test_a_random_agent_plays_whole_episodes():
 
 
 def test_bad_arguments_are_named(env):
-    with pytest.raises(ValueError, match="unknown action 7"):
+    with pytest.raises(ValueError, match="unknown action 6"):
         env.reset(seed=1)
-        env.step(7)
+        env.step(6)
     with pytest.raises(ValueError, match="unknown reset options"):
         env.reset(options={"room": 3})
     with pytest.raises(ValueError, match="non-negative integer"):

@@ -68,8 +68,8 @@ def test_an_episode_view_is_rgbd_with_labels():
     world = sim.EpisodeWorld.load()
     ep = sim.Episode(world, sim.default_episode_config(), 2, 0)
     v = ep.view
-    assert v["rgb"].shape == (256, 256, 3) and v["rgb"].dtype == np.uint8
-    assert v["depth"].shape == (256, 256) and v["depth"].dtype == np.float32 and v["depth"].max() > 0
+    assert v["rgb"].shape == (300, 300, 3) and v["rgb"].dtype == np.uint8
+    assert v["depth"].shape == (300, 300) and v["depth"].dtype == np.float32 and v["depth"].max() > 0
     assert v["instance"].dtype == np.uint16 and int((v["instance"] == 1).sum()) == ep.target_pixels
     ep.act("turn_left")
     assert ep.step == 1 and abs(ep.pose["yaw"] - ep.trial.agent["yaw"]) > 0.1

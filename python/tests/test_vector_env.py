@@ -98,8 +98,8 @@ def test_bad_input_is_named_and_steps_nothing():
         envs.step([True, False])
     with pytest.raises(ValueError, match=r"shape \(2,\)"):
         envs.step(np.array([0, 1, 2]))
-    with pytest.raises(ValueError, match="action 4 of environment 1"):
-        envs.step(np.array([0, 4]))
+    with pytest.raises(ValueError, match="action 6 of environment 1"):
+        envs.step(np.array([0, 6]))
     with pytest.raises(ValueError, match="reward terms"):
         daf.env.VectorEnv(2, reward={"bonus": 1})
     np.testing.assert_array_equal(obs["episode_step"], steps)

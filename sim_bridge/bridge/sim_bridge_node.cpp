@@ -294,6 +294,9 @@ std::optional<sim::Action> SimBridge::wait_for_action(sim::Episode& ep, double t
     else if (step > 0 && got_step == step - 1) kind = "duplicate";
     else if (got_step < step) kind = "stale_step";
     else if (got_step > step) kind = "future_step";
+    static_assert(static_cast<int>(sim::Action::TorsoDown) == static_cast<int>(daf_msgs::TORSO_DOWN) &&
+                      static_cast<int>(sim::Action::Found) == static_cast<int>(daf_msgs::FOUND),
+                  "the simulator's actions are the contract's, by number");
     if (kind.empty()) return static_cast<sim::Action>(static_cast<int>(msg->action()));
     ep.count_ignored(kind);
     const auto what = fmt::format("ignored an action ({}): episode {} step {} while at episode {} step {}", kind, got_id, got_step, id, step);

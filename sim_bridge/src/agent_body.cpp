@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace daf::sim {
 namespace {
@@ -32,8 +33,37 @@ const char* action_name(Action a) {
     case Action::TurnLeft: return "turn_left";
     case Action::TurnRight: return "turn_right";
     case Action::Found: return "found";
+    case Action::TorsoUp: return "torso_up";
+    case Action::TorsoDown: return "torso_down";
   }
   return "unknown";
+}
+
+std::optional<Action> action_named(const std::string& name) {
+  for (int k = 0; k < kNumActions; ++k)
+    if (name == action_name(static_cast<Action>(k))) return static_cast<Action>(k);
+  return std::nullopt;
+}
+
+void TorsoConfig::validate() const {
+  if (!(min_height > 0 && max_height > min_height && max_height < 3))
+    throw std::invalid_argument("torso range [" + std::to_string(min_height) + ", " + std::to_string(max_height) +
+                                "] m must be non-empty, within (0, 3) m");
+  if (!(up > 0)) throw std::invalid_argument("torso up must be positive, got " + std::to_string(up));
+  if (!(down > 0)) throw std::invalid_argument("torso down must be positive, got " + std::to_string(down));
+}
+
+std::optional<double> torso_height_after(const TorsoConfig& torso, double height, Action action) {
+  constexpr double kSlack = 1e-9;  // 1.2 + 0.5 reaches a 1.7 m end
+  if (action == Action::TorsoUp) {
+    if (height + torso.up > torso.max_height + kSlack) return std::nullopt;
+    return std::min(height + torso.up, torso.max_height);
+  }
+  if (action == Action::TorsoDown) {
+    if (height - torso.down < torso.min_height - kSlack) return std::nullopt;
+    return std::max(height - torso.down, torso.min_height);
+  }
+  return height;
 }
 
 double wrap_angle(double yaw) {
@@ -59,7 +89,9 @@ MoveResult apply_action(const Scene& scene, const BodyConfig& body, const AgentP
   switch (action) {
     case Action::TurnLeft: m.pose.yaw = wrap_angle(pose.yaw + body.turn); break;
     case Action::TurnRight: m.pose.yaw = wrap_angle(pose.yaw - body.turn); break;
-    case Action::Found: break;
+    case Action::Found:
+    case Action::TorsoUp:
+    case Action::TorsoDown: break;
     case Action::MoveForward: {
       const Eigen::Vector2d from(pose.x, pose.y);
       const Eigen::Vector2d to = from + body.step * Eigen::Vector2d(std::cos(pose.yaw), std::sin(pose.yaw));

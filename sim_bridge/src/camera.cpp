@@ -17,9 +17,11 @@ void CameraModel::validate() const {
   if (!(std::abs(tilt) < 0.5 * M_PI)) fail("tilt must be within +-90 degrees");
 }
 
-CameraPose camera_pose(const CameraModel& camera, const AgentPose& agent) {
+CameraPose camera_pose(const CameraModel& camera, const AgentPose& agent) { return camera_pose(camera, agent, camera.mount_height); }
+
+CameraPose camera_pose(const CameraModel& camera, const AgentPose& agent, double height) {
   CameraPose p;
-  p.position = {agent.x, agent.y, camera.mount_height};
+  p.position = {agent.x, agent.y, height};
   // Yaw about the world's z, then tilt about the body's left axis (a positive
   // angle about +y turns +x down).
   p.rotation = (Eigen::AngleAxisd(agent.yaw, Eigen::Vector3d::UnitZ()) *

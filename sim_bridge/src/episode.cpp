@@ -59,6 +59,10 @@ std::vector<RenderObject> trial_objects(const Trial& trial) {
 
 void EpisodeConfig::validate() const {
   camera.validate();
+  body.torso.validate();
+  if (camera.mount_height < body.torso.min_height || camera.mount_height > body.torso.max_height)
+    throw std::invalid_argument("the camera's mount_height " + std::to_string(camera.mount_height) + " m is outside the torso's range [" +
+                                std::to_string(body.torso.min_height) + ", " + std::to_string(body.torso.max_height) + "] m");
   auto positive = [](const char* name, auto v) {
     if (!(v > 0)) throw std::invalid_argument(std::string(name) + " must be positive, got " + std::to_string(v));
   };
@@ -94,12 +98,14 @@ void Episode::reset(std::uint64_t seed, std::size_t index) {
   }
   sound_ = render_trial_sound(trial_, scene_, world_->catalog, *world_->hrtf, config_.trial);
   pose_ = trial_.agent;
+  camera_height_ = config_.camera.mount_height;
   result_ = EpisodeResult{};
   walked_ = 0;
   first_possible_step_ = -1;
   first_possible_path_ = 0;
   actions_.clear();
   path_.assign(1, pose_);
+  heights_.assign(1, camera_height_);
   close_view_pixels_.assign(objects_.size(), 0);
   claims_ = nlohmann::json::array();
   ignored_.clear();
@@ -142,6 +148,17 @@ Episode::StepOutcome Episode::act(Action action) {
       finish(true, "found");
     else if (result_.found_claims >= config_.max_found_claims)
       finish(false, "claims_exhausted");
+  } else if (action == Action::TorsoUp || action == Action::TorsoDown) {
+    const auto height = torso_height_after(config_.body.torso, camera_height_, action);
+    out.torso_limit = !height;
+    result_.torso_limits += out.torso_limit;
+    if (height) {
+      ++result_.height_adjustments;
+      camera_height_ = *height;
+      observe();
+    }
+    path_.push_back(pose_);
+    heights_.push_back(camera_height_);
   } else {
     const auto m = apply_action(scene_, config_.body, pose_, action);
     out.collided = m.collided;
@@ -149,6 +166,7 @@ Episode::StepOutcome Episode::act(Action action) {
     walked_ += m.travelled;
     pose_ = m.pose;
     path_.push_back(pose_);
+    heights_.push_back(camera_height_);
     observe();
   }
   out.terminated = result_.done;
@@ -203,6 +221,7 @@ nlohmann::json Episode::record() const {
           {"close_view_range", kCloseViewRange},
           {"actions", actions_},
           {"path", path},
+          {"camera_heights", heights_},
           {"found_claims", claims_},
           {"ignored_actions", ignored_},
           {"outcome", {{"done", r.done},
@@ -217,6 +236,8 @@ nlohmann::json Episode::record() const {
                        {"actions", r.actions},
                        {"min_actions", r.min_actions},
                        {"collisions", r.collisions},
+                       {"height_adjustments", r.height_adjustments},
+                       {"torso_limits", r.torso_limits},
                        {"final_distance", r.final_distance}}}};
 }
 

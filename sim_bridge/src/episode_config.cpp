@@ -30,10 +30,17 @@ EpisodeConfig episode_config_from(const config::Config& c) {
   e.split = c.get_or<std::string>("split", e.split);
   e.camera = camera_from(c.child_or_empty("camera"));
   const auto body = c.child_or_empty("body");
-  body.require_only({"radius", "step", "turn_deg"});
+  body.require_only({"radius", "step", "turn_deg", "torso"});
   e.body.radius = body.get_or<double>("radius", e.body.radius);
   e.body.step = body.get_or<double>("step", e.body.step);
   e.body.turn = body.get_or<double>("turn_deg", 30.0) * M_PI / 180;
+  const auto torso = body.child_or_empty("torso");
+  torso.require_only({"min_height", "max_height", "up", "down"});
+  auto& t = e.body.torso;
+  t.min_height = torso.get_or<double>("min_height", t.min_height);
+  t.max_height = torso.get_or<double>("max_height", t.max_height);
+  t.up = torso.get_or<double>("up", t.up);
+  t.down = torso.get_or<double>("down", t.down);
   e.max_steps = c.get_or<int>("max_steps", e.max_steps);
   e.max_found_claims = c.get_or<int>("max_found_claims", e.max_found_claims);
   e.success.min_pixels = c.get_or<int>("min_target_pixels", e.success.min_pixels);

@@ -39,7 +39,7 @@ VectorEnv::VectorEnv(const EpisodeWorld& world, const VectorEnvConfig& config)
   buf_.audio.assign(n * config_.max_audio_frames * 2, 0.0f);
   buf_.audio_frames.assign(n, 0);
   buf_.reward.assign(n, 0.0f);
-  for (auto* v : {&buf_.terminated, &buf_.truncated, &buf_.reset_mask, &buf_.collided, &buf_.claim, &buf_.claim_succeeded})
+  for (auto* v : {&buf_.terminated, &buf_.truncated, &buf_.reset_mask, &buf_.collided, &buf_.torso_limit, &buf_.claim, &buf_.claim_succeeded})
     v->assign(n, 0);
   buf_.episode_step.assign(n, 0);
   buf_.index.assign(n, 0);
@@ -56,7 +56,7 @@ void VectorEnv::reset(std::uint64_t seed) {
       episodes_[k] = std::make_unique<Episode>(*world_, config_.episode, s, 0);
     buf_.index[k] = 0;
     buf_.reward[k] = 0;
-    buf_.terminated[k] = buf_.truncated[k] = buf_.collided[k] = buf_.claim[k] = buf_.claim_succeeded[k] = 0;
+    buf_.terminated[k] = buf_.truncated[k] = buf_.collided[k] = buf_.torso_limit[k] = buf_.claim[k] = buf_.claim_succeeded[k] = 0;
     buf_.reset_mask[k] = 1;
     start_episode(k);
     write_observation(k);
@@ -68,9 +68,9 @@ void VectorEnv::step(const std::int64_t* actions, std::size_t count) {
   if (count != config_.envs)
     throw std::invalid_argument("vector env: " + std::to_string(count) + " actions for " + std::to_string(config_.envs) + " environments");
   for (std::size_t k = 0; k < count; ++k)
-    if (actions[k] < 0 || actions[k] > static_cast<std::int64_t>(Action::Found))
+    if (actions[k] < 0 || actions[k] >= kNumActions)
       throw std::invalid_argument("vector env: action " + std::to_string(actions[k]) + " of environment " + std::to_string(k) +
-                                  " is not one of 0..3 (move_forward, turn_left, turn_right, found)");
+                                  " is not one of 0..5 (move_forward, turn_left, turn_right, found, torso_up, torso_down)");
   // The environments that may end now first: an ending one also resets (20
   // ms against a 1 ms step), and taken last it would hold one thread while
   // the other waits at the step's end. A claim or the last action may end
@@ -93,6 +93,7 @@ void VectorEnv::step_one(std::size_t k, std::int64_t action) {
   buf_.terminated[k] = out.terminated;
   buf_.truncated[k] = out.truncated;
   buf_.collided[k] = out.collided;
+  buf_.torso_limit[k] = out.torso_limit;
   buf_.claim[k] = out.claim;
   buf_.claim_succeeded[k] = out.claim_succeeded;
   buf_.reset_mask[k] = ep.done();

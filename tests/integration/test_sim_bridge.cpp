@@ -98,14 +98,16 @@ TEST(SimBridge, PlaysLockstepEpisodesWithAScriptedAgent) {
   EXPECT_DOUBLE_EQ(sound->listener_yaw(), twin.pose().yaw);
 
   using A = daf_msgs::ActionType;
-  const std::vector<A> script{daf_msgs::TURN_LEFT, daf_msgs::MOVE_FORWARD, daf_msgs::MOVE_FORWARD, daf_msgs::TURN_RIGHT,
-                              daf_msgs::MOVE_FORWARD, daf_msgs::FOUND, daf_msgs::FOUND};
+  // The torso's slides among the moves: the frames say the camera's height.
+  const std::vector<A> script{daf_msgs::TURN_LEFT, daf_msgs::MOVE_FORWARD, daf_msgs::TORSO_DOWN, daf_msgs::MOVE_FORWARD,
+                              daf_msgs::TURN_RIGHT, daf_msgs::TORSO_UP, daf_msgs::MOVE_FORWARD, daf_msgs::FOUND, daf_msgs::FOUND};
   for (std::uint32_t k = 0; k < script.size(); ++k) {
     const auto frame = take_matching(*rgbd, id, k, 10s);
     const auto pose = take_matching(*poses, id, k, 10s);
     ASSERT_TRUE(frame && pose) << "no frame or pose for step " << k;
-    EXPECT_EQ(frame->width(), 256u);
+    EXPECT_EQ(frame->width(), 300u);  // the benchmark's camera
     EXPECT_EQ(frame->rgb(), twin.view().rgb) << "step " << k;
+    EXPECT_DOUBLE_EQ(frame->camera_pose().z(), twin.camera_height()) << "step " << k;
     EXPECT_EQ(frame->depth(), twin.view().depth);
     EXPECT_EQ(frame->instance(), twin.view().instance);
     EXPECT_DOUBLE_EQ(pose->x(), twin.pose().x);
@@ -193,7 +195,7 @@ std::string read_text(const fs::path& file) {
 
 }  // namespace
 
-// A 256 x 256 view with its labels is 655 516 bytes serialized: a 600 000
+// A 300 x 300 view with its labels is 900 156 bytes serialized: a 600 000
 // byte frame bound refuses it at start, naming both, with the config exit code.
 TEST(SimBridge, ACameraWhoseFramesExceedFrameBytesIsRefusedAtStart) {
   (void)daf::test::isolated_options();
@@ -204,7 +206,7 @@ TEST(SimBridge, ACameraWhoseFramesExceedFrameBytesIsRefusedAtStart) {
       "/bin/sh", {"-c", "DAF_FRAME_BYTES=600000 exec " + std::string(DAF_BIN_DIR) + "/daf_sim_bridge --config " + DAF_SOURCE_DIR +
                             "/config/sim/serve.yaml --set labels=true >" + log + " 2>&1"});
   EXPECT_EQ(wait_exit(sim, 60s), 2) << read_text(log);
-  EXPECT_NE(read_text(log).find("camera 256 x 256 with labels makes frames of 655516 "), std::string::npos) << read_text(log);
+  EXPECT_NE(read_text(log).find("camera 300 x 300 with labels makes frames of 900156 "), std::string::npos) << read_text(log);
   EXPECT_NE(read_text(log).find("more than frame_bytes 600000"), std::string::npos) << read_text(log);
   fs::remove_all(dir);
 }

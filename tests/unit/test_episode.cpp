@@ -139,7 +139,7 @@ TEST_F(Episodes, AreDeterministicAndStartAsTheBenchmarkSays) {
     EXPECT_NE(std::find(rooms.begin(), rooms.end(), a.plan().room), rooms.end());
     EXPECT_GT(a.reference().least_actions, 0);
     EXPECT_GT(a.reference().shortest_path, 0.0);
-    EXPECT_EQ(a.view().width, 256);
+    EXPECT_EQ(a.view().width, 300);  // the benchmark's camera
     EXPECT_EQ(a.sound().sample_rate, 44100);
   }
   EXPECT_NE(Episode(*world_, c, 7, 0).record().dump(), Episode(*world_, c, 8, 0).record().dump());
@@ -162,6 +162,63 @@ TEST_F(Episodes, EndOnTwoFailedClaimsOrTheActionBudget) {
   EXPECT_EQ(b.result().reason, "max_steps");
   EXPECT_EQ(b.result().actions, 30);
   EXPECT_EQ(b.record()["actions"].size(), 30u);
+}
+
+// The torso slides the camera by 0.5 m up and 0.3 m down within [0.6, 1.7]
+// m; a slide past an end is ignored and counted. The view follows the
+// height: the floor seen at the bottom row's centre lies at depth h / (sin
+// tilt + k cos tilt), k = (H / 2 - 0.5) / fy (the camera's geometry).
+TEST_F(Episodes, TheTorsoMovesTheCameraWithinItsRange) {
+  const EpisodeConfig c;
+  Episode ep(*world_, c, 3, 0);
+  const auto start = ep.pose();
+  const auto floor_depth = [&](double h) {
+    const double k = (0.5 * c.camera.height - 0.5) / c.camera.fy();
+    return h / (std::sin(c.camera.tilt) + k * std::cos(c.camera.tilt));
+  };
+  const auto bottom_centre = [&] { return ep.view().depth[static_cast<std::size_t>((c.camera.height - 1) * c.camera.width + c.camera.width / 2)]; };
+  ASSERT_NEAR(bottom_centre(), floor_depth(1.2), 2e-3);
+  struct Expect {
+    Action action;
+    double height;
+    bool limit;
+  };
+  const Expect script[] = {{Action::TorsoUp, 1.7, false},  {Action::TorsoUp, 1.7, true},    {Action::TorsoDown, 1.4, false},
+                           {Action::TorsoDown, 1.1, false}, {Action::TorsoDown, 0.8, false}, {Action::TorsoDown, 0.8, true}};
+  for (const auto& e : script) {
+    const auto out = ep.act(e.action);
+    EXPECT_EQ(out.torso_limit, e.limit);
+    EXPECT_FALSE(out.collided);
+    EXPECT_NEAR(ep.camera_height(), e.height, 1e-9);
+    EXPECT_NEAR(ep.camera().position.z(), e.height, 1e-9);
+    EXPECT_NEAR(bottom_centre(), floor_depth(e.height), 2e-3) << e.height;
+    EXPECT_EQ(ep.pose().x, start.x);
+    EXPECT_EQ(ep.pose().yaw, start.yaw);
+  }
+  EXPECT_EQ(ep.result().height_adjustments, 4);
+  EXPECT_EQ(ep.result().torso_limits, 2);
+  const auto r = ep.record();
+  EXPECT_EQ(r["camera_heights"].size(), 7u);
+  EXPECT_EQ(r["outcome"]["torso_limits"], 2);
+  EXPECT_EQ(r["actions"][1], "torso_up");
+}
+
+TEST(EpisodeConfig, ATorsoRangeThatIsEmptyOrStepsNotPositiveAreRefused) {
+  const auto refused = [](auto change, const char* words) {
+    EpisodeConfig c;
+    change(c);
+    try {
+      c.validate();
+      ADD_FAILURE() << "accepted: " << words;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  refused([](EpisodeConfig& c) { c.body.torso.max_height = c.body.torso.min_height; }, "must be non-empty");
+  refused([](EpisodeConfig& c) { c.body.torso.up = 0; }, "torso up must be positive");
+  refused([](EpisodeConfig& c) { c.body.torso.down = -0.3; }, "torso down must be positive");
+  refused([](EpisodeConfig& c) { c.camera.mount_height = 1.8; }, "outside the torso's range");
+  EXPECT_NO_THROW(EpisodeConfig{}.validate());
 }
 
 // Following the breadth-first search's own plan must succeed in exactly the

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "daf/agent/object_belief.hpp"
@@ -276,6 +277,45 @@ TEST(BeliefSearch, TheSoundsCategoryProbabilitiesWeighTheViews) {
   SearchPolicy strict(s.config);
   strict.reset(2);
   EXPECT_NE(strict.decide(a, s.grid, {mixed}, s.sound, nullptr).move, Move::Found);
+}
+
+// With claim_evidence both, P(target) is Bayes' rule over the two: M L /
+// (M L + 1 - M), M the belief's mass within claim_radius, L = C /
+// category_chance. A box (C = 0.6: the sound's 0.6 over its 1.0 in all)
+// far from where the sound puts the object is claimed by the OR of either
+// but not by both; near it, it is, with the probability the formula gives
+// on the belief's own mass; a pen there (C = 0) is claimed by either alone.
+TEST(BeliefSearch, WithBothTheSoundsPlaceAndTheCategoryMustAgree) {
+  BeliefScript s;
+  s.config.claim_threshold = s.config.go_threshold = 0.5;
+  s.config.claim_distance = 1.5;
+  s.config.category_chance = 0.1;
+  s.config.view_claim_threshold = 1;  // off: the candidates' claims alone
+  const AgentState a{2, 5, 0};
+  const CandidateObs box{{3.2, 5.1}, 4, 0.9f, 3}, pen{{3.2, 5.1}, 20, 0.9f, 3};
+  const auto decide = [&](bool both, const CandidateObs& c, const Eigen::Vector2d& sound_at) {
+    s.config.claim_by_both = both;
+    s.sound.position = sound_at;
+    auto p = std::make_unique<SearchPolicy>(s.config);
+    p->reset(2);
+    auto d = p->decide(a, s.grid, {c}, s.sound, nullptr);
+    return std::pair{std::move(p), d};
+  };
+  const Eigen::Vector2d far(8.0, 8.0), near(3.3, 5.1);
+  EXPECT_EQ(decide(false, box, far).second.move, Move::Found);
+  EXPECT_NE(decide(true, box, far).second.move, Move::Found);
+  const auto [policy, d] = decide(true, box, near);
+  ASSERT_EQ(d.move, Move::Found) << d.reason;
+  ASSERT_TRUE(d.claim);
+  const double m = policy->belief()->mass_within(box.position, s.config.claim_radius), l = 0.6 / 0.1;
+  EXPECT_GT(m, 0.3);
+  EXPECT_EQ(d.claim->kind, "candidate");
+  EXPECT_NEAR(d.claim->probability, m * l / (m * l + 1 - m), 1e-9);
+  EXPECT_NEAR(d.claim->category, 0.6, 1e-6);
+  EXPECT_NEAR(d.claim->mass, m, 1e-12);
+  EXPECT_EQ(d.claim->position, box.position);
+  EXPECT_EQ(decide(false, pen, near).second.move, Move::Found);
+  EXPECT_NE(decide(true, pen, near).second.move, Move::Found);
 }
 
 // claim_distance is the claim's reach: a box 1.3 m ahead is claimed with

@@ -13,6 +13,9 @@
 #include "daf/sim/episode.hpp"
 #include "daf/sim/episode_metrics.hpp"
 #include "daf/sim/shard.hpp"
+#include "daf/sim/success_rule.hpp"
+
+#include <Eigen/Core>
 
 namespace daf::dafctl {
 
@@ -57,6 +60,9 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
   double wall = 0, wall_full = 0;
   std::size_t full = 0;  // episodes that used every action (200)
   std::size_t wrong_claims = 0, never_claimed = 0, failures = 0, claims_exhausted = 0, possible = 0;
+  std::size_t all_claims = 0, beyond_reach = 0, on_other = 0;
+  std::map<std::string, std::size_t> by_kind;
+  const double reach = sim::SuccessRule{}.distance;
   for (const auto& r : records) {
     const auto& o = r["outcome"];
     if (!o["success"].get<bool>()) {
@@ -75,8 +81,12 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
     for (const auto& claim : r.value("found_claims", nlohmann::json::array())) {
       ++claims;
       wrong_claims += claim["success"] == false;
+      beyond_reach += claim.value("distance", 0.0) > reach;
+      if (claim.contains("agent")) ++by_kind[claim["agent"]["kind"].get<std::string>()];
+      if (claim.contains("claimed_object")) on_other += claim["claimed_object"]["index"].get<int>() != 0;
     }
     never_claimed += claims == 0;
+    all_claims += claims;
     scores.push_back({o["success"].get<bool>(), o["spl"].get<double>(), o["sna"].get<double>(), o["spl_toolkit"].get<double>(),
                       o["sna_toolkit"].get<double>()});
   }
@@ -86,11 +96,38 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
   return {{"sr", m.sr}, {"spl", m.spl}, {"sna", m.sna}, {"spl_toolkit", m.spl_toolkit}, {"sna_toolkit", m.sna_toolkit},
           {"episodes", records.size()}, {"seconds", seconds}, {"episode_seconds_mean", wall / n}, {"full_length_episodes", full},
           {"full_length_episode_seconds_mean", full_mean}, {"timeouts", full}, {"wrong_claims", wrong_claims},
-          {"episodes_without_claim", never_claimed}, {"failures", failures}, {"failures_claims_exhausted", claims_exhausted},
+          {"episodes_without_claim", never_claimed}, {"claims", all_claims}, {"claims_beyond_reach", beyond_reach},
+          {"claims_beyond_reach_share", ratio(beyond_reach, all_claims)}, {"claims_on_other_object", on_other},
+          {"claims_by_kind", by_kind}, {"failures", failures}, {"failures_claims_exhausted", claims_exhausted},
           {"failures_claim_was_possible", possible}, {"seconds_per_full_episode", full_mean}, {"records", records_file},
           {"objects_seen_within_2m", fusion.seen}, {"objects_with_candidate_within_2m", fusion.found},
           {"objects_with_top1_within_2m", fusion.right}, {"fusion_episodes_missed", fusion.missed}, {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
           {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};
+}
+
+void join_claim_records(std::vector<nlohmann::json>& records, const std::string& claims_file) {
+  if (!fs::exists(claims_file)) return;
+  std::map<std::pair<std::uint64_t, long>, nlohmann::json> claims;  // the last line of a step wins (a restarted agent)
+  for (const auto& c : read_records(claims_file)) claims[{c.at("episode_id").get<std::uint64_t>(), c.at("step").get<long>()}] = c;
+  for (auto& r : records) {
+    const auto id = r.at("episode_id").get<std::uint64_t>();
+    const auto& objects = r.value("objects", nlohmann::json::array());
+    for (auto& claim : r["found_claims"]) {
+      const auto it = claims.find({id, claim.at("step").get<long>()});
+      if (it == claims.end()) continue;
+      auto agent = it->second;
+      for (const char* key : {"episode_id", "step"}) agent.erase(key);
+      const Eigen::Vector2d at(agent["position"][0].get<double>(), agent["position"][1].get<double>());
+      const auto where = [&](const nlohmann::json& o) { return Eigen::Vector2d(o["position"][0].get<double>(), o["position"][1].get<double>()); };
+      claim["agent"] = agent;
+      if (objects.empty()) continue;
+      claim["estimate_error"] = (at - where(objects[0])).norm();
+      std::size_t nearest = 0;
+      for (std::size_t k = 1; k < objects.size(); ++k)
+        if ((at - where(objects[k])).norm() < (at - where(objects[nearest])).norm()) nearest = k;
+      claim["claimed_object"] = {{"index", nearest}, {"category", objects[nearest]["category"]}, {"distance", (at - where(objects[nearest])).norm()}};
+    }
+  }
 }
 
 std::vector<nlohmann::json> read_records(const std::string& file) {
@@ -115,15 +152,16 @@ void print_tables(const nlohmann::json& result) {
     std::printf("\n%s (%zu episodes per variant, seed %llu, %s segmentation, %s)\n", split.c_str(), result["episodes"].get<std::size_t>(),
                 result["seed"].get<unsigned long long>(), result["segmentation"].get<std::string>().c_str(),
                 result["planner"].get<std::string>().c_str());
-    std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s %19s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
-                "wrong claims", "failed, could claim");
+    std::printf("%-18s %6s %6s %6s   %12s %12s   %8s %12s %19s %20s\n", "variant", "SR", "SPL", "SNA", "SPL toolkit", "SNA toolkit", "timeouts",
+                "wrong claims", "failed, could claim", "claims beyond reach");
     for (const auto& v : result["variants"]) {
       const auto name = v.get<std::string>();
       if (!table.contains(name)) continue;
       const auto& t = table[name];
-      std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu %19zu\n", name.c_str(), t["sr"].get<double>(), t["spl"].get<double>(),
+      const auto beyond = std::to_string(t.value("claims_beyond_reach", std::size_t{0})) + " of " + std::to_string(t.value("claims", std::size_t{0}));
+      std::printf("%-18s %6.3f %6.3f %6.3f   %12.3f %12.3f   %8zu %12zu %19zu %20s\n", name.c_str(), t["sr"].get<double>(), t["spl"].get<double>(),
                   t["sna"].get<double>(), t["spl_toolkit"].get<double>(), t["sna_toolkit"].get<double>(), t["timeouts"].get<std::size_t>(),
-                  t["wrong_claims"].get<std::size_t>(), t.value("failures_claim_was_possible", std::size_t{0}));
+                  t["wrong_claims"].get<std::size_t>(), t.value("failures_claim_was_possible", std::size_t{0}), beyond.c_str());
     }
   }
 }

@@ -29,7 +29,10 @@ struct FusionCount {
 // claim, and how many had a step where a claim would have succeeded (the
 // target within 2 m with a pixel in view; the records list the target
 // first among the trial's objects, with the most pixels it had in one view
-// from within 2 m).
+// from within 2 m). The claims: all of them, those made with the target
+// beyond the success distance (2 m: "claims_beyond_reach", none of which
+// can succeed) and, with the agent's records joined, those whose claimed
+// place was nearest another object ("claims_on_other_object") and by kind.
 nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
                                  const std::string& records_file);
 
@@ -44,6 +47,15 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
 // 1 m: the sound's miss, not the search's) to `figures`.
 void add_live_figures(nlohmann::json& figures, const nlohmann::json& live);
 
+// The agent's claim records (its claim_records file, a JSON line per found
+// claim) joined into the episodes' by episode and step: each found claim
+// gains "agent" (what it rested on: kind, the place the agent believed the
+// claimed object at, its probability, the category's and the belief's
+// shares), "estimate_error" (m from that place to the target) and
+// "claimed_object" (the trial's object nearest that place: its index in
+// "objects", 0 the target, its category and distance). A missing file
+// joins nothing; config::ConfigError naming a line that is not JSON.
+void join_claim_records(std::vector<nlohmann::json>& records, const std::string& claims_file);
 // One line per record of a JSON-lines file; config::ConfigError naming the
 // file and line when one is not JSON.
 std::vector<nlohmann::json> read_records(const std::string& file);

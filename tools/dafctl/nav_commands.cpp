@@ -530,6 +530,7 @@ int run_eval_nav(const NavArgs& a) {
       dafctl::dds_flags().override_spec(spec);
       const std::string stem = a.out + "/" + split + "_" + variant;
       fs::remove(stem + ".jsonl");
+      fs::remove(stem + ".claims.jsonl");
       for (auto& c : spec.components) {
         if (c.name == "sim_bridge") {
           set(c, "episodes", std::to_string(a.episodes));
@@ -556,6 +557,7 @@ int run_eval_nav(const NavArgs& a) {
           for (const auto& [k, v] : tables.agent_params(variant, setup)) set(c, k, v);
           set(c, "planner", a.planner);
           set(c, "seed", std::to_string(a.seed));
+          set(c, "claim_records", stem + ".claims.jsonl");
           for (const auto& kv : a.agent_params) {
             const auto eq = kv.find('=');
             if (eq == std::string::npos || eq == 0) throw ConfigError("--agent-param " + kv + ": expected KEY=VALUE");
@@ -574,12 +576,18 @@ int run_eval_nav(const NavArgs& a) {
       const int rc = launch::Supervisor(std::move(spec), opts).run();
       ::close(log);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto records = read_records(stem + ".jsonl");
+      auto records = read_records(stem + ".jsonl");
       if (rc != 0 || records.size() != shard.size_of(a.episodes)) {
         const auto cause = first_error(stem + ".log");
         throw ConfigError(split + " / " + variant + ": the stack ended with code " + std::to_string(rc) + " after " +
                           std::to_string(records.size()) + " of " + std::to_string(shard.size_of(a.episodes)) + " episodes (see " + stem +
                           ".log)" + (cause.empty() ? "" : "; first error: " + cause));
+      }
+      join_claim_records(records, stem + ".claims.jsonl");  // the records say what each claim rested on
+      {
+        std::string lines;
+        for (const auto& r : records) lines += r.dump() + "\n";
+        io::write_file_atomically(stem + ".jsonl", lines);
       }
       FusionCount fusion;
       std::set<std::uint64_t> ids;

@@ -233,9 +233,14 @@ int run_view(const ViewArgs& a) {
   const auto ec = sim::episode_config_from(cfg);
   const auto world = sim::EpisodeWorld::load(cfg.get_or<std::string>("sim_config_dir", DAF_SIM_CONFIG_DIR), ec.families);
   sim::Episode ep(world, ec, a.seed, a.index);
+  const std::string letters = "flrud";  // forward, left, right, torso up, torso down
+  const sim::Action by_letter[] = {sim::Action::MoveForward, sim::Action::TurnLeft, sim::Action::TurnRight, sim::Action::TorsoUp,
+                                   sim::Action::TorsoDown};
   for (char c : a.actions) {
-    if (c != 'f' && c != 'l' && c != 'r') throw ConfigError("--actions " + a.actions + ": use the letters f (forward), l (left), r (right)");
-    ep.act(c == 'f' ? sim::Action::MoveForward : c == 'l' ? sim::Action::TurnLeft : sim::Action::TurnRight);
+    const auto at = letters.find(c);
+    if (at == std::string::npos)
+      throw ConfigError("--actions " + a.actions + ": use the letters f (forward), l (left), r (right), u (torso up), d (torso down)");
+    ep.act(by_letter[at]);
   }
   std::filesystem::create_directories(a.out);
   const auto& v = ep.view();
@@ -256,7 +261,7 @@ int run_view(const ViewArgs& a) {
   std::cout << a.out << ": rgb.png, depth.png (0..10 m), labels.png (target white), episode.json; "
             << ep.scene().id << ", target " << world.catalog.categories[static_cast<std::size_t>(ep.target().category)].name
             << " with " << v.count(sim::kInstanceTarget) << " pixels in view at " << sim::target_distance(ep.pose(), ep.target())
-            << " m\n";
+            << " m, camera " << ep.camera_height() << " m above the floor\n";
   return 0;
 }
 
@@ -412,7 +417,7 @@ struct SimCommands final : CommandFamily {
     view->add_option("--config", vw.config, "episode settings (e.g. config/sim/serve.yaml)")->required();
     view->add_option("--seed", vw.seed, "seed of the episodes")->capture_default_str();
     view->add_option("--index", vw.index, "episode index")->capture_default_str();
-    view->add_option("--actions", vw.actions, "actions before the view: letters f (forward), l (left), r (right)");
+    view->add_option("--actions", vw.actions, "actions before the view: letters f (forward), l (left), r (right), u (torso up), d (torso down)");
     view->add_option("--out", vw.out, "output directory")->required();
     view->callback([this, &action] { action = as_command([this] { return run_view(vw); }); });
 

@@ -56,6 +56,8 @@ const char* action_name(daf_msgs::ActionType a) {
     case daf_msgs::TURN_LEFT: return "turn_left";
     case daf_msgs::TURN_RIGHT: return "turn_right";
     case daf_msgs::FOUND: return "found";
+    case daf_msgs::TORSO_UP: return "torso_up";
+    case daf_msgs::TORSO_DOWN: return "torso_down";
   }
   return "unknown";
 }

@@ -193,7 +193,7 @@ std::string validate_message(const daf_msgs::SoundInference& m) {
 std::string validate_message(const daf_msgs::AgentAction& m) {
   if (auto r = validate_message(m.header()); !r.empty()) return r;
   const auto a = static_cast<int>(m.action());
-  if (a < static_cast<int>(daf_msgs::MOVE_FORWARD) || a > static_cast<int>(daf_msgs::FOUND))
+  if (a < static_cast<int>(daf_msgs::MOVE_FORWARD) || a > static_cast<int>(daf_msgs::TORSO_DOWN))
     return "action " + std::to_string(a) + " is not a known action";
   return {};
 }

@@ -9,7 +9,8 @@
 
 namespace daf::agent {
 
-enum class Move { Forward = 0, Left = 1, Right = 2, Found = 3 };
+// By number the contract's ActionType (idl/AgentAction.idl).
+enum class Move { Forward = 0, Left = 1, Right = 2, Found = 3, TorsoUp = 4, TorsoDown = 5 };
 
 struct AgentState {
   double x = 0, y = 0, yaw = 0;

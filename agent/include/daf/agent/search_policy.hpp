@@ -107,9 +107,19 @@ struct PolicyConfig {
   // Without the sound's belief, a Gaussian of this deviation (m) around its
   // point estimate is the prior (the modular predictor's, fitted on validation).
   double sound_sigma = 1.4;
-  // P(a candidate is the target) = 1 - (1 - P(target category)) (1 - belief
-  // mass within claim_radius of it).
+  // P(a candidate is the target), from M, the belief's mass within
+  // claim_radius of it, and C, P(target category) below:
+  //   both (claim_by_both): M L / (M L + 1 - M), L = C / category_chance,
+  //     Bayes' rule with the belief as the prior that the target lies there
+  //     and the category's agreement as the likelihood ratio against another
+  //     object (category_chance: the C an object that is not the target
+  //     scores; tuned on validation rooms, docs/agent.md): a look-alike far
+  //     from where the sound and the views put the object is not claimed;
+  //   either: 1 - (1 - C) (1 - M), an OR: a look-alike anywhere scores at
+  //     least C (the rule before, docs/agent.md).
   double claim_radius = 1.0;     // m
+  bool claim_by_both = false;
+  double category_chance = 0.1;
   // P(target category): that the sound and the view name the same category,
   // sum over c of P_sound(c) P_view(c) / sum of P_sound (true; tuned on
   // validation rooms, docs/agent.md), or the segmenter's probability that the
@@ -150,11 +160,23 @@ struct PolicyConfig {
   double switch_gain = 1.3;      // a new goal must score this much more than the current one
 };
 
+// What a found claim rested on, for the per-claim records (eval-nav joins
+// them with the simulator's: the estimate's error, the true distance).
+struct ClaimEvidence {
+  std::string kind;                 // candidate (an object seen) | view (the belief's mass in front) | rule (the paper's)
+  Eigen::Vector2d position{0, 0};   // where the agent believed the claimed object was (world)
+  double probability = 0;           // the claim's P(target)
+  double category = 0;              // P(target category) of the candidate (0 for a view claim)
+  double mass = 0;                  // the belief's mass near the candidate, or in the view's reach
+  int candidate_category = -1;      // the candidate's likeliest category (-1: none)
+};
+
 struct Decision {
   Move move = Move::Left;
   std::string reason;   // what the agent is doing, for logs and health
   std::optional<Path> path;
   std::optional<Eigen::Vector2d> goal;
+  std::optional<ClaimEvidence> claim;  // with move Found
 };
 
 class SearchPolicy {

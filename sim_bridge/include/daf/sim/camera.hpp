@@ -15,7 +15,7 @@
 namespace daf::sim {
 
 struct CameraModel {
-  int width = 256, height = 256;
+  int width = 300, height = 300;  // the benchmark's camera
   double horizontal_fov = 90.0 * M_PI / 180.0;  // rad
   double mount_height = 1.2;                    // m above the floor
   double tilt = 30.0 * M_PI / 180.0;            // rad below the horizon
@@ -42,6 +42,9 @@ struct CameraPose {
 };
 
 CameraPose camera_pose(const CameraModel& camera, const AgentPose& agent);
+// With the camera `height` m above the floor instead of its mount_height
+// (the torso moved it: agent_body.hpp).
+CameraPose camera_pose(const CameraModel& camera, const AgentPose& agent, double height);
 
 // Body direction of pixel (u, v) (forward component 1).
 Eigen::Vector3d pixel_direction(const CameraModel& camera, double u, double v);

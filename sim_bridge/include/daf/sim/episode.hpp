@@ -69,6 +69,8 @@ struct EpisodeResult {
   EpisodeScore score;
   double path_length = 0, shortest_path = 0, final_distance = 0;
   int actions = 0, min_actions = 0, collisions = 0, found_claims = 0;
+  // Torso actions that moved the camera, and those ignored at an end of its range.
+  int height_adjustments = 0, torso_limits = 0;
 };
 
 // The range within which an object counts as seen close (m), for the records.
@@ -94,11 +96,13 @@ class Episode {
   int step() const { return result_.actions; }  // actions taken so far
   const AgentPose& pose() const { return pose_; }
   const RgbdImage& view() const { return view_; }
-  CameraPose camera() const { return camera_pose(config_.camera, pose_); }
+  double camera_height() const { return camera_height_; }  // m above the floor, as the torso set it
+  CameraPose camera() const { return camera_pose(config_.camera, pose_, camera_height_); }
   bool done() const { return result_.done; }
 
   struct StepOutcome {
     bool collided = false;
+    bool torso_limit = false;  // a torso action at an end of its range: ignored
     bool claim = false, claim_succeeded = false;
     double reward = 0;        // Find Fallen's (find_fallen_reward.hpp)
     bool terminated = false;  // ended by a claim: found, or the last claim failed
@@ -131,6 +135,7 @@ class Episode {
   std::unique_ptr<SuccessOracle> oracle_;
   OptimalReference reference_;
   AgentPose pose_;
+  double camera_height_ = 0;
   RgbdImage view_;
   EpisodeResult result_;
   double walked_ = 0;
@@ -138,6 +143,7 @@ class Episode {
   double first_possible_path_ = 0;
   std::vector<std::string> actions_;
   std::vector<AgentPose> path_;
+  std::vector<double> heights_;  // the camera's height at each place of path_
   // Per object (objects_ order): the most pixels it had in one view taken
   // within kCloseViewRange of it (the record's "objects": what fusion over
   // views is measured on, docs/vision.md).

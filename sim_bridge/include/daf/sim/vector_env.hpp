@@ -85,7 +85,7 @@ class VectorEnv {
     std::vector<std::int32_t> audio_frames, episode_step, index;
     std::vector<std::uint64_t> episode_id;
     // The step's outcome per environment (the ended episode's, at a reset).
-    std::vector<std::uint8_t> collided, claim, claim_succeeded;
+    std::vector<std::uint8_t> collided, torso_limit, claim, claim_succeeded;
   };
   const Buffers& buffers() const { return buf_; }
 
