@@ -322,8 +322,20 @@ Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int
   // Channels-last input: oneDNN's convolutions take 0.6 of the time they
   // take on planes (2.0 against 3.5 ms, docs/performance.md). The logits
   // come out channels-last too, and are made planes again (0.2 ms).
-  const auto input = seg_input(rgb, depth, 1, height, width, config).contiguous(torch::MemoryFormat::ChannelsLast);
-  const auto logits = net->forward(input, scale == 1)[0].contiguous();  // classes x h x w
+  // The network halves the image three times: a side that is not a multiple
+  // of 8 (the benchmark's 300) lays its coarse cells off the skips' grid,
+  // and the stuff IoU fell from 0.97 / 0.85 (background / furniture) to 0.86
+  // / 0.59 at 300 px while 280 and 304 kept them (docs/vision.md). The
+  // image is padded to a multiple of 8 by repeating its last row and
+  // column, and the output cropped back.
+  const int padded_h = (height + 7) / 8 * 8, padded_w = (width + 7) / 8 * 8;
+  auto input = seg_input(rgb, depth, 1, height, width, config);
+  if (padded_h != height || padded_w != width)
+    input = torch::nn::functional::pad(input, torch::nn::functional::PadFuncOptions({0, padded_w - width, 0, padded_h - height})
+                                                  .mode(torch::kReplicate));
+  input = input.contiguous(torch::MemoryFormat::ChannelsLast);
+  auto logits = net->forward(input, scale == 1)[0];  // classes x h x w
+  logits = logits.narrow(1, 0, (height + scale - 1) / scale).narrow(2, 0, (width + scale - 1) / scale).contiguous();
   Segmentation s;
   s.width = static_cast<int>(logits.size(2));
   s.height = static_cast<int>(logits.size(1));

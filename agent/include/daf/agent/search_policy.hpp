@@ -151,7 +151,7 @@ struct PolicyConfig {
   // the camera's focal length (px) and the share of the square of that
   // dimension an object on the floor fills in the image.
   std::array<double, kNumCategories> category_size_m{};
-  double camera_focal_px = 128;   // 256 px across 90 degrees (config/sim/serve.yaml)
+  double camera_focal_px = 150;   // 300 px across 90 degrees (config/sim/serve.yaml; 128 at 256 px)
   double fill_factor = 0.3;
   int goals = 12;                // belief peaks scored as places to look from
   double goal_spacing = 1.5;     // m between two peaks
