@@ -32,14 +32,17 @@ def main():
         while True:
             sees_target = (obs["instance"] == 1).any()
             near = sees_target and np.median(obs["depth"][obs["instance"] == 1]) < 1.8
-            action = daf.env.FOUND if near else int(rng.choice([daf.env.MOVE_FORWARD] * 3 + [daf.env.TURN_LEFT, daf.env.TURN_RIGHT]))
+            # Find Fallen's six actions: mostly forward, and now and then the torso down or up.
+            walk = [daf.env.MOVE_FORWARD] * 6 + [daf.env.TURN_LEFT, daf.env.TURN_RIGHT] * 2 + [daf.env.TORSO_DOWN, daf.env.TORSO_UP]
+            action = daf.env.FOUND if near else int(rng.choice(walk))
             obs, reward, terminated, truncated, info = env.step(action)
             total += reward
             if terminated or truncated:
                 break
         successes += info["success"]
         spl += info["spl"]
-        print(f"episode {episode} ({info['scene']}): {info['reason']} after {info['step']} actions,"
+        print(f"episode {episode} ({info['scene']}): {info['reason']} after {info['step']} actions"
+              f" ({info['height_adjustments']} torso slides),"
               f" path {info['path_length']:.2f} m (shortest {info['shortest_path']:.2f} m), return {total:.2f}")
     print(f"SR {successes / a.episodes:.2f}, SPL {spl / a.episodes:.3f} over {a.episodes} episodes")
 

@@ -68,10 +68,13 @@ static int wait_matched(dds_entity_t reader, double deadline) {
   }
 }
 
+/* Find Fallen's six actions: turns, the torso down and up twice (the
+   second slide up passes the top of the body's range: ignored, counted),
+   a move, then claims. */
 static daf_msgs_ActionType policy(uint32_t step) {
-  if (step < 3) return daf_msgs_TURN_LEFT;
-  if (step == 3) return daf_msgs_MOVE_FORWARD;
-  return daf_msgs_FOUND;
+  static const daf_msgs_ActionType script[] = {daf_msgs_TURN_LEFT, daf_msgs_TURN_LEFT, daf_msgs_TURN_LEFT, daf_msgs_TORSO_DOWN,
+                                               daf_msgs_TORSO_UP,  daf_msgs_TORSO_UP,  daf_msgs_MOVE_FORWARD};
+  return step < sizeof script / sizeof script[0] ? script[step] : daf_msgs_FOUND;
 }
 
 static int wait_writer_matched(dds_entity_t writer, double deadline) {

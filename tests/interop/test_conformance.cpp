@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kDafctl = DAF_BIN_DIR "/dafctl";
-constexpr int kClauses = 11;
+constexpr int kClauses = 12;
 
 struct Kit {
   daf::test::ProcessResult result;
@@ -58,6 +58,8 @@ TEST(Conformance, TheCycloneAgentPassesEveryClause) {
   EXPECT_EQ(k.result.exit_code, 0) << k.result.output;
   EXPECT_EQ(k.passed, kClauses) << k.result.output;
   EXPECT_EQ(k.failed, 0) << k.result.output;
+  // It slides the torso down, up, and up past the top (cyclone_agent.c).
+  EXPECT_NE(k.result.output.find("3 torso actions: 2 slides, 1 at an end"), std::string::npos) << k.result.output;
 }
 
 TEST(Conformance, TheStacksAgentSidePassesEveryClause) {
@@ -66,6 +68,7 @@ TEST(Conformance, TheStacksAgentSidePassesEveryClause) {
   EXPECT_EQ(k.result.exit_code, 0) << k.result.output;
   EXPECT_EQ(k.passed, kClauses) << k.result.output;
   EXPECT_EQ(k.failed, 0) << k.result.output;
+  EXPECT_NE(k.result.output.find("the agent never used the torso"), std::string::npos) << k.result.output;  // the four-action peer
 }
 
 TEST(Conformance, AnAgentThatNeverAnswersFails) {

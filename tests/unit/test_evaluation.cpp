@@ -43,6 +43,48 @@ TEST(Evaluation, FailuresAreBrokenDownByHowTheyEndedAndWhetherAClaimCouldHaveWon
   EXPECT_EQ(f.at("wrong_claims"), 5);
   EXPECT_EQ(f.at("episodes_without_claim"), 1);
   EXPECT_DOUBLE_EQ(f.at("seconds_per_full_episode").get<double>(), 2.0);
+  EXPECT_EQ(f.at("failures_seen_small_within_2m"), 1);  // the single pixel
+}
+
+// The agent's claim records joined by episode and step: a look-alike at (4,
+// 1) claimed with the target 2.5 m away at (1, 1), then a view claim that
+// put the object at (1.3, 1.4) with the target 1.5 m away. By hand: the
+// estimate's errors 3.0 and 0.5 m, the nearest objects the look-alike (0.1
+// m) and the target; one claim of two beyond reach, one on another object.
+TEST(Evaluation, TheAgentsClaimsJoinTheRecordsAndTheFarOnesAreCounted) {
+  nlohmann::json r = {{"episode_id", 7},
+                      {"found_claims", {{{"step", 3}, {"success", false}, {"distance", 2.5}, {"target_pixels", 0}},
+                                        {{"step", 9}, {"success", true}, {"distance", 1.5}, {"target_pixels", 40}}}},
+                      {"objects", {{{"category", 3}, {"position", {1.0, 1.0}}, {"close_view_pixels", 40}},
+                                   {{"category", 3}, {"position", {4.0, 1.1}}, {"close_view_pixels", 90}}}},
+                      {"outcome", {{"success", true}, {"reason", "found"}, {"spl", 0.5}, {"sna", 0.5}, {"spl_toolkit", 0.5}, {"sna_toolkit", 0.5}}}};
+  const auto file = (std::filesystem::temp_directory_path() / ("claims_" + std::to_string(getpid()) + ".jsonl")).string();
+  {
+    std::ofstream out(file);
+    out << R"({"episode_id": 7, "step": 3, "kind": "candidate", "position": [4.0, 1.0], "probability": 0.4})" << "\n"
+        << R"({"episode_id": 8, "step": 3, "kind": "view", "position": [9.0, 9.0], "probability": 0.3})" << "\n"
+        << R"({"episode_id": 7, "step": 9, "kind": "view", "position": [1.3, 1.4], "probability": 0.3})" << "\n";
+  }
+  std::vector<nlohmann::json> records{r};
+  join_claim_records(records, file);
+  std::filesystem::remove(file);
+  const auto& claims = records[0]["found_claims"];
+  EXPECT_EQ(claims[0]["agent"]["kind"], "candidate");
+  EXPECT_NEAR(claims[0]["estimate_error"].get<double>(), 3.0, 1e-12);
+  EXPECT_EQ(claims[0]["claimed_object"]["index"], 1);
+  EXPECT_NEAR(claims[0]["claimed_object"]["distance"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(claims[1]["estimate_error"].get<double>(), 0.5, 1e-12);
+  EXPECT_EQ(claims[1]["claimed_object"]["index"], 0);
+  const auto f = summarise_variant(records, {}, 1.0, "r.jsonl");
+  EXPECT_EQ(f.at("claims"), 2);
+  EXPECT_EQ(f.at("claims_beyond_reach"), 1);
+  EXPECT_DOUBLE_EQ(f.at("claims_beyond_reach_share").get<double>(), 0.5);
+  EXPECT_EQ(f.at("claims_on_other_object"), 1);
+  EXPECT_EQ(f.at("claims_by_kind")["view"], 1);
+  // No claim records (an agent without them): nothing joined, nothing thrown.
+  std::vector<nlohmann::json> bare{r};
+  join_claim_records(bare, file + ".none");
+  EXPECT_FALSE(bare[0]["found_claims"][0].contains("agent"));
 }
 
 // A part's samples: steps of 10 and 30 ms and two first beliefs; the other

@@ -320,6 +320,28 @@ class Kit {
     return record["outcome"]["reason"].get<std::string>() + " after " + std::to_string(record["outcome"]["actions"].get<int>()) +
            " actions";
   }
+  // The torso's slides in the record: every torso action moved the camera
+  // (height_adjustments) or met an end (torso_limits), and the camera's
+  // height changed exactly at the slides. An agent that never slides passes.
+  static int torso_actions(const nlohmann::json& record) {
+    int n = 0;
+    for (const auto& a : record.at("actions")) n += a == "torso_up" || a == "torso_down";
+    return n;
+  }
+  static bool torso_accounted(const nlohmann::json& record) {
+    const auto& o = record.at("outcome");
+    const auto& h = record.value("camera_heights", nlohmann::json::array());
+    int changes = 0;
+    for (std::size_t k = 1; k < h.size(); ++k) changes += h[k].get<double>() != h[k - 1].get<double>();
+    return o.value("height_adjustments", 0) + o.value("torso_limits", 0) == torso_actions(record) && changes == o.value("height_adjustments", 0);
+  }
+  static std::string torso_text(const nlohmann::json& record) {
+    const int n = torso_actions(record);
+    if (n == 0) return "the agent never used the torso";
+    const auto& o = record.at("outcome");
+    return std::to_string(n) + " torso actions: " + std::to_string(o.value("height_adjustments", 0)) + " slides, " +
+           std::to_string(o.value("torso_limits", 0)) + " at an end";
+  }
   static int ignored(const nlohmann::json& record, const std::string& kind) {
     return record["ignored_actions"].value(kind, 0);
   }
@@ -332,6 +354,7 @@ class Kit {
     add("normal: the agent plays an episode to its end", ended_normally(*record), outcome(*record));
     add("normal: every action answers the current step (none ignored)", record->at("ignored_actions").empty(),
         record->at("ignored_actions").dump());
+    add("normal: each torso action slid the camera or was counted at an end of its range", torso_accounted(*record), torso_text(*record));
     const auto status = observer_->wait_status(episode_id(), 5s);
     add("normal: the episode status is published and agrees with the record",
         status && status->done() && status->steps() == record->at("outcome")["actions"].get<unsigned>() &&

@@ -54,13 +54,16 @@ void add_live_figures(nlohmann::json& figures, const nlohmann::json& live) {
                              {"mass_below_target_median_failed", median(failed_rank)}, {"failed_with_under_0.05_within_1m", failed_low}};
 }
 
+// A target seen from within 2 m with fewer pixels than this in its best view is "small" (docs/agent.md).
+constexpr std::size_t kSmallViewPixels = 50;
+
 nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, const FusionCount& fusion, double seconds,
                                  const std::string& records_file) {
   std::vector<sim::EpisodeScore> scores;
   double wall = 0, wall_full = 0;
   std::size_t full = 0;  // episodes that used every action (200)
   std::size_t wrong_claims = 0, never_claimed = 0, failures = 0, claims_exhausted = 0, possible = 0;
-  std::size_t all_claims = 0, beyond_reach = 0, on_other = 0;
+  std::size_t all_claims = 0, beyond_reach = 0, on_other = 0, small_seen = 0;
   std::map<std::string, std::size_t> by_kind;
   const double reach = sim::SuccessRule{}.distance;
   for (const auto& r : records) {
@@ -70,7 +73,9 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
       claims_exhausted += o["reason"].get<std::string>() == "claims_exhausted";
       // The benchmark's rule (success_rule.hpp): within 2 m, a pixel in view.
       const auto& objects = r.value("objects", nlohmann::json::array());
-      possible += !objects.empty() && objects[0]["close_view_pixels"].get<std::size_t>() >= 1;
+      const std::size_t seen = objects.empty() ? 0 : objects[0]["close_view_pixels"].get<std::size_t>();
+      possible += seen >= 1;
+      small_seen += seen >= 1 && seen < kSmallViewPixels;
     }
     wall += r.value("wall_seconds", 0.0);
     if (o["reason"].get<std::string>() == "max_steps") {
@@ -99,7 +104,7 @@ nlohmann::json summarise_variant(const std::vector<nlohmann::json>& records, con
           {"episodes_without_claim", never_claimed}, {"claims", all_claims}, {"claims_beyond_reach", beyond_reach},
           {"claims_beyond_reach_share", ratio(beyond_reach, all_claims)}, {"claims_on_other_object", on_other},
           {"claims_by_kind", by_kind}, {"failures", failures}, {"failures_claims_exhausted", claims_exhausted},
-          {"failures_claim_was_possible", possible}, {"seconds_per_full_episode", full_mean}, {"records", records_file},
+          {"failures_claim_was_possible", possible}, {"failures_seen_small_within_2m", small_seen}, {"seconds_per_full_episode", full_mean}, {"records", records_file},
           {"objects_seen_within_2m", fusion.seen}, {"objects_with_candidate_within_2m", fusion.found},
           {"objects_with_top1_within_2m", fusion.right}, {"fusion_episodes_missed", fusion.missed}, {"candidate_found_within_2m", ratio(fusion.found, fusion.seen)},
           {"candidate_top1_within_2m", ratio(fusion.right, fusion.seen)}};

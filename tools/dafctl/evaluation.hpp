@@ -29,7 +29,8 @@ struct FusionCount {
 // claim, and how many had a step where a claim would have succeeded (the
 // target within 2 m with a pixel in view; the records list the target
 // first among the trial's objects, with the most pixels it had in one view
-// from within 2 m). The claims: all of them, those made with the target
+// from within 2 m; of them, "failures_seen_small_within_2m" those whose
+// best such view held fewer than 50 of its pixels). The claims: all of them, those made with the target
 // beyond the success distance (2 m: "claims_beyond_reach", none of which
 // can succeed) and, with the agent's records joined, those whose claimed
 // place was nearest another object ("claims_on_other_object") and by kind.
