@@ -226,6 +226,7 @@ TEST(BeliefSearch, WalksToTheSoundsPeakAndFacesIt) {
 
 TEST(BeliefSearch, ClaimsByCategoryOrByWhereTheSoundPutsIt) {
   BeliefScript s;
+  s.config.claim_by_both = false;  // the OR rule (claim_evidence either): a category alone claims
   s.config.claim_threshold = 0.5;
   s.config.claim_distance = 1.5;  // the candidates below are 1.2 m away
   const AgentState a{2, 5, 0};
@@ -253,6 +254,7 @@ TEST(BeliefSearch, ClaimsByCategoryOrByWhereTheSoundPutsIt) {
 // would be sure.
 TEST(BeliefSearch, TheSoundsCategoryProbabilitiesWeighTheViews) {
   BeliefScript s;
+  s.config.claim_by_both = false;  // the OR rule (claim_evidence either): a category alone claims
   s.config.claim_threshold = 0.25;
   s.config.go_threshold = 0.25;
   s.config.claim_distance = 1.5;
@@ -322,6 +324,7 @@ TEST(BeliefSearch, WithBothTheSoundsPlaceAndTheCategoryMustAgree) {
 // the reach at 1.5 m; at 1.2 m the agent walks on towards it instead.
 TEST(BeliefSearch, ClaimsOnlyWithinTheClaimDistance) {
   BeliefScript s;
+  s.config.claim_by_both = false;  // the OR rule (claim_evidence either): a category alone claims
   s.config.claim_threshold = 0.5;
   s.sound.position = Eigen::Vector2d(8.0, 8.0);
   const AgentState a{2, 5, 0};

@@ -112,14 +112,16 @@ struct PolicyConfig {
   //   both (claim_by_both): M L / (M L + 1 - M), L = C / category_chance,
   //     Bayes' rule with the belief as the prior that the target lies there
   //     and the category's agreement as the likelihood ratio against another
-  //     object (category_chance: the C an object that is not the target
-  //     scores; tuned on validation rooms, docs/agent.md): a look-alike far
-  //     from where the sound and the views put the object is not claimed;
+  //     object (category_chance: the C an object of another category
+  //     scores, 0.01; tuned on validation rooms, docs/agent.md): a
+  //     look-alike where the sound and the views leave the object no
+  //     chance is not claimed, one where they leave it a little is;
   //   either: 1 - (1 - C) (1 - M), an OR: a look-alike anywhere scores at
-  //     least C (the rule before, docs/agent.md).
+  //     least C (the rule before: 36 % of its claims on the validation
+  //     rooms were made with the target beyond 2 m, docs/agent.md).
   double claim_radius = 1.0;     // m
-  bool claim_by_both = false;
-  double category_chance = 0.1;
+  bool claim_by_both = true;
+  double category_chance = 0.01;
   // P(target category): that the sound and the view name the same category,
   // sum over c of P_sound(c) P_view(c) / sum of P_sound (true; tuned on
   // validation rooms, docs/agent.md), or the segmenter's probability that the
@@ -136,11 +138,12 @@ struct PolicyConfig {
   // Belief mass in the claim's reach in front to claim with no candidate
   // there; 1 turns it off. The reach: within view_claim_distance (0: the
   // claim_distance) and view_claim_angle of the heading (0: found_angle),
-  // in the line of sight. 1.8 m and 40 degrees, nearly the benchmark's own
-  // (2 m, the camera's 45), tuned on validation rooms (docs/agent.md; 1.2 m
-  // and 20 degrees before).
-  double view_claim_threshold = 0.25;  // 0.35 before view_independence 0.2 (docs/agent.md)
-  double view_claim_distance = 1.8;               // m
+  // in the line of sight. 1.5 m and 40 degrees, with 0.35 of the mass,
+  // tuned on validation rooms with claim_by_both (docs/agent.md; 1.8 m and
+  // 0.25 before: the mass counted out to 1.8 m put the claim's object 1.0
+  // to 1.5 m off, beyond the benchmark's 2 m, in most failed view claims).
+  double view_claim_threshold = 0.35;
+  double view_claim_distance = 1.5;               // m
   double view_claim_angle = 40.0 * M_PI / 180;    // rad
   // A claim still held when the episode ends is worth nothing: over its
   // last late_claim_actions actions both claim thresholds fall linearly to
