@@ -13,5 +13,10 @@ variants:
   modular_belief: {position_source: modular, category_source: modular, use_loss_map: false, belief_search: true,
                    sound_sigma: modular_validation_error}
   full: {position_source: daf, category_source: daf, use_loss_map: true, belief_search: true}
-  oracle: {position_source: truth, category_source: truth, use_loss_map: false}   # the simulator publishes the truth
+  # The bounds: the belief search told the truth (the simulator publishes it
+  # on `truth`), its prior a Gaussian of 0.25 m (about a belief cell) around
+  # the true place: what the search and the vision make of a perfect sound.
+  oracle: {position_source: truth, category_source: truth, use_loss_map: false, belief_search: true, sound_sigma: 0.25}
+  # ... and the paper's rules told the truth (the oracle before 2026-12-25).
+  oracle_paper: {position_source: truth, category_source: truth, use_loss_map: false}
   random: {random: true, use_loss_map: false}

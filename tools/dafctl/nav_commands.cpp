@@ -539,7 +539,12 @@ int run_eval_nav(const NavArgs& a) {
           set(c, "families", setup.families);
           set(c, "split", setup.split);
           set(c, "records", stem + ".jsonl");
-          set(c, "publish_truth", variant == "oracle" ? "true" : "false");
+          // The truth goes out only for a variant that reads it (the oracles).
+          const auto reads = tables.agent_params(variant, setup);
+          const bool truth = std::any_of(reads.begin(), reads.end(), [](const auto& kv) {
+            return (kv.first == "position_source" || kv.first == "category_source") && kv.second == "truth";
+          });
+          set(c, "publish_truth", truth ? "true" : "false");
           set(c, "labels", a.segmentation == "oracle" ? "true" : "false");
           // The watcher must have found the mapper's and the perception's
           // writers before episode 0: a late match gets only the latest map,
@@ -655,7 +660,7 @@ struct NavCommands final : CommandFamily {
     ev->add_option("--split", a.split, "test | val | kitchen-to-study | study-to-kitchen (comma-separated for several; --splits-file)")
         ->capture_default_str();
     ev->add_option("--variants", a.variants,
-                   "comma-separated: modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, random "
+                   "comma-separated: modular_baseline, loss_map, daf_position, daf_category, full_paper, modular_belief, full, oracle, oracle_paper, random "
                    "(--variants-file)")
         ->capture_default_str();
     ev->add_option("--variants-file", a.variants_file, "the variants: the agent's settings of each")->capture_default_str();

@@ -147,8 +147,10 @@ struct PolicyConfig {
   double view_claim_angle = 40.0 * M_PI / 180;    // rad
   // A claim still held when the episode ends is worth nothing: over its
   // last late_claim_actions actions both claim thresholds fall linearly to
-  // 0 at the last (the episode's max_steps, given to reset). 0: off.
-  int late_claim_actions = 0;
+  // 0 at the last (the episode's max_steps, given to reset). 0: off. 20,
+  // tuned on validation rooms with the claims by both (docs/agent.md: two
+  // more found on each of two draws of 100, the timeouts' held claims).
+  int late_claim_actions = 20;
   // The target's detection by its likely apparent size: the largest
   // dimension of each category (m; all 0: unknown, detection by range only),
   // the camera's focal length (px) and the share of the square of that
