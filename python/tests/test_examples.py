@@ -79,4 +79,4 @@ def test_the_python_dds_agent_passes_the_conformance_kit(domain, tmp_path):
                           sys.executable, os.path.join(EXAMPLES, "dds_agent.py"), "--episodes", "1000"],
                          capture_output=True, text=True, timeout=400, cwd=SOURCE)
     assert out.returncode == 0, out.stdout + out.stderr
-    assert "FAIL" not in out.stdout and "11 of 11 clauses passed" in out.stdout, out.stdout
+    assert "FAIL" not in out.stdout and "12 of 12 clauses passed" in out.stdout, out.stdout

@@ -362,11 +362,19 @@ TEST_F(CycloneInterop, CycloneAgentPlaysAnEpisodeAgainstSimBridge) {
   ASSERT_TRUE(std::getline(in, line)) << "no episode record";
   const auto r = nlohmann::json::parse(line);
   const auto& acts = r["actions"];
-  ASSERT_GE(acts.size(), 5u);
+  // cyclone_agent.c's script: three turns, the torso down, up, and up past
+  // the top (1.2 - 0.3 + 0.5 = 1.4 m, then 1.9 > 1.7: ignored), a move, claims.
+  ASSERT_GE(acts.size(), 8u);
   EXPECT_EQ(acts[0], "turn_left");
   EXPECT_EQ(acts[2], "turn_left");
-  EXPECT_EQ(acts[3], "move_forward");
-  EXPECT_EQ(acts[4], "found");
+  EXPECT_EQ(acts[3], "torso_down");
+  EXPECT_EQ(acts[4], "torso_up");
+  EXPECT_EQ(acts[5], "torso_up");
+  EXPECT_EQ(acts[6], "move_forward");
+  EXPECT_EQ(acts[7], "found");
+  EXPECT_EQ(r["outcome"]["height_adjustments"], 2);
+  EXPECT_EQ(r["outcome"]["torso_limits"], 1);
+  EXPECT_NEAR(r["camera_heights"][6].get<double>(), 1.4, 1e-9);
   EXPECT_TRUE(r["outcome"]["done"].get<bool>());
   const std::string reason = r["outcome"]["reason"];
   EXPECT_TRUE(reason == "claims_exhausted" || reason == "found") << reason;

@@ -78,8 +78,7 @@ TEST_F(Fixture, PlaneByPlaneAnswerEqualsTheNetworksProbabilities) {
   for (int scale : {1, 2}) {
     const auto s = seg.segment(img.rgb.data(), img.depth.data(), img.width, img.height, scale);
     torch::NoGradGuard no_grad;
-    const auto p = seg.net->probabilities(seg.net->forward(seg_input(img.rgb.data(), img.depth.data(), 1, img.height, img.width, seg.config),
-                                                           scale == 1))[0].contiguous();
+    const auto p = seg.net->probabilities(seg.logits(img.rgb.data(), img.depth.data(), img.width, img.height, scale).unsqueeze(0))[0].contiguous();
     const std::size_t px = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
     ASSERT_EQ(static_cast<std::size_t>(p.numel()), px * kSegClasses);
     const float* q = p.data_ptr<float>();

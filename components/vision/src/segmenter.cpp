@@ -315,13 +315,9 @@ void label_pixels(const StuffPlanes& planes, Segmentation& s) {
 
 }  // namespace
 
-Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale, float fx) {
-  if (scale != 1 && scale != 2) throw std::invalid_argument("segment: scale must be 1 or 2, not " + std::to_string(scale));
+torch::Tensor Segmenter::logits(const std::uint8_t* rgb, const float* depth, int width, int height, int scale) {
   torch::NoGradGuard no_grad;
   net->eval();
-  // Channels-last input: oneDNN's convolutions take 0.6 of the time they
-  // take on planes (2.0 against 3.5 ms, docs/performance.md). The logits
-  // come out channels-last too, and are made planes again (0.2 ms).
   // The network halves the image three times: a side that is not a multiple
   // of 8 (the benchmark's 300) lays its coarse cells off the skips' grid,
   // and the stuff IoU fell from 0.97 / 0.85 (background / furniture) to 0.86
@@ -333,9 +329,18 @@ Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int
   if (padded_h != height || padded_w != width)
     input = torch::nn::functional::pad(input, torch::nn::functional::PadFuncOptions({0, padded_w - width, 0, padded_h - height})
                                                   .mode(torch::kReplicate));
+  // Channels-last input: oneDNN's convolutions take 0.6 of the time they
+  // take on planes (2.0 against 3.5 ms, docs/performance.md). The logits
+  // come out channels-last too, and are made planes again (0.2 ms).
   input = input.contiguous(torch::MemoryFormat::ChannelsLast);
-  auto logits = net->forward(input, scale == 1)[0];  // classes x h x w
-  logits = logits.narrow(1, 0, (height + scale - 1) / scale).narrow(2, 0, (width + scale - 1) / scale).contiguous();
+  const auto out = net->forward(input, scale == 1)[0];  // classes x h x w
+  return out.narrow(1, 0, (height + scale - 1) / scale).narrow(2, 0, (width + scale - 1) / scale).contiguous();
+}
+
+Segmentation Segmenter::segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale, float fx) {
+  if (scale != 1 && scale != 2) throw std::invalid_argument("segment: scale must be 1 or 2, not " + std::to_string(scale));
+  torch::NoGradGuard no_grad;
+  const auto logits = this->logits(rgb, depth, width, height, scale);
   Segmentation s;
   s.width = static_cast<int>(logits.size(2));
   s.height = static_cast<int>(logits.size(1));

@@ -74,6 +74,10 @@ class Segmenter {
   // (the maps sample every second pixel anyway). `fx`: the focal length in
   // pixels, for the object classifier's sizes in metres (0: a 90-degree view).
   Segmentation segment(const std::uint8_t* rgb, const float* depth, int width, int height, int scale = 1, float fx = 0);
+  // The pixel network's logits of one frame (classes x h x w, at the frame's
+  // resolution or its 1/2 by `scale`), the frame padded to a multiple of 8
+  // on the way in and the output cropped back: what `segment` reads.
+  torch::Tensor logits(const std::uint8_t* rgb, const float* depth, int width, int height, int scale = 1);
 
   bool has_classifier() const { return !classifier.is_empty(); }
   void set_classifier(const ClassifierConfig& c, ObjectClassifier net);
