@@ -85,6 +85,20 @@ TEST(EvalNav, AStackThatEndsEarlyIsReportedWithItsFirstError) {
   fs::remove_all(dir);
 }
 
+// The claim rule's settings are checked when the agent starts: a rule it
+// does not know and a category chance out of (0, 1] are named errors with
+// the config exit code, before any step.
+TEST(EvalNav, TheAgentRefusesAClaimRuleItDoesNotKnow) {
+  (void)daf::test::isolated_options();
+  const std::string agent = std::string(DAF_BIN_DIR) + "/daf_agent";
+  const auto rule = daf::test::run_process({agent, "--set", "claim_evidence=maybe"}, 60);
+  EXPECT_EQ(rule.exit_code, 2) << rule.output;
+  EXPECT_NE(rule.output.find("claim_evidence: expected both or either, got 'maybe'"), std::string::npos) << rule.output;
+  const auto chance = daf::test::run_process({agent, "--set", "category_chance=0"}, 60);
+  EXPECT_EQ(chance.exit_code, 2) << chance.output;
+  EXPECT_NE(chance.output.find("category_chance: must be in (0, 1], not 0"), std::string::npos) << chance.output;
+}
+
 // A sharded evaluation (eval-nav --shard K/N, docs/slurm.md): the parts
 // merged give the unsharded run's metrics and, but for the wall times, its
 // records line for line; each episode plays the same whatever came before

@@ -34,7 +34,7 @@ namespace daf::sim {
 
 constexpr std::size_t kMaxVectorEnvs = 256;
 // Image sides the vector environment renders: the learning sizes and the
-// benchmark's camera (and the stack's 256).
+// benchmark's camera (the stack's default), and 256.
 constexpr int kVectorEnvResolutions[] = {64, 128, 256, 300};
 
 // The seed environment k of a vector environment seeded `seed` plays.
