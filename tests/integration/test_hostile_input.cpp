@@ -32,11 +32,13 @@ const std::string kBin = DAF_BIN_DIR;
 
 std::string stack(const fs::path& records) {
   daf::test::StackYaml s;
-  // Every case is sent within the first episode or two (measured: all in
-  // episode 0); ten leave a wide margin on a loaded machine. Episodes are
-  // short, so the run's length does not follow the agent's success rate (a
-  // failed episode plays every action the simulator allows).
-  s.episodes = 10;
+  // The cases are sent over the first episodes (measured with the claims by
+  // both and late claims: episodes 0 to 6 on an idle machine, 0 to 9 beside
+  // the whole suite, where the last case met the end of a 10-episode run):
+  // twenty leave the margin. Episodes are short, so the run's length does
+  // not follow the agent's success rate (a failed episode plays every
+  // action the simulator allows).
+  s.episodes = 20;
   s.seed = 11;
   s.max_steps = 80;
   s.records = records.string();
@@ -161,7 +163,7 @@ TEST(HostileInput, EveryBadMessageIsReportedAndTheEpisodesAreUnharmed) {
   const auto clean_result = clean.process.get();
   ASSERT_EQ(clean_result.exit_code, 0) << clean_result.output;
   const auto expected = episodes(clean.dir);
-  ASSERT_EQ(expected.size(), 10u);
+  ASSERT_EQ(expected.size(), 20u);
 
   daf::runtime::Node node(options), raw_node(options);
   HealthLog health(node);
